@@ -1,0 +1,41 @@
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+configure_file(include/turbo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/turbo/version.h
+               @ONLY)
+
+add_library(turbo
+    src/blade.cpp
+    src/blade_io.cpp
+    src/blade_surface.cpp
+    src/geometry.cpp
+    src/layer_surface.cpp
+    src/preset.cpp
+    src/section_metrics.cpp
+    src/atomic_file.cpp
+)
+add_library(turbo::turbo ALIAS turbo)
+target_include_directories(turbo PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(turbo PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:turbo_warnings>)
+target_compile_features(turbo PUBLIC cxx_std_20)
+set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installation with an exported package: find_package(turbo) then link turbo::turbo.
+include(CMakePackageConfigHelpers)
+install(TARGETS turbo EXPORT turboTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/turbo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/turbo/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/turbo)
+set(TURBO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/turbo)
+install(EXPORT turboTargets NAMESPACE turbo:: DESTINATION ${TURBO_CMAKE_DIR})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/turboConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/turboConfig.cmake INSTALL_DESTINATION ${TURBO_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/turboConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/turboConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/turboConfigVersion.cmake
+        DESTINATION ${TURBO_CMAKE_DIR})
