@@ -1,0 +1,178 @@
+#include "turbo/geometry.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace turbo {
+
+double signed_area(const std::vector<Vec2>& polygon) {
+    const std::size_t n = polygon.size();
+    double twice = 0.0;
+    for (std::size_t i = 0; i < n; ++i) twice += cross(polygon[i], polygon[(i + 1) % n]);
+    return 0.5 * twice;
+}
+
+Vec2 polygon_centroid(const std::vector<Vec2>& polygon) {
+    // Shift to the first point first: the products stay small and the result exact to round-off
+    // for polygons far from the origin.
+    const std::size_t n = polygon.size();
+    const Vec2 o = polygon.front();
+    double a2 = 0.0;
+    Vec2 c(0.0, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 p = polygon[i] - o, q = polygon[(i + 1) % n] - o;
+        const double w = cross(p, q);
+        a2 += w;
+        c += w * (p + q);
+    }
+    return o + c / (3.0 * a2);
+}
+
+double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    double f = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
+    f = std::clamp(f, 0.0, 1.0);
+    return (a + f * ab - p).norm();
+}
+
+namespace {
+int orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const double d = cross(b - a, c - a);
+    return (d > 0.0) - (d < 0.0);
+}
+bool on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
+    return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+           std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+}  // namespace
+
+bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
+    const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+    if (o1 != o2 && o3 != o4) return true;
+    return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
+           (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
+}
+
+namespace {
+
+struct Seg {
+    Vec2 a, b;
+    std::size_t id;
+    int owner;
+    double lo() const { return std::min(a.x(), b.x()); }
+    double hi() const { return std::max(a.x(), b.x()); }
+};
+
+// Calls visit(s, t) for every pair of segments whose x ranges overlap, sweeping in x; stops
+// early when visit returns true.
+template <class Visit>
+void sweep(std::vector<Seg>& segs, Visit&& visit) {
+    std::sort(segs.begin(), segs.end(), [](const Seg& s, const Seg& t) {
+        return s.lo() < t.lo() || (s.lo() == t.lo() && (s.owner < t.owner ||
+                                                         (s.owner == t.owner && s.id < t.id)));
+    });
+    std::vector<const Seg*> active;
+    for (const Seg& s : segs) {
+        const double x = s.lo();
+        active.erase(std::remove_if(active.begin(), active.end(),
+                                    [&](const Seg* t) { return t->hi() < x; }),
+                     active.end());
+        for (const Seg* t : active)
+            if (visit(*t, s)) return;
+        active.push_back(&s);
+    }
+}
+
+std::vector<Seg> edges_of(const std::vector<Vec2>& polygon, int owner) {
+    std::vector<Seg> segs;
+    const std::size_t n = polygon.size();
+    for (std::size_t i = 0; i < n; ++i) segs.push_back({polygon[i], polygon[(i + 1) % n], i, owner});
+    return segs;
+}
+
+bool inside(const Vec2& p, const std::vector<Vec2>& polygon) {
+    bool in = false;
+    const std::size_t n = polygon.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Vec2 &a = polygon[i], &b = polygon[j];
+        if ((a.y() > p.y()) != (b.y() > p.y()) &&
+            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+            in = !in;
+    }
+    return in;
+}
+
+}  // namespace
+
+std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
+    const std::vector<Vec2>& polygon) {
+    const std::size_t n = polygon.size();
+    if (n < 4) return std::nullopt;
+    std::vector<Seg> segs = edges_of(polygon, 0);
+    std::optional<std::pair<std::size_t, std::size_t>> best;
+    sweep(segs, [&](const Seg& s, const Seg& t) {
+        const std::size_t d = s.id > t.id ? s.id - t.id : t.id - s.id;
+        if (d == 1 || d == n - 1) return false;  // neighbours share a point
+        if (segments_intersect(s.a, s.b, t.a, t.b)) {
+            const std::pair<std::size_t, std::size_t> hit{std::min(s.id, t.id), std::max(s.id, t.id)};
+            if (!best || hit < *best) best = hit;
+        }
+        return false;
+    });
+    return best;
+}
+
+bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    if (a.empty() || b.empty()) return false;
+    std::vector<Seg> segs = edges_of(a, 0), sb = edges_of(b, 1);
+    segs.insert(segs.end(), sb.begin(), sb.end());
+    bool hit = false;
+    sweep(segs, [&](const Seg& s, const Seg& t) {
+        hit = s.owner != t.owner && segments_intersect(s.a, s.b, t.a, t.b);
+        return hit;
+    });
+    return hit || inside(a.front(), b) || inside(b.front(), a);
+}
+
+std::pair<std::size_t, std::size_t> farthest_pair(const std::vector<Vec2>& points) {
+    // The farthest pair lies on the convex hull (Andrew's monotone chain); the hull of a blade
+    // section is much smaller than the section, so the quadratic search over it is cheap.
+    const std::size_t n = points.size();
+    std::vector<std::size_t> idx(n);
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+        return points[a].x() < points[b].x() ||
+               (points[a].x() == points[b].x() && points[a].y() < points[b].y());
+    });
+    std::vector<std::size_t> hull;
+    auto turn = [&](std::size_t o, std::size_t a, std::size_t b) {
+        return cross(points[a] - points[o], points[b] - points[o]);
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+        const std::size_t start = hull.size();
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t i = pass == 0 ? idx[k] : idx[n - 1 - k];
+            while (hull.size() >= start + 2 &&
+                   turn(hull[hull.size() - 2], hull.back(), i) <= 0.0)
+                hull.pop_back();
+            hull.push_back(i);
+        }
+        hull.pop_back();
+    }
+    if (hull.size() < 2) hull = {idx.front(), idx.back()};
+    std::pair<std::size_t, std::size_t> best{0, 0};
+    double d2 = -1.0;
+    for (std::size_t a = 0; a < hull.size(); ++a)
+        for (std::size_t b = a + 1; b < hull.size(); ++b) {
+            const double d = (points[hull[a]] - points[hull[b]]).squaredNorm();
+            if (d > d2) {
+                d2 = d;
+                best = {std::min(hull[a], hull[b]), std::max(hull[a], hull[b])};
+            }
+        }
+    return best;
+}
+
+}  // namespace turbo

@@ -1,0 +1,50 @@
+#include "turbo/geometry.h"
+
+#include <gtest/gtest.h>
+
+using namespace turbo;
+
+TEST(Geometry, SignedAreaAndCentroid) {
+    const std::vector<Vec2> square{{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+    EXPECT_DOUBLE_EQ(signed_area(square), 2.0);
+    std::vector<Vec2> cw(square.rbegin(), square.rend());
+    EXPECT_DOUBLE_EQ(signed_area(cw), -2.0);
+    const Vec2 c = polygon_centroid(square);
+    EXPECT_DOUBLE_EQ(c.x(), 1.0);
+    EXPECT_DOUBLE_EQ(c.y(), 0.5);
+}
+
+TEST(Geometry, SegmentsIntersect) {
+    EXPECT_TRUE(segments_intersect({0, 0}, {1, 1}, {0, 1}, {1, 0}));
+    EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {0, 1}, {1, 1}));
+    EXPECT_TRUE(segments_intersect({0, 0}, {1, 0}, {1, 0}, {2, 5}));  // touching
+    EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {3, 0}));  // collinear overlap
+    EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {2, 0}, {3, 0}));
+}
+
+TEST(Geometry, SelfIntersection) {
+    const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    EXPECT_FALSE(find_self_intersection(square));
+    const std::vector<Vec2> bowtie{{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+    const auto hit = find_self_intersection(bowtie);
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->first, 0u);
+    EXPECT_EQ(hit->second, 2u);
+    // A long loop with a fold far from its start.
+    std::vector<Vec2> circle;
+    for (int i = 0; i < 500; ++i)
+        circle.emplace_back(std::cos(2 * M_PI * i / 500), std::sin(2 * M_PI * i / 500));
+    EXPECT_FALSE(find_self_intersection(circle));
+    std::swap(circle[300], circle[302]);
+    EXPECT_TRUE(find_self_intersection(circle));
+}
+
+TEST(Geometry, FarthestPair) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i < 100; ++i) pts.emplace_back(3 * std::cos(0.1 * i), std::sin(0.1 * i));
+    const auto [a, b] = farthest_pair(pts);
+    double best = 0;
+    for (const auto& p : pts)
+        for (const auto& q : pts) best = std::max(best, (p - q).norm());
+    EXPECT_DOUBLE_EQ((pts[a] - pts[b]).norm(), best);
+}
