@@ -1,0 +1,123 @@
+#include "turbo/section_metrics.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace turbo {
+
+namespace {
+
+constexpr double rad2deg = 180.0 / 3.14159265358979323846;
+
+double distance_to(const Vec2& p, const std::vector<Vec2>& line) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < line.size(); ++i)
+        d = std::min(d, point_segment_distance(p, line[i], line[i + 1]));
+    return d;
+}
+
+}  // namespace
+
+SectionMetrics measure_section(const LayerSection& sec) {
+    const LayerSurface& layer = sec.surface;
+    SectionMetrics m;
+    m.span = layer.span();
+    const Vec2 le = sec.leading_edge(), te = sec.trailing_edge();
+
+    m.r_min = std::numeric_limits<double>::infinity();
+    m.r_max = -m.r_min;
+    double a_min = m.r_min, a_max = -m.r_min;
+    for (const Vec2& q : sec.points) {
+        const Vec2 mer = layer.meridional_point(q.x());  // (z, r) or (x, z)
+        const double r = mer.y(), axial = mer.x();
+        m.r_min = std::min(m.r_min, r);
+        m.r_max = std::max(m.r_max, r);
+        a_min = std::min(a_min, axial);
+        a_max = std::max(a_max, axial);
+    }
+    m.axial_chord = a_max - a_min;
+
+    // Chord: the leading edge to trailing edge line's length in the surface metric, whose scale
+    // r varies along m' (Simpson's rule).
+    const int n = 64;
+    double integral = 0.0;
+    for (int i = 0; i <= n; ++i) {
+        const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        integral += w * layer.scale(le.x() + (te.x() - le.x()) * i / n);
+    }
+    m.chord = (te - le).norm() * integral / (3.0 * n);
+    m.stagger = std::atan2(te.y() - le.y(), te.x() - le.x()) * rad2deg;
+
+    // Developed plane at the centroid radius, resampled uniformly in u on both sides.
+    std::vector<Vec2> loop = sec.points;
+    const Vec2 c = polygon_centroid(loop);
+    const double rc = layer.scale(c.x());
+    auto developed = [&](const Vec2& q) { return Vec2(rc * (q.x() - c.x()), rc * (q.y() - c.y())); };
+    const int per_side = 200;
+    std::vector<Vec2> side_a, side_b;
+    for (int i = 0; i <= per_side; ++i) {
+        side_a.push_back(developed(sec.at(static_cast<double>(i) / per_side)));
+        side_b.push_back(developed(sec.at(2.0 - static_cast<double>(i) / per_side)));
+    }
+    // Inscribed circles: from each point of side a (away from the edges), along the inward
+    // normal, the centre whose distance to side b equals its distance to side a's point.
+    std::vector<Vec2> centres;
+    double rmax = 0.0;
+    for (int i = per_side / 50; i <= per_side - per_side / 50; ++i) {
+        if (i == 0 || i == per_side) continue;
+        const Vec2 p = side_a[i];
+        Vec2 tan = side_a[i + 1] - side_a[i - 1];
+        const Vec2 nrm = Vec2(-tan.y(), tan.x()).normalized();  // left of travel: inside (ccw)
+        double lo = 0.0, hi = distance_to(p, side_b);
+        int grow = 0;
+        while (distance_to(p + hi * nrm, side_b) > hi && grow++ < 4) hi *= 2.0;
+        if (distance_to(p + hi * nrm, side_b) > hi) continue;
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (distance_to(p + mid * nrm, side_b) > mid ? lo : hi) = mid;
+        }
+        const double r = 0.5 * (lo + hi);
+        centres.push_back(p + r * nrm);
+        rmax = std::max(rmax, r);
+    }
+    m.max_thickness = 2.0 * rmax;
+
+    // Circular arc fitted to the centres (Kasa's algebraic fit, in coordinates scaled by the
+    // chord for conditioning); the camber-line angles are its tangent directions at the points
+    // nearest the leading and trailing edges.
+    const Vec2 dle = developed(le), dte = developed(te);
+    const double L = std::max((dte - dle).norm(), 1e-300);
+    Eigen::MatrixXd A(centres.size(), 3);
+    Eigen::VectorXd rhs(centres.size());
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+        const Vec2 q = centres[i] / L;
+        A.row(i) << q.x(), q.y(), 1.0;
+        rhs(i) = -q.squaredNorm();
+    }
+    const double chord_angle = std::atan2(dte.y() - dle.y(), dte.x() - dle.x());
+    m.inlet_angle = m.exit_angle = chord_angle;
+    if (centres.size() >= 3) {
+        const Eigen::Vector3d x = A.colPivHouseholderQr().solve(rhs);
+        const Vec2 o = Vec2(-x(0) / 2.0, -x(1) / 2.0);
+        const double R2 = o.squaredNorm() - x(2);
+        if (std::isfinite(R2) && R2 > 0.0 && std::sqrt(R2) < 1e3) {
+            const Vec2 centre = o * L;
+            const Vec2 ra = dle - centre, rb = dte - centre;
+            const double dir = cross(ra, rb) > 0.0 ? 1.0 : -1.0;  // travel sense LE -> TE
+            auto tangent_angle = [&](const Vec2& r) {
+                return std::atan2(dir * r.x(), -dir * r.y());
+            };
+            m.inlet_angle = tangent_angle(ra);
+            m.exit_angle = tangent_angle(rb);
+        }
+    }
+    m.inlet_angle *= rad2deg;
+    m.exit_angle *= rad2deg;
+    m.camber = m.inlet_angle - m.exit_angle;
+    return m;
+}
+
+}  // namespace turbo
