@@ -1,0 +1,106 @@
+#pragma once
+// Shared plumbing of the turbo-* tools: the common options, output to a file or stdout, and
+// the one place where library exceptions become messages and exit codes.
+
+#include "turbo/atomic_file.h"
+#include "turbo/error.h"
+#include "turbo/version.h"
+
+#include <boost/program_options.hpp>
+
+#include <functional>
+#include <iostream>
+#include <new>
+#include <string>
+
+namespace turbo::cli {
+
+namespace po = boost::program_options;
+
+/// Exit codes: 0 done, 1 bad input or usage, 2 the method could not produce a valid result.
+enum Exit { ok = 0, bad_input = 1, failed = 2 };
+
+/// Thrown for option errors the tools detect themselves.
+struct UsageError : InvalidInputError {
+    using InvalidInputError::InvalidInputError;
+};
+
+struct Common {
+    bool quiet = false;
+    bool verbose = false;
+    int threads = 1;
+    bool help = false;
+    bool version = false;
+};
+
+inline po::options_description common_options(Common& c) {
+    po::options_description o("Common options");
+    o.add_options()
+        ("help,h", po::bool_switch(&c.help), "print this help and exit")
+        ("version", po::bool_switch(&c.version), "print the version and exit")
+        ("quiet,q", po::bool_switch(&c.quiet), "print nothing but errors")
+        ("verbose,v", po::bool_switch(&c.verbose), "log progress to stderr")
+        ("threads", po::value<int>(&c.threads)->default_value(1), "worker threads (>= 1)");
+    return o;
+}
+
+/// Parses \p argv against \p options (and positional \p pos); returns false when --help or
+/// --version was handled.
+inline bool parse(const char* tool, const char* usage, int argc, char** argv,
+                  const po::options_description& options, Common& common,
+                  const po::positional_options_description& pos = {}) {
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(options).positional(pos).run(), vm);
+    po::notify(vm);
+    if (common.help) {
+        std::cout << "usage: " << tool << " " << usage << "\n\n" << options << "\n";
+        return false;
+    }
+    if (common.version) {
+        std::cout << tool << " (libturbo) " << TURBO_VERSION << "\n";
+        return false;
+    }
+    if (common.threads < 1) throw UsageError("--threads must be at least 1");
+    return true;
+}
+
+/// Writes through \p write to \p path, or to stdout for "" or "-".
+inline void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
+    if (path.empty() || path == "-") {
+        write(std::cout);
+        std::cout.flush();
+        if (!std::cout) throw IOError("<stdout>: write error");
+        return;
+    }
+    write_file_atomically(path, write);
+}
+
+/// Runs a tool's body, mapping every exception to one line on stderr and an exit code.
+inline int run(const char* tool, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const po::error& e) {
+        std::cerr << tool << ": " << e.what() << " (see " << tool << " --help)\n";
+        return bad_input;
+    } catch (const UsageError& e) {
+        std::cerr << tool << ": " << e.what() << " (see " << tool << " --help)\n";
+        return bad_input;
+    } catch (const InvalidInputError& e) {
+        std::cerr << tool << ": " << e.what() << "\n";
+        return bad_input;
+    } catch (const IOError& e) {
+        std::cerr << tool << ": " << e.what() << "\n";
+        return bad_input;
+    } catch (const MeshingError& e) {
+        std::cerr << tool << ": " << e.what() << "\n";
+        return failed;
+    } catch (const std::bad_alloc&) {
+        std::cerr << tool << ": out of memory\n";
+        return bad_input;
+    } catch (const std::exception& e) {
+        std::cerr << tool << ": internal error: " << e.what() << "\n";
+        return failed;
+    }
+}
+
+}  // namespace turbo::cli
