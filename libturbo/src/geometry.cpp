@@ -85,10 +85,11 @@ void sweep(std::vector<Seg>& segs, Visit&& visit) {
     }
 }
 
-std::vector<Seg> edges_of(const std::vector<Vec2>& polygon, int owner) {
+std::vector<Seg> edges_of(const std::vector<Vec2>& polygon, int owner, bool closed = true) {
     std::vector<Seg> segs;
     const std::size_t n = polygon.size();
-    for (std::size_t i = 0; i < n; ++i) segs.push_back({polygon[i], polygon[(i + 1) % n], i, owner});
+    for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i)
+        segs.push_back({polygon[i], polygon[(i + 1) % n], i, owner});
     return segs;
 }
 
@@ -134,6 +135,18 @@ bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
         return hit;
     });
     return hit || inside(a.front(), b) || inside(b.front(), a);
+}
+
+bool polyline_crosses(const std::vector<Vec2>& open, const std::vector<Vec2>& polygon) {
+    if (open.size() < 2 || polygon.empty()) return false;
+    std::vector<Seg> segs = edges_of(open, 0, false), sb = edges_of(polygon, 1);
+    segs.insert(segs.end(), sb.begin(), sb.end());
+    bool hit = false;
+    sweep(segs, [&](const Seg& s, const Seg& t) {
+        hit = s.owner != t.owner && segments_intersect(s.a, s.b, t.a, t.b);
+        return hit;
+    });
+    return hit;
 }
 
 std::pair<std::size_t, std::size_t> farthest_pair(const std::vector<Vec2>& points) {

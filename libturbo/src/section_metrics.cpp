@@ -21,6 +21,35 @@ double distance_to(const Vec2& p, const std::vector<Vec2>& line) {
 
 }  // namespace
 
+CamberLine camber_line(const LayerSection& sec, int per_side) {
+    // Both sides resampled uniformly in u. From each point of the first side (away from the
+    // edges), along the inward normal, the centre whose distance to the second side equals its
+    // distance to the first side's point.
+    std::vector<Vec2> side_a, side_b;
+    for (int i = 0; i <= per_side; ++i) {
+        side_a.push_back(sec.at(static_cast<double>(i) / per_side));
+        side_b.push_back(sec.at(2.0 - static_cast<double>(i) / per_side));
+    }
+    CamberLine out;
+    for (int i = std::max(1, per_side / 50); i <= per_side - std::max(1, per_side / 50); ++i) {
+        const Vec2 p = side_a[static_cast<std::size_t>(i)];
+        const Vec2 tan = side_a[static_cast<std::size_t>(i + 1)] - side_a[static_cast<std::size_t>(i - 1)];
+        const Vec2 nrm = Vec2(-tan.y(), tan.x()).normalized();  // left of travel: inside (ccw)
+        double lo = 0.0, hi = distance_to(p, side_b);
+        int grow = 0;
+        while (distance_to(p + hi * nrm, side_b) > hi && grow++ < 4) hi *= 2.0;
+        if (distance_to(p + hi * nrm, side_b) > hi) continue;
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (distance_to(p + mid * nrm, side_b) > mid ? lo : hi) = mid;
+        }
+        const double r = 0.5 * (lo + hi);
+        out.points.push_back(p + r * nrm);
+        out.radii.push_back(r);
+    }
+    return out;
+}
+
 SectionMetrics measure_section(const LayerSection& sec) {
     const LayerSurface& layer = sec.surface;
     SectionMetrics m;
@@ -51,37 +80,16 @@ SectionMetrics measure_section(const LayerSection& sec) {
     m.chord = (te - le).norm() * integral / (3.0 * n);
     m.stagger = std::atan2(te.y() - le.y(), te.x() - le.x()) * rad2deg;
 
-    // Developed plane at the centroid radius, resampled uniformly in u on both sides.
-    std::vector<Vec2> loop = sec.points;
-    const Vec2 c = polygon_centroid(loop);
+    // Developed plane at the centroid radius.
+    const Vec2 c = polygon_centroid(sec.points);
     const double rc = layer.scale(c.x());
     auto developed = [&](const Vec2& q) { return Vec2(rc * (q.x() - c.x()), rc * (q.y() - c.y())); };
-    const int per_side = 200;
-    std::vector<Vec2> side_a, side_b;
-    for (int i = 0; i <= per_side; ++i) {
-        side_a.push_back(developed(sec.at(static_cast<double>(i) / per_side)));
-        side_b.push_back(developed(sec.at(2.0 - static_cast<double>(i) / per_side)));
-    }
-    // Inscribed circles: from each point of side a (away from the edges), along the inward
-    // normal, the centre whose distance to side b equals its distance to side a's point.
+    const CamberLine cl = camber_line(sec);
     std::vector<Vec2> centres;
     double rmax = 0.0;
-    for (int i = per_side / 50; i <= per_side - per_side / 50; ++i) {
-        if (i == 0 || i == per_side) continue;
-        const Vec2 p = side_a[i];
-        Vec2 tan = side_a[i + 1] - side_a[i - 1];
-        const Vec2 nrm = Vec2(-tan.y(), tan.x()).normalized();  // left of travel: inside (ccw)
-        double lo = 0.0, hi = distance_to(p, side_b);
-        int grow = 0;
-        while (distance_to(p + hi * nrm, side_b) > hi && grow++ < 4) hi *= 2.0;
-        if (distance_to(p + hi * nrm, side_b) > hi) continue;
-        for (int it = 0; it < 60; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (distance_to(p + mid * nrm, side_b) > mid ? lo : hi) = mid;
-        }
-        const double r = 0.5 * (lo + hi);
-        centres.push_back(p + r * nrm);
-        rmax = std::max(rmax, r);
+    for (std::size_t i = 0; i < cl.points.size(); ++i) {
+        centres.push_back(developed(cl.points[i]));
+        rmax = std::max(rmax, rc * cl.radii[i]);
     }
     m.max_thickness = 2.0 * rmax;
 

@@ -40,6 +40,9 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
 /// inside the other.
 bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
+/// \brief Whether the open polyline \p open crosses or touches the closed polygon's edges.
+bool polyline_crosses(const std::vector<Vec2>& open, const std::vector<Vec2>& polygon);
+
 /// \brief Indices (i, j), i < j, of the two points farthest apart (the polygon's diameter).
 std::pair<std::size_t, std::size_t> farthest_pair(const std::vector<Vec2>& points);
 

@@ -20,6 +20,15 @@ struct SectionMetrics {
     double max_thickness = 0.0;  ///< diameter of the largest inscribed circle
 };
 
+/// \brief The camber line: centres of the circles inscribed between the two sides, from near
+/// the leading edge to near the trailing edge, in the layer's (m', theta), with the circles'
+/// radii (same units). The leading and trailing edges themselves are not included.
+struct CamberLine {
+    std::vector<Vec2> points;
+    std::vector<double> radii;
+};
+CamberLine camber_line(const LayerSection& section, int samples = 200);
+
 /// \brief Measures a section. The camber line is the locus of centres of circles inscribed
 /// between the two sides; its angles are those of the circular arc fitted to it, taken at the
 /// points nearest the leading and trailing edges (exact for circular-arc camber lines).
