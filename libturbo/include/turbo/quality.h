@@ -1,0 +1,39 @@
+#pragma once
+/// \file quality.h
+/// \brief Mesh quality: the metric tau of Kim & Cizmas (Eq. 1), angles, and per-layer
+/// statistics of a stack.
+
+#include "turbo/geometry.h"
+#include "turbo/ogrid.h"
+#include "turbo/stack.h"
+
+#include <array>
+#include <vector>
+
+namespace turbo {
+
+/// \brief tau = C (E12 x E13) / (|E12|^2 + |E13|^2 + |E23|^2) with C = 2 sqrt(3): 1 for an
+/// equilateral counter-clockwise triangle, 0 degenerate, negative inverted. \cite Kim & Cizmas
+/// 2002, Eq. 1.
+double tau(const Vec2& a, const Vec2& b, const Vec2& c);
+
+/// \brief The three interior angles in degrees (of the unsigned triangle).
+std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c);
+
+/// \brief Statistics of one layer.
+struct LayerQuality {
+    int layer = 0;
+    double span = 0.0;
+    bool set = false;            ///< interior nodes set; if not, only the O-grid is scored
+    int nodes = 0, triangles = 0;
+    double min_tau = 0.0, mean_tau = 0.0, p1_tau = 0.0;  ///< p1: 1st percentile
+    int inverted = 0;            ///< triangles with tau <= 0
+    double min_angle = 0.0, max_angle = 0.0;
+    OGridQuality ogrid;
+    double periodic_error = 0.0;  ///< max |upper - lower - (0, period)| over pairs
+};
+
+/// \brief Statistics of every layer.
+std::vector<LayerQuality> stack_quality(const LayerStack& stack);
+
+}  // namespace turbo

@@ -1,0 +1,83 @@
+#include "turbo/quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace turbo {
+
+namespace {
+constexpr double rad2deg = 180.0 / 3.14159265358979323846;
+}
+
+double tau(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const Vec2 e12 = b - a, e13 = c - a, e23 = c - b;
+    const double den = e12.squaredNorm() + e13.squaredNorm() + e23.squaredNorm();
+    if (den == 0.0) return 0.0;
+    return 2.0 * std::sqrt(3.0) * cross(e12, e13) / den;
+}
+
+std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c) {
+    auto at = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+        const Vec2 u = q - p, v = r - p;
+        return std::abs(std::atan2(cross(u, v), u.dot(v))) * rad2deg;
+    };
+    return {at(a, b, c), at(b, c, a), at(c, a, b)};
+}
+
+std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
+    const TriMesh& mesh = stack.mesh();
+    std::vector<LayerQuality> out;
+    for (int k = 0; k < stack.layer_count(); ++k) {
+        LayerQuality q;
+        q.layer = k;
+        q.span = stack.layer(k).span;
+        q.set = stack.layer(k).interior_set;
+        q.nodes = static_cast<int>(mesh.n_vertices());
+        q.triangles = static_cast<int>(mesh.n_faces());
+        q.ogrid = ogrid_quality(stack.layer(k).ogrid);
+        const auto& xy = stack.coordinates(k);
+        for (const auto v : mesh.vertices()) {
+            const int p = stack.partner(v);
+            if (p < 0) continue;
+            const auto& up = xy[static_cast<std::size_t>(v.idx())];
+            const auto& lo = xy[static_cast<std::size_t>(p)];
+            if (up[1] < lo[1]) continue;  // each pair once, from its upper vertex
+            q.periodic_error = std::max({q.periodic_error, std::abs(up[0] - lo[0]),
+                                         std::abs(up[1] - lo[1] - stack.period())});
+        }
+        if (q.set) {
+            std::vector<double> taus;
+            taus.reserve(mesh.n_faces());
+            q.min_angle = 180.0;
+            q.max_angle = 0.0;
+            for (const auto f : mesh.faces()) {
+                Vec2 p[3];
+                int i = 0;
+                for (const auto v : mesh.fv_range(f)) {
+                    const auto& c = xy[static_cast<std::size_t>(v.idx())];
+                    p[i++] = Vec2(c[0], c[1]);
+                }
+                const double t = tau(p[0], p[1], p[2]);
+                taus.push_back(t);
+                if (t <= 0.0) ++q.inverted;
+                for (double a : angles_deg(p[0], p[1], p[2])) {
+                    q.min_angle = std::min(q.min_angle, a);
+                    q.max_angle = std::max(q.max_angle, a);
+                }
+            }
+            if (!taus.empty()) {
+                double sum = 0.0;
+                for (double t : taus) sum += t;
+                q.mean_tau = sum / static_cast<double>(taus.size());
+                std::sort(taus.begin(), taus.end());
+                q.min_tau = taus.front();
+                q.p1_tau = taus[static_cast<std::size_t>(0.01 * static_cast<double>(taus.size() - 1))];
+            }
+        }
+        out.push_back(q);
+    }
+    return out;
+}
+
+}  // namespace turbo
