@@ -1,0 +1,52 @@
+#pragma once
+/// \file source.h
+/// \brief Building a stack from a blade: per layer the O-grid and the boundary ribs (inlet,
+/// outlet, periodic pair), and on the source layer the Delaunay source mesh.
+
+#include "turbo/blade_surface.h"
+#include "turbo/ogrid.h"
+#include "turbo/stack.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace turbo {
+
+/// \brief Options of build_source; defaults are the paper's resolution.
+struct SourceOptions {
+    int layers = 51;              ///< number of layers, hub and shroud included
+    double cluster = 0.0;         ///< first layer spacing at both endwalls (0: uniform)
+    OGridOptions ogrid;           ///< 120 x 10 nodes
+    int source_nodes = 480;       ///< target node count of the source mesh, O-grid ring excluded
+    double source_span = 0.0;     ///< span fraction of the source layer (the nearest layer)
+    std::optional<double> inlet;  ///< axial position of the inlet, metres (z; x for cascades)
+    std::optional<double> outlet; ///< axial position of the outlet, metres
+    /// The periodic ribs leave the leading and trailing edges along the camber-line angles,
+    /// limited to this many degrees from the axial direction so that they meet the inlet and
+    /// outlet at no less than 90 minus this angle.
+    double periodic_angle_limit = 60.0;
+    double grading = 0.6;         ///< growth rate of the triangle size away from the O-grid
+    double min_angle = 20.7;      ///< refinement bound on the source triangles' angles (degrees)
+};
+
+/// \brief What build_source decided and measured, for the tool to report.
+struct SourceReport {
+    std::vector<std::string> notes;  ///< defaults moved, targets missed: one line each
+    double inlet = 0.0, outlet = 0.0;  ///< axial positions used, metres
+    int source_layer = 0;
+    int source_nodes = 0;   ///< nodes of the source mesh, O-grid ring excluded
+    int triangles = 0;
+    double min_angle = 0.0, max_angle = 0.0;  ///< over the source mesh, degrees
+    double min_tau = 0.0;
+};
+
+/// \brief Builds the stack. Layers other than the source layer get their O-grid and ribs; their
+/// interior vertices are unset until mapping.
+/// \throw InvalidInputError for options out of range or an inlet/outlet that cuts the blade;
+/// MeshingError naming the layer if the O-grid folds or does not fit in the passage, or the
+/// source mesh has an inverted triangle.
+LayerStack build_source(const BladeSurface& blade, const SourceOptions& options,
+                        SourceReport* report = nullptr);
+
+}  // namespace turbo

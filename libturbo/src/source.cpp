@@ -1,0 +1,528 @@
+#include "turbo/source.h"
+
+#include "source_mesh.h"
+#include "turbo/error.h"
+#include "turbo/quality.h"
+#include "turbo/section_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace turbo {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double v) {
+    std::ostringstream os;
+    os.precision(6);
+    os << v;
+    return os.str();
+}
+
+std::string on_layer(int k, double span) {
+    return "layer " + std::to_string(k) + " (span " + fmt(span) + ")";
+}
+
+// Cumulative arc lengths of an open polyline.
+std::vector<double> arc_lengths(const std::vector<Vec2>& line) {
+    std::vector<double> s(line.size(), 0.0);
+    for (std::size_t i = 1; i < line.size(); ++i) s[i] = s[i - 1] + (line[i] - line[i - 1]).norm();
+    return s;
+}
+
+// The point at arc-length fraction f of an open polyline.
+Vec2 at_fraction(const std::vector<Vec2>& line, const std::vector<double>& s, double f) {
+    if (f <= 0.0) return line.front();
+    if (f >= 1.0) return line.back();
+    const double target = f * s.back();
+    const std::size_t i = std::min<std::size_t>(
+        std::upper_bound(s.begin(), s.end(), target) - s.begin() - 1, line.size() - 2);
+    const double g = (target - s[i]) / (s[i + 1] - s[i]);
+    return line[i] + g * (line[i + 1] - line[i]);
+}
+
+// Interior node fractions (0 and 1 excluded) along an open polyline that equidistribute 1/h.
+std::vector<double> graded_fractions(const std::vector<Vec2>& line,
+                                     const std::function<double(const Vec2&)>& h, int min_segments) {
+    const std::vector<double> s = arc_lengths(line);
+    const int samples = 2000;
+    std::vector<double> cum(samples + 1, 0.0);
+    double prev = 1.0 / h(line.front());
+    for (int i = 1; i <= samples; ++i) {
+        const double cur = 1.0 / h(at_fraction(line, s, static_cast<double>(i) / samples));
+        cum[static_cast<std::size_t>(i)] = cum[static_cast<std::size_t>(i - 1)] + 0.5 * (prev + cur) * s.back() / samples;
+        prev = cur;
+    }
+    const int n = std::max(min_segments, static_cast<int>(std::lround(cum.back())));
+    std::vector<double> f;
+    std::size_t j = 0;
+    for (int k = 1; k < n; ++k) {
+        const double target = cum.back() * k / n;
+        while (cum[j + 1] < target) ++j;
+        const double g = (target - cum[j]) / (cum[j + 1] - cum[j]);
+        f.push_back((static_cast<double>(j) + g) / samples);
+    }
+    return f;
+}
+
+// Per layer: the section, its O-grid, the inlet and outlet lines and the lower periodic rib.
+struct LayerPlan {
+    LayerSection section;
+    OGridBlock ogrid;
+    double m_in = 0.0, m_out = 0.0;
+    std::vector<Vec2> lower;  // from the inlet to the outlet
+    std::vector<double> lower_s;
+};
+
+// The lower periodic rib: the camber line shifted half a period down, continued straight to
+// the inlet and outlet along the camber-line angles at the edges (limited to `limit`).
+std::vector<Vec2> periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
+                               double limit, int k) {
+    const std::vector<Vec2> camber = camber_line(sec, 100).points;
+    const std::size_t n = camber.size();
+    if (n < 8)
+        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
+    for (std::size_t i = 0; i + 1 < n; ++i)
+        if (!(camber[i + 1].x() > camber[i].x()))
+            throw InvalidInputError(on_layer(k, sec.surface.span()) +
+                                    ": the camber line turns back upstream; the periodic "
+                                    "boundaries cannot follow it");
+    const Vec2 le = camber.front(), te = camber.back();
+    if (!(sec.leading_edge().x() > m_in) || !(sec.trailing_edge().x() < m_out))
+        throw InvalidInputError(on_layer(k, sec.surface.span()) +
+                                ": the inlet or outlet cuts the blade");
+    auto direction = [&](const Vec2& d) {
+        const double a = std::clamp(std::atan2(d.y(), d.x()), -limit, limit);
+        return Vec2(std::cos(a), std::sin(a));
+    };
+    const Vec2 din = direction(camber[3] - camber[0]);
+    const Vec2 dout = direction(camber[n - 1] - camber[n - 4]);
+    std::vector<Vec2> line;
+    Vec2 start = le - din * ((le.x() - m_in) / din.x());
+    start.x() = m_in;
+    Vec2 end = te + dout * ((m_out - te.x()) / dout.x());
+    end.x() = m_out;
+    line.push_back(start);
+    line.insert(line.end(), camber.begin(), camber.end());
+    line.push_back(end);
+    for (Vec2& p : line) p.y() -= 0.5 * period;
+    return line;
+}
+
+bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& poly) {
+    bool in = false;
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+        const Vec2 &a = poly[i], &b = poly[j];
+        if ((a.y() > p.y()) != (b.y() > p.y()) &&
+            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+            in = !in;
+    }
+    return in;
+}
+
+std::vector<Vec2> ring_of(const OGridBlock& g) {
+    std::vector<Vec2> r;
+    for (int i = 0; i < g.ni; ++i) r.push_back(g.at(i, g.nj - 1));
+    return r;
+}
+
+// Source-mesh boundary and size field on the source layer for one far-field size.
+struct Boundary {
+    std::vector<double> lower_f;  // interior node fractions along the periodic ribs
+    std::vector<double> inlet_f, outlet_f;  // interior node fractions from the lower corner up
+};
+
+}  // namespace
+
+LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, SourceReport* report) {
+    SourceReport local;
+    SourceReport& rep = report ? *report : local;
+    rep = SourceReport{};
+    if (o.layers < 2 || o.layers > 100000)
+        throw InvalidInputError("--layers must be between 2 and 100000 (got " +
+                                std::to_string(o.layers) + ")");
+    if (!(o.source_span >= 0.0 && o.source_span <= 1.0))
+        throw InvalidInputError("--source-span must lie in [0, 1] (got " + fmt(o.source_span) + ")");
+    if (o.source_nodes < 10 || o.source_nodes > 100000000)
+        throw InvalidInputError("--source-nodes must be between 10 and 1e8 (got " +
+                                std::to_string(o.source_nodes) + ")");
+    if (!(o.periodic_angle_limit > 0.0 && o.periodic_angle_limit <= 80.0))
+        throw InvalidInputError("--periodic-angle-limit must lie in (0, 80] degrees");
+    if (!(o.grading > 0.0 && o.grading <= 2.0))
+        throw InvalidInputError("--grading must lie in (0, 2]");
+    if (!(o.min_angle > 0.0 && o.min_angle <= 30.0))
+        throw InvalidInputError("--min-angle must lie in (0, 30] degrees");
+
+    const std::vector<double> spans = layer_spans(o.layers, o.cluster);
+    const int L = o.layers;
+    int src = 0;
+    for (int k = 1; k < L; ++k)
+        if (std::abs(spans[k] - o.source_span) < std::abs(spans[src] - o.source_span)) src = k;
+    if (std::abs(spans[src] - o.source_span) > 1e-12)
+        rep.notes.push_back("the source mesh is built on the nearest layer, " +
+                            on_layer(src, spans[src]));
+    rep.source_layer = src;
+    const Blade& b = blade.blade();
+    const double period = blade.meridional().period();
+
+    // Sections and O-grids of every layer.
+    std::vector<LayerPlan> plan;
+    plan.reserve(static_cast<std::size_t>(L));
+    double le_axial = 1e300, te_axial = -1e300, axial_chord = 0.0;
+    for (int k = 0; k < L; ++k) {
+        plan.push_back(LayerPlan{blade.section(spans[k]), {}, 0.0, 0.0, {}, {}});
+        LayerPlan& p = plan.back();
+        const LayerSurface& surf = p.section.surface;
+        const Vec2 le = p.section.leading_edge(), te = p.section.trailing_edge();
+        const double chord = (te - le).norm() * surf.scale(0.5 * (le.x() + te.x()));
+        p.ogrid = build_ogrid(p.section, chord, o.ogrid, k);
+        double lo = 1e300, hi = -1e300;
+        for (const Vec2& q : p.section.points) {
+            const double z = surf.meridional_point(q.x()).x();
+            lo = std::min(lo, z);
+            hi = std::max(hi, z);
+        }
+        le_axial = std::min(le_axial, lo);
+        te_axial = std::max(te_axial, hi);
+        axial_chord = std::max(axial_chord, hi - lo);
+    }
+
+    // Inlet and outlet: half the largest axial chord beyond the blade, within the endwalls.
+    double z_in = le_axial - 0.5 * axial_chord, z_out = te_axial + 0.5 * axial_chord;
+    if (b.kind == MachineKind::annular) {
+        auto first_z = [](const std::vector<Vec2>& c) { return std::min(c.front().x(), c.back().x()); };
+        auto last_z = [](const std::vector<Vec2>& c) { return std::max(c.front().x(), c.back().x()); };
+        const double lo = std::max(first_z(b.hub), first_z(b.shroud));
+        const double hi = std::min(last_z(b.hub), last_z(b.shroud));
+        if (!o.inlet && z_in < lo) {
+            z_in = lo;
+            rep.notes.push_back("the inlet moves to z = " + fmt(lo) +
+                                " m, where both hub and shroud curves begin");
+        }
+        if (!o.outlet && z_out > hi) {
+            z_out = hi;
+            rep.notes.push_back("the outlet moves to z = " + fmt(hi) +
+                                " m, where the hub and shroud curves end");
+        }
+    }
+    if (o.inlet) z_in = *o.inlet;
+    if (o.outlet) z_out = *o.outlet;
+    if (!(z_in < le_axial))
+        throw InvalidInputError("--inlet " + fmt(z_in) + " m must lie upstream of the blade's "
+                                "foremost point at " + fmt(le_axial) + " m");
+    if (!(z_out > te_axial))
+        throw InvalidInputError("--outlet " + fmt(z_out) + " m must lie downstream of the blade's "
+                                "aftmost point at " + fmt(te_axial) + " m");
+    rep.inlet = z_in;
+    rep.outlet = z_out;
+
+    const double limit = o.periodic_angle_limit * pi / 180.0;
+    for (int k = 0; k < L; ++k) {
+        LayerPlan& p = plan[static_cast<std::size_t>(k)];
+        const LayerSurface& surf = p.section.surface;
+        p.m_in = surf.m_at_axial(z_in);
+        p.m_out = surf.m_at_axial(z_out);
+        p.lower = periodic_rib(p.section, p.m_in, p.m_out, period, limit, k);
+        p.lower_s = arc_lengths(p.lower);
+        // The O-grid must lie inside the passage, clear of both periodic ribs.
+        std::vector<Vec2> upper = p.lower;
+        for (Vec2& q : upper) q.y() += period;
+        std::vector<Vec2> outer = p.lower;
+        outer.insert(outer.end(), upper.rbegin(), upper.rend());
+        const std::vector<Vec2> ring = ring_of(p.ogrid);
+        bool inside = true;
+        for (const Vec2& q : ring) inside = inside && point_in_polygon(q, outer);
+        if (!inside || polyline_crosses(p.lower, ring) || polyline_crosses(upper, ring))
+            throw MeshingError(on_layer(k, spans[k]) +
+                               ": the O-grid does not fit in the blade passage (it reaches a "
+                               "periodic boundary): reduce --first-cell, --growth or nj");
+    }
+
+    // The source mesh.
+    LayerPlan& sp = plan[static_cast<std::size_t>(src)];
+    const std::vector<Vec2> ring = ring_of(sp.ogrid);
+    const int ni = o.ogrid.ni, nj = o.ogrid.nj;
+    std::vector<double> spacing(static_cast<std::size_t>(ni));
+    for (int i = 0; i < ni; ++i)
+        spacing[static_cast<std::size_t>(i)] =
+            0.5 * ((ring[static_cast<std::size_t>((i + 1) % ni)] - ring[static_cast<std::size_t>(i)]).norm() +
+                   (ring[static_cast<std::size_t>(i)] - ring[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
+    const double grading = o.grading;
+    double h_far = 0.0;
+    // The size: the O-grid ring's spacing, growing linearly away from it up to h_far.
+    const std::function<double(const Vec2&)> size = [&](const Vec2& x) {
+        double h = h_far;
+        for (int i = 0; i < ni; ++i)
+            h = std::min(h, spacing[static_cast<std::size_t>(i)] +
+                                grading * (x - ring[static_cast<std::size_t>(i)]).norm());
+        return h;
+    };
+    const std::function<double(const Vec2&)> size_periodic = [&](const Vec2& x) {
+        return std::min(size(x), size(Vec2(x.x(), x.y() + period)));
+    };
+    const std::vector<Vec2> inlet_line{sp.lower.front(), sp.lower.front() + Vec2(0.0, period)};
+    const std::vector<Vec2> outlet_line{sp.lower.back(), sp.lower.back() + Vec2(0.0, period)};
+
+    Boundary bnd;
+    detail::PlanarMesh mesh;
+    std::vector<Vec2> outer;
+    auto build = [&](double hf) {
+        h_far = hf;
+        bnd.lower_f = graded_fractions(sp.lower, size_periodic, 2);
+        bnd.inlet_f = graded_fractions(inlet_line, size, 2);
+        bnd.outlet_f = graded_fractions(outlet_line, size, 2);
+        // Outer polygon, counter-clockwise: lower rib, outlet, upper rib back, inlet down.
+        outer.clear();
+        outer.push_back(sp.lower.front());
+        for (double f : bnd.lower_f) outer.push_back(at_fraction(sp.lower, sp.lower_s, f));
+        outer.push_back(sp.lower.back());
+        for (double f : bnd.outlet_f) outer.push_back(sp.lower.back() + Vec2(0.0, f * period));
+        outer.push_back(sp.lower.back() + Vec2(0.0, period));
+        for (auto it = bnd.lower_f.rbegin(); it != bnd.lower_f.rend(); ++it)
+            outer.push_back(at_fraction(sp.lower, sp.lower_s, *it) + Vec2(0.0, period));
+        outer.push_back(sp.lower.front() + Vec2(0.0, period));
+        for (auto it = bnd.inlet_f.rbegin(); it != bnd.inlet_f.rend(); ++it)
+            outer.push_back(sp.lower.front() + Vec2(0.0, *it * period));
+        detail::PlanarDomain dom{outer, ring, 0.5 * (sp.section.at(0.5) + sp.section.at(1.5)), {}, {}, {}};
+        // Lower segment s (lower node s to s + 1, node 0 the inlet corner) and upper segment
+        // c_out_up + np - s are each other's images.
+        {
+            const int npp = static_cast<int>(bnd.lower_f.size());
+            const int cou = npp + 2 + static_cast<int>(bnd.outlet_f.size());
+            dom.partner.assign(outer.size(), -1);
+            dom.shift.assign(outer.size(), Vec2(0.0, 0.0));
+            for (int s = 0; s <= npp; ++s) {
+                dom.partner[static_cast<std::size_t>(s)] = cou + npp - s;
+                dom.shift[static_cast<std::size_t>(s)] = Vec2(0.0, period);
+                dom.partner[static_cast<std::size_t>(cou + npp - s)] = s;
+                dom.shift[static_cast<std::size_t>(cou + npp - s)] = Vec2(0.0, -period);
+            }
+        }
+        // A row of equilateral apexes inside the outer boundary: the triangles on the ribs
+        // start well shaped, so refinement never needs a point that would encroach a rib.
+        const std::size_t no = outer.size();
+        for (std::size_t i = 0; i < no; ++i) {
+            const Vec2 a = outer[i], b = outer[(i + 1) % no];
+            const Vec2 d = b - a;
+            const double len = d.norm();
+            const Vec2 apex = 0.5 * (a + b) + (std::sqrt(3.0) / 2.0) * Vec2(-d.y(), d.x());
+            if (!point_in_polygon(apex, outer) || point_in_polygon(apex, ring)) continue;
+            bool clear = true;
+            for (std::size_t j = 0; j < no && clear; ++j)
+                clear = point_segment_distance(apex, outer[j], outer[(j + 1) % no]) > 0.6 * len;
+            for (std::size_t j = 0; j < ring.size() && clear; ++j)
+                clear = (apex - ring[j]).norm() > len;
+            for (const Vec2& q : dom.extra)
+                if (clear) clear = (apex - q).norm() > 0.7 * len;
+            if (clear) dom.extra.push_back(apex);
+        }
+        const double sine = std::sin(o.min_angle * pi / 180.0);
+        mesh = detail::triangulate(dom, size, sine * sine);
+        return static_cast<int>(mesh.points.size()) - ni;
+    };
+    {
+        const double area = std::abs(signed_area([&] {
+            std::vector<Vec2> poly = sp.lower;
+            for (auto it = sp.lower.rbegin(); it != sp.lower.rend(); ++it)
+                poly.push_back(*it + Vec2(0.0, period));
+            return poly;
+        }())) - std::abs(signed_area(ring));
+        const double target = o.source_nodes;
+        const double h_max = period;  // no triangle larger than the pitch
+        double h = std::min(h_max, std::sqrt(2.0 * area / (std::sqrt(3.0) * target)));
+        // Secant iteration on log(count) against log(h_far); keep the closest.
+        double best_h = h;
+        int best_n = -1;
+        double h_prev = 0.0, n_prev = 0.0;
+        for (int it = 0; it < 12; ++it) {
+            const int n = build(h);
+            if (best_n < 0 || std::abs(n - target) < std::abs(best_n - target)) {
+                best_n = n;
+                best_h = h;
+            }
+            if (std::abs(n - target) <= std::max(2.0, 0.01 * target)) break;
+            double slope = -2.0;  // count ~ h^-2 for a uniform mesh
+            if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
+                slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) / (std::log(h) - std::log(h_prev));
+                if (!(slope < -0.1)) slope = -0.1;
+            }
+            h_prev = h;
+            n_prev = n;
+            double next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
+            next = std::clamp(next, 0.25 * h, 4.0 * h);
+            if (next > h_max) next = h_max;
+            if (next == h) break;
+            h = next;
+        }
+        if (best_h != h_far) build(best_h);
+        if (std::abs(best_n - target) > std::max(2.0, 0.05 * target))
+            rep.notes.push_back("the source mesh has " + std::to_string(best_n) +
+                                " nodes for the " + std::to_string(o.source_nodes) +
+                                " requested: the O-grid ring's spacing and the grading fix the rest");
+    }
+
+    // The stack: ring, periodic ribs, inlet, outlet, corners, interior.
+    LayerStack stack(b, spans, ni, nj);
+    stack.source_layer = src;
+    stack.blade_file = b.source;
+    {
+        std::ostringstream os;
+        os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
+           << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
+           << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
+           << " source-span=" << o.source_span << " inlet=" << z_in << " outlet=" << z_out
+           << " periodic-angle-limit=" << o.periodic_angle_limit << " grading=" << o.grading
+           << " min-angle=" << o.min_angle;
+        stack.settings = os.str();
+    }
+    for (int k = 0; k < L; ++k) stack.layer(k).ogrid = plan[static_cast<std::size_t>(k)].ogrid;
+    std::vector<Vec2> per(static_cast<std::size_t>(L));
+    // Classify the planar mesh's points: outer polygon layout [0] inlet-lower corner,
+    // [1..np] lower rib, [np+1] outlet-lower corner, outlet nodes, outlet-upper corner, upper
+    // rib (reversed), inlet-upper corner, inlet nodes (reversed); then the ring; then points
+    // added on outer segments (mesh.segment) or inside.
+    const int n_outer = static_cast<int>(outer.size());
+    const int np0 = static_cast<int>(bnd.lower_f.size()), nout0 = static_cast<int>(bnd.outlet_f.size());
+    const int c_in_lo = 0, c_out_lo = np0 + 1, c_out_up = np0 + 2 + nout0, c_in_up = c_out_up + np0 + 1;
+    enum Kind { k_lower, k_upper, k_inlet, k_outlet, k_corner, k_ring, k_interior };
+    auto kind_of_segment = [&](int seg) {
+        if (seg <= np0) return k_lower;
+        if (seg < c_out_up) return k_outlet;
+        if (seg < c_in_up) return k_upper;
+        return k_inlet;
+    };
+    auto kind_of = [&](int i) {
+        if (i == c_in_lo || i == c_out_lo || i == c_out_up || i == c_in_up) return k_corner;
+        if (i < n_outer) {
+            if (i <= np0) return k_lower;
+            if (i < c_out_up) return k_outlet;
+            if (i < c_in_up) return k_upper;
+            return k_inlet;
+        }
+        if (i < n_outer + ni) return k_ring;
+        const int seg = mesh.segment[static_cast<std::size_t>(i)];
+        return seg < 0 ? k_interior : kind_of_segment(seg);
+    };
+    auto fraction_on = [](const std::vector<Vec2>& line, const std::vector<double>& s, const Vec2& p) {
+        double best = 1e300, f = 0.0;
+        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+            const Vec2 d = line[i + 1] - line[i];
+            const double len2 = d.squaredNorm();
+            const double t = std::clamp((p - line[i]).dot(d) / len2, 0.0, 1.0);
+            const double dist = (line[i] + t * d - p).norm();
+            if (dist < best) {
+                best = dist;
+                f = (s[i] + t * std::sqrt(len2)) / s.back();
+            }
+        }
+        return f;
+    };
+    std::vector<std::pair<double, int>> lower, upper, inlet, outlet;
+    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) {
+        const Vec2& p = mesh.points[static_cast<std::size_t>(i)];
+        switch (kind_of(i)) {
+            case k_lower: lower.push_back({fraction_on(sp.lower, sp.lower_s, p), i}); break;
+            case k_upper: upper.push_back({fraction_on(sp.lower, sp.lower_s, p - Vec2(0.0, period)), i}); break;
+            case k_inlet: inlet.push_back({(p.y() - sp.lower.front().y()) / period, i}); break;
+            case k_outlet: outlet.push_back({(p.y() - sp.lower.back().y()) / period, i}); break;
+            default: break;
+        }
+    }
+    for (auto* v : {&lower, &upper, &inlet, &outlet}) std::sort(v->begin(), v->end());
+    if (lower.size() != upper.size())
+        throw MeshingError(on_layer(src, spans[src]) + ": the periodic ribs have " +
+                           std::to_string(lower.size()) + " and " + std::to_string(upper.size()) +
+                           " nodes");
+    for (std::size_t r = 0; r < lower.size(); ++r)
+        if (std::abs(lower[r].first - upper[r].first) > 1e-9)
+            throw MeshingError(on_layer(src, spans[src]) + ": unpaired periodic nodes");
+    std::vector<int> vmap(mesh.points.size(), -1);
+    for (int i = 0; i < ni; ++i) {
+        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
+        vmap[static_cast<std::size_t>(n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
+    }
+    auto rib_point = [&](int k, double f) {
+        const LayerPlan& p = plan[static_cast<std::size_t>(k)];
+        return at_fraction(p.lower, p.lower_s, f);
+    };
+    for (std::size_t r = 0; r < lower.size(); ++r) {
+        const double f = lower[r].first;
+        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = rib_point(k, f);
+        per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(lower[r].second)];
+        const int lo = stack.add_vertex(VertexRole::periodic_lower, per).idx();
+        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)].y() += period;
+        const int up = stack.add_vertex(VertexRole::periodic_upper, per).idx();
+        stack.set_partner(OpenMesh::VertexHandle(lo), up);
+        stack.set_partner(OpenMesh::VertexHandle(up), lo);
+        vmap[static_cast<std::size_t>(lower[r].second)] = lo;
+        vmap[static_cast<std::size_t>(upper[r].second)] = up;
+    }
+    for (const auto& [list, role, at_inlet] :
+         {std::tuple{&inlet, VertexRole::inlet, true}, std::tuple{&outlet, VertexRole::outlet, false}}) {
+        for (const auto& [g, i] : *list) {
+            for (int k = 0; k < L; ++k) {
+                const LayerPlan& p = plan[static_cast<std::size_t>(k)];
+                per[static_cast<std::size_t>(k)] = (at_inlet ? p.lower.front() : p.lower.back()) + Vec2(0.0, g * period);
+            }
+            per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
+            vmap[static_cast<std::size_t>(i)] = stack.add_vertex(role, per).idx();
+        }
+    }
+    for (const int corner : {c_in_lo, c_in_up, c_out_lo, c_out_up}) {
+        const bool up = corner == c_in_up || corner == c_out_up;
+        const bool in = corner == c_in_lo || corner == c_in_up;
+        for (int k = 0; k < L; ++k) {
+            const LayerPlan& p = plan[static_cast<std::size_t>(k)];
+            per[static_cast<std::size_t>(k)] = (in ? p.lower.front() : p.lower.back()) + Vec2(0.0, up ? period : 0.0);
+        }
+        vmap[static_cast<std::size_t>(corner)] = stack.add_vertex(VertexRole::corner, per).idx();
+    }
+    for (auto [a, c] : {std::pair{c_in_lo, c_in_up}, std::pair{c_out_lo, c_out_up}}) {
+        stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(a)]), vmap[static_cast<std::size_t>(c)]);
+        stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(c)]), vmap[static_cast<std::size_t>(a)]);
+    }
+    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) {
+        if (kind_of(i) != k_interior) continue;
+        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = Vec2(nan, nan);
+        per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
+        vmap[static_cast<std::size_t>(i)] = stack.add_vertex(VertexRole::interior, per).idx();
+    }
+    for (std::size_t i = 0; i < vmap.size(); ++i)
+        if (vmap[i] < 0) throw MeshingError("internal: an unmapped source-mesh vertex");
+    TriMesh& tm = stack.mesh();
+    for (const auto& t : mesh.triangles) {
+        const auto f = tm.add_face(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[0])]),
+                                   OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[1])]),
+                                   OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[2])]));
+        if (!f.is_valid()) throw MeshingError("the source mesh is not manifold");
+    }
+    for (int k = 0; k < L; ++k) stack.layer(k).interior_set = k == src;
+
+    // Verify and report the source mesh.
+    rep.source_nodes = static_cast<int>(mesh.points.size()) - ni;
+    rep.triangles = static_cast<int>(mesh.triangles.size());
+    rep.min_angle = 180.0;
+    rep.max_angle = 0.0;
+    rep.min_tau = 1.0;
+    for (const auto& t : mesh.triangles) {
+        const Vec2 &a = mesh.points[static_cast<std::size_t>(t[0])], &bb = mesh.points[static_cast<std::size_t>(t[1])],
+                   &c = mesh.points[static_cast<std::size_t>(t[2])];
+        const double q = tau(a, bb, c);
+        rep.min_tau = std::min(rep.min_tau, q);
+        for (double ang : angles_deg(a, bb, c)) {
+            rep.min_angle = std::min(rep.min_angle, ang);
+            rep.max_angle = std::max(rep.max_angle, ang);
+        }
+        if (!(q > 0.0))
+            throw MeshingError(on_layer(src, spans[src]) + ": the source mesh has an inverted "
+                               "triangle near (" + fmt(a.x()) + ", " + fmt(a.y()) + ")");
+    }
+    return stack;
+}
+
+}  // namespace turbo

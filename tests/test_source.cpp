@@ -1,0 +1,156 @@
+#include "helpers.h"
+
+#include "turbo/blade_io.h"
+#include "turbo/error.h"
+#include "turbo/quality.h"
+#include "turbo/preset.h"
+#include "turbo/source.h"
+#include "turbo/stack_io.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+
+using namespace turbo;
+using namespace turbo::test;
+
+namespace {
+
+// Checks every acceptance property of a freshly built stack.
+void check_stack(const LayerStack& st, const SourceReport& rep, const std::string& what,
+                 int target_nodes) {
+    const TriMesh& m = st.mesh();
+    const int L = st.layer_count();
+    const int src = st.source_layer;
+    // Source triangles: positive tau, angles >= 20 deg.
+    const auto q = stack_quality(st);
+    EXPECT_EQ(q[static_cast<std::size_t>(src)].inverted, 0) << what;
+    EXPECT_GT(q[static_cast<std::size_t>(src)].min_tau, 0.0) << what;
+    EXPECT_GE(q[static_cast<std::size_t>(src)].min_angle, 20.0) << what;
+    if (target_nodes > 0) {
+        EXPECT_NEAR(rep.source_nodes, target_nodes, 0.05 * target_nodes) << what;
+    }
+    // O-grids valid on every layer, periodic pairs exact, ribs set, interiors unset elsewhere.
+    std::map<VertexRole, int> roles;
+    for (const auto v : m.vertices()) ++roles[st.role(v)];
+    EXPECT_EQ(roles[VertexRole::interface], st.ni()) << what;
+    EXPECT_EQ(roles[VertexRole::corner], 4) << what;
+    EXPECT_EQ(roles[VertexRole::periodic_lower], roles[VertexRole::periodic_upper]) << what;
+    EXPECT_GT(roles[VertexRole::inlet], 0) << what;
+    EXPECT_GT(roles[VertexRole::outlet], 0) << what;
+    for (int k = 0; k < L; ++k) {
+        const auto& l = q[static_cast<std::size_t>(k)];
+        EXPECT_EQ(l.ogrid.invalid_quads, 0) << what << " layer " << k;
+        EXPECT_LE(l.periodic_error, 1e-12 * st.period()) << what << " layer " << k;
+        EXPECT_EQ(st.layer(k).interior_set, k == src);
+        const LayerSurface surf = st.surface(k);
+        double m_in = 0, m_out = 0;
+        bool first_in = true, first_out = true;
+        for (const auto v : m.vertices()) {
+            const Vec2 p = st.point(k, v);
+            const VertexRole r = st.role(v);
+            if (r == VertexRole::interior) {
+                EXPECT_EQ(std::isfinite(p.x()), k == src);
+                continue;
+            }
+            ASSERT_TRUE(std::isfinite(p.x()) && std::isfinite(p.y())) << what << " layer " << k;
+            if (r == VertexRole::interface) {
+                EXPECT_EQ(p, st.layer(k).ogrid.at(v.idx(), st.nj() - 1));
+            }
+            // Inlet nodes all on one line m' = const, outlet likewise.
+            if (r == VertexRole::inlet) {
+                if (first_in) m_in = p.x(), first_in = false;
+                EXPECT_EQ(p.x(), m_in);
+            }
+            if (r == VertexRole::outlet) {
+                if (first_out) m_out = p.x(), first_out = false;
+                EXPECT_EQ(p.x(), m_out);
+            }
+        }
+        (void)surf;
+    }
+    // Delaunay away from the constraints: every interior edge is locally Delaunay.
+    const auto& xy = st.coordinates(src);
+    auto P = [&](OpenMesh::VertexHandle v) {
+        return Vec2(xy[static_cast<std::size_t>(v.idx())][0], xy[static_cast<std::size_t>(v.idx())][1]);
+    };
+    int checked = 0;
+    for (const auto e : m.edges()) {
+        if (m.is_boundary(e)) continue;
+        const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+        const Vec2 a = P(m.from_vertex_handle(h)), b = P(m.to_vertex_handle(h));
+        const Vec2 c = P(m.to_vertex_handle(m.next_halfedge_handle(h)));
+        const Vec2 d = P(m.to_vertex_handle(m.next_halfedge_handle(o)));
+        // d must not lie strictly inside the circumcircle of (a, b, c) (ccw).
+        Eigen::Matrix3d M;
+        const Vec2 pa = a - d, pb = b - d, pc = c - d;
+        M << pa.x(), pa.y(), pa.squaredNorm(), pb.x(), pb.y(), pb.squaredNorm(), pc.x(), pc.y(),
+            pc.squaredNorm();
+        const double scale = pa.squaredNorm() * pb.norm() * pc.norm() + 1e-300;
+        EXPECT_LE(M.determinant() / scale, 1e-9) << what << ": edge " << e.idx() << " is not Delaunay";
+        ++checked;
+    }
+    EXPECT_GT(checked, 100);
+}
+
+}  // namespace
+
+TEST(Source, PresetsAtDefaults) {
+    for (const std::string& name : preset_names()) {
+        const BladeSurface blade(generate_blade(preset(name)));
+        SourceReport rep;
+        const LayerStack st = build_source(blade, SourceOptions{}, &rep);
+        EXPECT_EQ(st.layer_count(), 51);
+        check_stack(st, rep, name, 480);
+    }
+}
+
+TEST(Source, Rotor88At101LayersWithAMidSpanSource) {
+    const BladeSurface blade(generate_blade(preset("rotor88")));
+    SourceOptions o;
+    o.layers = 101;
+    o.source_span = 0.5;
+    SourceReport rep;
+    const LayerStack st = build_source(blade, o, &rep);
+    EXPECT_EQ(st.source_layer, 50);
+    check_stack(st, rep, "rotor88 mid", 0);  // the ring's spacing alone asks for more nodes here
+    EXPECT_FALSE(rep.notes.empty());
+}
+
+TEST(Source, BladeGenImport) {
+    const auto dir = temp_dir("source-bladegen");
+    const BladeSurface blade(read_blade(write_bladegen(dir, generate_blade(preset("flared"))).string()));
+    SourceReport rep;
+    const LayerStack st = build_source(blade, SourceOptions{}, &rep);
+    check_stack(st, rep, "flared via BladeGen", 480);
+}
+
+TEST(Source, Deterministic) {
+    const BladeSurface blade(generate_blade(preset("rotor88")));
+    std::ostringstream a, b;
+    write_stack(a, build_source(blade, SourceOptions{}));
+    write_stack(b, build_source(blade, SourceOptions{}));
+    EXPECT_TRUE(a.str() == b.str());
+}
+
+TEST(Source, BadOptions) {
+    const BladeSurface blade(generate_blade(preset("rotor88")));
+    SourceOptions o;
+    o.source_span = 1.5;
+    EXPECT_THROW(build_source(blade, o), InvalidInputError);
+    o = {};
+    o.ogrid.ni = 8;
+    EXPECT_THROW(build_source(blade, o), InvalidInputError);
+    o = {};
+    o.layers = 1;
+    EXPECT_THROW(build_source(blade, o), InvalidInputError);
+    o = {};
+    o.inlet = 0.0;  // inside the blade
+    EXPECT_THROW(build_source(blade, o), InvalidInputError);
+    // A first cell so large that the O-grid cannot fit in the passage.
+    o = {};
+    o.ogrid.first_cell = 0.05;
+    EXPECT_THROW(build_source(blade, o), MeshingError);
+}
