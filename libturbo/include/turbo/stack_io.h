@@ -1,0 +1,41 @@
+#pragma once
+/// \file stack_io.h
+/// \brief Stack files. `.om` (OpenMesh binary with persistent properties) holds a stack
+/// losslessly: write -> read -> write gives the same bytes. `.off` holds one layer as a plain
+/// mesh with 3-D surface coordinates, for viewers.
+///
+/// In the `.om` file: vertex properties "turbo:role", "turbo:partner" and one (m', theta)
+/// property "turbo:q:NNN" per layer; mesh properties "turbo:meta" (a text header: format
+/// version, machine, layer count, source layer, O-grid size, which layers are set, provenance
+/// and a checksum of everything else), "turbo:spans", "turbo:hub", "turbo:shroud" and one
+/// "turbo:ogrid:NNN" per layer. Unset coordinates are NaN.
+
+#include "turbo/stack.h"
+
+#include <iosfwd>
+#include <string>
+
+namespace turbo {
+
+/// \brief Writes \p stack as `.om` to \p out.
+/// \throw IOError on a write error.
+void write_stack(std::ostream& out, const LayerStack& stack);
+
+/// \brief Reads a `.om` stack from \p in; \p name names the source in messages.
+/// \throw InvalidInputError naming \p name for a foreign, truncated or inconsistent file.
+LayerStack read_stack(std::istream& in, const std::string& name);
+
+/// \brief Reads a stack from \p path, or from stdin for "" or "-".
+/// \throw IOError if it cannot be read; InvalidInputError as read_stack.
+LayerStack read_stack_file(const std::string& path);
+
+/// \brief What writing a layer as OFF includes.
+struct OffOptions {
+    bool ogrid = false;  ///< also the O-grid quads (as 4-sided faces)
+};
+
+/// \brief Writes layer \p k as an OFF mesh with 3-D coordinates on its surface.
+/// \throw InvalidInputError if the layer's interior nodes are unset or k is out of range.
+void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const OffOptions& o = {});
+
+}  // namespace turbo
