@@ -1,4 +1,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 configure_file(include/turbo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/turbo/version.h
                @ONLY)
@@ -12,13 +16,23 @@ add_library(turbo
     src/preset.cpp
     src/section_metrics.cpp
     src/atomic_file.cpp
+    src/ogrid.cpp
+    src/quality.cpp
+    src/source.cpp
+    src/source_mesh.cpp
+    src/stack.cpp
+    src/stack_io.cpp
+    src/plot.cpp
+    src/off_io.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(turbo PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:turbo_warnings>)
+target_link_libraries(turbo PUBLIC Eigen3::Eigen OpenMeshCore
+                      PRIVATE CGAL::CGAL PkgConfig::CAIRO $<BUILD_INTERFACE:turbo_warnings>)
+
 target_compile_features(turbo PUBLIC cxx_std_20)
 set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,0 +1,69 @@
+#pragma once
+/// \file plot.h
+/// \brief Pictures of layers and quality histograms (Cairo: PNG, SVG or PDF by extension).
+
+#include "turbo/geometry.h"
+#include "turbo/stack.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace turbo {
+
+/// \brief An RGB colour, components in [0, 1].
+struct Colour {
+    double r = 0, g = 0, b = 0;
+};
+
+/// \brief The colour of tau on the plots' scale: red (tau <= 0, inverted) through yellow to
+/// green and blue (tau = 1).
+Colour tau_colour(double tau);
+
+/// \brief A drawing surface in world coordinates (y up), fitted to a bounding box. Panels are
+/// laid out left to right.
+class Canvas {
+public:
+    /// \param path output file: .png, .svg or .pdf. \throw InvalidInputError for another
+    /// extension.
+    Canvas(const std::string& path, int width, int height);
+    ~Canvas();
+    Canvas(const Canvas&) = delete;
+    Canvas& operator=(const Canvas&) = delete;
+
+    /// \brief Selects the panel [x0, x0 + w] x [y0, y0 + h] of the page (pixels, y down) and
+    /// maps the world box [lo, hi] into it keeping the aspect ratio.
+    void panel(double x0, double y0, double w, double h, const Vec2& lo, const Vec2& hi);
+    void polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke,
+                 double line_width = 0.5);
+    void polyline(const std::vector<Vec2>& pts, const Colour& stroke, double line_width = 1.0);
+    void dot(const Vec2& p, double radius_px, const Colour& c);
+    /// \brief Text at page pixel position (x, y).
+    void text(double x, double y, const std::string& s, double size = 12.0, const Colour& c = {});
+    /// \brief A filled rectangle at page pixel position.
+    void rect(double x, double y, double w, double h, const Colour& fill);
+    /// \brief Writes the file. \throw IOError on failure.
+    void finish();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// \brief Options of plot_layers.
+struct PlotOptions {
+    int width = 1600, height = 900;
+    bool two_pitches = false;   ///< draw the passage twice, one period apart
+    bool histogram = false;     ///< draw tau histograms instead of the layers (the paper's Fig. 10)
+    bool ribs_only = false;     ///< only the boundary ribs and the O-grid ring
+    std::string title;
+};
+
+/// \brief Draws the given layers side by side: O-grid quads, triangles filled by tau on the
+/// colour scale with a legend, inverted triangles outlined, boundaries coloured by role; or
+/// with `histogram`, one tau histogram per layer.
+/// \throw InvalidInputError for a bad layer index or file extension; IOError on write failure.
+void plot_layers(const LayerStack& stack, const std::vector<int>& layers, const std::string& path,
+                 const PlotOptions& options = {});
+
+}  // namespace turbo

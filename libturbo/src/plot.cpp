@@ -1,0 +1,322 @@
+#include "turbo/plot.h"
+
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace turbo {
+
+Colour tau_colour(double t) {
+    if (!(t > 0.0)) return {0.55, 0.0, 0.35};  // inverted or degenerate
+    static const double stops[][4] = {{0.0, 0.85, 0.05, 0.05}, {0.25, 1.0, 0.55, 0.0},
+                                      {0.5, 1.0, 0.9, 0.2},    {0.75, 0.45, 0.8, 0.4},
+                                      {1.0, 0.3, 0.55, 0.95}};
+    t = std::min(t, 1.0);
+    for (int i = 0; i < 4; ++i)
+        if (t <= stops[i + 1][0]) {
+            const double f = (t - stops[i][0]) / (stops[i + 1][0] - stops[i][0]);
+            return {stops[i][1] + f * (stops[i + 1][1] - stops[i][1]),
+                    stops[i][2] + f * (stops[i + 1][2] - stops[i][2]),
+                    stops[i][3] + f * (stops[i + 1][3] - stops[i][3])};
+        }
+    return {stops[4][1], stops[4][2], stops[4][3]};
+}
+
+struct Canvas::Impl {
+    std::string path;
+    int width, height;
+    cairo_surface_t* surface = nullptr;
+    cairo_t* cr = nullptr;
+    bool png = false;
+    // World -> page: x' = ox + s x, y' = oy - s y.
+    double ox = 0, oy = 0, s = 1;
+    void move(const Vec2& p) { cairo_move_to(cr, ox + s * p.x(), oy - s * p.y()); }
+    void line(const Vec2& p) { cairo_line_to(cr, ox + s * p.x(), oy - s * p.y()); }
+};
+
+Canvas::Canvas(const std::string& path, int width, int height) : impl_(std::make_unique<Impl>()) {
+    impl_->path = path;
+    impl_->width = width;
+    impl_->height = height;
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (width < 16 || height < 16 || width > 20000 || height > 20000)
+        throw InvalidInputError("picture size must be between 16 and 20000 pixels");
+    if (ext == ".png") {
+        impl_->surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+        impl_->png = true;
+    } else if (ext == ".svg") {
+        impl_->surface = cairo_svg_surface_create(path.c_str(), width, height);
+    } else if (ext == ".pdf") {
+        impl_->surface = cairo_pdf_surface_create(path.c_str(), width, height);
+    } else {
+        throw InvalidInputError(path + ": unknown picture format (use .png, .svg or .pdf)");
+    }
+    if (cairo_surface_status(impl_->surface) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(impl_->surface);
+        throw IOError(path + ": cannot create the picture");
+    }
+    impl_->cr = cairo_create(impl_->surface);
+    cairo_set_source_rgb(impl_->cr, 1, 1, 1);
+    cairo_paint(impl_->cr);
+    cairo_set_line_join(impl_->cr, CAIRO_LINE_JOIN_ROUND);
+}
+
+Canvas::~Canvas() {
+    if (impl_->cr) cairo_destroy(impl_->cr);
+    if (impl_->surface) cairo_surface_destroy(impl_->surface);
+}
+
+void Canvas::panel(double x0, double y0, double w, double h, const Vec2& lo, const Vec2& hi) {
+    const double sx = w / std::max(hi.x() - lo.x(), 1e-300), sy = h / std::max(hi.y() - lo.y(), 1e-300);
+    impl_->s = std::min(sx, sy);
+    impl_->ox = x0 + 0.5 * (w - impl_->s * (hi.x() - lo.x())) - impl_->s * lo.x();
+    impl_->oy = y0 + h - 0.5 * (h - impl_->s * (hi.y() - lo.y())) + impl_->s * lo.y();
+}
+
+void Canvas::polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke,
+                     double lw) {
+    if (pts.empty()) return;
+    cairo_t* cr = impl_->cr;
+    impl_->move(pts[0]);
+    for (std::size_t i = 1; i < pts.size(); ++i) impl_->line(pts[i]);
+    cairo_close_path(cr);
+    if (fill) {
+        cairo_set_source_rgb(cr, fill->r, fill->g, fill->b);
+        if (stroke) cairo_fill_preserve(cr);
+        else cairo_fill(cr);
+    }
+    if (stroke) {
+        cairo_set_source_rgb(cr, stroke->r, stroke->g, stroke->b);
+        cairo_set_line_width(cr, lw);
+        cairo_stroke(cr);
+    }
+}
+
+void Canvas::polyline(const std::vector<Vec2>& pts, const Colour& c, double lw) {
+    if (pts.size() < 2) return;
+    impl_->move(pts[0]);
+    for (std::size_t i = 1; i < pts.size(); ++i) impl_->line(pts[i]);
+    cairo_set_source_rgb(impl_->cr, c.r, c.g, c.b);
+    cairo_set_line_width(impl_->cr, lw);
+    cairo_stroke(impl_->cr);
+}
+
+void Canvas::dot(const Vec2& p, double r, const Colour& c) {
+    cairo_arc(impl_->cr, impl_->ox + impl_->s * p.x(), impl_->oy - impl_->s * p.y(), r, 0, 2 * M_PI);
+    cairo_set_source_rgb(impl_->cr, c.r, c.g, c.b);
+    cairo_fill(impl_->cr);
+}
+
+void Canvas::text(double x, double y, const std::string& s, double size, const Colour& c) {
+    cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(impl_->cr, size);
+    cairo_set_source_rgb(impl_->cr, c.r, c.g, c.b);
+    cairo_move_to(impl_->cr, x, y);
+    cairo_show_text(impl_->cr, s.c_str());
+}
+
+void Canvas::rect(double x, double y, double w, double h, const Colour& fill) {
+    cairo_rectangle(impl_->cr, x, y, w, h);
+    cairo_set_source_rgb(impl_->cr, fill.r, fill.g, fill.b);
+    cairo_fill(impl_->cr);
+}
+
+void Canvas::finish() {
+    cairo_surface_flush(impl_->surface);
+    cairo_status_t st = CAIRO_STATUS_SUCCESS;
+    if (impl_->png) {
+        st = cairo_surface_write_to_png(impl_->surface, impl_->path.c_str());
+    } else {
+        cairo_surface_finish(impl_->surface);
+        st = cairo_surface_status(impl_->surface);
+    }
+    if (st != CAIRO_STATUS_SUCCESS) throw IOError(impl_->path + ": cannot write the picture");
+}
+
+namespace {
+
+const Colour black{0, 0, 0}, grey{0.55, 0.55, 0.55}, light{0.85, 0.85, 0.85};
+const Colour inlet_c{0.1, 0.3, 0.9}, outlet_c{0.85, 0.1, 0.1}, lower_c{0.0, 0.6, 0.2},
+    upper_c{0.6, 0.2, 0.7}, inverted_c{1.0, 0.0, 1.0};
+
+Colour role_colour(VertexRole r) {
+    switch (r) {
+        case VertexRole::inlet: return inlet_c;
+        case VertexRole::outlet: return outlet_c;
+        case VertexRole::periodic_lower: return lower_c;
+        case VertexRole::periodic_upper: return upper_c;
+        default: return black;
+    }
+}
+
+std::string fixed(double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w, double h,
+                const PlotOptions& o) {
+    const TriMesh& m = st.mesh();
+    const Layer& layer = st.layer(k);
+    const auto& xy = st.coordinates(k);
+    auto P = [&](OpenMesh::VertexHandle v) {
+        const auto& c = xy[static_cast<std::size_t>(v.idx())];
+        return Vec2(c[0], c[1]);
+    };
+    Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (const auto v : m.vertices()) {
+        const Vec2 p = P(v);
+        if (!std::isfinite(p.x())) continue;
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const int copies = o.two_pitches ? 2 : 1;
+    const double period = st.period();
+    Vec2 top = hi;
+    top.y() += (copies - 1) * period;
+    cv.panel(x0, y0, w, h, lo, top);
+    const OGridBlock& g = layer.ogrid;
+    for (int c = 0; c < copies; ++c) {
+        const Vec2 shift(0.0, c * period);
+        // Blade and O-grid.
+        std::vector<Vec2> wall;
+        for (int i = 0; i < g.ni; ++i) wall.push_back(g.at(i, 0) + shift);
+        cv.polygon(wall, &light, &black, 1.0);
+        if (!o.ribs_only) {
+            for (int j = 0; j + 1 < g.nj; ++j)
+                for (int i = 0; i < g.ni; ++i) {
+                    const int i1 = (i + 1) % g.ni;
+                    cv.polygon({g.at(i, j) + shift, g.at(i, j + 1) + shift, g.at(i1, j + 1) + shift,
+                                g.at(i1, j) + shift},
+                               nullptr, &grey, 0.3);
+                }
+        }
+        // Triangles, filled by tau.
+        if (layer.interior_set && !o.ribs_only) {
+            for (const auto f : m.faces()) {
+                std::vector<Vec2> tri;
+                for (const auto v : m.fv_range(f)) tri.push_back(P(v) + shift);
+                const double t = tau(tri[0], tri[1], tri[2]);
+                const Colour fill = tau_colour(t);
+                cv.polygon(tri, &fill, &black, 0.25);
+            }
+            for (const auto f : m.faces()) {
+                std::vector<Vec2> tri;
+                for (const auto v : m.fv_range(f)) tri.push_back(P(v) + shift);
+                if (tau(tri[0], tri[1], tri[2]) <= 0.0) cv.polygon(tri, nullptr, &inverted_c, 2.0);
+            }
+        }
+        // Boundary edges coloured by role.
+        for (const auto e : m.edges()) {
+            if (!m.is_boundary(e)) continue;
+            const auto h0 = m.halfedge_handle(e, 0);
+            const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
+            if (!std::isfinite(P(a).x()) || !std::isfinite(P(b).x())) continue;
+            VertexRole ra = st.role(a), rb = st.role(b);
+            VertexRole r = ra == VertexRole::corner ? rb : ra;
+            if (ra == VertexRole::interface && rb == VertexRole::interface) r = VertexRole::interface;
+            cv.polyline({P(a) + shift, P(b) + shift}, role_colour(r), r == VertexRole::interface ? 1.0 : 2.0);
+        }
+        for (const auto v : m.vertices())
+            if (st.role(v) != VertexRole::interior && st.role(v) != VertexRole::interface &&
+                std::isfinite(P(v).x()))
+                cv.dot(P(v) + shift, 1.8, role_colour(st.role(v)));
+    }
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "layer %d, span %.1f %%%s", k, 100.0 * layer.span,
+                  layer.interior_set ? "" : " (interior unset)");
+    cv.text(x0 + 8, y0 + 18, buf, 14);
+}
+
+void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w,
+                    double h) {
+    const TriMesh& m = st.mesh();
+    const auto& xy = st.coordinates(k);
+    const int bins = 40;
+    std::vector<int> count(bins, 0);
+    double lo = 0.0;
+    std::vector<double> taus;
+    for (const auto f : m.faces()) {
+        Vec2 p[3];
+        int i = 0;
+        for (const auto v : m.fv_range(f)) {
+            const auto& c = xy[static_cast<std::size_t>(v.idx())];
+            p[i++] = Vec2(c[0], c[1]);
+        }
+        taus.push_back(tau(p[0], p[1], p[2]));
+        lo = std::min(lo, taus.back());
+    }
+    lo = std::floor(lo * 10.0) / 10.0;
+    for (double t : taus)
+        ++count[static_cast<std::size_t>(std::clamp(static_cast<int>((t - lo) / (1.0 - lo) * bins), 0, bins - 1))];
+    const int top = std::max(1, *std::max_element(count.begin(), count.end()));
+    const double left = x0 + 45, base = y0 + h - 30, bw = (w - 60) / bins, bh = h - 70;
+    cv.rect(left, y0 + 40, w - 60, bh, {0.97, 0.97, 0.97});
+    for (int b = 0; b < bins; ++b) {
+        const double t = lo + (b + 0.5) * (1.0 - lo) / bins;
+        const double hh = bh * count[static_cast<std::size_t>(b)] / top;
+        cv.rect(left + b * bw, base - hh, bw - 1, hh, tau_colour(t));
+    }
+    cv.text(left, base + 16, fixed(lo, 1), 11);
+    cv.text(left + (w - 60) - 10, base + 16, "1", 11);
+    cv.text(left + 0.5 * (w - 60) - 10, base + 16, "tau", 12);
+    cv.text(x0 + 4, y0 + 48, std::to_string(top), 11);
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "layer %d, span %.1f %%: %zu cells", k, 100.0 * st.layer(k).span,
+                  taus.size());
+    cv.text(x0 + 8, y0 + 18, buf, 14);
+}
+
+}  // namespace
+
+void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std::string& path,
+                 const PlotOptions& o) {
+    if (layers.empty()) throw InvalidInputError("no layers to plot");
+    for (int k : layers)
+        if (k < 0 || k >= st.layer_count())
+            throw InvalidInputError("layer " + std::to_string(k) + " does not exist (0 to " +
+                                    std::to_string(st.layer_count() - 1) + ")");
+    if (o.histogram)
+        for (int k : layers)
+            if (!st.layer(k).interior_set)
+                throw InvalidInputError("layer " + std::to_string(k) +
+                                        "'s interior nodes are unset: no histogram");
+    Canvas cv(path, o.width, o.height);
+    const double legend = o.histogram ? 0.0 : 70.0;
+    const double top = o.title.empty() ? 0.0 : 30.0;
+    if (!o.title.empty()) cv.text(10, 22, o.title, 16);
+    const double w = (o.width - legend) / static_cast<double>(layers.size());
+    for (std::size_t n = 0; n < layers.size(); ++n) {
+        if (o.histogram)
+            draw_histogram(cv, st, layers[n], n * w, top, w, o.height - top);
+        else
+            draw_layer(cv, st, layers[n], n * w + 5, top + 25, w - 10, o.height - top - 35, o);
+    }
+    if (!o.histogram) {
+        // Colour scale of tau.
+        const double x = o.width - legend + 15, y0 = top + 40, hh = o.height - top - 120;
+        for (int i = 0; i < 100; ++i) {
+            const double t = 1.0 - i / 99.0;
+            cv.rect(x, y0 + hh * i / 100.0, 18, hh / 100.0 + 1, tau_colour(t));
+        }
+        cv.text(x - 5, y0 - 8, "tau", 12);
+        cv.text(x + 22, y0 + 8, "1", 11);
+        cv.text(x + 22, y0 + hh * 0.5 + 4, "0.5", 11);
+        cv.text(x + 22, y0 + hh, "0", 11);
+        cv.rect(x, y0 + hh + 10, 18, 14, tau_colour(-1.0));
+        cv.text(x + 22, y0 + hh + 22, "<= 0", 11);
+    }
+    cv.finish();
+}
+
+}  // namespace turbo
