@@ -4,7 +4,7 @@ include(GoogleTest)
 set(TURBO_MESHES_DIR ${PROJECT_SOURCE_DIR}/meshes)
 
 # One test program per module.
-foreach(module geometry layer_surface blade_io blade_surface preset)
+foreach(module geometry layer_surface blade_io blade_surface preset quality ogrid source stack_io)
     add_executable(test_${module} test_${module}.cpp)
     target_link_libraries(test_${module} PRIVATE turbo::turbo GTest::gtest_main turbo_warnings)
     target_compile_definitions(test_${module} PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
@@ -40,3 +40,26 @@ add_test(NAME cli.blade.presets_match
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_match.sh ${BLADE} ${TURBO_MESHES_DIR} ${TMP}/presets)
 add_test(NAME package.find_package_turbo
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${TMP}/consumer)
+
+# Stack tools.
+set(SOURCE $<TARGET_FILE:turbo-source>)
+set(QUALITY $<TARGET_FILE:turbo-quality>)
+set(CONVERT $<TARGET_FILE:turbo-convert>)
+set(PLOT $<TARGET_FILE:turbo-plot>)
+add_test(NAME cli.stack_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stack_tools.sh $<TARGET_FILE_DIR:turbo-source> ${TURBO_MESHES_DIR} ${TMP}/stack)
+cli_test(source.bad_ogrid 1 "ni must be even" ${SOURCE} ${TURBO_MESHES_DIR}/rotor88.blade --ogrid 8x10 -o ${TMP}/x.om)
+cli_test(source.bad_ogrid_syntax 1 "expected NIxNJ" ${SOURCE} ${TURBO_MESHES_DIR}/rotor88.blade --ogrid 120 -o ${TMP}/x.om)
+cli_test(source.bad_span 1 "source-span must lie in" ${SOURCE} ${TURBO_MESHES_DIR}/rotor88.blade --source-span 1.5 -o ${TMP}/x.om)
+cli_test(source.fat_ogrid 2 "O-grid" ${SOURCE} ${TURBO_MESHES_DIR}/rotor88.blade --first-cell 0.05 -o ${TMP}/x.om)
+cli_test(source.bad_unit 1 "unknown unit" ${SOURCE} ${TURBO_MESHES_DIR}/rotor88.blade --first-cell 2furlong -o ${TMP}/x.om)
+cli_test(source.no_blade 1 "no blade file" ${SOURCE} -o ${TMP}/x.om)
+cli_test(source.bad_blade 1 "cannot open" ${SOURCE} nothere.blade -o ${TMP}/x.om)
+cli_test(quality.foreign 1 "neither a libturbo stack" ${QUALITY} ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(quality.directory 1 "is a directory" ${QUALITY} ${TURBO_MESHES_DIR})
+cli_test(convert.needs_off 1 "give -o LAYER.off" ${CONVERT} -i x.om --layer 0 -o x.vtk)
+cli_test(plot.bad_extension 1 "unknown picture format" ${PLOT} -i ${TMP}/stack/direct.om -o ${TMP}/p.gif)
+set_tests_properties(cli.plot.bad_extension PROPERTIES DEPENDS cli.stack_tools)
+add_test(NAME cli.quality.truncated
+         COMMAND sh -c "head -c 1000 '${TMP}/stack/direct.om' > '${TMP}/cut.om' && ${EXPECT} 1 'truncated' ${QUALITY} '${TMP}/cut.om'")
+set_tests_properties(cli.quality.truncated PROPERTIES DEPENDS cli.stack_tools)

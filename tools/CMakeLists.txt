@@ -7,3 +7,7 @@ function(turbo_tool name)
 endfunction()
 
 turbo_tool(turbo-blade)
+turbo_tool(turbo-source)
+turbo_tool(turbo-plot)
+turbo_tool(turbo-quality)
+turbo_tool(turbo-convert)

@@ -8,6 +8,8 @@
 
 #include <boost/program_options.hpp>
 
+#include <cmath>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <new>
@@ -101,6 +103,39 @@ inline int run(const char* tool, const std::function<int()>& body) {
         std::cerr << tool << ": internal error: " << e.what() << "\n";
         return failed;
     }
+}
+
+}  // namespace turbo::cli
+
+#include <unistd.h>
+
+namespace turbo::cli {
+
+/// Refuses to write binary data to a terminal.
+inline void check_binary_stdout(const std::string& path, const char* what) {
+    if ((path.empty() || path == "-") && ::isatty(STDOUT_FILENO))
+        throw UsageError(std::string("refusing to write ") + what +
+                         " to a terminal: give -o FILE or pipe it into another tool");
+}
+
+/// Parses a length: a plain number (returned with absolute = false) or a number followed by a
+/// unit m, cm, mm, in or ft (converted to metres, absolute = true).
+inline std::pair<double, bool> parse_length(const std::string& text, const char* option) {
+    std::size_t pos = 0;
+    double v = 0.0;
+    try {
+        v = std::stod(text, &pos);
+    } catch (const std::exception&) {
+        throw UsageError(std::string(option) + ": '" + text + "' is not a length");
+    }
+    const std::string unit = text.substr(pos);
+    if (!std::isfinite(v)) throw UsageError(std::string(option) + ": '" + text + "' is not finite");
+    if (unit.empty()) return {v, false};
+    static const std::pair<const char*, double> units[] = {
+        {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}, {"ft", 0.3048}};
+    for (const auto& [name, f] : units)
+        if (unit == name) return {v * f, true};
+    throw UsageError(std::string(option) + ": unknown unit '" + unit + "' (m, cm, mm, in, ft)");
 }
 
 }  // namespace turbo::cli

@@ -1,0 +1,35 @@
+#!/bin/sh
+# stack_tools.sh BINDIR MESHES TMPDIR: the stack tools chained as a user chains them.
+set -eu
+bin=$1; meshes=$2; dir=$3
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "FAIL: $*"; exit 1; }
+# A pipe and a file give the same bytes; a .om -> .om conversion is a lossless copy.
+"$bin/turbo-source" "$meshes/rotor88.blade" | "$bin/turbo-convert" -o "$dir/piped.om"
+"$bin/turbo-source" "$meshes/rotor88.blade" -o "$dir/direct.om"
+cmp "$dir/piped.om" "$dir/direct.om" || fail "pipe and file differ"
+"$bin/turbo-quality" "$dir/direct.om" >"$dir/q.txt"
+grep -q "0 inverted" "$dir/q.txt" || fail "inverted source triangles"
+grep -q "0 invalid quads" "$dir/q.txt" || fail "invalid O-grid quads"
+grep -q "periodic error 0" "$dir/q.txt" || fail "periodic error"
+[ "$(grep -c unset "$dir/q.txt")" -eq 50 ] || fail "expected 50 unset layers"
+"$bin/turbo-quality" --json <"$dir/direct.om" | grep -q '"set_layers": 1' || fail "json"
+# One layer as OFF, scored by turbo-quality too.
+"$bin/turbo-convert" -i "$dir/direct.om" --layer 0 -o "$dir/hub.off"
+head -1 "$dir/hub.off" | grep -q '^OFF$' || fail "OFF header"
+"$bin/turbo-quality" "$dir/hub.off" | grep -q ", 0 inverted" || fail "OFF quality"
+# Refusals leave nothing behind.
+if "$bin/turbo-convert" -i "$dir/direct.om" --layer 3 -o "$dir/unset.off" 2>"$dir/err"; then fail "unset layer written"; fi
+grep -q "unset" "$dir/err" || fail "unset message"
+[ ! -e "$dir/unset.off" ] || fail "partial OFF left behind"
+mkdir "$dir/all"
+if "$bin/turbo-convert" -i "$dir/direct.om" --all-layers "$dir/all" 2>/dev/null; then fail "all layers of an unmapped stack"; fi
+[ -z "$(ls -A "$dir/all")" ] || fail "files left in --all-layers folder"
+if "$bin/turbo-source" "$meshes/rotor88.blade" --first-cell 0.05 -o "$dir/fold.om" 2>"$dir/err"; then fail "accepted a fat O-grid"; fi
+[ ! -e "$dir/fold.om" ] || fail "partial stack left behind"
+# Pictures.
+"$bin/turbo-plot" -i "$dir/direct.om" -o "$dir/p.png" --layers hub,mid,tip --width 600 --height 300
+[ -s "$dir/p.png" ] || fail "no picture"
+"$bin/turbo-plot" -i "$dir/direct.om" -o "$dir/p.svg" --layers 0 --two-pitches --width 300 --height 300
+grep -q "<svg" "$dir/p.svg" || fail "no SVG"
+echo ok

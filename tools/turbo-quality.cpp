@@ -1,0 +1,183 @@
+// turbo-quality: per-layer and overall statistics of a stack (or of a plain OFF mesh).
+
+#include "cli.h"
+
+#include "turbo/off_io.h"
+
+#include <Eigen/Geometry>
+#include "turbo/quality.h"
+#include "turbo/stack_io.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace {
+
+using namespace turbo;
+
+std::string json_number(double v) {
+    if (!std::isfinite(v)) return "null";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+void report_stack(const LayerStack& st, bool json) {
+    const std::vector<LayerQuality> q = stack_quality(st);
+    LayerQuality all;
+    all.min_tau = 1e300;
+    all.min_angle = 1e300;
+    all.max_angle = -1e300;
+    all.ogrid.min_jacobian_ratio = 1e300;
+    all.ogrid.min_angle = 1e300;
+    all.ogrid.max_angle = -1e300;
+    int set = 0;
+    for (const LayerQuality& l : q) {
+        all.periodic_error = std::max(all.periodic_error, l.periodic_error);
+        all.ogrid.min_jacobian_ratio = std::min(all.ogrid.min_jacobian_ratio, l.ogrid.min_jacobian_ratio);
+        all.ogrid.min_angle = std::min(all.ogrid.min_angle, l.ogrid.min_angle);
+        all.ogrid.max_angle = std::max(all.ogrid.max_angle, l.ogrid.max_angle);
+        all.ogrid.invalid_quads += l.ogrid.invalid_quads;
+        if (!l.set) continue;
+        ++set;
+        all.min_tau = std::min(all.min_tau, l.min_tau);
+        all.inverted += l.inverted;
+        all.min_angle = std::min(all.min_angle, l.min_angle);
+        all.max_angle = std::max(all.max_angle, l.max_angle);
+    }
+    std::ostringstream os;
+    if (json) {
+        os << "{\"layers\": [";
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            const LayerQuality& l = q[i];
+            os << (i ? ",\n  " : "\n  ") << "{\"layer\": " << l.layer << ", \"span\": " << json_number(l.span)
+               << ", \"set\": " << (l.set ? "true" : "false") << ", \"nodes\": " << l.nodes
+               << ", \"triangles\": " << l.triangles;
+            if (l.set)
+                os << ", \"min_tau\": " << json_number(l.min_tau) << ", \"mean_tau\": " << json_number(l.mean_tau)
+                   << ", \"p1_tau\": " << json_number(l.p1_tau) << ", \"inverted\": " << l.inverted
+                   << ", \"min_angle\": " << json_number(l.min_angle) << ", \"max_angle\": " << json_number(l.max_angle);
+            os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(l.ogrid.min_jacobian_ratio)
+               << ", \"min_angle\": " << json_number(l.ogrid.min_angle) << ", \"max_angle\": "
+               << json_number(l.ogrid.max_angle) << ", \"invalid_quads\": " << l.ogrid.invalid_quads
+               << "}, \"periodic_error\": " << json_number(l.periodic_error) << "}";
+        }
+        os << "\n],\n\"overall\": {\"layers\": " << q.size() << ", \"set_layers\": " << set;
+        if (set)
+            os << ", \"min_tau\": " << json_number(all.min_tau) << ", \"inverted\": " << all.inverted
+               << ", \"min_angle\": " << json_number(all.min_angle) << ", \"max_angle\": " << json_number(all.max_angle);
+        os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(all.ogrid.min_jacobian_ratio)
+           << ", \"min_angle\": " << json_number(all.ogrid.min_angle) << ", \"max_angle\": "
+           << json_number(all.ogrid.max_angle) << ", \"invalid_quads\": " << all.ogrid.invalid_quads
+           << "}, \"periodic_error\": " << json_number(all.periodic_error) << "}}\n";
+    } else {
+        char buf[256];
+        os << "layer   span%  nodes  tris   min_tau  mean_tau    p1_tau  inv  min_ang  max_ang | "
+              "quad_jac  q_min_ang  q_max_ang bad | periodic_err\n";
+        for (const LayerQuality& l : q) {
+            if (l.set)
+                std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9.4f %9.4f %9.4f %4d %8.2f %8.2f", l.layer,
+                              100 * l.span, l.nodes, l.triangles, l.min_tau, l.mean_tau, l.p1_tau,
+                              l.inverted, l.min_angle, l.max_angle);
+            else
+                std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9s %9s %9s %4s %8s %8s", l.layer,
+                              100 * l.span, l.nodes, l.triangles, "unset", "-", "-", "-", "-", "-");
+            os << buf;
+            std::snprintf(buf, sizeof buf, " | %8.4f %10.2f %10.2f %3d | %.3g\n", l.ogrid.min_jacobian_ratio,
+                          l.ogrid.min_angle, l.ogrid.max_angle, l.ogrid.invalid_quads, l.periodic_error);
+            os << buf;
+        }
+        if (set)
+            std::snprintf(buf, sizeof buf,
+                          "overall: %zu layers (%d set): min tau %.4f, %d inverted, angles %.2f .. %.2f deg; ",
+                          q.size(), set, all.min_tau, all.inverted, all.min_angle, all.max_angle);
+        else
+            std::snprintf(buf, sizeof buf, "overall: %zu layers (none set); ", q.size());
+        os << buf;
+        std::snprintf(buf, sizeof buf,
+                      "O-grid min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads; "
+                      "periodic error %.3g\n",
+                      all.ogrid.min_jacobian_ratio, all.ogrid.min_angle, all.ogrid.max_angle,
+                      all.ogrid.invalid_quads, all.periodic_error);
+        os << buf;
+    }
+    std::cout << os.str();
+}
+
+void report_off(const PolyMesh& m, const std::string& name, bool json) {
+    // Signed quality of 3-D triangles: sign from the mean normal.
+    Vec3 mean(0, 0, 0);
+    for (const auto& f : m.faces) {
+        if (f.size() != 3) throw InvalidInputError(name + ": face with " + std::to_string(f.size()) + " vertices: only triangles are scored");
+        mean += (m.points[f[1]] - m.points[f[0]]).cross(m.points[f[2]] - m.points[f[0]]);
+    }
+    double mn = 1e300, sum = 0, amin = 1e300, amax = -1e300;
+    int inverted = 0;
+    for (const auto& f : m.faces) {
+        const Vec3 &a = m.points[f[0]], &b = m.points[f[1]], &c = m.points[f[2]];
+        const Vec3 n = (b - a).cross(c - a);
+        const double den = (b - a).squaredNorm() + (c - a).squaredNorm() + (c - b).squaredNorm();
+        const double t = den > 0 ? 2 * std::sqrt(3.0) * n.norm() * (n.dot(mean) >= 0 ? 1 : -1) / den : 0;
+        mn = std::min(mn, t);
+        sum += t;
+        inverted += t <= 0;
+        auto ang = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+            return std::atan2((q - p).cross(r - p).norm(), (q - p).dot(r - p)) * 180 / M_PI;
+        };
+        for (double x : {ang(a, b, c), ang(b, c, a), ang(c, a, b)}) amin = std::min(amin, x), amax = std::max(amax, x);
+    }
+    const double mean_tau = m.faces.empty() ? 0 : sum / m.faces.size();
+    char buf[256];
+    if (json)
+        std::snprintf(buf, sizeof buf, "{\"nodes\": %zu, \"triangles\": %zu, \"min_tau\": %s, \"mean_tau\": %s, \"inverted\": %d, \"min_angle\": %s, \"max_angle\": %s}\n",
+                      m.points.size(), m.faces.size(), json_number(mn).c_str(), json_number(mean_tau).c_str(), inverted,
+                      json_number(amin).c_str(), json_number(amax).c_str());
+    else
+        std::snprintf(buf, sizeof buf, "%zu nodes, %zu triangles: min tau %.4f, mean tau %.4f, %d inverted, angles %.2f .. %.2f deg\n",
+                      m.points.size(), m.faces.size(), mn, mean_tau, inverted, amin, amax);
+    std::cout << buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    return turbo::cli::run("turbo-quality", [&] {
+        namespace po = boost::program_options;
+        turbo::cli::Common common;
+        std::string input;
+        bool json = false;
+        po::options_description opts("turbo-quality options");
+        opts.add_options()
+            ("input,i", po::value(&input), "stack (.om) or OFF mesh; default stdin; also the first argument")
+            ("json", po::bool_switch(&json), "machine-readable output");
+        opts.add(turbo::cli::common_options(common));
+        po::positional_options_description pos;
+        pos.add("input", 1);
+        if (!turbo::cli::parse("turbo-quality", "[stack.om | layer.off] [--json]", argc, argv, opts, common, pos))
+            return 0;
+        std::string name = input.empty() || input == "-" ? "<stdin>" : input;
+        std::string bytes;
+        if (name == "<stdin>") {
+            bytes.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+        } else {
+            std::error_code ec;
+            if (std::filesystem::is_directory(input, ec)) throw turbo::IOError(input + ": is a directory");
+            std::ifstream in(input, std::ios::binary);
+            if (!in) throw turbo::IOError(input + ": cannot open file");
+            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        }
+        std::istringstream in(bytes);
+        const auto first = bytes.find_first_not_of(" \t\r\n");
+        if (bytes.compare(0, 2, "OM") == 0) {
+            report_stack(turbo::read_stack(in, name), json);
+        } else if (first != std::string::npos && bytes.compare(first, 3, "OFF") == 0) {
+            report_off(turbo::read_off(in, name), name, json);
+        } else {
+            throw turbo::InvalidInputError(name + ": neither a libturbo stack (.om) nor an OFF mesh");
+        }
+        return 0;
+    });
+}
