@@ -63,3 +63,12 @@ set_tests_properties(cli.plot.bad_extension PROPERTIES DEPENDS cli.stack_tools)
 add_test(NAME cli.quality.truncated
          COMMAND sh -c "head -c 1000 '${TMP}/stack/direct.om' > '${TMP}/cut.om' && ${EXPECT} 1 'truncated' ${QUALITY} '${TMP}/cut.om'")
 set_tests_properties(cli.quality.truncated PROPERTIES DEPENDS cli.stack_tools)
+
+# Benchmarks (not run by ctest): build/tests/bench/bench_source
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+    add_executable(bench_source bench/bench_source.cpp)
+    set_target_properties(bench_source PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+    target_link_libraries(bench_source PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
+    target_compile_definitions(bench_source PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
+endif()

@@ -115,8 +115,7 @@ TEST(Source, Rotor88At101LayersWithAMidSpanSource) {
     SourceReport rep;
     const LayerStack st = build_source(blade, o, &rep);
     EXPECT_EQ(st.source_layer, 50);
-    check_stack(st, rep, "rotor88 mid", 0);  // the ring's spacing alone asks for more nodes here
-    EXPECT_FALSE(rep.notes.empty());
+    check_stack(st, rep, "rotor88 mid", 480);
 }
 
 TEST(Source, BladeGenImport) {

@@ -292,7 +292,7 @@ void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std
                 throw InvalidInputError("layer " + std::to_string(k) +
                                         "'s interior nodes are unset: no histogram");
     Canvas cv(path, o.width, o.height);
-    const double legend = o.histogram ? 0.0 : 70.0;
+    const double legend = o.histogram || o.ribs_only ? 0.0 : 70.0;
     const double top = o.title.empty() ? 0.0 : 30.0;
     if (!o.title.empty()) cv.text(10, 22, o.title, 16);
     const double w = (o.width - legend) / static_cast<double>(layers.size());
@@ -302,7 +302,7 @@ void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std
         else
             draw_layer(cv, st, layers[n], n * w + 5, top + 25, w - 10, o.height - top - 35, o);
     }
-    if (!o.histogram) {
+    if (!o.histogram && !o.ribs_only) {
         // Colour scale of tau.
         const double x = o.width - legend + 15, y0 = top + 40, hh = o.height - top - 120;
         for (int i = 0; i < 100; ++i) {

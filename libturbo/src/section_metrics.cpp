@@ -12,11 +12,31 @@ namespace {
 
 constexpr double rad2deg = 180.0 / 3.14159265358979323846;
 
-double distance_to(const Vec2& p, const std::vector<Vec2>& line) {
-    double d = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i + 1 < line.size(); ++i)
-        d = std::min(d, point_segment_distance(p, line[i], line[i + 1]));
-    return d;
+
+// Radius of the largest circle tangent at p (centre p + d n) that touches the polyline only
+// from inside: the smallest d at which it meets a vertex or the interior of a segment, each in
+// closed form. Infinite if nothing is in reach.
+double inscribed_radius(const Vec2& p, const Vec2& n, const std::vector<Vec2>& line) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec2& q : line) {
+        const double along = n.dot(q - p);
+        if (along > 0.0) best = std::min(best, (q - p).squaredNorm() / (2.0 * along));
+    }
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Vec2 a = line[i], t = line[i + 1] - line[i];
+        const double len = t.norm();
+        if (len == 0.0) continue;
+        Vec2 m(-t.y() / len, t.x() / len);
+        double sp = m.dot(p - a);
+        if (sp < 0.0) m = -m, sp = -sp;
+        const double den = 1.0 - m.dot(n);
+        if (den <= 1e-15) continue;
+        const double d = sp / den;
+        const Vec2 foot = p + d * n - d * m;
+        const double f = (foot - a).dot(t) / (len * len);
+        if (d > 0.0 && f >= 0.0 && f <= 1.0) best = std::min(best, d);
+    }
+    return best;
 }
 
 }  // namespace
@@ -35,15 +55,8 @@ CamberLine camber_line(const LayerSection& sec, int per_side) {
         const Vec2 p = side_a[static_cast<std::size_t>(i)];
         const Vec2 tan = side_a[static_cast<std::size_t>(i + 1)] - side_a[static_cast<std::size_t>(i - 1)];
         const Vec2 nrm = Vec2(-tan.y(), tan.x()).normalized();  // left of travel: inside (ccw)
-        double lo = 0.0, hi = distance_to(p, side_b);
-        int grow = 0;
-        while (distance_to(p + hi * nrm, side_b) > hi && grow++ < 4) hi *= 2.0;
-        if (distance_to(p + hi * nrm, side_b) > hi) continue;
-        for (int it = 0; it < 60; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (distance_to(p + mid * nrm, side_b) > mid ? lo : hi) = mid;
-        }
-        const double r = 0.5 * (lo + hi);
+        const double r = inscribed_radius(p, nrm, side_b);
+        if (!std::isfinite(r)) continue;
         out.points.push_back(p + r * nrm);
         out.radii.push_back(r);
     }

@@ -181,6 +181,11 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         const Vec2 le = p.section.leading_edge(), te = p.section.trailing_edge();
         const double chord = (te - le).norm() * surf.scale(0.5 * (le.x() + te.x()));
         p.ogrid = build_ogrid(p.section, chord, o.ogrid, k);
+        const OGridQuality oq = ogrid_quality(p.ogrid);
+        rep.ogrid_min_angle = k == 0 ? oq.min_angle : std::min(rep.ogrid_min_angle, oq.min_angle);
+        rep.ogrid_max_angle = k == 0 ? oq.max_angle : std::max(rep.ogrid_max_angle, oq.max_angle);
+        rep.ogrid_min_jacobian_ratio =
+            k == 0 ? oq.min_jacobian_ratio : std::min(rep.ogrid_min_jacobian_ratio, oq.min_jacobian_ratio);
         double lo = 1e300, hi = -1e300;
         for (const Vec2& q : p.section.points) {
             const double z = surf.meridional_point(q.x()).x();
@@ -335,26 +340,38 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         const double target = o.source_nodes;
         const double h_max = period;  // no triangle larger than the pitch
         double h = std::min(h_max, std::sqrt(2.0 * area / (std::sqrt(3.0) * target)));
-        // Secant iteration on log(count) against log(h_far); keep the closest.
+        // Secant steps on log(count) against log(h_far) until the target is bracketed, then
+        // geometric bisection of the bracket (the count jumps where a rib gains a node, so the
+        // secant alone can cycle); keep the closest count.
         double best_h = h;
         int best_n = -1;
         double h_prev = 0.0, n_prev = 0.0;
-        for (int it = 0; it < 12; ++it) {
+        double h_many = 0.0, h_few = 0.0;  // largest h with too many nodes, smallest with too few
+        for (int it = 0; it < 16; ++it) {
             const int n = build(h);
             if (best_n < 0 || std::abs(n - target) < std::abs(best_n - target)) {
                 best_n = n;
                 best_h = h;
             }
             if (std::abs(n - target) <= std::max(2.0, 0.01 * target)) break;
-            double slope = -2.0;  // count ~ h^-2 for a uniform mesh
-            if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
-                slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) / (std::log(h) - std::log(h_prev));
-                if (!(slope < -0.1)) slope = -0.1;
+            if (n > target) h_many = std::max(h_many, h);
+            else h_few = h_few == 0.0 ? h : std::min(h_few, h);
+            double next;
+            if (h_many > 0.0 && h_few > 0.0) {
+                if (h_few / h_many < 1.0 + 1e-6) break;
+                next = std::sqrt(h_many * h_few);
+            } else {
+                double slope = -2.0;  // count ~ h^-2 for a uniform mesh
+                if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
+                    slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) /
+                            (std::log(h) - std::log(h_prev));
+                    if (!(slope < -0.1)) slope = -0.1;
+                }
+                next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
+                next = std::clamp(next, 0.25 * h, 4.0 * h);
             }
             h_prev = h;
             n_prev = n;
-            double next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
-            next = std::clamp(next, 0.25 * h, 4.0 * h);
             if (next > h_max) next = h_max;
             if (next == h) break;
             h = next;

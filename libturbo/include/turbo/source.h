@@ -26,8 +26,8 @@ struct SourceOptions {
     /// limited to this many degrees from the axial direction so that they meet the inlet and
     /// outlet at no less than 90 minus this angle.
     double periodic_angle_limit = 60.0;
-    double grading = 0.6;         ///< growth rate of the triangle size away from the O-grid
-    double min_angle = 20.7;      ///< refinement bound on the source triangles' angles (degrees)
+    double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid
+    double min_angle = 25.0;      ///< refinement bound on the source triangles' angles (degrees)
 };
 
 /// \brief What build_source decided and measured, for the tool to report.
@@ -39,6 +39,9 @@ struct SourceReport {
     int triangles = 0;
     double min_angle = 0.0, max_angle = 0.0;  ///< over the source mesh, degrees
     double min_tau = 0.0;
+    /// O-grid quads over all layers: smallest and largest corner angle (degrees) and the
+    /// smallest ratio of corner Jacobians.
+    double ogrid_min_angle = 0.0, ogrid_max_angle = 0.0, ogrid_min_jacobian_ratio = 0.0;
 };
 
 /// \brief Builds the stack. Layers other than the source layer get their O-grid and ribs; their
