@@ -144,9 +144,9 @@ void add_persistent(TriMesh& m, H& h, const std::string& name) {
 }  // namespace
 
 void write_stack(std::ostream& out, const LayerStack& stack) {
-    // The mesh properties exist only while writing; a const_cast keeps the interface honest
-    // about the stack being unchanged when this returns.
-    TriMesh& m = const_cast<TriMesh&>(stack.mesh());
+    // The file-only mesh properties exist only while writing: the stack is unchanged when this
+    // returns. (So two threads must not write the same stack at once.)
+    TriMesh& m = stack.mesh_for_writing();
     const std::string header = header_of(stack);
     // The file's own length goes in too, written after the fact into a fixed-width field, so a
     // reader can tell a file cut short (OpenMesh's reader does not).

@@ -119,6 +119,10 @@ public:
     /// read from a file); binds them and marks them persistent.
     void adopt_mesh(TriMesh&& m);
 
+    /// \brief The mesh, writable through a const stack: the writer attaches its file-only mesh
+    /// properties for the duration of a write and removes them again. Not for other uses.
+    TriMesh& mesh_for_writing() const { return mesh_; }
+
     /// \brief Property handles, for the IO module.
     OpenMesh::VPropHandleT<int> role_handle() const { return role_; }
     OpenMesh::VPropHandleT<int> partner_handle() const { return partner_; }
@@ -134,7 +138,7 @@ private:
     MeridionalMap map_;
     int ni_, nj_;
     std::vector<Layer> layers_;
-    TriMesh mesh_;
+    mutable TriMesh mesh_;  // mutable only for mesh_for_writing()
     OpenMesh::VPropHandleT<int> role_, partner_;
     std::vector<OpenMesh::VPropHandleT<OpenMesh::Vec2d>> coords_;
 };

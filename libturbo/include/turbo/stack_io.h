@@ -17,7 +17,8 @@
 
 namespace turbo {
 
-/// \brief Writes \p stack as `.om` to \p out.
+/// \brief Writes \p stack as `.om` to \p out. Not concurrently with another write of the same
+/// stack (the writer attaches file-only properties to it while it works).
 /// \throw IOError on a write error.
 void write_stack(std::ostream& out, const LayerStack& stack);
 
