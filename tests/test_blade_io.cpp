@@ -115,6 +115,7 @@ TEST(NativeFormat, ValidationErrors) {
         {"version", [](TextBlade& t) { t.magic = "libturbo-blade 7"; }, "unsupported"},
         {"unknown units", [](TextBlade& t) { t.units = "units furlong"; }, "unknown length unit 'furlong'"},
         {"units missing", [](TextBlade& t) { t.units = ""; }, "units missing"},
+        {"punctuation line", [](TextBlade& t) { t.units = ", ,"; }, "expected a keyword"},
         {"blade count 0", [](TextBlade& t) { t.machine = "annular 0"; }, "blade count"},
         {"blade count 2.5", [](TextBlade& t) { t.machine = "annular 2.5"; }, "blade count"},
         {"machine missing", [](TextBlade& t) { t.machine = ""; }, "machine is missing"},

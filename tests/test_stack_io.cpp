@@ -74,9 +74,21 @@ TEST(StackIO, TruncatedFilesAreRefused) {
 }
 
 TEST(StackIO, CorruptionIsDetected) {
-    std::string a = bytes_of(rotor_stack());
-    a[a.size() / 3] ^= 0x5a;  // inside the coordinates
-    EXPECT_THROW(parse(a), InvalidInputError);
+    const std::string good = bytes_of(rotor_stack());
+    // A flipped byte anywhere (connectivity, coordinates, header) is refused before OpenMesh
+    // parses the file.
+    for (std::size_t at : {std::size_t(20), std::size_t(200), good.size() / 3, good.size() / 2, good.size() - 3}) {
+        std::string a = good;
+        a[at] ^= 0x5a;
+        EXPECT_THROW(parse(a), InvalidInputError) << "byte " << at;
+    }
+}
+
+TEST(StackIO, MultiLineProvenanceStaysOneHeaderLine) {
+    LayerStack st = rotor_stack();
+    st.blade_file = "a\nchecksum ffff\nstrange.blade";
+    const LayerStack back = parse(bytes_of(st));
+    EXPECT_EQ(back.blade_file, "a checksum ffff strange.blade");
 }
 
 TEST(StackIO, ForeignFilesAreRefused) {

@@ -159,6 +159,7 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
     };
     while (r.next(line)) {
         const auto t = tokens(line);
+        if (t.empty()) r.fail("expected a keyword, got '" + line + "'");
         const std::string& key = t[0];
         if (key == "name") {
             if (t.size() < 2) r.fail("'name' needs a value");

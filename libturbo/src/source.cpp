@@ -273,6 +273,22 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     const std::vector<Vec2> inlet_line{sp.lower.front(), sp.lower.front() + Vec2(0.0, period)};
     const std::vector<Vec2> outlet_line{sp.lower.back(), sp.lower.back() + Vec2(0.0, period)};
 
+    // A point inside the blade marks the hole: a camber-line point whose inside is checked.
+    Vec2 hole_seed(0.0, 0.0);
+    {
+        std::vector<Vec2> wall;
+        for (int i = 0; i < ni; ++i) wall.push_back(sp.ogrid.at(i, 0));
+        bool found = false;
+        for (double u : {0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8}) {
+            hole_seed = 0.5 * (sp.section.at(u) + sp.section.at(2.0 - u));
+            if (point_in_polygon(hole_seed, wall)) {
+                found = true;
+                break;
+            }
+        }
+        if (!found)
+            throw MeshingError(on_layer(src, spans[src]) + ": no point found inside the blade section");
+    }
     Boundary bnd;
     detail::PlanarMesh mesh;
     std::vector<Vec2> outer;
@@ -293,7 +309,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         outer.push_back(sp.lower.front() + Vec2(0.0, period));
         for (auto it = bnd.inlet_f.rbegin(); it != bnd.inlet_f.rend(); ++it)
             outer.push_back(sp.lower.front() + Vec2(0.0, *it * period));
-        detail::PlanarDomain dom{outer, ring, 0.5 * (sp.section.at(0.5) + sp.section.at(1.5)), {}, {}, {}};
+        detail::PlanarDomain dom{outer, ring, hole_seed, {}, {}, {}};
         // Lower segment s (lower node s to s + 1, node 0 the inlet corner) and upper segment
         // c_out_up + np - s are each other's images.
         {

@@ -274,6 +274,7 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
                     cdt.insert_constraint(va, vp);
                     cdt.insert_constraint(vp, vb);
                     placed = true;
+                    break;  // the edge iterator is stale now
                 }
             }
             if (!placed) throw MeshingError("a periodic node's image has no boundary segment to lie on");

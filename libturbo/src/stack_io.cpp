@@ -14,6 +14,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 namespace turbo {
@@ -26,18 +27,29 @@ constexpr const char* kMagic = "libturbo-stack 1";
 // prints nothing: silence both while OpenMesh works.
 class QuietOpenMesh {
 public:
-    QuietOpenMesh() : clog_(std::clog.rdbuf(nullptr)) {
+    QuietOpenMesh()
+        : lock_(mutex()), clog_(std::clog.rdbuf(nullptr)), out_(omout().is_enabled()),
+          log_(omlog().is_enabled()), err_(omerr().is_enabled()) {
         omout().disable();
         omlog().disable();
         omerr().disable();
     }
     ~QuietOpenMesh() {
+        if (out_) omout().enable();
+        if (log_) omlog().enable();
+        if (err_) omerr().enable();
         std::clog.rdbuf(clog_);
         std::clog.clear();
     }
 
 private:
+    static std::mutex& mutex() {
+        static std::mutex m;  // std::clog and OpenMesh's streams are process-wide
+        return m;
+    }
+    std::lock_guard<std::mutex> lock_;
     std::streambuf* clog_;
+    bool out_, log_, err_;
 };
 
 // FNV-1a, 64 bit: a checksum over everything the header does not say itself.
@@ -92,27 +104,35 @@ std::string num(double v) {
     return std::string(buf, r.ptr);
 }
 
-// Everything but the header, in a fixed order.
-std::string checksum_of(const LayerStack& s, const std::string& header) {
+// The checksum and length fields of the header. Both are written after OpenMesh has produced
+// the file, into fixed-width fields: the checksum covers every byte of the file with its own
+// field read as zeros, so a reader can verify the file before OpenMesh parses any of it (its
+// .om reader trusts the indices it reads, and accepts files cut short).
+constexpr const char* kChecksumKey = "\nchecksum ";
+constexpr const char* kBytesKey = "\nbytes ";
+constexpr std::size_t kChecksumWidth = 16, kBytesWidth = 20;
+
+std::string hex_checksum(const std::string& bytes, std::size_t field) {
     Checksum c;
-    c.add(header.data(), header.size());
-    const TriMesh& m = s.mesh();
-    c.add_value(static_cast<std::uint64_t>(m.n_vertices()));
-    c.add_value(static_cast<std::uint64_t>(m.n_faces()));
-    for (const auto f : m.faces())
-        for (const auto v : m.fv_range(f)) c.add_value(static_cast<std::int32_t>(v.idx()));
-    for (const auto v : m.vertices()) {
-        c.add_value(static_cast<std::int32_t>(s.role(v)));
-        c.add_value(static_cast<std::int32_t>(s.partner(v)));
-    }
-    for (int k = 0; k < s.layer_count(); ++k) {
-        c.add_vector(s.coordinates(k));
-        c.add_value(s.layer(k).span);
-        c.add_vector(flatten(s.layer(k).ogrid.nodes));
-    }
-    c.add_vector(flatten(s.endwalls().hub));
-    c.add_vector(flatten(s.endwalls().shroud));
+    c.add(bytes.data(), field);
+    const std::string zeros(kChecksumWidth, '0');
+    c.add(zeros.data(), zeros.size());
+    c.add(bytes.data() + field + kChecksumWidth, bytes.size() - field - kChecksumWidth);
     return c.hex();
+}
+
+// Offsets of the two fields' values in a file's bytes (npos if absent).
+std::pair<std::size_t, std::size_t> header_fields(const std::string& bytes) {
+    const auto magic = bytes.find(std::string(kMagic) + "\n");
+    if (magic == std::string::npos) return {std::string::npos, std::string::npos};
+    const auto c = bytes.find(kChecksumKey, magic);
+    const auto n = bytes.find(kBytesKey, magic);
+    const std::size_t cv = c == std::string::npos ? c : c + std::strlen(kChecksumKey);
+    const std::size_t nv = n == std::string::npos ? n : n + std::strlen(kBytesKey);
+    if (cv == std::string::npos || nv == std::string::npos || cv + kChecksumWidth > bytes.size() ||
+        nv + kBytesWidth > bytes.size())
+        return {std::string::npos, std::string::npos};
+    return {cv, nv};
 }
 
 std::string header_of(const LayerStack& s) {
@@ -130,8 +150,13 @@ std::string header_of(const LayerStack& s) {
     os << "set ";
     for (int k = 0; k < s.layer_count(); ++k) os << (s.layer(k).interior_set ? '1' : '0');
     os << "\n";
-    os << "blade_file " << s.blade_file << "\n";
-    os << "settings " << s.settings << "\n";
+    auto one_line = [](std::string v) {
+        for (char& c : v)
+            if (c == '\n' || c == '\r') c = ' ';
+        return v;
+    };
+    os << "blade_file " << one_line(s.blade_file) << "\n";
+    os << "settings " << one_line(s.settings) << "\n";
     return os.str();
 }
 
@@ -148,13 +173,25 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
     // returns. (So two threads must not write the same stack at once.)
     TriMesh& m = stack.mesh_for_writing();
     const std::string header = header_of(stack);
-    // The file's own length goes in too, written after the fact into a fixed-width field, so a
-    // reader can tell a file cut short (OpenMesh's reader does not).
-    const std::string placeholder = "bytes " + std::string(20, '0') + "\n";
-    const std::string meta = header + "checksum " + checksum_of(stack, header) + "\n" + placeholder;
+    const std::string meta = header + "checksum " + std::string(kChecksumWidth, '0') + "\nbytes " +
+                             std::string(kBytesWidth, '0') + "\n";
     OpenMesh::MPropHandleT<std::string> hmeta;
     OpenMesh::MPropHandleT<std::vector<double>> hspans, hhub, hshroud;
     std::vector<OpenMesh::MPropHandleT<std::vector<double>>> hog(static_cast<std::size_t>(stack.layer_count()));
+    // Whatever happens, the stack leaves with the properties it came with.
+    struct Detach {
+        TriMesh& m;
+        decltype(hog)& og;
+        OpenMesh::MPropHandleT<std::string>& meta;
+        OpenMesh::MPropHandleT<std::vector<double>>&spans, &hub, &shroud;
+        ~Detach() {
+            for (auto& h : og) if (h.is_valid()) m.remove_property(h);
+            if (shroud.is_valid()) m.remove_property(shroud);
+            if (hub.is_valid()) m.remove_property(hub);
+            if (spans.is_valid()) m.remove_property(spans);
+            if (meta.is_valid()) m.remove_property(meta);
+        }
+    } detach{m, hog, hmeta, hspans, hhub, hshroud};
     add_persistent(m, hmeta, "turbo:meta");
     add_persistent(m, hspans, "turbo:spans");
     add_persistent(m, hhub, "turbo:hub");
@@ -167,27 +204,22 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
         add_persistent(m, hog[static_cast<std::size_t>(k)], ogrid_name(k));
         m.property(hog[static_cast<std::size_t>(k)]) = flatten(stack.layer(k).ogrid.nodes);
     }
-    bool ok = false;
+    std::string bytes;
     {
         QuietOpenMesh quiet;
         std::ostringstream buf(std::ios::binary);
-        ok = OpenMesh::IO::write_mesh(m, buf, ".om", OpenMesh::IO::Options::Binary);
-        if (ok) {
-            std::string bytes = buf.str();
-            const auto at = bytes.find(placeholder);
-            if (at == std::string::npos) throw IOError("cannot write the stack (no length field)");
-            char field[32];
-            std::snprintf(field, sizeof field, "%020zu", bytes.size());
-            bytes.replace(at + 6, 20, field);
-            out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        }
+        if (!OpenMesh::IO::write_mesh(m, buf, ".om", OpenMesh::IO::Options::Binary))
+            throw IOError("cannot write the stack");
+        bytes = buf.str();
     }
-    for (auto& h : hog) m.remove_property(h);
-    m.remove_property(hshroud);
-    m.remove_property(hhub);
-    m.remove_property(hspans);
-    m.remove_property(hmeta);
-    if (!ok || !out) throw IOError("cannot write the stack");
+    const auto [cv, nv] = header_fields(bytes);
+    if (cv == std::string::npos) throw IOError("cannot write the stack (no header fields)");
+    char field[32];
+    std::snprintf(field, sizeof field, "%020zu", bytes.size());
+    bytes.replace(nv, kBytesWidth, field);
+    bytes.replace(cv, kChecksumWidth, hex_checksum(bytes, cv));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw IOError("cannot write the stack");
 }
 
 LayerStack read_stack(std::istream& in, const std::string& name) {
@@ -196,6 +228,24 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     if (bytes.empty()) throw InvalidInputError(name + ": empty input, expected a libturbo stack (.om)");
     if (bytes.size() < 4 || bytes[0] != 'O' || bytes[1] != 'M')
         throw InvalidInputError(name + ": not an OpenMesh .om file (a libturbo stack was expected)");
+    {
+        const auto [cv, nv] = header_fields(bytes);
+        if (cv == std::string::npos)
+            throw InvalidInputError(name + ": not a libturbo stack (an .om file without its header), "
+                                    "or truncated");
+        char field[32];
+        std::snprintf(field, sizeof field, "%020zu", bytes.size());
+        if (bytes.compare(nv, kBytesWidth, field) != 0) {
+            const std::string said = bytes.substr(nv, kBytesWidth);
+            const auto digits = said.find_first_not_of('0');
+            throw InvalidInputError(name + ": truncated or padded: the file has " +
+                                    std::to_string(bytes.size()) + " bytes, its header says " +
+                                    (digits == std::string::npos ? "0" : said.substr(digits)));
+        }
+        if (bytes.compare(cv, kChecksumWidth, hex_checksum(bytes, cv)) != 0)
+            throw InvalidInputError(name + ": the stack's checksum does not match: the file is "
+                                    "corrupt");
+    }
     TriMesh m;
     {
         QuietOpenMesh quiet;
@@ -227,14 +277,6 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     }
     for (const char* key : {"machine", "layers", "source_layer", "ogrid", "set", "checksum", "bytes"})
         if (!kv.count(key)) throw bad(std::string("the stack header lacks '") + key + "'");
-    if (kv["bytes"] != [&] {
-            char field[32];
-            std::snprintf(field, sizeof field, "%020zu", bytes.size());
-            return std::string(field);
-        }())
-        throw bad("truncated or padded: the file has " + std::to_string(bytes.size()) +
-                  " bytes, its header says " +
-                  kv["bytes"].substr(std::min(kv["bytes"].find_first_not_of('0'), kv["bytes"].size() - 1)));
     auto integer = [&](const std::string& s, const char* what, long lo, long hi) {
         long v = 0;
         const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -257,6 +299,7 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
         std::string a, b;
         os >> a >> b;
         ni = static_cast<int>(integer(a, "O-grid size", 16, 100000));
+        if (ni % 2 != 0) throw bad("the O-grid size ni must be even");
         nj = static_cast<int>(integer(b, "O-grid size", 2, 1000));
     }
     Blade endwalls;
@@ -323,9 +366,6 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     m.remove_property(hshroud);
     // Adopt the read mesh: its vertex properties are the stack's, in the file's order.
     stack.adopt_mesh(std::move(m));
-    const std::string header = meta.substr(0, meta.find("checksum "));  // as when written
-    if (checksum_of(stack, header) != kv["checksum"])
-        throw bad("the stack's checksum does not match: the file is truncated or corrupt");
     // Structure: the ring first, roles known, partners paired.
     const TriMesh& tm = stack.mesh();
     if (tm.n_vertices() < static_cast<std::size_t>(ni))
