@@ -93,18 +93,6 @@ std::vector<Seg> edges_of(const std::vector<Vec2>& polygon, int owner, bool clos
     return segs;
 }
 
-bool inside(const Vec2& p, const std::vector<Vec2>& polygon) {
-    bool in = false;
-    const std::size_t n = polygon.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-        const Vec2 &a = polygon[i], &b = polygon[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-            in = !in;
-    }
-    return in;
-}
-
 }  // namespace
 
 std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
@@ -125,6 +113,18 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
     return best;
 }
 
+bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon) {
+    bool in = false;
+    const std::size_t n = polygon.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Vec2 &a = polygon[i], &b = polygon[j];
+        if ((a.y() > p.y()) != (b.y() > p.y()) &&
+            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+            in = !in;
+    }
+    return in;
+}
+
 bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
     if (a.empty() || b.empty()) return false;
     std::vector<Seg> segs = edges_of(a, 0), sb = edges_of(b, 1);
@@ -134,7 +134,7 @@ bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
         hit = s.owner != t.owner && segments_intersect(s.a, s.b, t.a, t.b);
         return hit;
     });
-    return hit || inside(a.front(), b) || inside(b.front(), a);
+    return hit || point_in_polygon(a.front(), b) || point_in_polygon(b.front(), a);
 }
 
 bool polyline_crosses(const std::vector<Vec2>& open, const std::vector<Vec2>& polygon) {

@@ -203,18 +203,16 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
         }
         // Triangles, filled by tau.
         if (layer.interior_set && !o.ribs_only) {
+            std::vector<std::vector<Vec2>> inverted;  // outlined on top of the others
             for (const auto f : m.faces()) {
-                std::vector<Vec2> tri;
-                for (const auto v : m.fv_range(f)) tri.push_back(P(v) + shift);
-                const double t = tau(tri[0], tri[1], tri[2]);
+                const std::array<Vec2, 3> c = face_corners(st, k, f);
+                const std::vector<Vec2> tri{c[0] + shift, c[1] + shift, c[2] + shift};
+                const double t = tau(c[0], c[1], c[2]);
                 const Colour fill = tau_colour(t);
                 cv.polygon(tri, &fill, &black, 0.25);
+                if (t <= 0.0) inverted.push_back(tri);
             }
-            for (const auto f : m.faces()) {
-                std::vector<Vec2> tri;
-                for (const auto v : m.fv_range(f)) tri.push_back(P(v) + shift);
-                if (tau(tri[0], tri[1], tri[2]) <= 0.0) cv.polygon(tri, nullptr, &inverted_c, 2.0);
-            }
+            for (const auto& tri : inverted) cv.polygon(tri, nullptr, &inverted_c, 2.0);
         }
         // Boundary edges coloured by role.
         for (const auto e : m.edges()) {
@@ -241,18 +239,12 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
 void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w,
                     double h) {
     const TriMesh& m = st.mesh();
-    const auto& xy = st.coordinates(k);
     const int bins = 40;
     std::vector<int> count(bins, 0);
     double lo = 0.0;
     std::vector<double> taus;
     for (const auto f : m.faces()) {
-        Vec2 p[3];
-        int i = 0;
-        for (const auto v : m.fv_range(f)) {
-            const auto& c = xy[static_cast<std::size_t>(v.idx())];
-            p[i++] = Vec2(c[0], c[1]);
-        }
+        const std::array<Vec2, 3> p = face_corners(st, k, f);
         taus.push_back(tau(p[0], p[1], p[2]));
         lo = std::min(lo, taus.back());
     }

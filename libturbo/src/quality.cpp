@@ -25,6 +25,17 @@ std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c) {
     return {at(a, b, c), at(b, c, a), at(c, a, b)};
 }
 
+std::array<Vec2, 3> face_corners(const LayerStack& stack, int k, OpenMesh::FaceHandle f) {
+    const auto& xy = stack.coordinates(k);
+    std::array<Vec2, 3> p;
+    int i = 0;
+    for (const auto v : stack.mesh().fv_range(f)) {
+        const auto& c = xy[static_cast<std::size_t>(v.idx())];
+        p[static_cast<std::size_t>(i++)] = Vec2(c[0], c[1]);
+    }
+    return p;
+}
+
 std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
     const TriMesh& mesh = stack.mesh();
     std::vector<LayerQuality> out;
@@ -52,12 +63,7 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
             q.min_angle = 180.0;
             q.max_angle = 0.0;
             for (const auto f : mesh.faces()) {
-                Vec2 p[3];
-                int i = 0;
-                for (const auto v : mesh.fv_range(f)) {
-                    const auto& c = xy[static_cast<std::size_t>(v.idx())];
-                    p[i++] = Vec2(c[0], c[1]);
-                }
+                const std::array<Vec2, 3> p = face_corners(stack, k, f);
                 const double t = tau(p[0], p[1], p[2]);
                 taus.push_back(t);
                 if (t <= 0.0) ++q.inverted;

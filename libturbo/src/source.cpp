@@ -114,17 +114,6 @@ std::vector<Vec2> periodic_rib(const LayerSection& sec, double m_in, double m_ou
     return line;
 }
 
-bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& poly) {
-    bool in = false;
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-        const Vec2 &a = poly[i], &b = poly[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-            in = !in;
-    }
-    return in;
-}
-
 std::vector<Vec2> ring_of(const OGridBlock& g) {
     std::vector<Vec2> r;
     for (int i = 0; i < g.ni; ++i) r.push_back(g.at(i, g.nj - 1));

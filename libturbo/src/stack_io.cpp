@@ -52,7 +52,7 @@ private:
     bool out_, log_, err_;
 };
 
-// FNV-1a, 64 bit: a checksum over everything the header does not say itself.
+// FNV-1a, 64 bit.
 class Checksum {
 public:
     void add(const void* data, std::size_t n) {
@@ -61,13 +61,6 @@ public:
             h_ ^= p[i];
             h_ *= 1099511628211ull;
         }
-    }
-    template <class T>
-    void add_value(const T& v) { add(&v, sizeof v); }
-    template <class T>
-    void add_vector(const std::vector<T>& v) {
-        add_value(static_cast<std::uint64_t>(v.size()));
-        if (!v.empty()) add(v.data(), v.size() * sizeof(T));
     }
     std::string hex() const {
         char buf[20];

@@ -36,6 +36,10 @@ bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2&
 std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
     const std::vector<Vec2>& polygon);
 
+/// \brief Whether \p p lies inside the closed polygon (even-odd rule; points on the boundary
+/// may go either way).
+bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon);
+
 /// \brief Whether two closed polygons share a point: their edges cross or touch, or one lies
 /// inside the other.
 bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b);

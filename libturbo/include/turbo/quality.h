@@ -20,6 +20,9 @@ double tau(const Vec2& a, const Vec2& b, const Vec2& c);
 /// \brief The three interior angles in degrees (of the unsigned triangle).
 std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c);
 
+/// \brief The corners of face \p f on layer \p k, in the face's (counter-clockwise) order.
+std::array<Vec2, 3> face_corners(const LayerStack& stack, int k, OpenMesh::FaceHandle f);
+
 /// \brief Statistics of one layer.
 struct LayerQuality {
     int layer = 0;
