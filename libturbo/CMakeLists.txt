@@ -24,6 +24,8 @@ add_library(turbo
     src/stack_io.cpp
     src/plot.cpp
     src/off_io.cpp
+    src/background.cpp
+    src/map.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

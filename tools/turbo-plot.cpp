@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
             ("two-pitches", po::bool_switch(&o.two_pitches), "draw the passage twice, one pitch apart")
             ("histogram", po::bool_switch(&o.histogram), "tau histograms of the layers instead")
             ("ribs-only", po::bool_switch(&o.ribs_only), "only the ribs and the blade")
+            ("background", po::bool_switch(&o.background),
+             "overlay the background blocks of turbo-map's background method")
             ("width", po::value(&o.width)->default_value(o.width), "picture width, pixels")
             ("height", po::value(&o.height)->default_value(o.height), "picture height, pixels")
             ("title", po::value(&o.title), "a title line");

@@ -1,5 +1,6 @@
 #include "turbo/plot.h"
 
+#include "turbo/background.h"
 #include "turbo/error.h"
 #include "turbo/quality.h"
 
@@ -213,6 +214,26 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
                 if (t <= 0.0) inverted.push_back(tri);
             }
             for (const auto& tri : inverted) cv.polygon(tri, nullptr, &inverted_c, 2.0);
+        }
+        // Background blocks of the mapping: grid lines thin, block sides and dividers bold.
+        if (o.background) {
+            const BackgroundMesh bg(st, o.background_reference < 0 ? st.source_layer : o.background_reference);
+            const Colour grid_c{0.35, 0.35, 0.85}, side_c{0.1, 0.1, 0.6};
+            for (int b = 0; b < bg.block_count(); ++b) {
+                const auto g = bg.grid(k, b);
+                const int bi = bg.block(b).ni, bj = bg.block(b).nj;
+                auto at = [&](int i, int j) -> Vec2 { return g[static_cast<std::size_t>(i + (bi + 1) * j)] + shift; };
+                for (int j = 0; j <= bj; ++j) {
+                    std::vector<Vec2> line;
+                    for (int i = 0; i <= bi; ++i) line.push_back(at(i, j));
+                    cv.polyline(line, j == 0 || j == bj ? side_c : grid_c, j == 0 || j == bj ? 1.5 : 0.3);
+                }
+                for (int i = 0; i <= bi; ++i) {
+                    std::vector<Vec2> line;
+                    for (int j = 0; j <= bj; ++j) line.push_back(at(i, j));
+                    cv.polyline(line, i == 0 || i == bi ? side_c : grid_c, i == 0 || i == bi ? 1.5 : 0.3);
+                }
+            }
         }
         // Boundary edges coloured by role.
         for (const auto e : m.edges()) {

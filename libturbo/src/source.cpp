@@ -468,9 +468,23 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
         vmap[static_cast<std::size_t>(n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
     }
+    // Rib nodes keep their place relative to the blade: a node's arc-length fraction on the
+    // source layer's inlet extension, camber part or outlet extension is kept on the same piece
+    // of every other layer (a single fraction of the whole rib would slide the nodes along the
+    // rib against the blade as the stagger and the extensions change with span).
+    auto piece_ends = [&](const LayerPlan& p) {
+        const double total = p.lower_s.back();
+        return std::pair{p.lower_s[1] / total, p.lower_s[p.lower_s.size() - 2] / total};
+    };
+    const auto [src_le, src_te] = piece_ends(sp);
     auto rib_point = [&](int k, double f) {
         const LayerPlan& p = plan[static_cast<std::size_t>(k)];
-        return at_fraction(p.lower, p.lower_s, f);
+        const auto [le, te] = piece_ends(p);
+        double g;
+        if (f <= src_le) g = f / src_le * le;
+        else if (f <= src_te) g = le + (f - src_le) / (src_te - src_le) * (te - le);
+        else g = te + (f - src_te) / (1.0 - src_te) * (1.0 - te);
+        return at_fraction(p.lower, p.lower_s, g);
     };
     for (std::size_t r = 0; r < lower.size(); ++r) {
         const double f = lower[r].first;

@@ -56,6 +56,8 @@ struct PlotOptions {
     bool two_pitches = false;   ///< draw the passage twice, one period apart
     bool histogram = false;     ///< draw tau histograms instead of the layers (the paper's Fig. 10)
     bool ribs_only = false;     ///< only the boundary ribs and the O-grid ring
+    bool background = false;    ///< overlay the mapping's background blocks (background.h)
+    int background_reference = -1;  ///< their reference layer (-1: the source layer)
     std::string title;
 };
 

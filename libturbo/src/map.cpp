@@ -1,0 +1,282 @@
+#include "turbo/map.h"
+
+#include "turbo/background.h"
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace turbo {
+
+namespace {
+
+std::string layer_name(int k) { return "layer " + std::to_string(k); }
+
+// Runs job(k) for k in [0, n) on `threads` workers; rethrows the first failure (lowest k).
+template <class Job>
+void parallel_for(int n, int threads, const Job& job) {
+    threads = std::max(1, std::min(threads, n));
+    if (threads == 1) {
+        for (int k = 0; k < n; ++k) job(k);
+        return;
+    }
+    std::atomic<int> next{0};
+    std::mutex lock;
+    int failed_at = n;
+    std::exception_ptr failure;
+    auto work = [&] {
+        for (int k; (k = next.fetch_add(1)) < n;) {
+            try {
+                job(k);
+            } catch (...) {
+                std::lock_guard<std::mutex> g(lock);
+                if (k < failed_at) {
+                    failed_at = k;
+                    failure = std::current_exception();
+                }
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+}
+
+// Harmonic extension of the boundary displacement from layer `from` to layer `to`.
+class HarmonicMapper {
+public:
+    explicit HarmonicMapper(LayerStack& st) : st_(st), m_(st.mesh()) {
+        index_.assign(m_.n_vertices(), -1);
+        for (const auto v : m_.vertices())
+            if (st_.role(v) == VertexRole::interior) index_[static_cast<std::size_t>(v.idx())] = n_++;
+    }
+
+    // Moves the interior of `to` from `from`'s interior in `steps` sub-steps, the boundary
+    // going a fraction of the way from `from` to `to` each time.
+    void map(int from, int to, int steps) const {
+        const auto& src = st_.coordinates(from);
+        auto& dst = st_.coordinates(to);
+        std::vector<Vec2> cur(src.size()), goal(src.size());
+        for (std::size_t i = 0; i < src.size(); ++i) cur[i] = Vec2(src[i][0], src[i][1]);
+        for (std::size_t i = 0; i < src.size(); ++i)
+            goal[i] = index_[i] >= 0 ? cur[i] : Vec2(dst[i][0], dst[i][1]);
+        const std::vector<Vec2> start = cur;
+        for (int s = 1; s <= steps; ++s) {
+            std::vector<Vec2> target = cur;
+            const double f = static_cast<double>(s) / steps;
+            for (std::size_t i = 0; i < cur.size(); ++i)
+                if (index_[i] < 0) target[i] = s == steps ? goal[i] : (1.0 - f) * start[i] + f * goal[i];
+            solve(cur, target, to);
+            cur = std::move(target);
+        }
+        for (std::size_t i = 0; i < cur.size(); ++i)
+            if (index_[i] >= 0) dst[i] = OpenMesh::Vec2d(cur[i].x(), cur[i].y());
+    }
+
+private:
+    // Given positions x (all vertices) and boundary targets in y, sets y's interior to x's
+    // interior plus the harmonic extension of the boundary displacement y - x.
+    void solve(const std::vector<Vec2>& x, std::vector<Vec2>& y, int to) const {
+        std::vector<Eigen::Triplet<double>> t;
+        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 2);
+        for (const auto v : m_.vertices()) {
+            const int row = index_[static_cast<std::size_t>(v.idx())];
+            if (row < 0) continue;
+            const Vec2 p = x[static_cast<std::size_t>(v.idx())];
+            double diag = 0.0;
+            for (const auto h : m_.voh_range(v)) {
+                const auto w = m_.to_vertex_handle(h);
+                const Vec2 e = x[static_cast<std::size_t>(w.idx())] - p;
+                const double len = e.norm();
+                // Mean-value weight: (tan(a1/2) + tan(a2/2)) / |e| over the two faces of the
+                // edge (clamped positive where a face is inverted, so the system stays solvable).
+                double tans = 0.0;
+                for (const auto hh : {h, m_.opposite_halfedge_handle(h)}) {
+                    if (m_.is_boundary(hh)) continue;
+                    const auto other = hh == h ? m_.to_vertex_handle(m_.next_halfedge_handle(h))
+                                               : m_.from_vertex_handle(m_.prev_halfedge_handle(hh));
+                    const Vec2 f = x[static_cast<std::size_t>(other.idx())] - p;
+                    const double a = std::abs(std::atan2(cross(e, f), e.dot(f)));
+                    tans += std::tan(0.5 * a);
+                }
+                const double wgt = len > 0.0 ? std::max(tans, 1e-12) / len : 0.0;
+                diag += wgt;
+                const int col = index_[static_cast<std::size_t>(w.idx())];
+                if (col >= 0) {
+                    t.emplace_back(row, col, -wgt);
+                } else {
+                    const Vec2 d = y[static_cast<std::size_t>(w.idx())] - x[static_cast<std::size_t>(w.idx())];
+                    rhs(row, 0) += wgt * d.x();
+                    rhs(row, 1) += wgt * d.y();
+                }
+            }
+            t.emplace_back(row, row, diag);
+        }
+        Eigen::SparseMatrix<double> A(n_, n_);
+        A.setFromTriplets(t.begin(), t.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.analyzePattern(A);
+        lu.factorize(A);
+        if (lu.info() != Eigen::Success)
+            throw MeshingError(layer_name(to) + ": the harmonic mapping system is singular");
+        const Eigen::MatrixXd d = lu.solve(rhs);
+        if (lu.info() != Eigen::Success || !d.allFinite())
+            throw MeshingError(layer_name(to) + ": the harmonic mapping solve failed");
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const int row = index_[i];
+            if (row >= 0) y[i] = x[i] + Vec2(d(row, 0), d(row, 1));
+        }
+    }
+
+    LayerStack& st_;
+    const TriMesh& m_;
+    std::vector<int> index_;
+    int n_ = 0;
+};
+
+void map_background(LayerStack& st, int from, int threads, std::vector<int>& folded) {
+    const BackgroundMesh bg(st, from);
+    const auto src_grids = bg.grids(from);
+    const BackgroundMesh::Locator locator(bg, src_grids);
+    const TriMesh& m = st.mesh();
+    std::vector<int> nodes;
+    std::vector<BackgroundLocation> where;
+    for (const auto v : m.vertices()) {
+        if (st.role(v) != VertexRole::interior) continue;
+        const Vec2 p = st.point(from, v);
+        const auto at = locator.locate(p);
+        if (!at)
+            throw MeshingError(layer_name(from) + ": interior vertex " + std::to_string(v.idx()) +
+                               " lies in no background cell");
+        nodes.push_back(v.idx());
+        where.push_back(*at);
+    }
+    const int L = st.layer_count();
+    folded.assign(static_cast<std::size_t>(L), 0);
+    parallel_for(L, threads, [&](int k) {
+        if (st.layer(k).interior_set) return;
+        const auto g = bg.grids(k);
+        folded[static_cast<std::size_t>(k)] = BackgroundMesh::folded_cells(bg, g);
+        auto& xy = st.coordinates(k);
+        for (std::size_t n = 0; n < nodes.size(); ++n) {
+            const Vec2 p = bg.evaluate(g, where[n]);
+            xy[static_cast<std::size_t>(nodes[n])] = OpenMesh::Vec2d(p.x(), p.y());
+        }
+    });
+    folded[static_cast<std::size_t>(from)] = BackgroundMesh::folded_cells(bg, src_grids);
+}
+
+}  // namespace
+
+MapMethod map_method(const std::string& name) {
+    if (name == "background") return MapMethod::background;
+    if (name == "harmonic") return MapMethod::harmonic;
+    throw InvalidInputError("unknown mapping method '" + name + "' (known: background, harmonic)");
+}
+
+const char* map_method_name(MapMethod method) {
+    return method == MapMethod::background ? "background" : "harmonic";
+}
+
+void check_mappable(const LayerStack& st, int from) {
+    const int L = st.layer_count();
+    if (st.mesh().n_faces() == 0) throw InvalidInputError("the stack has no source triangulation");
+    if (from < 0 || from >= L)
+        throw InvalidInputError("layer " + std::to_string(from) + " does not exist (0 to " +
+                                std::to_string(L - 1) + ")");
+    if (!st.layer(from).interior_set)
+        throw InvalidInputError(layer_name(from) + " has no interior nodes to map from");
+    outer_boundary(st);  // ring, ribs, inlet, outlet in order, with positions on every layer
+    const TriMesh& m = st.mesh();
+    const double P = st.period();
+    for (const auto v : m.vertices()) {
+        const VertexRole r = st.role(v);
+        if (r == VertexRole::interior) {
+            const Vec2 p = st.point(from, v);
+            if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+                throw InvalidInputError(layer_name(from) + ": interior vertex " + std::to_string(v.idx()) +
+                                        " has no position");
+            continue;
+        }
+        const bool lower = r == VertexRole::periodic_lower, upper = r == VertexRole::periodic_upper;
+        if (!lower && !upper && r != VertexRole::corner) continue;
+        const int p = st.partner(v);
+        const VertexRole want = lower ? VertexRole::periodic_upper : upper ? VertexRole::periodic_lower : VertexRole::corner;
+        if (p < 0 || p >= static_cast<int>(m.n_vertices()) || st.partner(OpenMesh::VertexHandle(p)) != v.idx() ||
+            st.role(OpenMesh::VertexHandle(p)) != want)
+            throw InvalidInputError("vertex " + std::to_string(v.idx()) + " (" + role_name(r) +
+                                    ") has no matching periodic partner: the ribs are inconsistent");
+        for (int k = 0; k < L; ++k) {
+            const Vec2 a = st.point(k, v), b = st.point(k, OpenMesh::VertexHandle(p));
+            const Vec2 lo = a.y() < b.y() ? a : b, up = a.y() < b.y() ? b : a;
+            const double err = (up - lo - Vec2(0.0, P)).cwiseAbs().maxCoeff();
+            if (!(err <= 1e-9 * std::max(1.0, std::abs(P))))
+                throw InvalidInputError(layer_name(k) + ": periodic vertices " + std::to_string(v.idx()) +
+                                        " and " + std::to_string(p) + " are not one pitch apart (off by " +
+                                        [&] { std::ostringstream os; os << err; return os.str(); }() +
+                                        "): the ribs are inconsistent");
+        }
+    }
+}
+
+int nodes_outside_domain(const LayerStack& st, int k) {
+    const std::vector<int> loop = outer_boundary(st);
+    std::vector<Vec2> outer, ring;
+    for (int v : loop) outer.push_back(st.point(k, OpenMesh::VertexHandle(v)));
+    for (int i = 0; i < st.ni(); ++i) ring.push_back(st.point(k, OpenMesh::VertexHandle(i)));
+    int n = 0;
+    for (const auto v : st.mesh().vertices()) {
+        if (st.role(v) != VertexRole::interior) continue;
+        const Vec2 p = st.point(k, v);
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !point_in_polygon(p, outer) || point_in_polygon(p, ring))
+            ++n;
+    }
+    return n;
+}
+
+void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
+    const int L = st.layer_count();
+    const int from = o.from_layer < 0 ? st.source_layer : o.from_layer;
+    if (o.threads < 1) throw InvalidInputError("--threads must be at least 1");
+    if (o.steps < 1 || o.steps > 1000) throw InvalidInputError("--steps must be between 1 and 1000");
+    check_mappable(st, from);
+    std::vector<int> mapped(static_cast<std::size_t>(L), 0);
+    for (int k = 0; k < L; ++k) mapped[static_cast<std::size_t>(k)] = st.layer(k).interior_set ? 0 : 1;
+    std::vector<int> folded(static_cast<std::size_t>(L), 0);
+    if (o.method == MapMethod::background) {
+        map_background(st, from, o.threads, folded);
+    } else {
+        // Outward from `from`, each layer from its neighbour: upward and downward in parallel.
+        const HarmonicMapper mapper(st);
+        auto sweep = [&](int dir) {
+            for (int k = from + dir; k >= 0 && k < L; k += dir)
+                if (mapped[static_cast<std::size_t>(k)]) mapper.map(k - dir, k, o.steps);
+        };
+        parallel_for(2, o.threads, [&](int d) { sweep(d == 0 ? 1 : -1); });
+    }
+    for (int k = 0; k < L; ++k) st.layer(k).interior_set = true;
+    if (report) {
+        *report = MapReport{};
+        report->mapped = mapped;
+        report->folded = folded;
+        report->inverted.assign(static_cast<std::size_t>(L), 0);
+        report->min_tau.assign(static_cast<std::size_t>(L), 0.0);
+        report->outside.assign(static_cast<std::size_t>(L), 0);
+        for (const LayerQuality& q : stack_quality(st)) {
+            report->inverted[static_cast<std::size_t>(q.layer)] = q.inverted;
+            report->min_tau[static_cast<std::size_t>(q.layer)] = q.min_tau;
+        }
+        parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = nodes_outside_domain(st, k); });
+    }
+}
+
+}  // namespace turbo

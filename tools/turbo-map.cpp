@@ -1,0 +1,73 @@
+// turbo-map: give every layer the source layer's interior nodes, so that all layers share the
+// source mesh's topology.
+
+#include "cli.h"
+
+#include "turbo/map.h"
+#include "turbo/stack_io.h"
+
+#include <chrono>
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    return turbo::cli::run("turbo-map", [&] {
+        namespace po = boost::program_options;
+        turbo::cli::Common common;
+        std::string input, output, method = "background";
+        turbo::MapOptions o;
+        po::options_description opts("turbo-map options");
+        opts.add_options()
+            ("input,i", po::value(&input), "stack file (.om; default stdin); also the first argument")
+            ("output,o", po::value(&output), "stack file (.om; default stdout)")
+            ("method", po::value(&method)->default_value(method),
+             "background: the paper's six background blocks and bilinear cells, every layer from "
+             "the source layer; harmonic: the boundary displacement extended by a mean-value "
+             "Laplace solve, layer by layer outward from the source layer")
+            ("from-layer", po::value(&o.from_layer)->default_value(-1),
+             "layer to map from (-1: the source layer)")
+            ("steps", po::value(&o.steps)->default_value(o.steps),
+             "harmonic: sub-steps per layer");
+        opts.add(turbo::cli::common_options(common));
+        po::positional_options_description pos;
+        pos.add("input", 1);
+        if (!turbo::cli::parse("turbo-map", "[stack.om] [--method background|harmonic] > mapped.om",
+                               argc, argv, opts, common, pos))
+            return 0;
+        o.method = turbo::map_method(method);
+        o.threads = common.threads;
+        turbo::cli::check_binary_stdout(output, "a stack");
+        const auto t0 = std::chrono::steady_clock::now();
+        turbo::LayerStack stack = turbo::read_stack_file(input);
+        turbo::MapReport report;
+        turbo::map_layers(stack, o, &report);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        int inverted_layers = 0, inverted = 0, outside = 0, folded = 0;
+        double min_tau = 1.0;
+        for (std::size_t k = 0; k < report.inverted.size(); ++k) {
+            inverted_layers += report.inverted[k] > 0;
+            inverted += report.inverted[k];
+            outside += report.outside[k];
+            folded += report.folded[k];
+            min_tau = std::min(min_tau, report.min_tau[k]);
+        }
+        turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+        if (!common.quiet && outside > 0)
+            std::cerr << "turbo-map: note: " << outside
+                      << " interior nodes lie outside their layer's domain after mapping\n";
+        if (!common.quiet && inverted > 0)
+            std::cerr << "turbo-map: note: " << inverted << " inverted triangles on " << inverted_layers
+                      << " layers after mapping (smoothing repairs them); min tau " << min_tau << "\n";
+        if (common.verbose) {
+            std::fprintf(stderr, "turbo-map: %s mapping of %d layers from layer %d: min tau %.4f, "
+                         "%d inverted triangles, %d folded background cells; %.3f s\n",
+                         method.c_str(), stack.layer_count(),
+                         o.from_layer < 0 ? stack.source_layer : o.from_layer, min_tau, inverted,
+                         folded, seconds);
+            for (std::size_t k = 0; k < report.inverted.size(); ++k)
+                std::fprintf(stderr, "turbo-map: layer %3zu%s: min tau %8.4f, %4d inverted, %d folded background cells\n",
+                             k, report.mapped[k] ? "" : " (kept)", report.min_tau[k], report.inverted[k],
+                             report.folded[k]);
+        }
+        return 0;
+    });
+}
