@@ -64,11 +64,29 @@ add_test(NAME cli.quality.truncated
          COMMAND sh -c "head -c 1000 '${TMP}/stack/direct.om' > '${TMP}/cut.om' && ${EXPECT} 1 'truncated' ${QUALITY} '${TMP}/cut.om'")
 set_tests_properties(cli.quality.truncated PROPERTIES DEPENDS cli.stack_tools)
 
-# Benchmarks (not run by ctest): build/tests/bench/bench_source
+# Mapping.
+set(MAP $<TARGET_FILE:turbo-map>)
+add_executable(make_bad_stacks cli/make_bad_stacks.cpp)
+target_link_libraries(make_bad_stacks PRIVATE turbo::turbo turbo_warnings)
+add_test(NAME cli.map_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/map_tools.sh $<TARGET_FILE_DIR:turbo-map> ${TURBO_MESHES_DIR} ${TMP}/map $<TARGET_FILE:make_bad_stacks>)
+cli_test(map.bad_method 1 "unknown mapping method 'affine'" ${MAP} --method affine -i ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(map.not_a_stack 1 "a libturbo stack was expected" ${MAP} ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.om)
+cli_test(map.missing 1 "cannot open" ${MAP} nothere.om -o ${TMP}/x.om)
+cli_test(map.bad_from_layer 1 "layer 60 does not exist" ${MAP} ${TMP}/stack/direct.om --from-layer 60 -o ${TMP}/x.om)
+set_tests_properties(cli.map.bad_from_layer PROPERTIES DEPENDS cli.stack_tools)
+cli_test(map.unset_from_layer 1 "layer 3 has no interior nodes" ${MAP} ${TMP}/stack/direct.om --from-layer 3 -o ${TMP}/x.om)
+set_tests_properties(cli.map.unset_from_layer PROPERTIES DEPENDS cli.stack_tools)
+
+# Benchmarks (not run by ctest): build/tests/bench/bench_source, build/tests/bench/bench_map
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
     add_executable(bench_source bench/bench_source.cpp)
     set_target_properties(bench_source PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
     target_link_libraries(bench_source PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
     target_compile_definitions(bench_source PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
+    add_executable(bench_map bench/bench_map.cpp)
+    set_target_properties(bench_map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+    target_link_libraries(bench_map PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
+    target_compile_definitions(bench_map PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
 endif()

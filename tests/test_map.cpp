@@ -146,10 +146,10 @@ TEST(Background, SharedBlockEdgesMapTheSameFromBothSides) {
 }
 
 TEST(Map, IdentityWhereTargetEqualsSource) {
-    for (const MapMethod m : {MapMethod::background, MapMethod::harmonic}) {
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic}) {
         // The background method maps every layer from the source; the harmonic one from the
         // neighbour, so its exactness holds for the source's neighbour.
-        const int k = m == MapMethod::background ? 3 : 1;
+        const int k = m == MapMethod::harmonic ? 1 : 3;
         const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
         LayerStack st = with_affine_layer(make_stack("rotor88", 5), k, I, Vec2::Zero());
         MapOptions o;
@@ -164,8 +164,8 @@ TEST(Map, ExactForAnAffineChangeOfTheWholeDomain) {
     Eigen::Matrix2d A;
     A << 1.3, 0.0, 0.4, 1.0;
     const Vec2 b(0.05, -0.2);
-    for (const MapMethod m : {MapMethod::background, MapMethod::harmonic}) {
-        const int k = m == MapMethod::background ? 4 : 1;
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic}) {
+        const int k = m == MapMethod::harmonic ? 1 : 4;
         LayerStack st = with_affine_layer(make_stack("flared", 5), k, A, b);
         MapOptions o;
         o.method = m;
@@ -177,7 +177,7 @@ TEST(Map, ExactForAnAffineChangeOfTheWholeDomain) {
 }
 
 TEST(Map, RotorAtThePapersResolutionKeepsEveryNodeInsideItsLayer) {
-    for (const MapMethod m : {MapMethod::background, MapMethod::harmonic}) {
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic}) {
         LayerStack st = rotor_stack();
         MapOptions o;
         o.method = m;
@@ -196,8 +196,29 @@ TEST(Map, RotorAtThePapersResolutionKeepsEveryNodeInsideItsLayer) {
     }
 }
 
+TEST(Map, PatchingRemovesTheBackgroundMappingsTanglesOnTheRotor) {
+    LayerStack a = rotor_stack(), b = rotor_stack();
+    MapOptions o;
+    MapReport ra, rb;
+    map_layers(a, o, &ra);
+    o.method = MapMethod::patched;
+    map_layers(b, o, &rb);
+    int before = 0, after = 0;
+    for (int k = 0; k < a.layer_count(); ++k) {
+        before += ra.inverted[static_cast<std::size_t>(k)];
+        after += rb.inverted[static_cast<std::size_t>(k)];
+        EXPECT_LE(rb.inverted[static_cast<std::size_t>(k)], ra.inverted[static_cast<std::size_t>(k)]) << k;
+        // Layers without tangles are left as the background mapping placed them.
+        if (ra.inverted[static_cast<std::size_t>(k)] == 0) {
+            EXPECT_EQ(a.coordinates(k), b.coordinates(k)) << k;
+        }
+    }
+    EXPECT_GT(before, 0);  // the rotor does tangle the paper's mapping ...
+    EXPECT_EQ(after, 0);   // ... and the patches remove every tangle
+}
+
 TEST(Map, SameResultWhateverTheThreadCount) {
-    for (const MapMethod m : {MapMethod::background, MapMethod::harmonic}) {
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic}) {
         LayerStack a = make_stack("rotor88", 9), b = a;
         MapOptions o;
         o.method = m;
@@ -256,4 +277,6 @@ TEST(Map, RefusesBadStacks) {
         EXPECT_THROW(map_layers(st, o), InvalidInputError);
     }
     EXPECT_THROW(map_method("elastic-ish"), InvalidInputError);
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic})
+        EXPECT_EQ(map_method(map_method_name(m)), m);
 }

@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
             ("output,o", po::value(&output), "stack file (.om; default stdout)")
             ("method", po::value(&method)->default_value(method),
              "background: the paper's six background blocks and bilinear cells, every layer from "
-             "the source layer; harmonic: the boundary displacement extended by a mean-value "
-             "Laplace solve, layer by layer outward from the source layer")
+             "the source layer; patched: background, then the patches around inverted triangles "
+             "re-solved as harmonic maps with the source layer's mean-value weights; harmonic: "
+             "the boundary displacement extended by a mean-value Laplace solve, layer by layer "
+             "outward from the source layer")
             ("from-layer", po::value(&o.from_layer)->default_value(-1),
              "layer to map from (-1: the source layer)")
             ("steps", po::value(&o.steps)->default_value(o.steps),
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-map", "[stack.om] [--method background|harmonic] > mapped.om",
+        if (!turbo::cli::parse("turbo-map", "[stack.om] [--method background|patched|harmonic] > mapped.om",
                                argc, argv, opts, common, pos))
             return 0;
         o.method = turbo::map_method(method);

@@ -247,13 +247,19 @@ public:
         std::vector<Cand> cands;
         for (int off = r0; off <= r1; ++off) {
             const int ring = ((base + off) % f_.ni + f_.ni) % f_.ni;
-            Cand bestb{{ring, -1}, -2.0, off};
+            // Scores are cheap, crossing checks are not: check in order of decreasing score
+            // (ties by loop position) and keep the first that crosses nothing.
+            std::vector<std::pair<double, int>> order;
             for (int b = b0; b <= b1; ++b) {
-                const Divider d{ring, b};
-                const double s = score(d);
-                if (s > bestb.s && s > 0.1 && clear(d, chosen)) bestb = {d, s, off};
+                const double s = score(Divider{ring, b});
+                if (s > 0.1) order.push_back({-s, b});
             }
-            if (bestb.d.loop >= 0) cands.push_back(bestb);
+            std::sort(order.begin(), order.end());
+            for (const auto& [ns, b] : order)
+                if (clear(Divider{ring, b}, chosen)) {
+                    cands.push_back({Divider{ring, b}, -ns, off});
+                    break;
+                }
         }
         if (cands.empty())
             throw MeshingError(std::string("no background-block divider ") + what +

@@ -7,6 +7,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -175,16 +177,153 @@ void map_background(LayerStack& st, int from, int threads, std::vector<int>& fol
     folded[static_cast<std::size_t>(from)] = BackgroundMesh::folded_cells(bg, src_grids);
 }
 
+// Repairs tangles left by a mapping: on layer k, the interior vertices near inverted
+// triangles are re-solved as a harmonic map with the source layer's mean-value weights (which
+// are positive, the source mesh being valid), the rest of the layer fixed. The patch grows ring
+// by ring while that removes inverted triangles; a repair that does not reduce their number is
+// not kept.
+class PatchRepair {
+public:
+    PatchRepair(const LayerStack& st, int from) : st_(st), m_(st.mesh()) {
+        const auto& src = st.coordinates(from);
+        auto P = [&](OpenMesh::VertexHandle v) {
+            const auto& c = src[static_cast<std::size_t>(v.idx())];
+            return Vec2(c[0], c[1]);
+        };
+        // Mean-value weights of every interior vertex on the source layer, per outgoing halfedge.
+        weight_.assign(m_.n_halfedges(), 0.0);
+        for (const auto v : m_.vertices()) {
+            if (st.role(v) != VertexRole::interior) continue;
+            const Vec2 x = P(v);
+            for (const auto h : m_.voh_range(v)) {
+                const Vec2 e = P(m_.to_vertex_handle(h)) - x;
+                double tans = 0.0;
+                for (const auto hh : {h, m_.opposite_halfedge_handle(h)}) {
+                    if (m_.is_boundary(hh)) continue;
+                    const auto other = hh == h ? m_.to_vertex_handle(m_.next_halfedge_handle(h))
+                                               : m_.from_vertex_handle(m_.prev_halfedge_handle(hh));
+                    const Vec2 f = P(other) - x;
+                    tans += std::tan(0.5 * std::abs(std::atan2(cross(e, f), e.dot(f))));
+                }
+                weight_[static_cast<std::size_t>(h.idx())] = tans / e.norm();
+            }
+        }
+    }
+
+    // Repairs one layer's coordinates in place.
+    void repair(std::vector<OpenMesh::Vec2d>& xy) const {
+        Score best = score(xy);
+        for (int rings = 1, tries = 0; !best.inverted.empty() && rings <= max_rings && tries < 200; ++rings, ++tries) {
+            std::vector<char> in(m_.n_vertices(), 0);
+            for (const auto f : m_.faces())
+                if (tau_of(xy, f) <= 0.0)
+                    for (const auto v : m_.fv_range(f)) in[static_cast<std::size_t>(v.idx())] = 1;
+            for (int r = 0; r < rings; ++r) {
+                std::vector<char> next = in;
+                for (const auto v : m_.vertices())
+                    if (in[static_cast<std::size_t>(v.idx())])
+                        for (const auto w : m_.vv_range(v)) next[static_cast<std::size_t>(w.idx())] = 1;
+                in = std::move(next);
+            }
+            std::vector<OpenMesh::Vec2d> trial = xy;
+            if (!solve(in, trial)) continue;
+            const Score s = score(trial);
+            if (s < best) {
+                xy = std::move(trial);
+                best = s;
+                rings = 0;  // start small again around what is left
+            }
+        }
+    }
+
+    static constexpr int max_rings = 6;
+
+private:
+    double tau_of(const std::vector<OpenMesh::Vec2d>& xy, OpenMesh::FaceHandle f) const {
+        std::array<Vec2, 3> c;
+        int i = 0;
+        for (const auto v : m_.fv_range(f)) {
+            const auto& p = xy[static_cast<std::size_t>(v.idx())];
+            c[static_cast<std::size_t>(i++)] = Vec2(p[0], p[1]);
+        }
+        return tau(c[0], c[1], c[2]);
+    }
+    // The inverted triangles. A repair is kept only if it leaves a strict subset of them: it
+    // removes some and creates none.
+    struct Score {
+        std::vector<int> inverted;
+        bool operator<(const Score& o) const {
+            return inverted.size() < o.inverted.size() &&
+                   std::includes(o.inverted.begin(), o.inverted.end(), inverted.begin(), inverted.end());
+        }
+    };
+    Score score(const std::vector<OpenMesh::Vec2d>& xy) const {
+        Score s;
+        for (const auto f : m_.faces())
+            if (tau_of(xy, f) <= 0.0) s.inverted.push_back(f.idx());
+        return s;
+    }
+    // Harmonic re-solve of the interior vertices flagged in `in`.
+    bool solve(const std::vector<char>& in, std::vector<OpenMesh::Vec2d>& xy) const {
+        std::vector<int> index(m_.n_vertices(), -1);
+        int n = 0;
+        for (const auto v : m_.vertices())
+            if (in[static_cast<std::size_t>(v.idx())] && st_.role(v) == VertexRole::interior)
+                index[static_cast<std::size_t>(v.idx())] = n++;
+        if (n == 0) return false;
+        std::vector<Eigen::Triplet<double>> t;
+        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
+        for (const auto v : m_.vertices()) {
+            const int row = index[static_cast<std::size_t>(v.idx())];
+            if (row < 0) continue;
+            double diag = 0.0;
+            for (const auto h : m_.voh_range(v)) {
+                const double w = weight_[static_cast<std::size_t>(h.idx())];
+                const auto u = m_.to_vertex_handle(h);
+                diag += w;
+                const int col = index[static_cast<std::size_t>(u.idx())];
+                if (col >= 0) {
+                    t.emplace_back(row, col, -w);
+                } else {
+                    rhs(row, 0) += w * xy[static_cast<std::size_t>(u.idx())][0];
+                    rhs(row, 1) += w * xy[static_cast<std::size_t>(u.idx())][1];
+                }
+            }
+            t.emplace_back(row, row, diag);
+        }
+        Eigen::SparseMatrix<double> A(n, n);
+        A.setFromTriplets(t.begin(), t.end());
+        Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+        lu.compute(A);
+        if (lu.info() != Eigen::Success) return false;
+        const Eigen::MatrixXd x = lu.solve(rhs);
+        if (lu.info() != Eigen::Success || !x.allFinite()) return false;
+        for (std::size_t i = 0; i < index.size(); ++i)
+            if (index[i] >= 0) xy[i] = OpenMesh::Vec2d(x(index[i], 0), x(index[i], 1));
+        return true;
+    }
+
+    const LayerStack& st_;
+    const TriMesh& m_;
+    std::vector<double> weight_;
+};
+
 }  // namespace
 
 MapMethod map_method(const std::string& name) {
     if (name == "background") return MapMethod::background;
     if (name == "harmonic") return MapMethod::harmonic;
-    throw InvalidInputError("unknown mapping method '" + name + "' (known: background, harmonic)");
+    if (name == "patched") return MapMethod::patched;
+    throw InvalidInputError("unknown mapping method '" + name + "' (known: background, patched, harmonic)");
 }
 
 const char* map_method_name(MapMethod method) {
-    return method == MapMethod::background ? "background" : "harmonic";
+    switch (method) {
+        case MapMethod::background: return "background";
+        case MapMethod::patched: return "patched";
+        case MapMethod::harmonic: return "harmonic";
+    }
+    return "?";
 }
 
 void check_mappable(const LayerStack& st, int from) {
@@ -228,8 +367,8 @@ void check_mappable(const LayerStack& st, int from) {
     }
 }
 
-int nodes_outside_domain(const LayerStack& st, int k) {
-    const std::vector<int> loop = outer_boundary(st);
+namespace {
+int outside(const LayerStack& st, int k, const std::vector<int>& loop) {
     std::vector<Vec2> outer, ring;
     for (int v : loop) outer.push_back(st.point(k, OpenMesh::VertexHandle(v)));
     for (int i = 0; i < st.ni(); ++i) ring.push_back(st.point(k, OpenMesh::VertexHandle(i)));
@@ -242,6 +381,9 @@ int nodes_outside_domain(const LayerStack& st, int k) {
     }
     return n;
 }
+}  // namespace
+
+int nodes_outside_domain(const LayerStack& st, int k) { return outside(st, k, outer_boundary(st)); }
 
 void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
     const int L = st.layer_count();
@@ -252,8 +394,14 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
     std::vector<int> mapped(static_cast<std::size_t>(L), 0);
     for (int k = 0; k < L; ++k) mapped[static_cast<std::size_t>(k)] = st.layer(k).interior_set ? 0 : 1;
     std::vector<int> folded(static_cast<std::size_t>(L), 0);
-    if (o.method == MapMethod::background) {
+    if (o.method == MapMethod::background || o.method == MapMethod::patched) {
         map_background(st, from, o.threads, folded);
+        if (o.method == MapMethod::patched) {
+            const PatchRepair repair(st, from);
+            parallel_for(L, o.threads, [&](int k) {
+                if (mapped[static_cast<std::size_t>(k)]) repair.repair(st.coordinates(k));
+            });
+        }
     } else {
         // Outward from `from`, each layer from its neighbour: upward and downward in parallel.
         const HarmonicMapper mapper(st);
@@ -275,7 +423,8 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
             report->inverted[static_cast<std::size_t>(q.layer)] = q.inverted;
             report->min_tau[static_cast<std::size_t>(q.layer)] = q.min_tau;
         }
-        parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = nodes_outside_domain(st, k); });
+        const std::vector<int> loop = outer_boundary(st);
+        parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = outside(st, k, loop); });
     }
 }
 

@@ -16,6 +16,12 @@ enum class MapMethod {
     /// (background.h); each node keeps its cell and bilinear coordinates. Every target layer
     /// is mapped from the source layer directly, so layers are independent.
     background,
+    /// The background mapping, then on every layer the interior vertices around inverted
+    /// triangles re-solved as a harmonic map with the source layer's mean-value weights (the
+    /// rest of the layer held), the patch grown ring by ring (up to six) while that removes
+    /// inverted triangles. Where the background mapping tangles nothing it is unchanged, so
+    /// it keeps its exactness for identity and affine changes.
+    patched,
     /// Harmonic displacement: the displacement of the boundary nodes (O-grid ring, ribs,
     /// inlet, outlet) from a mapped layer to its neighbour is extended to the interior by a
     /// Laplace solve with the mapped layer's mean-value weights, layer by layer outward from
@@ -54,10 +60,10 @@ void check_mappable(const LayerStack& stack, int from_layer);
 /// outside the O-grid ring), by the even-odd rule.
 int nodes_outside_domain(const LayerStack& stack, int k);
 
-/// \brief Parses "background" or "harmonic". \throw InvalidInputError for another name.
+/// \brief Parses "background", "patched" or "harmonic". \throw InvalidInputError for another name.
 MapMethod map_method(const std::string& name);
 
-/// \brief "background" or "harmonic".
+/// \brief "background", "patched" or "harmonic".
 const char* map_method_name(MapMethod method);
 
 }  // namespace turbo
