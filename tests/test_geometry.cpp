@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace turbo;
 
 TEST(Geometry, SignedAreaAndCentroid) {
@@ -47,4 +49,26 @@ TEST(Geometry, FarthestPair) {
     for (const auto& p : pts)
         for (const auto& q : pts) best = std::max(best, (p - q).norm());
     EXPECT_DOUBLE_EQ((pts[a] - pts[b]).norm(), best);
+}
+
+TEST(Geometry, PolygonQueryAgreesWithPointInPolygon) {
+    // A star with 40 spikes (deeply non-convex), and points on its vertices' heights.
+    std::vector<Vec2> star;
+    for (int i = 0; i < 80; ++i) {
+        const double a = 2.0 * 3.14159265358979323846 * i / 80, r = i % 2 ? 1.0 : 0.35;
+        star.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    const PolygonQuery q(star);
+    int inside = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const Vec2 p(-1.2 + 2.4 * ((i * 37) % 4000) / 4000.0, -1.2 + 2.4 * ((i * 91) % 4001) / 4001.0);
+        EXPECT_EQ(q.inside(p), point_in_polygon(p, star)) << p.transpose();
+        inside += q.inside(p);
+    }
+    for (const Vec2& v : star) {
+        const Vec2 p(0.1, v.y());  // exactly at a vertex's y: the edge rule's tie
+        EXPECT_EQ(q.inside(p), point_in_polygon(p, star)) << p.transpose();
+    }
+    EXPECT_GT(inside, 200);
+    EXPECT_FALSE(PolygonQuery({}).inside(Vec2(0, 0)));
 }

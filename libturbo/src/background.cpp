@@ -239,38 +239,48 @@ public:
     // nearest `prefer` (an offset).
     Divider best(int base, int r0, int r1, int b0, int b1, int prefer,
                  const std::vector<Divider>& chosen, const char* what) const {
-        struct Cand {
-            Divider d;
+        // Scores are cheap, crossing checks are not. Per ring node, the boundary nodes in
+        // order of decreasing score; the best score of a ring node is that of its first
+        // candidate that crosses nothing.
+        struct Option {
             double s;
-            int off;
+            int off, b;
         };
-        std::vector<Cand> cands;
+        auto ring_of = [&](int off) { return ((base + off) % f_.ni + f_.ni) % f_.ni; };
+        std::vector<std::vector<Option>> per_ring;
+        std::vector<Option> all;
         for (int off = r0; off <= r1; ++off) {
-            const int ring = ((base + off) % f_.ni + f_.ni) % f_.ni;
-            // Scores are cheap, crossing checks are not: check in order of decreasing score
-            // (ties by loop position) and keep the first that crosses nothing.
-            std::vector<std::pair<double, int>> order;
+            std::vector<Option> o;
             for (int b = b0; b <= b1; ++b) {
-                const double s = score(Divider{ring, b});
-                if (s > 0.1) order.push_back({-s, b});
+                const double s = score(Divider{ring_of(off), b});
+                if (s > 0.1) o.push_back({s, off, b});
             }
-            std::sort(order.begin(), order.end());
-            for (const auto& [ns, b] : order)
-                if (clear(Divider{ring, b}, chosen)) {
-                    cands.push_back({Divider{ring, b}, -ns, off});
-                    break;
-                }
+            std::stable_sort(o.begin(), o.end(), [](const Option& x, const Option& y) { return x.s > y.s; });
+            all.insert(all.end(), o.begin(), o.end());
+            per_ring.push_back(std::move(o));
         }
-        if (cands.empty())
+        std::stable_sort(all.begin(), all.end(), [](const Option& x, const Option& y) { return x.s > y.s; });
+        double top = -2.0;
+        for (const Option& o : all)
+            if (clear(Divider{ring_of(o.off), o.b}, chosen)) {
+                top = o.s;
+                break;
+            }
+        if (top < -1.0)
             throw MeshingError(std::string("no background-block divider ") + what +
                                " meets the ring and the boundary without crossing on every layer");
-        double top = -2.0;
-        for (const Cand& c : cands) top = std::max(top, c.s);
-        const Cand* pick = nullptr;
-        for (const Cand& c : cands)
-            if (c.s >= 0.8 * top && (!pick || std::abs(c.off - prefer) < std::abs(pick->off - prefer)))
-                pick = &c;
-        return pick->d;
+        // Among the ring nodes whose best score is within 80 % of the top, the one nearest
+        // `prefer` (the smaller offset on a tie).
+        std::vector<int> offs;
+        for (int off = r0; off <= r1; ++off) offs.push_back(off);
+        std::stable_sort(offs.begin(), offs.end(),
+                         [&](int x, int y) { return std::abs(x - prefer) < std::abs(y - prefer); });
+        for (int off : offs)
+            for (const Option& o : per_ring[static_cast<std::size_t>(off - r0)]) {
+                if (o.s < 0.8 * top) break;
+                if (clear(Divider{ring_of(off), o.b}, chosen)) return Divider{ring_of(off), o.b};
+            }
+        throw MeshingError(std::string("internal: background-block divider ") + what + " lost");
     }
 
 private:

@@ -113,15 +113,51 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
     return best;
 }
 
+namespace {
+// The even-odd crossing rule of point_in_polygon for one edge.
+bool crosses(const Vec2& p, const Vec2& a, const Vec2& b) {
+    return (a.y() > p.y()) != (b.y() > p.y()) &&
+           p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+}
+}  // namespace
+
 bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon) {
     bool in = false;
     const std::size_t n = polygon.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-        const Vec2 &a = polygon[i], &b = polygon[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-            in = !in;
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+        if (crosses(p, polygon[i], polygon[j])) in = !in;
+    return in;
+}
+
+PolygonQuery::PolygonQuery(std::vector<Vec2> polygon) : poly_(std::move(polygon)) {
+    const std::size_t n = poly_.size();
+    if (n == 0) return;
+    double lo = poly_[0].y(), hi = lo;
+    for (const Vec2& q : poly_) {
+        lo = std::min(lo, q.y());
+        hi = std::max(hi, q.y());
     }
+    const std::size_t bands = std::max<std::size_t>(1, n / 4);
+    y0_ = lo;
+    dy_ = hi > lo ? (hi - lo) / static_cast<double>(bands) : 1.0;
+    bands_.assign(bands, {});
+    auto band = [&](double y) {
+        return static_cast<std::size_t>(std::clamp((y - y0_) / dy_, 0.0, static_cast<double>(bands - 1)));
+    };
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const std::size_t bi = band(poly_[i].y()), bj = band(poly_[j].y());
+        for (std::size_t k = std::min(bi, bj); k <= std::max(bi, bj); ++k) bands_[k].push_back(i);
+    }
+}
+
+bool PolygonQuery::inside(const Vec2& p) const {
+    if (bands_.empty() || !(p.y() >= y0_) || !(p.y() <= y0_ + dy_ * static_cast<double>(bands_.size()))) return false;
+    const std::size_t k = static_cast<std::size_t>(
+        std::clamp((p.y() - y0_) / dy_, 0.0, static_cast<double>(bands_.size() - 1)));
+    bool in = false;
+    const std::size_t n = poly_.size();
+    for (const std::size_t i : bands_[k])
+        if (crosses(p, poly_[i], poly_[i == 0 ? n - 1 : i - 1])) in = !in;
     return in;
 }
 

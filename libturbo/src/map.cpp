@@ -372,12 +372,12 @@ int outside(const LayerStack& st, int k, const std::vector<int>& loop) {
     std::vector<Vec2> outer, ring;
     for (int v : loop) outer.push_back(st.point(k, OpenMesh::VertexHandle(v)));
     for (int i = 0; i < st.ni(); ++i) ring.push_back(st.point(k, OpenMesh::VertexHandle(i)));
+    const PolygonQuery in_outer(std::move(outer)), in_ring(std::move(ring));
     int n = 0;
     for (const auto v : st.mesh().vertices()) {
         if (st.role(v) != VertexRole::interior) continue;
         const Vec2 p = st.point(k, v);
-        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !point_in_polygon(p, outer) || point_in_polygon(p, ring))
-            ++n;
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !in_outer.inside(p) || in_ring.inside(p)) ++n;
     }
     return n;
 }

@@ -40,6 +40,20 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
 /// may go either way).
 bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon);
 
+/// \brief point_in_polygon for many queries against one polygon: the edges are binned into
+/// horizontal bands, so a query tests only the edges that span its y. Same answers as
+/// point_in_polygon (the same crossing rule per edge).
+class PolygonQuery {
+public:
+    explicit PolygonQuery(std::vector<Vec2> polygon);
+    bool inside(const Vec2& p) const;
+
+private:
+    std::vector<Vec2> poly_;
+    double y0_ = 0.0, dy_ = 1.0;
+    std::vector<std::vector<std::size_t>> bands_;  // edge i joins point i to point i - 1
+};
+
 /// \brief Whether two closed polygons share a point: their edges cross or touch, or one lies
 /// inside the other.
 bool polygons_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
