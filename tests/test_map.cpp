@@ -1,4 +1,5 @@
 #include "turbo/background.h"
+#include "turbo/blade_io.h"
 #include "turbo/error.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
@@ -279,4 +280,22 @@ TEST(Map, RefusesBadStacks) {
     EXPECT_THROW(map_method("elastic-ish"), InvalidInputError);
     for (const MapMethod m : {MapMethod::background, MapMethod::patched, MapMethod::harmonic})
         EXPECT_EQ(map_method(map_method_name(m)), m);
+}
+
+TEST(Map, BladeGenImportKeepsEveryNodeInsideItsLayer) {
+    // meshes/bladegen-rotor88: rotor88 exported as BladeGen (millimetres, X axis, stale
+    // Windows paths), read through the .inf importer.
+    SourceOptions so;
+    so.layers = 26;
+    const LayerStack base =
+        build_source(BladeSurface(read_blade(std::string(TURBO_MESHES_DIR) + "/bladegen-rotor88/BladeGen.inf")), so);
+    for (const MapMethod m : {MapMethod::background, MapMethod::patched}) {
+        LayerStack st = base;
+        MapOptions o;
+        o.method = m;
+        MapReport rep;
+        map_layers(st, o, &rep);
+        for (int k = 0; k < st.layer_count(); ++k)
+            EXPECT_EQ(rep.outside[static_cast<std::size_t>(k)], 0) << map_method_name(m) << " layer " << k;
+    }
 }
