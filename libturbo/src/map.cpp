@@ -53,6 +53,23 @@ void parallel_for(int n, int threads, const Job& job) {
     if (failure) std::rethrow_exception(failure);
 }
 
+// Mean-value weights (Floater 2003): for the edge of halfedge h from vertex v, the weight is
+// (tan(a1/2) + tan(a2/2)) / |e|, a1 and a2 the angles at v of the edge's two faces. This
+// returns the numerator, from the positions x (one per vertex).
+double half_angle_tangents(const TriMesh& m, OpenMesh::HalfedgeHandle h, const std::vector<Vec2>& x) {
+    const Vec2 p = x[static_cast<std::size_t>(m.from_vertex_handle(h).idx())];
+    const Vec2 e = x[static_cast<std::size_t>(m.to_vertex_handle(h).idx())] - p;
+    double tans = 0.0;
+    for (const auto hh : {h, m.opposite_halfedge_handle(h)}) {
+        if (m.is_boundary(hh)) continue;
+        const auto other = hh == h ? m.to_vertex_handle(m.next_halfedge_handle(h))
+                                   : m.from_vertex_handle(m.prev_halfedge_handle(hh));
+        const Vec2 f = x[static_cast<std::size_t>(other.idx())] - p;
+        tans += std::tan(0.5 * std::abs(std::atan2(cross(e, f), e.dot(f))));
+    }
+    return tans;
+}
+
 // Harmonic extension of the boundary displacement from layer `from` to layer `to`.
 class HarmonicMapper {
 public:
@@ -99,18 +116,8 @@ private:
                 const auto w = m_.to_vertex_handle(h);
                 const Vec2 e = x[static_cast<std::size_t>(w.idx())] - p;
                 const double len = e.norm();
-                // Mean-value weight: (tan(a1/2) + tan(a2/2)) / |e| over the two faces of the
-                // edge (clamped positive where a face is inverted, so the system stays solvable).
-                double tans = 0.0;
-                for (const auto hh : {h, m_.opposite_halfedge_handle(h)}) {
-                    if (m_.is_boundary(hh)) continue;
-                    const auto other = hh == h ? m_.to_vertex_handle(m_.next_halfedge_handle(h))
-                                               : m_.from_vertex_handle(m_.prev_halfedge_handle(hh));
-                    const Vec2 f = x[static_cast<std::size_t>(other.idx())] - p;
-                    const double a = std::abs(std::atan2(cross(e, f), e.dot(f)));
-                    tans += std::tan(0.5 * a);
-                }
-                const double wgt = len > 0.0 ? std::max(tans, 1e-12) / len : 0.0;
+                // Clamped positive where a face is inverted, so that the system stays solvable.
+                const double wgt = len > 0.0 ? std::max(half_angle_tangents(m_, h, x), 1e-12) / len : 0.0;
                 diag += wgt;
                 const int col = index_[static_cast<std::size_t>(w.idx())];
                 if (col >= 0) {
@@ -185,27 +192,15 @@ void map_background(LayerStack& st, int from, int threads, std::vector<int>& fol
 class PatchRepair {
 public:
     PatchRepair(const LayerStack& st, int from) : st_(st), m_(st.mesh()) {
-        const auto& src = st.coordinates(from);
-        auto P = [&](OpenMesh::VertexHandle v) {
-            const auto& c = src[static_cast<std::size_t>(v.idx())];
-            return Vec2(c[0], c[1]);
-        };
+        std::vector<Vec2> x;
+        for (const auto& c : st.coordinates(from)) x.emplace_back(c[0], c[1]);
         // Mean-value weights of every interior vertex on the source layer, per outgoing halfedge.
         weight_.assign(m_.n_halfedges(), 0.0);
         for (const auto v : m_.vertices()) {
             if (st.role(v) != VertexRole::interior) continue;
-            const Vec2 x = P(v);
             for (const auto h : m_.voh_range(v)) {
-                const Vec2 e = P(m_.to_vertex_handle(h)) - x;
-                double tans = 0.0;
-                for (const auto hh : {h, m_.opposite_halfedge_handle(h)}) {
-                    if (m_.is_boundary(hh)) continue;
-                    const auto other = hh == h ? m_.to_vertex_handle(m_.next_halfedge_handle(h))
-                                               : m_.from_vertex_handle(m_.prev_halfedge_handle(hh));
-                    const Vec2 f = P(other) - x;
-                    tans += std::tan(0.5 * std::abs(std::atan2(cross(e, f), e.dot(f))));
-                }
-                weight_[static_cast<std::size_t>(h.idx())] = tans / e.norm();
+                const Vec2 e = x[static_cast<std::size_t>(m_.to_vertex_handle(h).idx())] - x[static_cast<std::size_t>(v.idx())];
+                weight_[static_cast<std::size_t>(h.idx())] = half_angle_tangents(m_, h, x) / e.norm();
             }
         }
     }
