@@ -53,10 +53,12 @@ int main(int argc, char** argv) {
             min_tau = std::min(min_tau, report.min_tau[k]);
         }
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
-        if (!common.quiet && outside > 0)
+        // What is wrong with the result is said even with -q: a stack with inverted cells is
+        // never written silently.
+        if (outside > 0)
             std::cerr << "turbo-map: note: " << outside
                       << " interior nodes lie outside their layer's domain after mapping\n";
-        if (!common.quiet && inverted > 0)
+        if (inverted > 0)
             std::cerr << "turbo-map: note: " << inverted << " inverted triangles on " << inverted_layers
                       << " layers after mapping (smoothing repairs them); min tau " << min_tau << "\n";
         if (common.verbose) {
