@@ -26,6 +26,7 @@ add_library(turbo
     src/off_io.cpp
     src/background.cpp
     src/map.cpp
+    src/submesh.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC
