@@ -27,6 +27,7 @@ add_library(turbo
     src/background.cpp
     src/map.cpp
     src/submesh.cpp
+    src/smooth.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC
