@@ -28,7 +28,9 @@ TEST(Smooth, RotorLayersImproveMonotonicallyAndBoundaryStays) {
         EXPECT_GT(r.min_tau_after, r.min_tau_before) << "layer " << k;
         EXPECT_GT(r.moves, 0);
         for (const auto v : st.mesh().vertices()) {
-            if (st.role(v) != VertexRole::interior) EXPECT_EQ(st.point(k, v), mapped.point(k, v));
+            if (st.role(v) != VertexRole::interior) {
+                EXPECT_EQ(st.point(k, v), mapped.point(k, v));
+            }
         }
     }
     EXPECT_THROW(smooth_layer(st, 42), InvalidInputError);
