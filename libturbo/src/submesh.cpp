@@ -18,12 +18,17 @@ const char* boundary_type_name(BoundaryType t) {
 }
 
 namespace {
-double squared_size(const std::vector<Vec2>& ring) {
+// The bounding box of a non-empty ring, as (lower left, upper right).
+std::pair<Vec2, Vec2> box(const std::vector<Vec2>& ring) {
     Vec2 lo = ring.front(), hi = ring.front();
     for (const Vec2& p : ring) {
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
     }
+    return {lo, hi};
+}
+double squared_size(const std::vector<Vec2>& ring) {
+    const auto [lo, hi] = box(ring);
     return (hi - lo).squaredNorm();
 }
 }  // namespace
@@ -46,11 +51,7 @@ BoundaryType classify_boundary(const std::vector<Vec2>& ring) {
 std::vector<Vec2> kernel(const std::vector<Vec2>& ring) {
     const std::size_t n = ring.size();
     if (n < 3) return {};
-    Vec2 lo = ring.front(), hi = ring.front();
-    for (const Vec2& p : ring) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
+    const auto [lo, hi] = box(ring);
     std::vector<Vec2> poly{lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
     std::vector<Vec2> next;
     for (std::size_t e = 0; e < n && !poly.empty(); ++e) {
@@ -115,11 +116,7 @@ Vec2 dual_cell_gradient(const Vec2& node, const std::vector<Vec2>& ring) {
 
 double submesh_breadth(const std::vector<Vec2>& ring) {
     if (ring.empty()) return 0.0;
-    Vec2 lo = ring.front(), hi = ring.front();
-    for (const Vec2& p : ring) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
+    const auto [lo, hi] = box(ring);
     return (hi - lo).maxCoeff();
 }
 
