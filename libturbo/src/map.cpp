@@ -3,55 +3,21 @@
 #include "turbo/background.h"
 #include "turbo/error.h"
 #include "turbo/quality.h"
+#include "parallel.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace turbo {
 
 namespace {
 
 std::string layer_name(int k) { return "layer " + std::to_string(k); }
-
-// Runs job(k) for k in [0, n) on `threads` workers; rethrows the first failure (lowest k).
-template <class Job>
-void parallel_for(int n, int threads, const Job& job) {
-    threads = std::max(1, std::min(threads, n));
-    if (threads == 1) {
-        for (int k = 0; k < n; ++k) job(k);
-        return;
-    }
-    std::atomic<int> next{0};
-    std::mutex lock;
-    int failed_at = n;
-    std::exception_ptr failure;
-    auto work = [&] {
-        for (int k; (k = next.fetch_add(1)) < n;) {
-            try {
-                job(k);
-            } catch (...) {
-                std::lock_guard<std::mutex> g(lock);
-                if (k < failed_at) {
-                    failed_at = k;
-                    failure = std::current_exception();
-                }
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-}
 
 // Mean-value weights (Floater 2003): for the edge of halfedge h from vertex v, the weight is
 // (tan(a1/2) + tan(a2/2)) / |e|, a1 and a2 the angles at v of the edge's two faces. This
@@ -171,7 +137,7 @@ void map_background(LayerStack& st, int from, int threads, std::vector<int>& fol
     }
     const int L = st.layer_count();
     folded.assign(static_cast<std::size_t>(L), 0);
-    parallel_for(L, threads, [&](int k) {
+    detail::parallel_for(L, threads, [&](int k) {
         if (st.layer(k).interior_set) return;
         const auto g = bg.grids(k);
         folded[static_cast<std::size_t>(k)] = BackgroundMesh::folded_cells(bg, g);
@@ -393,7 +359,7 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
         map_background(st, from, o.threads, folded);
         if (o.method == MapMethod::patched) {
             const PatchRepair repair(st, from);
-            parallel_for(L, o.threads, [&](int k) {
+            detail::parallel_for(L, o.threads, [&](int k) {
                 if (mapped[static_cast<std::size_t>(k)]) repair.repair(st.coordinates(k));
             });
         }
@@ -404,7 +370,7 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
             for (int k = from + dir; k >= 0 && k < L; k += dir)
                 if (mapped[static_cast<std::size_t>(k)]) mapper.map(k - dir, k, o.steps);
         };
-        parallel_for(2, o.threads, [&](int d) { sweep(d == 0 ? 1 : -1); });
+        detail::parallel_for(2, o.threads, [&](int d) { sweep(d == 0 ? 1 : -1); });
     }
     for (int k = 0; k < L; ++k) st.layer(k).interior_set = true;
     if (report) {
@@ -419,7 +385,7 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
             report->min_tau[static_cast<std::size_t>(q.layer)] = q.min_tau;
         }
         const std::vector<int> loop = outer_boundary(st);
-        parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = outside(st, k, loop); });
+        detail::parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = outside(st, k, loop); });
     }
 }
 
