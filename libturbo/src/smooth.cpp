@@ -4,20 +4,165 @@
 #include "turbo/quality.h"
 #include "turbo/submesh.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace turbo {
 
 namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The plan: which nodes move and how, from the topology and the roles alone (so it is built
+// once and serves every layer).
+
+enum class Kind { interior, periodic, slide };
+
+struct Item {
+    Kind kind = Kind::interior;
+    int node = -1;
+    int partner = -1;        // periodic: the partner that moves with the node
+    std::vector<int> ring;   // interior: closed fan; periodic: node's open fan then the
+                             // partner's inner fan nodes (from `split` on, shifted by one
+                             // pitch); slide: the open fan from one line neighbour to the other
+    std::size_t split = 0;
+    std::vector<int> faces;  // every triangle the move changes
+};
+
+// The far edge (a, b) of every triangle (v, a, b) around each vertex, counter-clockwise.
+using FarEdges = std::vector<std::vector<std::pair<int, int>>>;
+
+FarEdges far_edges(std::size_t n, const std::vector<std::array<int, 3>>& tri,
+                   std::vector<std::vector<int>>* faces_of = nullptr) {
+    FarEdges far(n);
+    if (faces_of) faces_of->assign(n, {});
+    for (std::size_t f = 0; f < tri.size(); ++f)
+        for (int i = 0; i < 3; ++i) {
+            const auto v = static_cast<std::size_t>(tri[f][static_cast<std::size_t>(i)]);
+            far[v].push_back({tri[f][static_cast<std::size_t>((i + 1) % 3)], tri[f][static_cast<std::size_t>((i + 2) % 3)]});
+            if (faces_of) (*faces_of)[v].push_back(static_cast<int>(f));
+        }
+    return far;
+}
+
+// Orders the far edges of one vertex into its fan. A closed fan gives its ring (one node per
+// triangle); an open one the chain from the first boundary neighbour to the last (one more).
+// False if the triangles do not form exactly one fan.
+bool fan(const std::vector<std::pair<int, int>>& far, std::vector<int>& out, bool& closed) {
+    out.clear();
+    if (far.empty()) return false;
+    std::size_t start = 0;
+    closed = true;
+    for (std::size_t i = 0; i < far.size() && closed; ++i) {
+        bool is_second = false;
+        for (const auto& e : far) is_second |= e.second == far[i].first;
+        if (!is_second) {
+            start = i;
+            closed = false;
+        }
+    }
+    std::vector<char> used(far.size(), 0);
+    std::size_t at = start;
+    out.push_back(far[at].first);
+    for (std::size_t n = 0; n < far.size(); ++n) {
+        used[at] = 1;
+        out.push_back(far[at].second);
+        if (n + 1 == far.size()) break;
+        std::size_t next = far.size();
+        for (std::size_t i = 0; i < far.size(); ++i)
+            if (!used[i] && far[i].first == far[at].second) {
+                if (next != far.size()) return false;  // two ways on: not one fan
+                next = i;
+            }
+        if (next == far.size()) return false;
+        at = next;
+    }
+    if (closed) {
+        if (out.back() != out.front()) return false;
+        out.pop_back();
+    }
+    return true;
+}
+
+struct Plan {
+    std::vector<std::array<int, 3>> triangles;
+    std::vector<Item> items;
+};
+
+Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole>& role,
+               const std::vector<int>& partner, const SmoothOptions& o) {
+    Plan plan;
+    plan.triangles = std::move(tri);
+    const std::size_t n = role.size();
+    std::vector<std::vector<int>> faces_of;
+    const FarEdges far = far_edges(n, plan.triangles, &faces_of);
+    std::vector<int> chain, other;
+    auto contains = [](const std::vector<int>& c, int v) { return std::find(c.begin(), c.end(), v) != c.end(); };
+    for (std::size_t v = 0; v < n; ++v) {
+        bool closed = false;
+        if (!fan(far[v], chain, closed)) continue;
+        Item it;
+        it.node = static_cast<int>(v);
+        it.faces = faces_of[v];
+        switch (role[v]) {
+            case VertexRole::interior:
+                if (!closed) continue;
+                it.ring = chain;
+                break;
+            case VertexRole::periodic_lower: {
+                if (!o.periodic || closed) continue;
+                const int w = partner[v];
+                if (w < 0 || static_cast<std::size_t>(w) >= n || role[static_cast<std::size_t>(w)] != VertexRole::periodic_upper ||
+                    partner[static_cast<std::size_t>(w)] != static_cast<int>(v))
+                    continue;
+                bool wclosed = false;
+                if (!fan(far[static_cast<std::size_t>(w)], other, wclosed) || wclosed) continue;
+                // The partner's fan, shifted down one pitch, closes the node's: its ends are the
+                // partners of the node's ends.
+                if (partner[static_cast<std::size_t>(other.front())] != chain.back() ||
+                    partner[static_cast<std::size_t>(other.back())] != chain.front())
+                    continue;
+                if (contains(chain, w) || contains(other, static_cast<int>(v))) continue;
+                it.kind = Kind::periodic;
+                it.partner = w;
+                it.ring = chain;
+                it.split = chain.size();
+                it.ring.insert(it.ring.end(), other.begin() + 1, other.end() - 1);
+                const auto& wf = faces_of[static_cast<std::size_t>(w)];
+                it.faces.insert(it.faces.end(), wf.begin(), wf.end());
+                break;
+            }
+            case VertexRole::inlet:
+            case VertexRole::outlet: {
+                if (!o.slide || closed) continue;
+                auto on_line = [&](int u) {
+                    const VertexRole r = role[static_cast<std::size_t>(u)];
+                    return r == role[v] || r == VertexRole::corner;
+                };
+                if (!on_line(chain.front()) || !on_line(chain.back())) continue;
+                it.kind = Kind::slide;
+                it.ring = chain;
+                break;
+            }
+            default:
+                continue;
+        }
+        plan.items.push_back(std::move(it));
+    }
+    return plan;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Smoothing one layer's positions.
 
 // Distance from x along the unit direction d to the boundary of the convex polygon k (x inside).
 double distance_to_exit(const std::vector<Vec2>& k, const Vec2& x, const Vec2& d) {
     double t = 1e300;
     for (std::size_t i = 0; i < k.size(); ++i) {
         const Vec2 a = k[i], e = k[(i + 1) % k.size()] - a;
-        const double den = cross(e, d);
-        if (den >= 0.0) continue;  // the ray does not leave through this edge
+        if (cross(e, d) >= 0.0) continue;  // the ray does not leave through this edge
         t = std::min(t, cross(a - x, e) / cross(d, e));
     }
     return t < 1e300 ? std::max(0.0, t) : 0.0;
@@ -29,103 +174,339 @@ bool in_kernel(const std::vector<Vec2>& k, const Vec2& x) {
     return true;
 }
 
-}  // namespace
+class LayerSmoother {
+public:
+    LayerSmoother(const Plan& plan, std::vector<Vec2>& x, const SmoothOptions& o) : plan_(plan), x_(x), o_(o) {}
 
-SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
-    if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-    if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
-    const TriMesh& m = st.mesh();
-    auto& xy = st.coordinates(k);
-    auto P = [&](int v) { return Vec2(xy[static_cast<std::size_t>(v)][0], xy[static_cast<std::size_t>(v)][1]); };
-    // Each interior node's ring, counter-clockwise: the far edge (a, b) of each face (v, a, b).
-    std::vector<int> nodes;
-    std::vector<std::vector<int>> rings;
-    for (const auto v : m.vertices()) {
-        if (st.role(v) != VertexRole::interior) continue;
-        std::vector<std::pair<int, int>> far;
-        for (const auto f : m.vf_range(v)) {
-            int c[3], i = 0, at = 0;
-            for (const auto w : m.fv_range(f)) {
-                if (w == v) at = i;
-                c[i++] = w.idx();
+    SmoothReport run() {
+        SmoothReport rep;
+        rep.movable = static_cast<int>(plan_.items.size());
+        prepare();
+        layer_quality(rep.min_tau_before, rep.inverted_before);
+        double last = rep.min_tau_before;
+        for (int sweep = 0; sweep < o_.iterations; ++sweep) {
+            double largest = 0.0;
+            rep.empty_kernels = 0;
+            for (std::size_t n = 0; n < plan_.items.size(); ++n) {
+                if (!usable_[n]) continue;
+                const double moved = visit(n, rep);
+                largest = std::max(largest, moved);
             }
-            far.push_back({c[(at + 1) % 3], c[(at + 2) % 3]});
+            ++rep.sweeps;
+            double now = 0.0;
+            int inverted = 0;
+            layer_quality(now, inverted);
+            rep.min_tau_per_sweep.push_back(now);
+            const bool settled = largest <= o_.tolerance && std::abs(now - last) <= o_.tau_tolerance;
+            last = now;
+            if (settled) break;
         }
-        std::vector<int> ring{far.front().first};
-        for (std::size_t n = 0; n < far.size(); ++n) {
-            const auto it = std::find_if(far.begin(), far.end(), [&](const auto& e) { return e.first == ring.back(); });
-            if (it == far.end()) break;
-            if (n + 1 < far.size()) ring.push_back(it->second);
-        }
-        if (ring.size() != far.size()) continue;  // not a closed fan: leave the node
-        nodes.push_back(v.idx());
-        rings.push_back(std::move(ring));
+        layer_quality(rep.min_tau_after, rep.inverted_after);
+        return rep;
     }
-    auto layer_min = [&] {
-        double t = 1.0;
-        for (const auto f : m.faces()) {
-            const auto c = face_corners(st, k, f);
-            t = std::min(t, tau(c[0], c[1], c[2]));
-        }
-        return t;
-    };
-    SmoothReport rep;
-    rep.min_tau_before = layer_min();
-    std::vector<Vec2> ring;
-    for (int sweep = 0; sweep < o.iterations; ++sweep) {
-        double largest = 0.0;
-        rep.empty_kernels = 0;
-        for (std::size_t n = 0; n < nodes.size(); ++n) {
-            ring.clear();
-            for (int w : rings[n]) ring.push_back(P(w));
-            const Vec2 x = P(nodes[n]);
-            const double now = submesh_min_tau(x, ring);
-            const double breadth = submesh_breadth(ring);
-            Vec2 best = x;
-            double best_tau = now;
-            auto consider = [&](const Vec2& y) {
-                const double t = submesh_min_tau(y, ring);
-                if (t > best_tau) {
-                    best_tau = t;
-                    best = y;
-                    return true;
+
+private:
+    // Per layer: the periodic offsets and the sliding lines.
+    void prepare() {
+        const std::size_t n = plan_.items.size();
+        offset_.assign(n, Vec2::Zero());
+        dir_.assign(n, Vec2::Zero());
+        usable_.assign(n, 1);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Item& it = plan_.items[i];
+            if (it.kind == Kind::periodic) {
+                offset_[i] = at(it.partner) - at(it.node);
+            } else if (it.kind == Kind::slide) {
+                const Vec2 a = at(it.ring.front()), b = at(it.ring.back());
+                const double len = (b - a).norm();
+                // The node must lie on the line through its two line neighbours.
+                if (!(len > 0.0) || std::abs(cross(b - a, at(it.node) - a)) > 1e-12 * len * len) {
+                    usable_[i] = 0;
+                    continue;
                 }
-                return false;
-            };
-            const BoundaryType type = classify_boundary(ring);
-            if (type == BoundaryType::convex || type == BoundaryType::star) {
-                const std::vector<Vec2> kern = kernel(ring);
-                if (kern.empty()) {
+                dir_[i] = (b - a) / len;
+            }
+        }
+    }
+
+    const Vec2& at(int v) const { return x_[static_cast<std::size_t>(v)]; }
+
+    void layer_quality(double& min_tau, int& inverted) const {
+        min_tau = 1.0;
+        inverted = 0;
+        for (const auto& t : plan_.triangles) {
+            const double q = tau(at(t[0]), at(t[1]), at(t[2]));
+            min_tau = std::min(min_tau, q);
+            inverted += q <= 0.0;
+        }
+    }
+
+    // The smallest tau of the triangles item n changes, with its node at y (and the partner at
+    // y + offset), each triangle evaluated in its own corner order as the layer's quality is.
+    double value(std::size_t n, const Vec2& y) const {
+        const Item& it = plan_.items[n];
+        const Vec2 yp = y + offset_[n];
+        double m = 1.0;
+        for (int f : it.faces) {
+            const auto& t = plan_.triangles[static_cast<std::size_t>(f)];
+            Vec2 c[3];
+            for (int i = 0; i < 3; ++i) {
+                const int v = t[static_cast<std::size_t>(i)];
+                c[i] = v == it.node ? y : v == it.partner ? yp : at(v);
+            }
+            m = std::min(m, tau(c[0], c[1], c[2]));
+        }
+        return m;
+    }
+
+    // The closed boundary of the node's (ghost or mirrored) submesh.
+    void assemble(std::size_t n) {
+        const Item& it = plan_.items[n];
+        ring_.clear();
+        switch (it.kind) {
+            case Kind::interior:
+                for (int v : it.ring) ring_.push_back(at(v));
+                break;
+            case Kind::periodic:
+                for (std::size_t i = 0; i < it.ring.size(); ++i)
+                    ring_.push_back(i < it.split ? at(it.ring[i]) : Vec2(at(it.ring[i]) - offset_[n]));
+                break;
+            case Kind::slide: {
+                for (int v : it.ring) ring_.push_back(at(v));
+                const Vec2 c = at(it.ring.front()), d = dir_[n];
+                for (std::size_t i = it.ring.size() - 2; i >= 1; --i) {
+                    const Vec2 p = at(it.ring[i]);
+                    const Vec2 foot = c + d * d.dot(p - c);
+                    ring_.push_back(2.0 * foot - p);  // mirrored across the line
+                }
+                break;
+            }
+        }
+    }
+
+    // The interval of s where x + s d keeps the real triangles of a sliding node positive.
+    std::pair<double, double> line_kernel(std::size_t n, const Vec2& x) const {
+        const Item& it = plan_.items[n];
+        const Vec2 d = dir_[n];
+        double lo = -1e300, hi = 1e300;
+        for (std::size_t i = 0; i + 1 < it.ring.size(); ++i) {
+            const Vec2 p = at(it.ring[i]), e = at(it.ring[i + 1]) - p;
+            const double c0 = cross(e, x - p), c1 = cross(e, d);
+            if (c1 > 0.0) lo = std::max(lo, -c0 / c1);
+            else if (c1 < 0.0) hi = std::min(hi, -c0 / c1);
+            else if (c0 <= 0.0) return {1.0, 0.0};
+        }
+        return {lo, hi};
+    }
+
+    // One node (or pair): returns its move relative to the submesh breadth (0 if it stays).
+    double visit(std::size_t n, SmoothReport& rep) {
+        const Item& it = plan_.items[n];
+        assemble(n);
+        const Vec2 x = at(it.node);
+        const double now = value(n, x);
+        const double breadth = submesh_breadth(ring_);
+        Vec2 best = x;
+        double best_tau = now;
+        auto consider = [&](const Vec2& y) {
+            const double t = value(n, y);
+            if (t > best_tau) {
+                best_tau = t;
+                best = y;
+                return true;
+            }
+            return false;
+        };
+        const bool slides = it.kind == Kind::slide;
+        const Vec2 d = dir_[n];
+        const BoundaryType type = classify_boundary(ring_);
+        if (type == BoundaryType::convex || type == BoundaryType::star) {
+            if (slides) {
+                const auto [lo, hi] = line_kernel(n, x);
+                kernel_ = kernel(ring_);
+                if (!(lo < hi) || kernel_.empty()) {
                     ++rep.empty_kernels;
                 } else {
-                    consider(kernel_centroid(kern));  // centroid smoothing
-                    const Vec2 g = dual_cell_gradient(best, ring);
-                    if (g.squaredNorm() > 0.0 && in_kernel(kern, best)) {
-                        const Vec2 d = g.normalized();
-                        double step = 0.1 * distance_to_exit(kern, best, d);
+                    // Centroid of the mirrored submesh's kernel (on the line by symmetry; the
+                    // projection removes rounding), kept within the valid segment.
+                    const double sc = std::clamp((kernel_centroid(kernel_) - x).dot(d), lo, hi);
+                    consider(x + sc * d);
+                    const double s0 = (best - x).dot(d);
+                    const double g = dual_cell_gradient(best, ring_).dot(d);
+                    if (g != 0.0 && s0 >= lo && s0 <= hi) {
+                        const double sign = g > 0.0 ? 1.0 : -1.0;
+                        double step = 0.1 * (sign > 0.0 ? hi - s0 : s0 - lo);
                         const Vec2 from = best;
-                        for (int t = 0; t < o.trials && step > 0.0; ++t, step *= 0.5)
-                            if (consider(from + step * d)) break;
+                        for (int t = 0; t < o_.trials && step > 0.0; ++t, step *= 0.5)
+                            if (consider(from + sign * step * d)) break;
                     }
                 }
             } else {
-                const CellGradients g = perturbation_gradients(x, ring);
-                const Vec2 G = g.gradient[static_cast<std::size_t>(g.worst)];
-                double gamma = untangling_step(g, 1e-3 * breadth, 0.1 * breadth);
-                for (int t = 0; t < o.trials && gamma > 0.0; ++t, gamma *= 0.5)
-                    if (consider(x + gamma * G)) break;
+                kernel_ = kernel(ring_);
+                if (kernel_.empty()) {
+                    ++rep.empty_kernels;
+                } else {
+                    consider(kernel_centroid(kernel_));  // centroid smoothing
+                    const Vec2 g = dual_cell_gradient(best, ring_);
+                    if (g.squaredNorm() > 0.0 && in_kernel(kernel_, best)) {
+                        const Vec2 u = g.normalized();
+                        double step = 0.1 * distance_to_exit(kernel_, best, u);
+                        const Vec2 from = best;
+                        for (int t = 0; t < o_.trials && step > 0.0; ++t, step *= 0.5)
+                            if (consider(from + step * u)) break;
+                    }
+                }
             }
-            if (best_tau > now) {
-                xy[static_cast<std::size_t>(nodes[n])] = OpenMesh::Vec2d(best.x(), best.y());
-                ++rep.moves;
-                largest = std::max(largest, (best - x).norm() / std::max(breadth, 1e-300));
-            }
+        } else {
+            CellGradients g = perturbation_gradients(x, ring_);
+            if (slides)
+                for (Vec2& gj : g.gradient) gj = d * d.dot(gj);  // the node moves along its line only
+            const Vec2 G = g.gradient[static_cast<std::size_t>(g.worst)];
+            double gamma = untangling_step(g, 1e-3 * breadth, 0.1 * breadth);
+            for (int t = 0; t < o_.trials && gamma > 0.0; ++t, gamma *= 0.5)
+                if (consider(x + gamma * G)) break;
         }
-        ++rep.sweeps;
-        rep.min_tau_per_sweep.push_back(layer_min());
-        if (largest <= o.tolerance) break;
+        if (!(best_tau > now)) return 0.0;
+        x_[static_cast<std::size_t>(it.node)] = best;
+        if (it.kind == Kind::periodic) {
+            x_[static_cast<std::size_t>(it.partner)] = best + offset_[n];
+            ++rep.periodic_moves;
+        }
+        if (slides) ++rep.slide_moves;
+        ++rep.moves;
+        return (best - x).norm() / std::max(breadth, 1e-300);
     }
-    rep.min_tau_after = layer_min();
+
+    const Plan& plan_;
+    std::vector<Vec2>& x_;
+    const SmoothOptions& o_;
+    std::vector<Vec2> offset_, dir_;
+    std::vector<char> usable_;
+    std::vector<Vec2> ring_, kernel_;
+};
+
+void check_options(const SmoothOptions& o) {
+    if (o.iterations < 0) throw InvalidInputError("smoothing: the iteration limit must not be negative");
+    if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
+        throw InvalidInputError("smoothing: tolerances must be non-negative numbers");
+    if (o.trials < 1) throw InvalidInputError("smoothing: at least one step trial is needed");
+    if (o.threads < 1) throw InvalidInputError("smoothing: at least one thread is needed");
+}
+
+Plan stack_plan(const LayerStack& st, const SmoothOptions& o) {
+    const TriMesh& m = st.mesh();
+    std::vector<std::array<int, 3>> tri;
+    tri.reserve(m.n_faces());
+    for (const auto f : m.faces()) {
+        std::array<int, 3> t{};
+        int i = 0;
+        for (const auto v : m.fv_range(f)) t[static_cast<std::size_t>(i++)] = v.idx();
+        tri.push_back(t);
+    }
+    std::vector<VertexRole> role;
+    std::vector<int> partner;
+    for (const auto v : m.vertices()) {
+        role.push_back(st.role(v));
+        partner.push_back(st.partner(v));
+    }
+    return make_plan(std::move(tri), role, partner, o);
+}
+
+SmoothReport run_layer(LayerStack& st, int k, const Plan& plan, const SmoothOptions& o) {
+    auto& xy = st.coordinates(k);
+    std::vector<Vec2> x;
+    x.reserve(xy.size());
+    for (const auto& p : xy) x.emplace_back(p[0], p[1]);
+    SmoothReport rep = LayerSmoother(plan, x, o).run();
+    for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
+    rep.layer = k;
+    rep.smoothed = true;
+    return rep;
+}
+
+}  // namespace
+
+SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
+    check_options(o);
+    if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
+    if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+    return run_layer(st, k, stack_plan(st, o), o);
+}
+
+std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) {
+    check_options(o);
+    const Plan plan = stack_plan(st, o);
+    std::vector<SmoothReport> reps(static_cast<std::size_t>(st.layer_count()));
+    detail::parallel_for(st.layer_count(), o.threads, [&](int k) {
+        if (st.layer(k).interior_set) {
+            reps[static_cast<std::size_t>(k)] = run_layer(st, k, plan, o);
+        } else {
+            reps[static_cast<std::size_t>(k)].layer = k;
+        }
+    });
+    return reps;
+}
+
+void check_planar_mesh(const PlanarMesh& mesh) {
+    const std::size_t n = mesh.points.size();
+    for (std::size_t v = 0; v < n; ++v)
+        if (!std::isfinite(mesh.points[v].x()) || !std::isfinite(mesh.points[v].y()))
+            throw InvalidInputError("vertex " + std::to_string(v) + " has a non-finite coordinate");
+    std::map<std::pair<int, int>, std::size_t> directed;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        const auto& t = mesh.triangles[f];
+        for (int c : t)
+            if (c < 0 || static_cast<std::size_t>(c) >= n)
+                throw InvalidInputError("face " + std::to_string(f) + ": vertex index " + std::to_string(c) +
+                                        " out of range (" + std::to_string(n) + " vertices)");
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+            throw InvalidInputError("face " + std::to_string(f) + " repeats a vertex");
+        for (int i = 0; i < 3; ++i) {
+            const std::pair<int, int> e{t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>((i + 1) % 3)]};
+            const auto [where, fresh] = directed.emplace(e, f);
+            if (!fresh)
+                throw InvalidInputError("face " + std::to_string(f) + ": edge " + std::to_string(e.first) + "-" +
+                                        std::to_string(e.second) + " is also in face " +
+                                        std::to_string(where->second) +
+                                        " in the same direction (a non-manifold edge or inconsistent orientation)");
+        }
+    }
+    const FarEdges far = far_edges(n, mesh.triangles);
+    std::vector<int> chain;
+    for (std::size_t v = 0; v < n; ++v) {
+        bool closed = false;
+        if (!far[v].empty() && !fan(far[v], chain, closed))
+            throw InvalidInputError("vertex " + std::to_string(v) +
+                                    " is not manifold: its triangles do not form one fan");
+    }
+}
+
+SmoothReport smooth_planar(PlanarMesh& mesh, const SmoothOptions& o) {
+    check_options(o);
+    check_planar_mesh(mesh);
+    double area = 0.0;
+    for (const auto& t : mesh.triangles) {
+        const Vec2 a = mesh.points[static_cast<std::size_t>(t[0])];
+        area += cross(mesh.points[static_cast<std::size_t>(t[1])] - a, mesh.points[static_cast<std::size_t>(t[2])] - a);
+    }
+    const bool mirror = area < 0.0;  // a clockwise mesh is smoothed as its mirror image
+    auto flip = [&] {
+        for (Vec2& p : mesh.points) p.y() = -p.y();
+    };
+    if (mirror) flip();
+    // Boundary nodes (on an edge of one triangle only) stay; so do nodes of no triangle.
+    const std::size_t n = mesh.points.size();
+    std::vector<VertexRole> role(n, VertexRole::interface);
+    const FarEdges far = far_edges(n, mesh.triangles);
+    std::vector<int> chain;
+    for (std::size_t v = 0; v < n; ++v) {
+        bool closed = false;
+        if (fan(far[v], chain, closed) && closed) role[v] = VertexRole::interior;
+    }
+    const Plan plan = make_plan(mesh.triangles, role, std::vector<int>(n, -1), o);
+    SmoothReport rep = LayerSmoother(plan, mesh.points, o).run();
+    if (mirror) flip();
+    rep.smoothed = true;
     return rep;
 }
 

@@ -1,32 +1,76 @@
 #pragma once
 /// \file smooth.h
-/// \brief Optimization-based smoothing of one layer (Kim & Cizmas 2002, "Optimization-Based
-/// Smoothing"): the interior nodes move one at a time so that the smallest tau of their
-/// submesh increases. This part moves interior nodes only; periodic and inlet/outlet nodes stay.
+/// \brief Optimization-based smoothing (Kim & Cizmas 2002, "Optimization-Based Smoothing"):
+/// the nodes of a layer move one at a time so that the smallest tau of their submesh (the
+/// triangles around them) increases.
+///
+/// Per node: the submesh boundary is classified (submesh.h); a simple one starts from the
+/// centroid of its kernel and steps along the divergence-theorem gradient by 10 % of the
+/// distance to the kernel's boundary, halved until the submesh's min tau rises; a tangled or
+/// inverted one steps along the worst cell's perturbation gradient by Eq. 15. A move is kept
+/// only if the submesh's min tau rises, so a layer's min tau never decreases.
+///
+/// Node roles: O-grid interface nodes and corners stay. A periodic node and its partner move
+/// together by the same displacement, optimised on the ghost submesh made of the triangles of
+/// both (the partner's shifted by one pitch, the paper's Fig. 2c). An inlet or outlet node
+/// slides along its line, optimised on its submesh mirrored across the line.
 
 #include "turbo/stack.h"
 
+#include <array>
+#include <vector>
+
 namespace turbo {
 
-/// \brief Options of smooth_layer.
+/// \brief Options of the smoother.
 struct SmoothOptions {
-    int iterations = 50;       ///< sweeps at most
-    double tolerance = 1e-6;   ///< stop when no node moves more than this times its submesh breadth
-    int trials = 10;           ///< step halvings per node and sweep
+    int iterations = 100;         ///< sweeps at most
+    double tolerance = 1e-6;      ///< node movement: largest move / submesh breadth in a sweep
+    double tau_tolerance = 1e-6;  ///< change of the layer's min tau in a sweep
+    int trials = 10;              ///< step halvings per node and sweep
+    bool periodic = true;         ///< move periodic pairs (else they stay)
+    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
+    int threads = 1;              ///< layers smoothed in parallel (the result does not depend on it)
 };
 
-/// \brief What smooth_layer did.
+/// \brief What smoothing did on one layer. Sweeps stop when the largest move is within
+/// `tolerance` and the min tau changed by at most `tau_tolerance`, or after `iterations`.
 struct SmoothReport {
+    int layer = 0;
+    bool smoothed = false;         ///< false for a layer whose interior is unset (left alone)
+    int movable = 0;               ///< nodes (or periodic pairs) that may move
     int sweeps = 0;
-    int moves = 0;                 ///< accepted node moves
-    int empty_kernels = 0;         ///< simple submeshes without a valid region, last sweep
+    int moves = 0;                 ///< accepted moves
+    int periodic_moves = 0, slide_moves = 0;  ///< of which periodic pairs, inlet/outlet nodes
+    int empty_kernels = 0;         ///< simple submeshes without a valid region (Fig. 5b), last sweep
     double min_tau_before = 0.0, min_tau_after = 0.0;
+    int inverted_before = 0, inverted_after = 0;  ///< triangles with tau <= 0
     std::vector<double> min_tau_per_sweep;  ///< after each sweep
 };
 
-/// \brief Smooths the interior nodes of layer k in place. Every accepted move raises the
-/// smallest tau of the node's submesh (Eq. 4), so the layer's smallest tau never decreases.
-/// \throw InvalidInputError if the layer's interior is unset.
+/// \brief Smooths layer k in place.
+/// \throw InvalidInputError if k is out of range or the layer's interior is unset.
 SmoothReport smooth_layer(LayerStack& stack, int k, const SmoothOptions& options = {});
+
+/// \brief Smooths every layer whose interior is set, `options.threads` layers at a time.
+/// Layers are independent, so the result is the same for any thread count.
+std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& options = {});
+
+/// \brief A planar triangle mesh: points in the plane, counter-clockwise triangles.
+struct PlanarMesh {
+    std::vector<Vec2> points;
+    std::vector<std::array<int, 3>> triangles;
+};
+
+/// \brief Checks that \p mesh is a manifold triangulation usable by smooth_planar: indices in
+/// range, no repeated corner, every edge in at most two triangles with opposite orientations,
+/// every vertex's triangles one fan.
+/// \throw InvalidInputError naming the face or vertex.
+void check_planar_mesh(const PlanarMesh& mesh);
+
+/// \brief Smooths the interior nodes of a planar mesh in place; its boundary nodes stay. A
+/// clockwise mesh (negative total area) is smoothed as its mirror image, so either orientation
+/// works. \throw InvalidInputError as check_planar_mesh.
+SmoothReport smooth_planar(PlanarMesh& mesh, const SmoothOptions& options = {});
 
 }  // namespace turbo
