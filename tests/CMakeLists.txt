@@ -78,6 +78,17 @@ set_tests_properties(cli.map.bad_from_layer PROPERTIES DEPENDS cli.stack_tools)
 cli_test(map.unset_from_layer 1 "layer 3 has no interior nodes" ${MAP} ${TMP}/stack/direct.om --from-layer 3 -o ${TMP}/x.om)
 set_tests_properties(cli.map.unset_from_layer PROPERTIES DEPENDS cli.stack_tools)
 
+# Smoothing.
+set(SMOOTH $<TARGET_FILE:turbo-smooth>)
+add_test(NAME cli.smooth_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/smooth_tools.sh $<TARGET_FILE_DIR:turbo-smooth> ${TURBO_MESHES_DIR} ${TMP}/smooth)
+cli_test(smooth.bad_iterations 1 "--iterations must not be negative" ${SMOOTH} --iterations -1 ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(smooth.bad_tolerance 1 "must be non-negative numbers" ${SMOOTH} --tolerance nan ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(smooth.missing 1 "nothere.om: cannot open" ${SMOOTH} nothere.om -o ${TMP}/x.om)
+cli_test(smooth.unknown_option 1 "unrecognised option" ${SMOOTH} --untangle)
+cli_test(smooth.missing_folder 1 "does not exist" ${SMOOTH} ${TMP}/stack/direct.om -o /nonexistent/dir/x.om)
+set_tests_properties(cli.smooth.missing_folder PROPERTIES DEPENDS cli.stack_tools)
+
 # Benchmarks (not run by ctest): build/tests/bench/bench_source, build/tests/bench/bench_map
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

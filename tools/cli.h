@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <iostream>
 #include <new>
@@ -110,6 +112,33 @@ inline int run(const char* tool, const std::function<int()>& body) {
 #include <unistd.h>
 
 namespace turbo::cli {
+
+/// A whole input, read into memory: \p input names a file, or stdin for "" or "-".
+struct Input {
+    std::string name;   ///< the file name, or "<stdin>"
+    std::string bytes;
+    bool is_stack() const { return bytes.compare(0, 2, "OM") == 0; }
+    bool is_off() const {
+        const auto first = bytes.find_first_not_of(" \t\r\n");
+        return first != std::string::npos && bytes.compare(first, 3, "OFF") == 0;
+    }
+};
+
+inline Input read_input(const std::string& input) {
+    Input in;
+    in.name = input.empty() || input == "-" ? "<stdin>" : input;
+    if (in.name == "<stdin>") {
+        in.bytes.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+        return in;
+    }
+    std::error_code ec;
+    if (std::filesystem::is_directory(input, ec)) throw IOError(input + ": is a directory");
+    std::ifstream file(input, std::ios::binary);
+    if (!file) throw IOError(input + ": cannot open file");
+    in.bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    if (file.bad()) throw IOError(input + ": read error");
+    return in;
+}
 
 /// Refuses to write binary data to a terminal.
 inline void check_binary_stdout(const std::string& path, const char* what) {

@@ -158,25 +158,14 @@ int main(int argc, char** argv) {
         pos.add("input", 1);
         if (!turbo::cli::parse("turbo-quality", "[stack.om | layer.off] [--json]", argc, argv, opts, common, pos))
             return 0;
-        std::string name = input.empty() || input == "-" ? "<stdin>" : input;
-        std::string bytes;
-        if (name == "<stdin>") {
-            bytes.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+        const turbo::cli::Input data = turbo::cli::read_input(input);
+        std::istringstream in(data.bytes);
+        if (data.is_stack()) {
+            report_stack(turbo::read_stack(in, data.name), json);
+        } else if (data.is_off()) {
+            report_off(turbo::read_off(in, data.name), data.name, json);
         } else {
-            std::error_code ec;
-            if (std::filesystem::is_directory(input, ec)) throw turbo::IOError(input + ": is a directory");
-            std::ifstream in(input, std::ios::binary);
-            if (!in) throw turbo::IOError(input + ": cannot open file");
-            bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-        }
-        std::istringstream in(bytes);
-        const auto first = bytes.find_first_not_of(" \t\r\n");
-        if (bytes.compare(0, 2, "OM") == 0) {
-            report_stack(turbo::read_stack(in, name), json);
-        } else if (first != std::string::npos && bytes.compare(first, 3, "OFF") == 0) {
-            report_off(turbo::read_off(in, name), name, json);
-        } else {
-            throw turbo::InvalidInputError(name + ": neither a libturbo stack (.om) nor an OFF mesh");
+            throw turbo::InvalidInputError(data.name + ": neither a libturbo stack (.om) nor an OFF mesh");
         }
         return 0;
     });

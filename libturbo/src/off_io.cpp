@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <istream>
+#include <ostream>
 #include <sstream>
 
 namespace turbo {
@@ -90,6 +91,27 @@ PolyMesh read_off(std::istream& in, const std::string& name) {
         m.faces.push_back(std::move(face));
     }
     return m;
+}
+
+void write_off(std::ostream& out, const PolyMesh& mesh) {
+    std::string text = "OFF\n" + std::to_string(mesh.points.size()) + " " + std::to_string(mesh.faces.size()) + " 0\n";
+    char buf[32];
+    auto put = [&](double v, char end) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        text.append(buf, r.ptr);
+        text += end;
+    };
+    for (const Vec3& p : mesh.points) {
+        put(p.x(), ' ');
+        put(p.y(), ' ');
+        put(p.z(), '\n');
+    }
+    for (const auto& f : mesh.faces) {
+        text += std::to_string(f.size());
+        for (int v : f) text += " " + std::to_string(v);
+        text += '\n';
+    }
+    out << text;
 }
 
 }  // namespace turbo

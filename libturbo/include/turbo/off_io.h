@@ -1,6 +1,6 @@
 #pragma once
 /// \file off_io.h
-/// \brief Reading plain OFF polygon meshes (one layer written by turbo-convert, or any mesh).
+/// \brief Reading and writing plain OFF polygon meshes (one layer written by turbo-convert, or any mesh).
 
 #include "turbo/geometry.h"
 
@@ -20,5 +20,9 @@ struct PolyMesh {
 /// \throw InvalidInputError naming \p name and the line for a bad header, counts that do not
 /// match, non-finite coordinates, out-of-range indices or faces with fewer than 3 vertices.
 PolyMesh read_off(std::istream& in, const std::string& name);
+
+/// \brief Writes \p mesh as OFF text, coordinates in the shortest form that reads back to the
+/// same doubles (so write -> read -> write gives the same bytes).
+void write_off(std::ostream& out, const PolyMesh& mesh);
 
 }  // namespace turbo
