@@ -89,7 +89,7 @@ cli_test(smooth.unknown_option 1 "unrecognised option" ${SMOOTH} --untangle)
 cli_test(smooth.missing_folder 1 "does not exist" ${SMOOTH} ${TMP}/stack/direct.om -o /nonexistent/dir/x.om)
 set_tests_properties(cli.smooth.missing_folder PROPERTIES DEPENDS cli.stack_tools)
 
-# Benchmarks (not run by ctest): build/tests/bench/bench_source, build/tests/bench/bench_map
+# Benchmarks (not run by ctest): build/tests/bench/bench_source, bench_map, bench_smooth
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
     add_executable(bench_source bench/bench_source.cpp)
@@ -100,4 +100,8 @@ if(benchmark_FOUND)
     set_target_properties(bench_map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
     target_link_libraries(bench_map PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
     target_compile_definitions(bench_map PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
+    add_executable(bench_smooth bench/bench_smooth.cpp)
+    set_target_properties(bench_smooth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+    target_link_libraries(bench_smooth PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
+    target_compile_definitions(bench_smooth PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
 endif()
