@@ -118,7 +118,7 @@ private:
     int n_ = 0;
 };
 
-void map_background(LayerStack& st, int from, int threads, std::vector<int>& folded) {
+void map_background(LayerStack& st, int from, int threads, const std::vector<int>& targets, std::vector<int>& folded) {
     const BackgroundMesh bg(st, from);
     const auto src_grids = bg.grids(from);
     const BackgroundMesh::Locator locator(bg, src_grids);
@@ -138,7 +138,7 @@ void map_background(LayerStack& st, int from, int threads, std::vector<int>& fol
     const int L = st.layer_count();
     folded.assign(static_cast<std::size_t>(L), 0);
     detail::parallel_for(L, threads, [&](int k) {
-        if (st.layer(k).interior_set) return;
+        if (!targets[static_cast<std::size_t>(k)]) return;
         const auto g = bg.grids(k);
         folded[static_cast<std::size_t>(k)] = BackgroundMesh::folded_cells(bg, g);
         auto& xy = st.coordinates(k);
@@ -353,10 +353,18 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
     if (o.steps < 1 || o.steps > 1000) throw InvalidInputError("--steps must be between 1 and 1000");
     check_mappable(st, from);
     std::vector<int> mapped(static_cast<std::size_t>(L), 0);
-    for (int k = 0; k < L; ++k) mapped[static_cast<std::size_t>(k)] = st.layer(k).interior_set ? 0 : 1;
+    if (o.layers.empty()) {
+        for (int k = 0; k < L; ++k) mapped[static_cast<std::size_t>(k)] = st.layer(k).interior_set ? 0 : 1;
+    } else {
+        for (int k : o.layers) {
+            if (k < 0 || k >= L)
+                throw InvalidInputError("layer " + std::to_string(k) + " does not exist (0 to " + std::to_string(L - 1) + ")");
+            if (k != from) mapped[static_cast<std::size_t>(k)] = 1;
+        }
+    }
     std::vector<int> folded(static_cast<std::size_t>(L), 0);
     if (o.method == MapMethod::background || o.method == MapMethod::patched) {
-        map_background(st, from, o.threads, folded);
+        map_background(st, from, o.threads, mapped, folded);
         if (o.method == MapMethod::patched) {
             const PatchRepair repair(st, from);
             detail::parallel_for(L, o.threads, [&](int k) {
@@ -364,15 +372,20 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
             });
         }
     } else {
-        // Outward from `from`, each layer from its neighbour: upward and downward in parallel.
+        // Outward from `from`, each layer from the nearest mapped or set layer on the way back
+        // to `from` (its neighbour when every layer is mapped): upward and downward in parallel.
         const HarmonicMapper mapper(st);
         auto sweep = [&](int dir) {
-            for (int k = from + dir; k >= 0 && k < L; k += dir)
-                if (mapped[static_cast<std::size_t>(k)]) mapper.map(k - dir, k, o.steps);
+            int last = from;
+            for (int k = from + dir; k >= 0 && k < L; k += dir) {
+                if (mapped[static_cast<std::size_t>(k)]) mapper.map(last, k, o.steps);
+                if (mapped[static_cast<std::size_t>(k)] || st.layer(k).interior_set) last = k;
+            }
         };
         detail::parallel_for(2, o.threads, [&](int d) { sweep(d == 0 ? 1 : -1); });
     }
-    for (int k = 0; k < L; ++k) st.layer(k).interior_set = true;
+    for (int k = 0; k < L; ++k)
+        if (mapped[static_cast<std::size_t>(k)]) st.layer(k).interior_set = true;
     if (report) {
         *report = MapReport{};
         report->mapped = mapped;
@@ -385,7 +398,9 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
             report->min_tau[static_cast<std::size_t>(q.layer)] = q.min_tau;
         }
         const std::vector<int> loop = outer_boundary(st);
-        detail::parallel_for(L, o.threads, [&](int k) { report->outside[static_cast<std::size_t>(k)] = outside(st, k, loop); });
+        detail::parallel_for(L, o.threads, [&](int k) {
+            if (st.layer(k).interior_set) report->outside[static_cast<std::size_t>(k)] = outside(st, k, loop);
+        });
     }
 }
 

@@ -36,6 +36,9 @@ struct MapOptions {
     int threads = 1;      ///< worker threads; the result does not depend on it
     /// Harmonic: sub-steps per layer (the boundary moves a fraction of the way each time).
     int steps = 1;
+    /// The layers to map (set or not); empty: every layer whose interior is unset. Layers not
+    /// listed keep what they have.
+    std::vector<int> layers;
 };
 
 /// \brief What map_layers did, per layer (index = layer).
@@ -47,7 +50,8 @@ struct MapReport {
     std::vector<int> mapped;      ///< layers that were mapped (1) or kept (0)
 };
 
-/// \brief Sets the interior nodes of every layer whose interior is unset.
+/// \brief Sets the interior nodes of every layer whose interior is unset (or of the layers
+/// listed in the options).
 /// \throw InvalidInputError if the stack has no source triangulation, the layer to map from
 /// is unset or out of range, or the boundary (ring, ribs, inlet, outlet, periodic pairs) is
 /// inconsistent between layers; MeshingError if a background block or a linear solve fails.
