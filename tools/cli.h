@@ -8,6 +8,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +113,45 @@ inline int run(const char* tool, const std::function<int()>& body) {
 #include <unistd.h>
 
 namespace turbo::cli {
+
+/// The smoothing options every tool that smooths takes (turbo-smooth, turbo-swap, turbo mesh).
+struct SmoothFlags {
+    bool no_periodic = false, no_slide = false;
+};
+
+/// The shortest text that reads back as \p v (for option defaults in --help).
+inline std::string shortest(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+template <class Options>
+po::options_description smoothing_options(Options& o, SmoothFlags& f, const char* title) {
+    po::options_description d(title);
+    d.add_options()
+        ("iterations", po::value(&o.iterations)->default_value(o.iterations), "sweeps per layer at most")
+        ("tolerance", po::value(&o.tolerance)->default_value(o.tolerance, shortest(o.tolerance)),
+         "stop when no node moves more than this fraction of its submesh's breadth in a sweep ...")
+        ("tau-tolerance", po::value(&o.tau_tolerance)->default_value(o.tau_tolerance, shortest(o.tau_tolerance)),
+         "... and the layer's min tau changed by at most this")
+        ("trials", po::value(&o.trials)->default_value(o.trials), "step halvings per node and sweep")
+        ("no-periodic", po::bool_switch(&f.no_periodic), "keep periodic nodes where they are")
+        ("no-slide", po::bool_switch(&f.no_slide), "keep inlet and outlet nodes where they are");
+    return d;
+}
+
+/// Checks the parsed smoothing options and applies the flags and the thread count.
+template <class Options>
+void finish_smoothing_options(Options& o, const SmoothFlags& f, const Common& c) {
+    if (o.iterations < 0) throw UsageError("--iterations must not be negative");
+    if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
+        throw UsageError("--tolerance and --tau-tolerance must be non-negative numbers");
+    if (o.trials < 1) throw UsageError("--trials must be at least 1");
+    o.periodic = !f.no_periodic;
+    o.slide = !f.no_slide;
+    o.threads = c.threads;
+}
 
 /// A whole input, read into memory: \p input names a file, or stdin for "" or "-".
 struct Input {

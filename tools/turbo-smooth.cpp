@@ -48,6 +48,11 @@ void log_layer(const turbo::SmoothReport& r) {
                  "inverted %3d -> %3d, %d empty kernels\n",
                  r.layer, r.sweeps, r.moves, r.periodic_moves, r.slide_moves, r.min_tau_before, r.min_tau_after,
                  r.inverted_before, r.inverted_after, r.empty_kernels);
+    if (!r.empty_kernel_nodes.empty()) {
+        std::string list;
+        for (int v : r.empty_kernel_nodes) list += " " + std::to_string(v);
+        std::fprintf(stderr, "turbo-smooth: layer %3d: empty kernels at vertices%s\n", r.layer, list.c_str());
+    }
 }
 
 }  // namespace
@@ -57,20 +62,13 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         std::string input, output;
-        bool no_periodic = false, no_slide = false;
+        turbo::cli::SmoothFlags flags;
         turbo::SmoothOptions o;
         po::options_description opts("turbo-smooth options");
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om) or planar OFF triangle mesh; default stdin; also the first argument")
-            ("output,o", po::value(&output), "output in the input's format (default stdout)")
-            ("iterations", po::value(&o.iterations)->default_value(o.iterations), "sweeps per layer at most")
-            ("tolerance", po::value(&o.tolerance)->default_value(o.tolerance),
-             "stop when no node moves more than this fraction of its submesh's breadth in a sweep ...")
-            ("tau-tolerance", po::value(&o.tau_tolerance)->default_value(o.tau_tolerance),
-             "... and the layer's min tau changed by at most this")
-            ("trials", po::value(&o.trials)->default_value(o.trials), "step halvings per node and sweep")
-            ("no-periodic", po::bool_switch(&no_periodic), "keep periodic nodes where they are")
-            ("no-slide", po::bool_switch(&no_slide), "keep inlet and outlet nodes where they are");
+            ("output,o", po::value(&output), "output in the input's format (default stdout)");
+        opts.add(turbo::cli::smoothing_options(o, flags, "smoothing options"));
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
@@ -78,13 +76,7 @@ int main(int argc, char** argv) {
                                "[--no-periodic] [--no-slide] [--threads N]",
                                argc, argv, opts, common, pos))
             return 0;
-        if (o.iterations < 0) throw turbo::cli::UsageError("--iterations must not be negative");
-        if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
-            throw turbo::cli::UsageError("--tolerance and --tau-tolerance must be non-negative numbers");
-        if (o.trials < 1) throw turbo::cli::UsageError("--trials must be at least 1");
-        o.periodic = !no_periodic;
-        o.slide = !no_slide;
-        o.threads = common.threads;
+        turbo::cli::finish_smoothing_options(o, flags, common);
         const auto t0 = std::chrono::steady_clock::now();
         const turbo::cli::Input data = turbo::cli::read_input(input);
         std::istringstream in(data.bytes);

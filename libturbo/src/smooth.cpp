@@ -187,6 +187,7 @@ public:
         for (int sweep = 0; sweep < o_.iterations; ++sweep) {
             double largest = 0.0;
             rep.empty_kernels = 0;
+            rep.empty_kernel_nodes.clear();
             for (std::size_t n = 0; n < plan_.items.size(); ++n) {
                 if (!usable_[n]) continue;
                 const double moved = visit(n, rep);
@@ -326,6 +327,7 @@ private:
                 kernel_ = kernel(ring_);
                 if (!(lo < hi) || kernel_.empty()) {
                     ++rep.empty_kernels;
+                    rep.empty_kernel_nodes.push_back(it.node);
                 } else {
                     // Centroid of the mirrored submesh's kernel (on the line by symmetry; the
                     // projection removes rounding), kept within the valid segment.
@@ -345,6 +347,7 @@ private:
                 kernel_ = kernel(ring_);
                 if (kernel_.empty()) {
                     ++rep.empty_kernels;
+                    rep.empty_kernel_nodes.push_back(it.node);
                 } else {
                     consider(kernel_centroid(kernel_));  // centroid smoothing
                     const Vec2 g = dual_cell_gradient(best, ring_);
@@ -435,10 +438,22 @@ SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
 
 std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) {
     check_options(o);
+    const int L = st.layer_count();
+    std::vector<char> chosen(static_cast<std::size_t>(L), 0);
+    if (o.layers.empty()) {
+        for (int k = 0; k < L; ++k) chosen[static_cast<std::size_t>(k)] = st.layer(k).interior_set;
+    } else {
+        for (int k : o.layers) {
+            if (k < 0 || k >= L) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
+            if (!st.layer(k).interior_set)
+                throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+            chosen[static_cast<std::size_t>(k)] = 1;
+        }
+    }
     const Plan plan = stack_plan(st, o);
-    std::vector<SmoothReport> reps(static_cast<std::size_t>(st.layer_count()));
-    detail::parallel_for(st.layer_count(), o.threads, [&](int k) {
-        if (st.layer(k).interior_set) {
+    std::vector<SmoothReport> reps(static_cast<std::size_t>(L));
+    detail::parallel_for(L, o.threads, [&](int k) {
+        if (chosen[static_cast<std::size_t>(k)]) {
             reps[static_cast<std::size_t>(k)] = run_layer(st, k, plan, o);
         } else {
             reps[static_cast<std::size_t>(k)].layer = k;

@@ -31,6 +31,7 @@ struct SmoothOptions {
     bool periodic = true;         ///< move periodic pairs (else they stay)
     bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
     int threads = 1;              ///< layers smoothed in parallel (the result does not depend on it)
+    std::vector<int> layers;      ///< smooth_layers: these layers (set); empty: every set layer
 };
 
 /// \brief What smoothing did on one layer. Sweeps stop when the largest move is within
@@ -43,6 +44,7 @@ struct SmoothReport {
     int moves = 0;                 ///< accepted moves
     int periodic_moves = 0, slide_moves = 0;  ///< of which periodic pairs, inlet/outlet nodes
     int empty_kernels = 0;         ///< simple submeshes without a valid region (Fig. 5b), last sweep
+    std::vector<int> empty_kernel_nodes;  ///< their vertices (the lower one of a periodic pair)
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_before = 0, inverted_after = 0;  ///< triangles with tau <= 0
     std::vector<double> min_tau_per_sweep;  ///< after each sweep
@@ -52,8 +54,10 @@ struct SmoothReport {
 /// \throw InvalidInputError if k is out of range or the layer's interior is unset.
 SmoothReport smooth_layer(LayerStack& stack, int k, const SmoothOptions& options = {});
 
-/// \brief Smooths every layer whose interior is set, `options.threads` layers at a time.
+/// \brief Smooths every layer whose interior is set (or the layers listed in the options),
+/// `options.threads` layers at a time.
 /// Layers are independent, so the result is the same for any thread count.
+/// \throw InvalidInputError if a listed layer is out of range or unset.
 std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& options = {});
 
 /// \brief A planar triangle mesh: points in the plane, counter-clockwise triangles.
