@@ -28,6 +28,8 @@ add_library(turbo
     src/map.cpp
     src/submesh.cpp
     src/smooth.cpp
+    src/swap.cpp
+    src/advance.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

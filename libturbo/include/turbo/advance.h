@@ -1,0 +1,49 @@
+#pragma once
+/// \file advance.h
+/// \brief The paper's layer-advancing procedure ("Results"): with the source mesh on one layer,
+/// control layers are added one step of span at a time, each mapped from the previous control
+/// layer and smoothed, and the connectivity swapped on all control layers so far; then every
+/// other layer is mapped from its nearest control layer and smoothed.
+
+#include "turbo/map.h"
+#include "turbo/swap.h"
+
+#include <vector>
+
+namespace turbo {
+
+/// \brief Options of advance_layers.
+struct AdvanceOptions {
+    /// Span fraction between control layers; 0: every layer mapped from the source at once.
+    double step = 0.1;
+    MapMethod method = MapMethod::patched;
+    ImproveOptions improve;  ///< smoothing and swapping of the control layers (threads: smooth.threads)
+};
+
+/// \brief One control layer added.
+struct AdvanceStep {
+    int layer = 0, from = 0;  ///< the control layer and the one it was mapped from
+    int swaps = 0;            ///< swaps on all control layers after adding it
+    double min_tau = 0.0;     ///< over the control layers so far, after smoothing and swapping
+};
+
+/// \brief What advance_layers did.
+struct AdvanceReport {
+    std::vector<int> control_layers;  ///< in the order they were added (the source first)
+    std::vector<AdvanceStep> steps;
+    int swaps = 0;
+    double min_tau = 0.0;   ///< over every layer at the end
+    int inverted = 0;       ///< triangles with tau <= 0 on every layer at the end
+};
+
+/// \brief The control layers for \p step: the source layer, then away from it (both ways) the
+/// layer whose span is nearest one step beyond the last control layer, until the end layers.
+std::vector<int> control_layers(const LayerStack& stack, double step);
+
+/// \brief Maps, smooths and swaps every layer except the source by the advancing procedure; with
+/// step 0, maps every layer from the source at once and smooths them (no swapping). Layers other
+/// than the source are overwritten. \throw InvalidInputError if the step is outside [0, 1] or
+/// the source layer is unset; as map_layers otherwise.
+AdvanceReport advance_layers(LayerStack& stack, const AdvanceOptions& options = {});
+
+}  // namespace turbo

@@ -1,0 +1,103 @@
+#include "turbo/advance.h"
+
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace turbo {
+
+std::vector<int> control_layers(const LayerStack& st, double step) {
+    if (!(step >= 0.0 && step <= 1.0)) throw InvalidInputError("the advancing step must lie in [0, 1]");
+    const int L = st.layer_count(), src = st.source_layer;
+    std::vector<int> out{src};
+    if (step == 0.0) return out;
+    for (int dir : {1, -1}) {
+        int last = src;
+        const int end = dir > 0 ? L - 1 : 0;
+        while (last != end) {
+            const double want = st.layer(last).span + dir * step;
+            int best = last + dir;  // at least one layer on
+            for (int k = last + dir; dir > 0 ? k <= end : k >= end; k += dir)
+                if (std::abs(st.layer(k).span - want) < std::abs(st.layer(best).span - want)) best = k;
+            out.push_back(best);
+            last = best;
+        }
+    }
+    return out;
+}
+
+AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
+    const std::vector<int> controls = control_layers(st, o.step);
+    const int L = st.layer_count(), src = st.source_layer;
+    if (!st.layer(src).interior_set) throw InvalidInputError("the source layer's interior nodes are unset");
+    AdvanceReport rep;
+    rep.control_layers = controls;
+    MapOptions mo;
+    mo.method = o.method;
+    mo.threads = o.improve.smooth.threads;
+    SmoothOptions so = o.improve.smooth;
+    for (int k = 0; k < L; ++k)
+        if (k != src) st.layer(k).interior_set = false;
+    if (o.step > 0.0) {
+        std::vector<int> done{src};
+        for (std::size_t i = 1; i < controls.size(); ++i) {
+            const int c = controls[i];
+            // Its predecessor: the control layer next to it toward the source.
+            int from = src;
+            for (int d : done)
+                if ((c > src && d < c && d > from) || (c < src && d > c && d < from)) from = d;
+            mo.from_layer = from;
+            mo.layers = {c};
+            map_layers(st, mo);
+            so.layers = {c};
+            smooth_layers(st, so);
+            done.push_back(c);
+            ImproveOptions io = o.improve;
+            io.swap.layers = done;
+            const ImproveReport ir = smooth_and_swap(st, io);
+            AdvanceStep s;
+            s.layer = c;
+            s.from = from;
+            for (const auto& r : ir.rounds) s.swaps += r.swaps;
+            s.min_tau = ir.min_tau_after;
+            rep.swaps += s.swaps;
+            rep.steps.push_back(s);
+        }
+    }
+    // Every other layer from its nearest control layer (by span; the lower index on a tie).
+    std::vector<std::vector<int>> groups(static_cast<std::size_t>(L));
+    for (int k = 0; k < L; ++k) {
+        if (std::find(controls.begin(), controls.end(), k) != controls.end()) continue;
+        int best = controls.front();
+        for (int c : controls) {
+            const double dc = std::abs(st.layer(c).span - st.layer(k).span);
+            const double db = std::abs(st.layer(best).span - st.layer(k).span);
+            if (dc < db || (dc == db && c < best)) best = c;
+        }
+        groups[static_cast<std::size_t>(best)].push_back(k);
+    }
+    std::vector<int> rest;
+    for (int c = 0; c < L; ++c) {
+        const auto& g = groups[static_cast<std::size_t>(c)];
+        if (g.empty()) continue;
+        mo.from_layer = c;
+        mo.layers = g;
+        map_layers(st, mo);
+        rest.insert(rest.end(), g.begin(), g.end());
+    }
+    // With step 0 this smooths every layer, the source too (turbo-map | turbo-smooth); else
+    // the layers just mapped (the control layers are smoothed already).
+    std::sort(rest.begin(), rest.end());
+    so.layers = o.step > 0.0 ? rest : std::vector<int>{};
+    if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
+    rep.min_tau = 1.0;
+    for (const LayerQuality& q : stack_quality(st)) {
+        rep.min_tau = std::min(rep.min_tau, q.min_tau);
+        rep.inverted += q.inverted;
+    }
+    return rep;
+}
+
+}  // namespace turbo

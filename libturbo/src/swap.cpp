@@ -1,0 +1,142 @@
+#include "turbo/swap.h"
+
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include <algorithm>
+#include <queue>
+#include <tuple>
+
+namespace turbo {
+
+namespace {
+
+std::vector<int> tube_layers(const LayerStack& st, const std::vector<int>& wanted) {
+    std::vector<int> layers;
+    if (wanted.empty()) {
+        for (int k = 0; k < st.layer_count(); ++k)
+            if (st.layer(k).interior_set) layers.push_back(k);
+        return layers;
+    }
+    for (int k : wanted) {
+        if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
+        if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+        layers.push_back(k);
+    }
+    std::sort(layers.begin(), layers.end());
+    layers.erase(std::unique(layers.begin(), layers.end()), layers.end());
+    return layers;
+}
+
+void layers_quality(const LayerStack& st, const std::vector<int>& layers, double& min_tau, int& inverted) {
+    min_tau = 1.0;
+    inverted = 0;
+    for (int k : layers)
+        for (const auto f : st.mesh().faces()) {
+            const auto c = face_corners(st, k, f);
+            const double t = tau(c[0], c[1], c[2]);
+            min_tau = std::min(min_tau, t);
+            inverted += t <= 0.0;
+        }
+}
+
+}  // namespace
+
+TubeQuality tube_quality(const LayerStack& st, OpenMesh::EdgeHandle e, const std::vector<int>& layers) {
+    const TriMesh& m = st.mesh();
+    TubeQuality q;
+    if (m.is_boundary(e) || !m.is_flip_ok(e)) return q;
+    q.swappable = true;
+    // Halfedge a -> b with face (a, b, c); its opposite b -> a with face (b, a, d). The quad
+    // a, d, b, c is counter-clockwise; the flipped edge c-d gives (a, d, c) and (d, b, c).
+    const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+    const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
+    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h0));
+    const auto d = m.to_vertex_handle(m.next_halfedge_handle(h1));
+    const auto f0 = m.face_handle(h0), f1 = m.face_handle(h1);
+    q.before = q.after = 1.0;
+    for (int k : layers) {
+        const auto c0 = face_corners(st, k, f0), c1 = face_corners(st, k, f1);
+        const double before = std::min(tau(c0[0], c0[1], c0[2]), tau(c1[0], c1[1], c1[2]));
+        const Vec2 A = st.point(k, a), B = st.point(k, b), C = st.point(k, c), D = st.point(k, d);
+        const double after = std::min(tau(A, D, C), tau(D, B, C));
+        if (after <= 0.0 && before > 0.0) q.creates_inverted = true;
+        q.before = std::min(q.before, before);
+        q.after = std::min(q.after, after);
+    }
+    return q;
+}
+
+SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
+    if (o.max_passes < 0) throw InvalidInputError("swapping: the pass limit must not be negative");
+    if (!(o.margin >= 0.0)) throw InvalidInputError("swapping: the margin must be a non-negative number");
+    const std::vector<int> layers = tube_layers(st, o.layers);
+    SwapReport rep;
+    layers_quality(st, layers, rep.min_tau_before, rep.inverted_before);
+    TriMesh& m = st.mesh();
+    const std::size_t ne = m.n_edges();
+    // Worst tube first; ties by edge index, so the order (and the result) is deterministic.
+    using Entry = std::tuple<double, int, unsigned>;  // tube min tau, edge, stamp
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    std::vector<unsigned> stamp(ne, 0);
+    auto push = [&](OpenMesh::EdgeHandle e) {
+        const auto i = static_cast<std::size_t>(e.idx());
+        ++stamp[i];
+        const TubeQuality q = tube_quality(st, e, layers);
+        if (q.improves(o.margin)) queue.emplace(q.before, e.idx(), stamp[i]);
+    };
+    for (int pass = 0; pass < o.max_passes; ++pass) {
+        for (const auto e : m.edges()) push(e);
+        int swaps = 0;
+        while (!queue.empty()) {
+            const auto [value, idx, s] = queue.top();
+            queue.pop();
+            const OpenMesh::EdgeHandle e(idx);
+            if (s != stamp[static_cast<std::size_t>(idx)]) continue;  // changed since queued
+            if (!tube_quality(st, e, layers).improves(o.margin)) continue;
+            const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+            const OpenMesh::EdgeHandle outer[4] = {
+                m.edge_handle(m.next_halfedge_handle(h0)), m.edge_handle(m.prev_halfedge_handle(h0)),
+                m.edge_handle(m.next_halfedge_handle(h1)), m.edge_handle(m.prev_halfedge_handle(h1))};
+            m.flip(e);
+            ++swaps;
+            push(e);
+            for (const auto f : outer) push(f);
+        }
+        rep.swaps_per_pass.push_back(swaps);
+        rep.swaps += swaps;
+        if (swaps == 0) break;
+    }
+    layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
+    return rep;
+}
+
+ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
+    if (o.max_rounds < 1) throw InvalidInputError("smoothing and swapping: at least one round is needed");
+    const std::vector<int> layers = tube_layers(st, o.swap.layers);
+    SmoothOptions so = o.smooth;
+    SwapOptions wo = o.swap;
+    so.layers = wo.layers = layers;
+    ImproveReport rep;
+    int inverted = 0;
+    layers_quality(st, layers, rep.min_tau_before, inverted);
+    for (int r = 0; r < o.max_rounds; ++r) {
+        ImproveRound round;
+        for (const SmoothReport& s : smooth_layers(st, so)) {
+            round.sweeps += s.sweeps;
+            round.moves += s.moves;
+        }
+        const SwapReport w = swap_edges(st, wo);
+        round.swaps = w.swaps;
+        round.min_tau = w.min_tau_after;
+        rep.rounds.push_back(round);
+        if (w.swaps == 0) {
+            rep.converged = true;
+            break;
+        }
+    }
+    layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
+    return rep;
+}
+
+}  // namespace turbo

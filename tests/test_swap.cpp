@@ -1,0 +1,205 @@
+#include "turbo/advance.h"
+#include "turbo/error.h"
+#include "turbo/map.h"
+#include "turbo/preset.h"
+#include "turbo/quality.h"
+#include "turbo/smooth.h"
+#include "turbo/source.h"
+#include "turbo/swap.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+using namespace turbo;
+
+namespace {
+
+LayerStack source_rotor(int layers) {
+    SourceOptions so;
+    so.layers = layers;
+    return build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+}
+
+LayerStack smoothed_rotor(int layers) {
+    LayerStack st = source_rotor(layers);
+    map_layers(st, MapOptions{});
+    SmoothOptions o;
+    o.threads = 2;
+    smooth_layers(st, o);
+    return st;
+}
+
+std::vector<std::array<int, 3>> faces(const LayerStack& st) {
+    std::vector<std::array<int, 3>> out;
+    for (const auto f : st.mesh().faces()) {
+        std::array<int, 3> t{};
+        int i = 0;
+        for (const auto v : st.mesh().fv_range(f)) t[static_cast<std::size_t>(i++)] = v.idx();
+        out.push_back(t);
+    }
+    return out;
+}
+
+std::set<std::pair<int, int>> boundary_edges(const LayerStack& st) {
+    std::set<std::pair<int, int>> out;
+    for (const auto e : st.mesh().edges())
+        if (st.mesh().is_boundary(e)) {
+            const auto h = st.mesh().halfedge_handle(e, 0);
+            const int a = st.mesh().from_vertex_handle(h).idx(), b = st.mesh().to_vertex_handle(h).idx();
+            out.insert({std::min(a, b), std::max(a, b)});
+        }
+    return out;
+}
+
+std::vector<int> inverted_per_layer(const LayerStack& st) {
+    std::vector<int> out;
+    for (const auto& q : stack_quality(st)) out.push_back(q.inverted);
+    return out;
+}
+
+}  // namespace
+
+// The two triangles tube_quality scores as "after" are exactly those OpenMesh's flip makes.
+TEST(Swap, TubeCandidatesAreOpenMeshFlipTriangles) {
+    const LayerStack st = smoothed_rotor(3);
+    const std::vector<int> layers{0, 1, 2};
+    int checked = 0;
+    for (const auto e : st.mesh().edges()) {
+        const TubeQuality q = tube_quality(st, e, layers);
+        if (!q.swappable) {
+            EXPECT_TRUE(st.mesh().is_boundary(e) || !st.mesh().is_flip_ok(e));
+            continue;
+        }
+        if (++checked % 7) continue;  // every seventh edge: copies are not free
+        LayerStack copy = st;
+        const auto f0 = copy.mesh().face_handle(copy.mesh().halfedge_handle(e, 0));
+        const auto f1 = copy.mesh().face_handle(copy.mesh().halfedge_handle(e, 1));
+        double before = 1.0;
+        for (int k : layers)
+            for (const auto f : {f0, f1}) {
+                const auto c = face_corners(copy, k, f);
+                before = std::min(before, tau(c[0], c[1], c[2]));
+            }
+        copy.mesh().flip(e);
+        double after = 1.0;
+        for (int k : layers)
+            for (const auto h : {copy.mesh().halfedge_handle(e, 0), copy.mesh().halfedge_handle(e, 1)}) {
+                const auto c = face_corners(copy, k, copy.mesh().face_handle(h));
+                after = std::min(after, tau(c[0], c[1], c[2]));
+            }
+        EXPECT_EQ(q.before, before);
+        EXPECT_NEAR(q.after, after, 1e-14);
+    }
+    EXPECT_GT(checked, 500);
+}
+
+// On the paper's layer count: swapping never lowers the min tau, keeps every vertex, role,
+// partner, coordinate and boundary edge, inverts nothing new, and stops at a local optimum
+// (no edge left whose flip would improve its tube); swapping again changes nothing.
+TEST(Swap, SwapsImproveKeepTheStackValidAndTerminate) {
+    LayerStack st = smoothed_rotor(51);
+    const LayerStack before = st;
+    const auto inv0 = inverted_per_layer(st);
+    const SwapReport r = swap_edges(st);
+    EXPECT_GT(r.swaps, 0);
+    ASSERT_GE(r.swaps_per_pass.size(), 2u);
+    EXPECT_EQ(r.swaps_per_pass.back(), 0);
+    EXPECT_GE(r.min_tau_after, r.min_tau_before);
+    EXPECT_GT(r.min_tau_after, r.min_tau_before);
+    const TriMesh& m = st.mesh();
+    EXPECT_EQ(m.n_vertices(), before.mesh().n_vertices());
+    EXPECT_EQ(m.n_faces(), before.mesh().n_faces());
+    EXPECT_EQ(m.n_edges(), before.mesh().n_edges());
+    for (const auto v : m.vertices()) {
+        EXPECT_EQ(st.role(v), before.role(v));
+        EXPECT_EQ(st.partner(v), before.partner(v));
+        EXPECT_FALSE(m.is_isolated(v));
+        EXPECT_TRUE(m.is_manifold(v));
+    }
+    for (int k = 0; k < st.layer_count(); ++k) EXPECT_EQ(st.coordinates(k), before.coordinates(k));
+    EXPECT_EQ(boundary_edges(st), boundary_edges(before));
+    EXPECT_NE(faces(st), faces(before));
+    const auto inv1 = inverted_per_layer(st);
+    for (std::size_t k = 0; k < inv0.size(); ++k) EXPECT_LE(inv1[k], inv0[k]) << "layer " << k;
+    std::vector<int> all;
+    for (int k = 0; k < st.layer_count(); ++k) all.push_back(k);
+    for (const auto e : m.edges()) EXPECT_FALSE(tube_quality(st, e, all).improves(1e-12)) << "edge " << e.idx();
+    const auto after = faces(st);
+    EXPECT_EQ(swap_edges(st).swaps, 0);
+    EXPECT_EQ(faces(st), after);
+    // Deterministic: the same input gives the same faces.
+    LayerStack again = before;
+    swap_edges(again);
+    EXPECT_EQ(faces(again), after);
+}
+
+TEST(Swap, OneLayerSwapsByTheLayersOwnTau) {
+    LayerStack st = smoothed_rotor(11);
+    SwapOptions o;
+    o.layers = {10};
+    const SwapReport r = swap_edges(st, o);
+    EXPECT_GT(r.swaps, 0);
+    EXPECT_GT(r.min_tau_after, r.min_tau_before);
+    for (const auto e : st.mesh().edges()) EXPECT_FALSE(tube_quality(st, e, {10}).improves(1e-12));
+    o.layers = {42};
+    EXPECT_THROW(swap_edges(st, o), InvalidInputError);
+    LayerStack unset = source_rotor(5);
+    o.layers = {2};
+    EXPECT_THROW(swap_edges(unset, o), InvalidInputError);
+}
+
+TEST(Swap, SmoothingAndSwappingSettle) {
+    LayerStack st = smoothed_rotor(11);
+    ImproveOptions o;
+    o.smooth.threads = 2;
+    const ImproveReport r = smooth_and_swap(st, o);
+    EXPECT_TRUE(r.converged);
+    ASSERT_FALSE(r.rounds.empty());
+    EXPECT_EQ(r.rounds.back().swaps, 0);
+    EXPECT_GT(r.min_tau_after, r.min_tau_before);
+    EXPECT_EQ(r.inverted_after, 0);
+    for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+}
+
+TEST(Advance, ControlLayersOneStepApartBothWays) {
+    const LayerStack st = source_rotor(51);
+    EXPECT_EQ(control_layers(st, 0.1), (std::vector<int>{0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50}));
+    EXPECT_EQ(control_layers(st, 0.0), (std::vector<int>{0}));
+    EXPECT_EQ(control_layers(st, 1.0), (std::vector<int>{0, 50}));
+    EXPECT_EQ(control_layers(st, 0.001).size(), 51u);  // at least one layer on
+    EXPECT_THROW(control_layers(st, 1.5), InvalidInputError);
+    SourceOptions so;
+    so.layers = 21;
+    so.source_span = 0.5;
+    const LayerStack mid = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    EXPECT_EQ(control_layers(mid, 0.25), (std::vector<int>{10, 15, 20, 5, 0}));
+}
+
+TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
+    LayerStack st = source_rotor(11);
+    const LayerStack source = st;
+    AdvanceOptions o;
+    o.improve.smooth.threads = 2;
+    const AdvanceReport r = advance_layers(st, o);
+    EXPECT_EQ(r.control_layers.size(), 11u);  // 11 layers 10 % apart: every one a control layer
+    EXPECT_EQ(r.inverted, 0);
+    EXPECT_GT(r.swaps, 0);
+    for (const auto& q : stack_quality(st)) {
+        EXPECT_TRUE(q.set);
+        EXPECT_EQ(q.inverted, 0);
+        EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+    }
+    // --advance 0 is turbo-map | turbo-smooth, bit for bit.
+    LayerStack zero = source, piped = source;
+    o.step = 0.0;
+    const AdvanceReport z = advance_layers(zero, o);
+    EXPECT_EQ(z.swaps, 0);
+    MapOptions mo;
+    mo.method = o.method;
+    map_layers(piped, mo);
+    smooth_layers(piped, o.improve.smooth);
+    EXPECT_EQ(faces(zero), faces(piped));
+    for (int k = 0; k < zero.layer_count(); ++k) EXPECT_EQ(zero.coordinates(k), piped.coordinates(k)) << k;
+}

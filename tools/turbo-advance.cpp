@@ -1,0 +1,61 @@
+// turbo-advance: the paper's layer-advancing procedure. From a stack with its source layer set
+// (turbo-source), control layers one step of span apart are mapped from their predecessor,
+// smoothed and swapped together; then the other layers are mapped from their nearest control
+// layer and smoothed.
+
+#include "cli.h"
+
+#include "turbo/advance.h"
+#include "turbo/stack_io.h"
+
+#include <chrono>
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    return turbo::cli::run("turbo-advance", [&] {
+        namespace po = boost::program_options;
+        turbo::cli::Common common;
+        turbo::cli::SmoothFlags flags;
+        std::string input, output, method = "patched";
+        turbo::AdvanceOptions o;
+        po::options_description opts("turbo-advance options");
+        opts.add_options()
+            ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
+            ("output,o", po::value(&output), "stack (.om; default stdout)")
+            ("advance", po::value(&o.step)->default_value(o.step, turbo::cli::shortest(o.step)),
+             "span fraction between control layers; 0: map every layer from the source at once and smooth")
+            ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
+            ("max-passes", po::value(&o.improve.swap.max_passes)->default_value(o.improve.swap.max_passes),
+             "swap passes over every edge at most")
+            ("max-rounds", po::value(&o.improve.max_rounds)->default_value(o.improve.max_rounds),
+             "smooth + swap rounds per control layer at most");
+        opts.add(turbo::cli::smoothing_options(o.improve.smooth, flags, "smoothing options (see turbo-smooth)"))
+            .add(turbo::cli::common_options(common));
+        po::positional_options_description pos;
+        pos.add("input", 1);
+        if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0.1] [--method patched]",
+                               argc, argv, opts, common, pos))
+            return 0;
+        if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
+        if (o.improve.swap.max_passes < 0) throw turbo::cli::UsageError("--max-passes must not be negative");
+        if (o.improve.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
+        o.method = turbo::map_method(method);
+        turbo::cli::finish_smoothing_options(o.improve.smooth, flags, common);
+        turbo::cli::check_binary_stdout(output, "a stack");
+        const auto t0 = std::chrono::steady_clock::now();
+        turbo::LayerStack stack = turbo::read_stack_file(input);
+        const turbo::AdvanceReport r = turbo::advance_layers(stack, o);
+        turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (r.inverted > 0)
+            std::cerr << "turbo-advance: note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau << "\n";
+        if (common.verbose) {
+            std::fprintf(stderr, "turbo-advance: %zu control layers, %d swaps, min tau %.4f over every layer; %.3f s\n",
+                         r.control_layers.size(), r.swaps, r.min_tau, seconds);
+            for (const auto& s : r.steps)
+                std::fprintf(stderr, "turbo-advance: control layer %3d (from %3d): %4d swaps, min tau %.4f over the control layers\n",
+                             s.layer, s.from, s.swaps, s.min_tau);
+        }
+        return 0;
+    });
+}
