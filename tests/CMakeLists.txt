@@ -89,6 +89,26 @@ cli_test(smooth.unknown_option 1 "unrecognised option" ${SMOOTH} --untangle)
 cli_test(smooth.missing_folder 1 "does not exist" ${SMOOTH} ${TMP}/stack/direct.om -o /nonexistent/dir/x.om)
 set_tests_properties(cli.smooth.missing_folder PROPERTIES DEPENDS cli.stack_tools)
 
+# Swapping, advancing and the driver.
+set(SWAP $<TARGET_FILE:turbo-swap>)
+set(ADVANCE $<TARGET_FILE:turbo-advance>)
+set(DRIVER $<TARGET_FILE:turbo-driver>)
+add_test(NAME cli.swap_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/swap_tools.sh $<TARGET_FILE_DIR:turbo-swap> ${TURBO_MESHES_DIR} ${TMP}/swap)
+cli_test(swap.not_a_stack 1 "a libturbo stack was expected" ${SWAP} ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.om)
+cli_test(swap.bad_rounds 1 "--max-rounds must be at least 1" ${SWAP} --max-rounds 0 --with-smoothing)
+cli_test(swap.bad_passes 1 "--max-passes must not be negative" ${SWAP} --max-passes -2)
+cli_test(advance.bad_step 1 "--advance must lie in" ${ADVANCE} --advance 1.5)
+cli_test(advance.bad_method 1 "unknown mapping method" ${ADVANCE} --method affine)
+cli_test(mesh.no_command 1 "no command given" ${DRIVER})
+cli_test(mesh.unknown_command 1 "unknown command 'extrude'" ${DRIVER} extrude)
+cli_test(mesh.help 0 "mesh BLADE -o OUT.om" ${DRIVER} --help)
+cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(mesh.bad_format 1 "unknown output format '.vtu'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.vtu)
+cli_test(mesh.missing_blade 1 "nothere.blade: cannot open" ${DRIVER} mesh nothere.blade -o ${TMP}/x.om)
+cli_test(mesh.bad_advance 1 "--advance must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --advance -1 -o ${TMP}/x.om)
+cli_test(mesh.missing_folder 1 "does not exist" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --layers 3 -o /nonexistent/dir/x.om)
+
 # Benchmarks (not run by ctest): build/tests/bench/bench_source, bench_map, bench_smooth
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

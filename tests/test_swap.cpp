@@ -178,12 +178,13 @@ TEST(Advance, ControlLayersOneStepApartBothWays) {
 }
 
 TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
-    LayerStack st = source_rotor(11);
+    LayerStack st = source_rotor(5);
     const LayerStack source = st;
     AdvanceOptions o;
+    o.step = 0.5;
     o.improve.smooth.threads = 2;
     const AdvanceReport r = advance_layers(st, o);
-    EXPECT_EQ(r.control_layers.size(), 11u);  // 11 layers 10 % apart: every one a control layer
+    EXPECT_EQ(r.control_layers, (std::vector<int>{0, 2, 4}));  // layers 1 and 3 from their nearest
     EXPECT_EQ(r.inverted, 0);
     EXPECT_GT(r.swaps, 0);
     for (const auto& q : stack_quality(st)) {

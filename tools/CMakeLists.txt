@@ -15,3 +15,8 @@ turbo_tool(turbo-map)
 turbo_tool(turbo-smooth)
 turbo_tool(turbo-swap)
 turbo_tool(turbo-advance)
+# The driver: target turbo-driver (the library is "turbo"), program "turbo".
+add_executable(turbo-driver turbo.cpp)
+set_target_properties(turbo-driver PROPERTIES OUTPUT_NAME turbo)
+target_link_libraries(turbo-driver PRIVATE turbo::turbo Boost::program_options turbo_warnings)
+install(TARGETS turbo-driver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

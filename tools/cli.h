@@ -10,6 +10,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -114,6 +115,56 @@ inline int run(const char* tool, const std::function<int()>& body) {
 
 namespace turbo::cli {
 
+/// The options of the source stage (turbo-source, turbo mesh) kept as text until checked.
+struct SourceFlags {
+    std::string ogrid = "120x10", first_cell = "0.002", inlet, outlet;
+};
+
+template <class Options>
+po::options_description source_options(Options& o, SourceFlags& f, const char* title) {
+    po::options_description d(title);
+    d.add_options()
+        ("layers", po::value(&o.layers)->default_value(o.layers), "number of layers, hub and shroud included")
+        ("cluster", po::value(&o.cluster)->default_value(o.cluster),
+         "first layer spacing at both endwalls as a span fraction (0: uniform)")
+        ("ogrid", po::value(&f.ogrid)->default_value(f.ogrid), "O-grid nodes NIxNJ: around the blade x off the wall")
+        ("first-cell", po::value(&f.first_cell)->default_value(f.first_cell),
+         "first O-grid cell height: a fraction of the chord, or a length with a unit (e.g. 0.1mm)")
+        ("growth", po::value(&o.ogrid.growth)->default_value(o.ogrid.growth), "O-grid cell height ratio")
+        ("source-nodes", po::value(&o.source_nodes)->default_value(o.source_nodes),
+         "target node count of the source mesh, O-grid ring excluded")
+        ("source-span", po::value(&o.source_span)->default_value(o.source_span),
+         "span fraction of the source layer (the nearest layer is used)")
+        ("inlet", po::value(&f.inlet), "axial position of the inlet (metres, or with a unit); "
+         "default half the largest axial chord upstream of the blade")
+        ("outlet", po::value(&f.outlet), "axial position of the outlet; default likewise downstream")
+        ("periodic-angle-limit", po::value(&o.periodic_angle_limit)->default_value(o.periodic_angle_limit),
+         "largest angle (deg) from the axial direction of the periodic ribs' straight parts")
+        ("grading", po::value(&o.grading)->default_value(o.grading),
+         "growth rate of the source triangles' size away from the O-grid")
+        ("min-angle", po::value(&o.min_angle)->default_value(o.min_angle),
+         "refinement bound on the source triangles' smallest angle (deg)");
+    return d;
+}
+
+inline std::pair<double, bool> parse_length(const std::string& text, const char* option);
+
+/// Parses the text options of the source stage into \p o.
+template <class Options>
+void finish_source_options(Options& o, const SourceFlags& f) {
+    int ni = 0, nj = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(f.ogrid.c_str(), "%d%c%d%c", &ni, &x, &nj, &extra) != 3 || x != 'x')
+        throw UsageError("--ogrid: expected NIxNJ, e.g. 120x10, got '" + f.ogrid + "'");
+    o.ogrid.ni = ni;
+    o.ogrid.nj = nj;
+    const auto fc = parse_length(f.first_cell, "--first-cell");
+    o.ogrid.first_cell = fc.first;
+    o.ogrid.first_cell_absolute = fc.second;
+    if (!f.inlet.empty()) o.inlet = parse_length(f.inlet, "--inlet").first;
+    if (!f.outlet.empty()) o.outlet = parse_length(f.outlet, "--outlet").first;
+}
+
 /// The smoothing options every tool that smooths takes (turbo-smooth, turbo-swap, turbo mesh).
 struct SmoothFlags {
     bool no_periodic = false, no_slide = false;
@@ -178,6 +229,34 @@ inline Input read_input(const std::string& input) {
     in.bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
     if (file.bad()) throw IOError(input + ": read error");
     return in;
+}
+
+/// Fails early, before any work, if the folder of output \p path does not exist.
+inline void check_output_folder(const std::string& path) {
+    if (path.empty() || path == "-") return;
+    const std::filesystem::path out(path);
+    const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+        throw IOError(path + ": the folder " + dir.string() + " does not exist");
+}
+
+/// Writes a picture through \p draw, which writes the file itself (Cairo): to a temporary name
+/// beside \p path, renamed when complete, removed on failure.
+inline void write_picture(const std::string& path, const std::function<void(const std::string&)>& draw) {
+    check_output_folder(path);
+    const std::filesystem::path out(path);
+    const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
+    std::error_code ec;
+    const std::filesystem::path tmp =
+        dir / ("." + out.stem().string() + ".tmp." + std::to_string(::getpid()) + out.extension().string());
+    try {
+        draw(tmp.string());
+        std::filesystem::rename(tmp, out);
+    } catch (...) {
+        std::filesystem::remove(tmp, ec);
+        throw;
+    }
 }
 
 /// Refuses to write binary data to a terminal.

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
             ("advance", po::value(&o.step)->default_value(o.step, turbo::cli::shortest(o.step)),
              "span fraction between control layers; 0: map every layer from the source at once and smooth")
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
+            ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer")
             ("max-passes", po::value(&o.improve.swap.max_passes)->default_value(o.improve.swap.max_passes),
              "swap passes over every edge at most")
             ("max-rounds", po::value(&o.improve.max_rounds)->default_value(o.improve.max_rounds),
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
         o.method = turbo::map_method(method);
         turbo::cli::finish_smoothing_options(o.improve.smooth, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
+        turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();
         turbo::LayerStack stack = turbo::read_stack_file(input);
         const turbo::AdvanceReport r = turbo::advance_layers(stack, o);
@@ -53,8 +55,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "turbo-advance: %zu control layers, %d swaps, min tau %.4f over every layer; %.3f s\n",
                          r.control_layers.size(), r.swaps, r.min_tau, seconds);
             for (const auto& s : r.steps)
-                std::fprintf(stderr, "turbo-advance: control layer %3d (from %3d): %4d swaps, min tau %.4f over the control layers\n",
-                             s.layer, s.from, s.swaps, s.min_tau);
+                std::fprintf(stderr, "turbo-advance: control layer %3d (from %3d): %2d rounds, %5d sweeps, %4d swaps, min tau %.4f over the control layers\n",
+                             s.layer, s.from, s.rounds, s.sweeps, s.swaps, s.min_tau);
         }
         return 0;
     });

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
         o.method = turbo::map_method(method);
         o.threads = common.threads;
         turbo::cli::check_binary_stdout(output, "a stack");
+        turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();
         turbo::LayerStack stack = turbo::read_stack_file(input);
         turbo::MapReport report;

@@ -11,11 +11,13 @@ int main(int argc, char** argv) {
     return turbo::cli::run("turbo-plot", [&] {
         namespace po = boost::program_options;
         turbo::cli::Common common;
-        std::string input, output, layers = "0";
+        std::vector<std::string> inputs, labels, references;
+        std::string output, layers = "0";
+        bool profile = false;
         turbo::PlotOptions o;
         po::options_description opts("turbo-plot options");
         opts.add_options()
-            ("input,i", po::value(&input), "stack file (.om; default stdin)")
+            ("input,i", po::value(&inputs), "stack file (.om; default stdin); --profile: one or more")
             ("output,o", po::value(&output), "picture file: .png, .svg or .pdf (required)")
             ("layers,l", po::value(&layers)->default_value(layers),
              "layers to draw side by side: comma-separated indices, 'hub', 'mid', 'tip' or 'all'")
@@ -26,13 +28,41 @@ int main(int argc, char** argv) {
              "overlay the background blocks of turbo-map's background method")
             ("width", po::value(&o.width)->default_value(o.width), "picture width, pixels")
             ("height", po::value(&o.height)->default_value(o.height), "picture height, pixels")
-            ("title", po::value(&o.title), "a title line");
+            ("title", po::value(&o.title), "a title line")
+            ("profile", po::bool_switch(&profile), "min tau against span, one line per input stack")
+            ("label", po::value(&labels), "--profile: the legend of each input in turn (default its file name)")
+            ("reference", po::value(&references), "--profile: a dashed reference line VALUE:LABEL (repeatable)");
         opts.add(turbo::cli::common_options(common));
-        if (!turbo::cli::parse("turbo-plot", "[-i stack.om] -o picture.png [--layers 0,25,50]",
-                               argc, argv, opts, common))
+        po::positional_options_description pos;
+        pos.add("input", -1);
+        if (!turbo::cli::parse("turbo-plot", "[-i stack.om] -o picture.png [--layers 0,25,50] | --profile A.om B.om ... -o p.png",
+                               argc, argv, opts, common, pos))
             return 0;
         if (output.empty()) throw turbo::cli::UsageError("-o PICTURE is required");
-        const turbo::LayerStack stack = turbo::read_stack_file(input);
+        if (profile) {
+            if (inputs.empty()) throw turbo::cli::UsageError("--profile: give the stacks to compare");
+            if (labels.size() > inputs.size()) throw turbo::cli::UsageError("--label: more labels than inputs");
+            std::vector<turbo::Profile> profiles;
+            for (std::size_t n = 0; n < inputs.size(); ++n)
+                profiles.push_back(turbo::min_tau_profile(turbo::read_stack_file(inputs[n]),
+                                                          n < labels.size() ? labels[n] : inputs[n]));
+            std::vector<turbo::ReferenceLine> refs;
+            for (const std::string& r : references) {
+                const auto colon = r.find(':');
+                try {
+                    std::size_t used = 0;
+                    const double v = std::stod(r.substr(0, colon), &used);
+                    if (used != r.substr(0, colon).size() || !std::isfinite(v)) throw std::invalid_argument(r);
+                    refs.push_back({v, colon == std::string::npos ? "" : r.substr(colon + 1)});
+                } catch (const std::exception&) {
+                    throw turbo::cli::UsageError("--reference: expected VALUE:LABEL, got '" + r + "'");
+                }
+            }
+            turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_profiles(profiles, refs, tmp, o); });
+            return 0;
+        }
+        if (inputs.size() > 1) throw turbo::cli::UsageError("one input stack (several only with --profile)");
+        const turbo::LayerStack stack = turbo::read_stack_file(inputs.empty() ? "" : inputs.front());
         std::vector<int> list;
         std::stringstream ss(layers);
         std::string item;
@@ -53,21 +83,7 @@ int main(int argc, char** argv) {
                 }
             }
         }
-        // Cairo writes the file itself: draw to a temporary name beside it, then rename.
-        const std::filesystem::path out(output);
-        const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
-        std::error_code ec;
-        if (!std::filesystem::is_directory(dir, ec))
-            throw turbo::IOError(output + ": the folder " + dir.string() + " does not exist");
-        const std::filesystem::path tmp =
-            dir / ("." + out.stem().string() + ".tmp." + std::to_string(::getpid()) + out.extension().string());
-        try {
-            turbo::plot_layers(stack, list, tmp.string(), o);
-            std::filesystem::rename(tmp, out);
-        } catch (...) {
-            std::filesystem::remove(tmp, ec);
-            throw;
-        }
+        turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_layers(stack, list, tmp, o); });
         return 0;
     });
 }

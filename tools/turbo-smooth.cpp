@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
                                argc, argv, opts, common, pos))
             return 0;
         turbo::cli::finish_smoothing_options(o, flags, common);
+        turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();
         const turbo::cli::Input data = turbo::cli::read_input(input);
         std::istringstream in(data.bytes);

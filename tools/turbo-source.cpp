@@ -15,31 +15,13 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         turbo::SourceOptions o;
-        std::string input, output, ogrid = "120x10", first_cell = "0.002", inlet, outlet;
+        std::string input, output;
+        turbo::cli::SourceFlags flags;
         po::options_description opts("turbo-source options");
         opts.add_options()
             ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
-            ("output,o", po::value(&output), "stack file (.om; default stdout)")
-            ("layers", po::value(&o.layers)->default_value(o.layers), "number of layers, hub and shroud included")
-            ("cluster", po::value(&o.cluster)->default_value(o.cluster),
-             "first layer spacing at both endwalls as a span fraction (0: uniform)")
-            ("ogrid", po::value(&ogrid)->default_value(ogrid), "O-grid nodes NIxNJ: around the blade x off the wall")
-            ("first-cell", po::value(&first_cell)->default_value(first_cell),
-             "first O-grid cell height: a fraction of the chord, or a length with a unit (e.g. 0.1mm)")
-            ("growth", po::value(&o.ogrid.growth)->default_value(o.ogrid.growth), "O-grid cell height ratio")
-            ("source-nodes", po::value(&o.source_nodes)->default_value(o.source_nodes),
-             "target node count of the source mesh, O-grid ring excluded")
-            ("source-span", po::value(&o.source_span)->default_value(o.source_span),
-             "span fraction of the source layer (the nearest layer is used)")
-            ("inlet", po::value(&inlet), "axial position of the inlet (metres, or with a unit); "
-             "default half the largest axial chord upstream of the blade")
-            ("outlet", po::value(&outlet), "axial position of the outlet; default likewise downstream")
-            ("periodic-angle-limit", po::value(&o.periodic_angle_limit)->default_value(o.periodic_angle_limit),
-             "largest angle (deg) from the axial direction of the periodic ribs' straight parts")
-            ("grading", po::value(&o.grading)->default_value(o.grading),
-             "growth rate of the source triangles' size away from the O-grid")
-            ("min-angle", po::value(&o.min_angle)->default_value(o.min_angle),
-             "refinement bound on the source triangles' smallest angle (deg)");
+            ("output,o", po::value(&output), "stack file (.om; default stdout)");
+        opts.add(turbo::cli::source_options(o, flags, "source options"));
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
@@ -47,19 +29,7 @@ int main(int argc, char** argv) {
                                common, pos))
             return 0;
         if (input.empty()) throw turbo::cli::UsageError("no blade file given");
-        {
-            int ni = 0, nj = 0;
-            char x = 0, extra = 0;
-            if (std::sscanf(ogrid.c_str(), "%d%c%d%c", &ni, &x, &nj, &extra) != 3 || x != 'x')
-                throw turbo::cli::UsageError("--ogrid: expected NIxNJ, e.g. 120x10, got '" + ogrid + "'");
-            o.ogrid.ni = ni;
-            o.ogrid.nj = nj;
-        }
-        const auto fc = turbo::cli::parse_length(first_cell, "--first-cell");
-        o.ogrid.first_cell = fc.first;
-        o.ogrid.first_cell_absolute = fc.second;
-        if (!inlet.empty()) o.inlet = turbo::cli::parse_length(inlet, "--inlet").first;
-        if (!outlet.empty()) o.outlet = turbo::cli::parse_length(outlet, "--outlet").first;
+        turbo::cli::finish_source_options(o, flags);
         turbo::cli::check_binary_stdout(output, "a stack");
 
         const auto t0 = std::chrono::steady_clock::now();

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
         if (o.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
         turbo::cli::finish_smoothing_options(o.smooth, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
+        turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();
         turbo::LayerStack stack = turbo::read_stack_file(input);
         double before = 0.0, after = 0.0;

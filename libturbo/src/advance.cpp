@@ -36,6 +36,7 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     rep.control_layers = controls;
     MapOptions mo;
     mo.method = o.method;
+    mo.steps = o.map_steps;
     mo.threads = o.improve.smooth.threads;
     SmoothOptions so = o.improve.smooth;
     for (int k = 0; k < L; ++k)
@@ -60,10 +61,15 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
             AdvanceStep s;
             s.layer = c;
             s.from = from;
-            for (const auto& r : ir.rounds) s.swaps += r.swaps;
+            for (const auto& r : ir.rounds) {
+                s.swaps += r.swaps;
+                s.sweeps += r.sweeps;
+            }
+            s.rounds = static_cast<int>(ir.rounds.size());
             s.min_tau = ir.min_tau_after;
             rep.swaps += s.swaps;
             rep.steps.push_back(s);
+            if (o.on_step) o.on_step(static_cast<int>(i), static_cast<int>(controls.size()) - 1);
         }
     }
     // Every other layer from its nearest control layer (by span; the lower index on a tie).

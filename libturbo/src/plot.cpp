@@ -332,4 +332,78 @@ void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std
     cv.finish();
 }
 
+Profile min_tau_profile(const LayerStack& st, const std::string& label) {
+    Profile p;
+    p.label = label;
+    for (const LayerQuality& q : stack_quality(st))
+        if (q.set) {
+            p.span.push_back(q.span);
+            p.min_tau.push_back(q.min_tau);
+        }
+    return p;
+}
+
+void plot_profiles(const std::vector<Profile>& profiles, const std::vector<ReferenceLine>& refs,
+                   const std::string& path, const PlotOptions& o) {
+    if (profiles.empty()) throw InvalidInputError("no profiles to plot");
+    double lo = 0.0, hi = 0.0;
+    for (const auto& p : profiles)
+        for (double t : p.min_tau) {
+            lo = std::min(lo, t);
+            hi = std::max(hi, t);
+        }
+    for (const auto& r : refs) {
+        lo = std::min(lo, r.value);
+        hi = std::max(hi, r.value);
+    }
+    lo = std::floor(lo * 10.0 - 1e-9) / 10.0;
+    hi = std::min(1.0, std::ceil(hi * 10.0 + 1e-9) / 10.0);
+    if (hi <= lo) hi = lo + 0.1;
+    Canvas cv(path, o.width, o.height);
+    const double top = o.title.empty() ? 10.0 : 40.0;
+    if (!o.title.empty()) cv.text(10, 24, o.title, 16);
+    const double left = 70, legend = 400, w = o.width - left - legend, h = o.height - top - 60;
+    // Pixel coordinates with y up inside the plot box.
+    cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
+    auto X = [&](double span) { return span * w; };
+    auto Y = [&](double t) { return (t - lo) / (hi - lo) * h; };
+    cv.rect(left, top, w, h, {0.97, 0.97, 0.97});
+    const Colour grid{0.8, 0.8, 0.8}, axis{0.2, 0.2, 0.2};
+    for (int i = 0; i <= 10; ++i) {
+        cv.polyline({Vec2(X(i / 10.0), 0), Vec2(X(i / 10.0), h)}, grid, 0.5);
+        cv.text(left + X(i / 10.0) - 8, top + h + 18, std::to_string(10 * i), 11);
+    }
+    const int steps = static_cast<int>(std::lround((hi - lo) * 10.0));
+    for (int i = 0; i <= steps; ++i) {
+        const double t = lo + i * 0.1;
+        cv.polyline({Vec2(0, Y(t)), Vec2(w, Y(t))}, std::abs(t) < 1e-9 ? axis : grid, std::abs(t) < 1e-9 ? 1.0 : 0.5);
+        cv.text(left - 40, top + h - Y(t) + 4, fixed(t, 1), 11);
+    }
+    cv.text(left + 0.5 * w - 30, top + h + 40, "span %", 13);
+    cv.text(8, top + 0.5 * h, "min tau", 13);
+    static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
+                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
+    double ly = top + 20;
+    for (std::size_t n = 0; n < refs.size(); ++n) {
+        // Dashed: short segments.
+        for (double x = 0; x < w; x += 12) cv.polyline({Vec2(x, Y(refs[n].value)), Vec2(std::min(w, x + 6), Y(refs[n].value))}, axis, 1.0);
+        cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, axis, 1.0);
+        cv.text(left + w + 42, ly, refs[n].label + " (" + fixed(refs[n].value, 4) + ")", 11);
+        ly += 18;
+    }
+    for (std::size_t n = 0; n < profiles.size(); ++n) {
+        const Colour c = palette[n % (sizeof palette / sizeof palette[0])];
+        std::vector<Vec2> pts;
+        for (std::size_t i = 0; i < profiles[n].span.size(); ++i) pts.emplace_back(X(profiles[n].span[i]), Y(profiles[n].min_tau[i]));
+        cv.polyline(pts, c, 2.0);
+        for (const Vec2& p : pts) cv.dot(p, 2.5, c);
+        double m = 1.0;
+        for (double t : profiles[n].min_tau) m = std::min(m, t);
+        cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
+        cv.text(left + w + 42, ly, profiles[n].label + " (min " + fixed(m, 4) + ")", 11);
+        ly += 18;
+    }
+    cv.finish();
+}
+
 }  // namespace turbo

@@ -1,5 +1,6 @@
 #include "turbo/stack.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -72,6 +73,20 @@ void LayerStack::adopt_mesh(TriMesh&& m) {
     mesh_.property(role_).set_persistent(true);
     mesh_.property(partner_).set_persistent(true);
     for (auto& h : coords_) mesh_.property(h).set_persistent(true);
+}
+
+void LayerStack::rebuild_topology() {
+    std::vector<std::array<OpenMesh::VertexHandle, 3>> faces;
+    faces.reserve(mesh_.n_faces());
+    for (const auto f : mesh_.faces()) {
+        std::array<OpenMesh::VertexHandle, 3> t;
+        std::size_t i = 0;
+        for (const auto v : mesh_.fv_range(f)) t[i++] = v;
+        faces.push_back(t);
+    }
+    for (const auto f : mesh_.faces()) mesh_.delete_face(f, false);
+    mesh_.garbage_collection();
+    for (const auto& t : faces) mesh_.add_face(t[0], t[1], t[2]);
 }
 
 OpenMesh::VertexHandle LayerStack::add_vertex(VertexRole r, const std::vector<Vec2>& per_layer) {

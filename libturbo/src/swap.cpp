@@ -107,6 +107,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
         rep.swaps += swaps;
         if (swaps == 0) break;
     }
+    if (rep.swaps > 0) st.rebuild_topology();  // the layout a file copy of the stack would have
     layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;
 }
@@ -130,6 +131,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
         round.swaps = w.swaps;
         round.min_tau = w.min_tau_after;
         rep.rounds.push_back(round);
+        if (o.on_round) o.on_round(round);
         if (w.swaps == 0) {
             rep.converged = true;
             break;

@@ -8,6 +8,7 @@
 #include "turbo/map.h"
 #include "turbo/swap.h"
 
+#include <functional>
 #include <vector>
 
 namespace turbo {
@@ -17,13 +18,19 @@ struct AdvanceOptions {
     /// Span fraction between control layers; 0: every layer mapped from the source at once.
     double step = 0.1;
     MapMethod method = MapMethod::patched;
+    int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
     ImproveOptions improve;  ///< smoothing and swapping of the control layers (threads: smooth.threads)
+    /// Called after each control layer is added, with its number (1-based) and the count of
+    /// control layers after the source (progress reports); must not throw.
+    std::function<void(int done, int total)> on_step;
 };
 
 /// \brief One control layer added.
 struct AdvanceStep {
     int layer = 0, from = 0;  ///< the control layer and the one it was mapped from
     int swaps = 0;            ///< swaps on all control layers after adding it
+    int rounds = 0;           ///< rounds of smoothing and swapping that took
+    int sweeps = 0;           ///< smoothing sweeps, summed over the control layers
     double min_tau = 0.0;     ///< over the control layers so far, after smoothing and swapping
 };
 

@@ -68,4 +68,23 @@ struct PlotOptions {
 void plot_layers(const LayerStack& stack, const std::vector<int>& layers, const std::string& path,
                  const PlotOptions& options = {});
 
+/// \brief The smallest tau of every set layer of a stack against its span, for plot_profiles.
+struct Profile {
+    std::string label;
+    std::vector<double> span, min_tau;
+};
+Profile min_tau_profile(const LayerStack& stack, const std::string& label);
+
+/// \brief A horizontal reference line of a profile plot (e.g. a figure from the paper).
+struct ReferenceLine {
+    double value = 0.0;
+    std::string label;
+};
+
+/// \brief Draws min tau against span (%) for each profile, one coloured line each with a
+/// legend, and the reference lines dashed.
+/// \throw InvalidInputError for no profiles or a bad extension; IOError on write failure.
+void plot_profiles(const std::vector<Profile>& profiles, const std::vector<ReferenceLine>& references,
+                   const std::string& path, const PlotOptions& options = {});
+
 }  // namespace turbo

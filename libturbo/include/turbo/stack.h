@@ -115,6 +115,12 @@ public:
     std::string blade_file;    ///< where the blade came from
     std::string settings;      ///< the options that built the stack, for the record
 
+    /// \brief Rebuilds the halfedge structure from the faces (in index order, each in its own
+    /// corner order), as reading the stack from a file does: after topology changes (flips) the
+    /// in-memory stack and its file copy then number edges and halfedges alike, so every later
+    /// stage gives the same result on either.
+    void rebuild_topology();
+
     /// \brief Replaces the mesh by \p m, which must carry this stack's vertex properties (as
     /// read from a file); binds them and marks them persistent.
     void adopt_mesh(TriMesh&& m);

@@ -8,6 +8,7 @@
 #include "turbo/smooth.h"
 #include "turbo/stack.h"
 
+#include <functional>
 #include <vector>
 
 namespace turbo {
@@ -49,18 +50,20 @@ struct SwapReport {
 /// faces change. \throw InvalidInputError if a listed layer is unset or out of range.
 SwapReport swap_edges(LayerStack& stack, const SwapOptions& options = {});
 
-/// \brief Options of the smoothing-swapping coupling.
-struct ImproveOptions {
-    SmoothOptions smooth;
-    SwapOptions swap;
-    int max_rounds = 50;  ///< smooth + swap rounds at most
-};
-
 /// \brief One round of smooth_and_swap.
 struct ImproveRound {
     int sweeps = 0, moves = 0;  ///< smoothing, summed over layers
     int swaps = 0;
     double min_tau = 0.0;       ///< after the round, over the layers
+};
+
+/// \brief Options of the smoothing-swapping coupling.
+struct ImproveOptions {
+    SmoothOptions smooth;
+    SwapOptions swap;
+    int max_rounds = 50;  ///< smooth + swap rounds at most
+    /// Called after each round (progress reports); must not throw.
+    std::function<void(const ImproveRound&)> on_round;
 };
 
 /// \brief What smooth_and_swap did.

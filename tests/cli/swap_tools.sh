@@ -1,0 +1,36 @@
+#!/bin/sh
+# swap_tools.sh BINDIR MESHES TMPDIR: turbo-swap, turbo-advance and the driver turbo mesh as a
+# user runs them (6 layers, control layers 40 % of span apart, to keep the test short).
+set -eu
+bin=$1; meshes=$2; dir=$3
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "FAIL: $*"; exit 1; }
+blade=$meshes/rotor88.blade
+# The driver and the pipe of single tools doing the same steps give the same bytes.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 -q -o "$dir/driver.om"
+"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-advance" --advance 0.4 | "$bin/turbo-swap" --with-smoothing >"$dir/pipe.om"
+cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 -q -o "$dir/driver0.om"
+"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" --method patched -q 2>/dev/null | "$bin/turbo-smooth" |
+    "$bin/turbo-swap" --with-smoothing >"$dir/pipe0.om"
+cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth | swap differ"
+cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
+# Thread count and reruns do not change the bytes.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --threads 2 -q -o "$dir/threads.om"
+cmp "$dir/driver.om" "$dir/threads.om" || fail "thread count changes turbo mesh's output"
+# The result: every layer set, no inverted triangle, exact pairs.
+"$bin/turbo-quality" --json "$dir/driver.om" >"$dir/q.json"
+grep -q '"set_layers": 6' "$dir/q.json" || fail "not every layer set"
+grep -q '"inverted": [1-9]' "$dir/q.json" && fail "inverted triangles in the result"
+# The summary and the progress lines.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 -o "$dir/v.om" 2>"$dir/err"
+for stage in source advance swap write; do grep -q "turbo mesh: $stage" "$dir/err" || fail "no $stage line"; done
+grep -q "0 inverted triangles" "$dir/err" || fail "no summary"
+# turbo-swap alone: swaps something on a smoothed stack, then nothing more.
+"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/smoothed.om"
+"$bin/turbo-swap" "$dir/smoothed.om" -v -o "$dir/swapped.om" 2>"$dir/err"
+grep -q "pass 1: [1-9]" "$dir/err" || fail "nothing swapped: $(cat "$dir/err")"
+"$bin/turbo-swap" "$dir/swapped.om" -v -o "$dir/again.om" 2>"$dir/err"
+grep -q "^turbo-swap: 0 swaps" "$dir/err" || fail "a second swap pass swapped: $(cat "$dir/err")"
+cmp "$dir/swapped.om" "$dir/again.om" || fail "swapping a swapped stack changed it"
+echo ok

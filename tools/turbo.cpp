@@ -1,0 +1,199 @@
+// turbo: the driver. `turbo mesh BLADE -o OUT.om` runs the whole method in one process:
+// source (turbo-source), layer advancing with mapping and smoothing (turbo-advance), then
+// smoothing and swapping until neither changes anything (turbo-swap --with-smoothing). The
+// same stages through the single tools give the same bytes.
+
+#include "cli.h"
+
+#include "turbo/advance.h"
+#include "turbo/blade_io.h"
+#include "turbo/quality.h"
+#include "turbo/source.h"
+#include "turbo/stack_io.h"
+
+#include <chrono>
+#include <cstdio>
+#include <unistd.h>
+
+namespace {
+
+namespace po = boost::program_options;
+
+const char* kUsage =
+    "usage: turbo COMMAND [options]\n\n"
+    "commands:\n"
+    "  mesh BLADE -o OUT.om   the whole method: source, mapping with layer advancing, smoothing,\n"
+    "                         edge swapping (turbo mesh --help for its options)\n";
+
+// Progress on stderr: one line per stage, and a bar while a stage runs if stderr is a terminal.
+class Progress {
+public:
+    explicit Progress(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {}
+    void start(const char* stage) {
+        stage_ = stage;
+        t0_ = std::chrono::steady_clock::now();
+    }
+    void bar(int done, int total, const char* what) {
+        if (quiet_ || !tty_ || total <= 0) return;
+        const int width = 30, fill = done * width / total;
+        std::fprintf(stderr, "\rturbo mesh: %-10s [%.*s%*s] %d/%d %s", stage_, fill,
+                     "##############################", width - fill, "", done, total, what);
+        std::fflush(stderr);
+    }
+    double done(const std::string& summary) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+        if (!quiet_) {
+            if (tty_) std::fprintf(stderr, "\r\033[K");
+            std::fprintf(stderr, "turbo mesh: %-10s %s (%.3f s)\n", stage_, summary.c_str(), s);
+        }
+        return s;
+    }
+
+private:
+    bool quiet_, tty_;
+    const char* stage_ = "";
+    std::chrono::steady_clock::time_point t0_;
+};
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, f, a, b, c);
+    return buf;
+}
+
+// The one-screen summary of the result.
+void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char*, double>>& times) {
+    const auto q = turbo::stack_quality(st);
+    double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0;
+    int inverted = 0, worst = 0, bad_quads = 0;
+    for (const auto& l : q) {
+        if (l.min_tau < min_tau) {
+            min_tau = l.min_tau;
+            worst = l.layer;
+        }
+        inverted += l.inverted;
+        min_angle = std::min(min_angle, l.min_angle);
+        max_angle = std::max(max_angle, l.max_angle);
+        jac = std::min(jac, l.ogrid.min_jacobian_ratio);
+        bad_quads += l.ogrid.invalid_quads;
+        per = std::max(per, l.periodic_error);
+    }
+    const int L = st.layer_count(), ni = st.ni(), nj = st.nj();
+    const long tri_nodes = static_cast<long>(st.mesh().n_vertices());
+    const long nodes = static_cast<long>(L) * (tri_nodes + static_cast<long>(ni) * (nj - 1));
+    std::fprintf(stderr, "\nturbo mesh: %d layers x (%ld triangle-region nodes + O-grid %dx%d) = %ld nodes\n", L,
+                 tri_nodes, ni, nj, nodes);
+    std::fprintf(stderr, "  triangles per layer %zu, O-grid quads per layer %d\n", st.mesh().n_faces(), ni * (nj - 1));
+    std::fprintf(stderr, "  min tau %.4f (layer %d), %d inverted triangles, angles %.2f .. %.2f deg\n", min_tau, worst,
+                 inverted, min_angle, max_angle);
+    std::fprintf(stderr, "  O-grid: min Jacobian ratio %.4f, %d invalid quads; periodic pair error %.3g\n", jac,
+                 bad_quads, per);
+    std::fprintf(stderr, "  min tau by span:");
+    for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))
+        std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span, q[static_cast<std::size_t>(k)].min_tau);
+    std::fprintf(stderr, "\n  time:");
+    double total = 0.0;
+    for (const auto& [stage, s] : times) {
+        std::fprintf(stderr, " %s %.3f s,", stage, s);
+        total += s;
+    }
+    std::fprintf(stderr, " total %.3f s\n", total);
+}
+
+int mesh(int argc, char** argv) {
+    turbo::cli::Common common;
+    turbo::cli::SourceFlags source_flags;
+    turbo::cli::SmoothFlags smooth_flags;
+    turbo::SourceOptions so;
+    turbo::AdvanceOptions ao;
+    turbo::ImproveOptions io;
+    std::string input, output, method = "patched";
+    po::options_description opts("turbo mesh options");
+    opts.add_options()
+        ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
+        ("output,o", po::value(&output), "output file; its extension decides the format (.om: the stack)");
+    po::options_description stages("mapping, advancing and swapping options (see turbo-map, turbo-advance, turbo-swap)");
+    stages.add_options()
+        ("method", po::value(&method)->default_value(method), "mapping method: background, patched or harmonic")
+        ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer")
+        ("advance", po::value(&ao.step)->default_value(ao.step, turbo::cli::shortest(ao.step)),
+         "span fraction between control layers; 0: map every layer from the source at once")
+        ("max-passes", po::value(&io.swap.max_passes)->default_value(io.swap.max_passes),
+         "swap passes over every edge at most")
+        ("max-rounds", po::value(&io.max_rounds)->default_value(io.max_rounds), "smooth + swap rounds at most");
+    opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
+        .add(stages)
+        .add(turbo::cli::smoothing_options(io.smooth, smooth_flags, "smoothing options (see turbo-smooth)"))
+        .add(turbo::cli::common_options(common));
+    po::positional_options_description pos;
+    pos.add("input", 1);
+    if (!turbo::cli::parse("turbo mesh", "BLADE -o OUT.om [options]", argc, argv, opts, common, pos)) return 0;
+    if (input.empty()) throw turbo::cli::UsageError("no blade file given");
+    if (output.empty()) throw turbo::cli::UsageError("no output given: -o OUT.om");
+    const std::string ext = std::filesystem::path(output).extension().string();
+    if (ext != ".om")
+        throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
+                                     "' (this version writes .om stacks; volume formats come with turbo-extrude)");
+    if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
+    if (io.swap.max_passes < 0) throw turbo::cli::UsageError("--max-passes must not be negative");
+    if (io.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
+    turbo::cli::finish_source_options(so, source_flags);
+    turbo::cli::finish_smoothing_options(io.smooth, smooth_flags, common);
+    ao.method = turbo::map_method(method);
+    // turbo-advance takes its own copy of the swap and smoothing options: the same as turbo mesh's.
+    ao.improve = io;
+
+    turbo::cli::check_output_folder(output);
+    Progress progress(common.quiet);
+    std::vector<std::pair<const char*, double>> times;
+    progress.start("source");
+    const turbo::BladeSurface blade(turbo::read_blade(input));
+    turbo::SourceReport sr;
+    turbo::LayerStack stack = turbo::build_source(blade, so, &sr);
+    times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
+                                               " triangles on layer " + std::to_string(sr.source_layer) +
+                                               fmt(", min tau %.4f", sr.min_tau)));
+    progress.start("advance");
+    ao.on_step = [&](int done, int total) { progress.bar(done, total, "control layers"); };
+    const turbo::AdvanceReport ar = turbo::advance_layers(stack, ao);
+    times.emplace_back("advance", progress.done(std::to_string(ar.control_layers.size()) + " control layers, " +
+                                                std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
+                                                " mapping" + fmt(", min tau %.4f", ar.min_tau)));
+    progress.start("swap");
+    int round = 0;
+    io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };
+    const turbo::ImproveReport ir = turbo::smooth_and_swap(stack, io);
+    int swaps = 0;
+    for (const auto& r : ir.rounds) swaps += r.swaps;
+    times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
+                                             std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
+    progress.start("write");
+    turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+    times.emplace_back("write", progress.done(output));
+    if (ir.inverted_after > 0)
+        std::cerr << "turbo mesh: note: " << ir.inverted_after << " inverted triangles remain; min tau "
+                  << ir.min_tau_after << "\n";
+    if (!ir.converged)
+        std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
+    if (!common.quiet) summary(stack, times);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    return turbo::cli::run("turbo", [&] {
+        const std::string command = argc > 1 ? argv[1] : "";
+        if (command == "mesh") return mesh(argc - 1, argv + 1);
+        if (command == "--help" || command == "-h" || command == "help") {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (command == "--version") {
+            std::cout << "turbo (libturbo) " << TURBO_VERSION << "\n";
+            return 0;
+        }
+        throw turbo::cli::UsageError(command.empty() ? "no command given (turbo mesh BLADE -o OUT.om)"
+                                                     : "unknown command '" + command + "' (commands: mesh)");
+    });
+}
