@@ -30,6 +30,7 @@ add_library(turbo
     src/smooth.cpp
     src/swap.cpp
     src/advance.cpp
+    src/refine.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

@@ -204,6 +204,27 @@ void finish_smoothing_options(Options& o, const SmoothFlags& f, const Common& c)
     o.threads = c.threads;
 }
 
+/// The swapping and smoothing options of the tools that run the smoothing-swapping coupling
+/// (turbo-swap, turbo-advance, turbo-refine, turbo mesh): --max-passes, --max-rounds and the
+/// smoothing options. \p rounds says what a round limit applies to.
+template <class Improve>
+po::options_description improve_options(Improve& o, SmoothFlags& f, const char* rounds) {
+    po::options_description d("swapping options (see turbo-swap)");
+    d.add_options()
+        ("max-passes", po::value(&o.swap.max_passes)->default_value(o.swap.max_passes),
+         "swap passes over every edge at most")
+        ("max-rounds", po::value(&o.max_rounds)->default_value(o.max_rounds), rounds);
+    d.add(smoothing_options(o.smooth, f, "smoothing options (see turbo-smooth)"));
+    return d;
+}
+
+template <class Improve>
+void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
+    if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
+    if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
+    finish_smoothing_options(o.smooth, f, c);
+}
+
 /// A whole input, read into memory: \p input names a file, or stdin for "" or "-".
 struct Input {
     std::string name;   ///< the file name, or "<stdin>"

@@ -25,12 +25,8 @@ int main(int argc, char** argv) {
             ("advance", po::value(&o.step)->default_value(o.step, turbo::cli::shortest(o.step)),
              "span fraction between control layers; 0: map every layer from the source at once and smooth")
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
-            ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer")
-            ("max-passes", po::value(&o.improve.swap.max_passes)->default_value(o.improve.swap.max_passes),
-             "swap passes over every edge at most")
-            ("max-rounds", po::value(&o.improve.max_rounds)->default_value(o.improve.max_rounds),
-             "smooth + swap rounds per control layer at most");
-        opts.add(turbo::cli::smoothing_options(o.improve.smooth, flags, "smoothing options (see turbo-smooth)"))
+            ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
+        opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
@@ -38,10 +34,8 @@ int main(int argc, char** argv) {
                                argc, argv, opts, common, pos))
             return 0;
         if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-        if (o.improve.swap.max_passes < 0) throw turbo::cli::UsageError("--max-passes must not be negative");
-        if (o.improve.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
         o.method = turbo::map_method(method);
-        turbo::cli::finish_smoothing_options(o.improve.smooth, flags, common);
+        turbo::cli::finish_improve_options(o.improve, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
         turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();

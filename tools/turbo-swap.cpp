@@ -21,22 +21,16 @@ int main(int argc, char** argv) {
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)")
-            ("max-passes", po::value(&o.swap.max_passes)->default_value(o.swap.max_passes),
-             "swap passes over every edge at most (each runs its queue dry)")
             ("with-smoothing", po::bool_switch(&with_smoothing),
-             "alternate smoothing and swapping until a round swaps nothing")
-            ("max-rounds", po::value(&o.max_rounds)->default_value(o.max_rounds),
-             "--with-smoothing: smooth + swap rounds at most");
-        opts.add(turbo::cli::smoothing_options(o.smooth, flags, "smoothing options (with --with-smoothing; see turbo-smooth)"))
+             "alternate smoothing and swapping until a round swaps nothing");
+        opts.add(turbo::cli::improve_options(o, flags, "--with-smoothing: smooth + swap rounds at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
         if (!turbo::cli::parse("turbo-swap", "[stack.om] [-o OUT.om] [--max-passes N] [--with-smoothing]",
                                argc, argv, opts, common, pos))
             return 0;
-        if (o.swap.max_passes < 0) throw turbo::cli::UsageError("--max-passes must not be negative");
-        if (o.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
-        turbo::cli::finish_smoothing_options(o.smooth, flags, common);
+        turbo::cli::finish_improve_options(o, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
         turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();

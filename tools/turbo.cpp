@@ -8,6 +8,7 @@
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
 #include "turbo/quality.h"
+#include "turbo/refine.h"
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
 
@@ -107,23 +108,25 @@ int mesh(int argc, char** argv) {
     turbo::SourceOptions so;
     turbo::AdvanceOptions ao;
     turbo::ImproveOptions io;
+    turbo::RefineOptions ro;
+    ro.add = 0;  // node insertion is off until its defaults beat the paper (issue 7)
     std::string input, output, method = "patched";
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
         ("output,o", po::value(&output), "output file; its extension decides the format (.om: the stack)");
-    po::options_description stages("mapping, advancing and swapping options (see turbo-map, turbo-advance, turbo-swap)");
+    po::options_description stages("mapping, advancing and node insertion options (see turbo-map, turbo-advance, turbo-refine)");
     stages.add_options()
         ("method", po::value(&method)->default_value(method), "mapping method: background, patched or harmonic")
         ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer")
         ("advance", po::value(&ao.step)->default_value(ao.step, turbo::cli::shortest(ao.step)),
          "span fraction between control layers; 0: map every layer from the source at once")
-        ("max-passes", po::value(&io.swap.max_passes)->default_value(io.swap.max_passes),
-         "swap passes over every edge at most")
-        ("max-rounds", po::value(&io.max_rounds)->default_value(io.max_rounds), "smooth + swap rounds at most");
+        ("add", po::value(&ro.add)->default_value(ro.add), "vertices to insert in the worst tubes (turbo-refine; 0: none)")
+        ("step-fraction", po::value(&ro.step_fraction)->default_value(ro.step_fraction, turbo::cli::shortest(ro.step_fraction)),
+         "fraction of --add inserted per batch");
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
-        .add(turbo::cli::smoothing_options(io.smooth, smooth_flags, "smoothing options (see turbo-smooth)"))
+        .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer, per batch)"))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;
     pos.add("input", 1);
@@ -135,10 +138,11 @@ int mesh(int argc, char** argv) {
         throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
                                      "' (this version writes .om stacks; volume formats come with turbo-extrude)");
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-    if (io.swap.max_passes < 0) throw turbo::cli::UsageError("--max-passes must not be negative");
-    if (io.max_rounds < 1) throw turbo::cli::UsageError("--max-rounds must be at least 1");
+    if (ro.add < 0) throw turbo::cli::UsageError("--add must not be negative");
+    if (!(ro.step_fraction > 0.0 && ro.step_fraction <= 1.0))
+        throw turbo::cli::UsageError("--step-fraction must lie in (0, 1]");
     turbo::cli::finish_source_options(so, source_flags);
-    turbo::cli::finish_smoothing_options(io.smooth, smooth_flags, common);
+    turbo::cli::finish_improve_options(io, smooth_flags, common);
     ao.method = turbo::map_method(method);
     // turbo-advance takes its own copy of the swap and smoothing options: the same as turbo mesh's.
     ao.improve = io;
@@ -167,13 +171,34 @@ int mesh(int argc, char** argv) {
     for (const auto& r : ir.rounds) swaps += r.swaps;
     times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
                                              std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
+    double final_tau = ir.min_tau_after;
+    int final_inverted = ir.inverted_after;
+    bool settled = ir.converged;
+    if (ro.add > 0) {
+        progress.start("refine");
+        ro.improve = io;
+        ro.improve.on_round = nullptr;
+        ro.on_step = [&](int done, int total) { progress.bar(done, total, "vertices"); };
+        const turbo::RefineReport rr = turbo::refine(stack, ro);
+        int rejected = 0;
+        for (const auto& s : rr.steps) rejected += s.rejected;
+        times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted in " +
+                                                   std::to_string(rr.steps.size() - static_cast<std::size_t>(rejected)) +
+                                                   " batches (" + std::to_string(rejected) + " undone)" +
+                                                   fmt(", min tau %.4f", rr.min_tau_after)));
+        if (rr.inserted < ro.add)
+            std::cerr << "turbo mesh: note: " << rr.inserted << " of " << ro.add
+                      << " vertices inserted: further batches lowered the min tau and were undone\n";
+        final_tau = rr.min_tau_after;
+        final_inverted = rr.inverted_after;
+        settled = rr.converged;
+    }
     progress.start("write");
     turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
     times.emplace_back("write", progress.done(output));
-    if (ir.inverted_after > 0)
-        std::cerr << "turbo mesh: note: " << ir.inverted_after << " inverted triangles remain; min tau "
-                  << ir.min_tau_after << "\n";
-    if (!ir.converged)
+    if (final_inverted > 0)
+        std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
+    if (!settled)
         std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
     if (!common.quiet) summary(stack, times);
     return 0;

@@ -15,6 +15,12 @@ cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
     "$bin/turbo-swap" --with-smoothing >"$dir/pipe0.om"
 cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth | swap differ"
 cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
+# With node insertion: the driver and the pipe ending in turbo-refine agree too.
+"$bin/turbo" mesh "$blade" --layers 4 --add 8 --step-fraction 0.5 -q -o "$dir/driver_ni.om"
+"$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing |
+    "$bin/turbo-refine" --add 8 --step-fraction 0.5 >"$dir/pipe_ni.om"
+cmp "$dir/driver_ni.om" "$dir/pipe_ni.om" || fail "turbo mesh --add and the pipe through turbo-refine differ"
+"$bin/turbo-quality" --json "$dir/pipe_ni.om" | grep -q '"inverted": [1-9]' && fail "inverted triangles after refine"
 # Thread count and reruns do not change the bytes.
 "$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --threads 2 -q -o "$dir/threads.om"
 cmp "$dir/driver.om" "$dir/threads.om" || fail "thread count changes turbo mesh's output"

@@ -1,0 +1,92 @@
+#include "turbo/error.h"
+#include "turbo/map.h"
+#include "turbo/preset.h"
+#include "turbo/quality.h"
+#include "turbo/refine.h"
+#include "turbo/smooth.h"
+#include "turbo/source.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace turbo;
+
+namespace {
+
+LayerStack improved_rotor(int layers) {
+    SourceOptions so;
+    so.layers = layers;
+    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    map_layers(st, MapOptions{});
+    ImproveOptions io;
+    io.smooth.threads = 2;
+    smooth_and_swap(st, io);
+    return st;
+}
+
+}  // namespace
+
+// Inserted vertices are interior, unpaired and placed on every layer; counts follow (one
+// vertex, two more faces per insertion); nothing inverts; pairs stay exact; the min tau does
+// not drop; the boundary is untouched.
+TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
+    LayerStack st = improved_rotor(4);
+    const LayerStack before = st;
+    RefineOptions o;
+    o.add = 24;
+    o.step_fraction = 0.5;
+    o.improve.smooth.threads = 2;
+    const RefineReport r = refine(st, o);
+    ASSERT_FALSE(r.steps.empty());
+    EXPECT_GT(r.inserted, 0);
+    EXPECT_LE(r.inserted, 24);
+    EXPECT_GE(r.min_tau_after, r.min_tau_before);
+    EXPECT_EQ(r.inverted_after, 0);
+    const TriMesh& m = st.mesh();
+    EXPECT_EQ(m.n_vertices(), before.mesh().n_vertices() + static_cast<std::size_t>(r.inserted));
+    EXPECT_EQ(m.n_faces(), before.mesh().n_faces() + 2 * static_cast<std::size_t>(r.inserted));
+    for (const auto v : m.vertices()) {
+        if (static_cast<std::size_t>(v.idx()) < before.mesh().n_vertices()) {
+            EXPECT_EQ(st.role(v), before.role(v));
+            EXPECT_EQ(st.partner(v), before.partner(v));
+            if (st.role(v) == VertexRole::interface || st.role(v) == VertexRole::corner) {
+                for (int k = 0; k < st.layer_count(); ++k) EXPECT_EQ(st.point(k, v), before.point(k, v));
+            }
+            continue;
+        }
+        EXPECT_EQ(st.role(v), VertexRole::interior);
+        EXPECT_EQ(st.partner(v), -1);
+        EXPECT_TRUE(m.is_manifold(v));
+        for (int k = 0; k < st.layer_count(); ++k) {
+            EXPECT_TRUE(std::isfinite(st.point(k, v).x()) && std::isfinite(st.point(k, v).y()));
+        }
+    }
+    for (const auto& q : stack_quality(st)) {
+        EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
+        EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+        EXPECT_EQ(q.nodes, static_cast<int>(m.n_vertices()));
+    }
+    for (int s = 0; s < static_cast<int>(r.steps.size()); ++s)
+        if (!r.steps[static_cast<std::size_t>(s)].rejected) {
+            EXPECT_GE(r.steps[static_cast<std::size_t>(s)].min_tau, r.min_tau_before);
+        }
+}
+
+TEST(Refine, RejectsUnsetLayersAndBadOptions) {
+    SourceOptions so;
+    so.layers = 3;
+    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    EXPECT_THROW(refine(st), InvalidInputError);
+    map_layers(st, MapOptions{});
+    RefineOptions o;
+    o.step_fraction = 0.0;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o = {};
+    o.add = -1;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o.add = 0;
+    const RefineReport r = refine(st, o);
+    EXPECT_EQ(r.inserted, 0);
+    EXPECT_TRUE(r.steps.empty());
+}

@@ -1,0 +1,60 @@
+// turbo-refine: node insertion in the worst triangle tubes, each batch followed by smoothing
+// and swapping until they settle (the paper's MS + ES + NI).
+
+#include "cli.h"
+
+#include "turbo/refine.h"
+#include "turbo/stack_io.h"
+
+#include <chrono>
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    return turbo::cli::run("turbo-refine", [&] {
+        namespace po = boost::program_options;
+        turbo::cli::Common common;
+        turbo::cli::SmoothFlags flags;
+        std::string input, output;
+        turbo::RefineOptions o;
+        po::options_description opts("turbo-refine options");
+        opts.add_options()
+            ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
+            ("output,o", po::value(&output), "stack (.om; default stdout)")
+            ("add", po::value(&o.add)->default_value(o.add), "vertices to insert")
+            ("step-fraction", po::value(&o.step_fraction)->default_value(o.step_fraction, turbo::cli::shortest(o.step_fraction)),
+             "fraction of --add inserted per batch before smoothing and swapping");
+        opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
+            .add(turbo::cli::common_options(common));
+        po::positional_options_description pos;
+        pos.add("input", 1);
+        if (!turbo::cli::parse("turbo-refine", "[stack.om] [-o OUT.om] [--add 400] [--step-fraction 0.25]", argc, argv,
+                               opts, common, pos))
+            return 0;
+        if (o.add < 0) throw turbo::cli::UsageError("--add must not be negative");
+        if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0))
+            throw turbo::cli::UsageError("--step-fraction must lie in (0, 1]");
+        turbo::cli::finish_improve_options(o.improve, flags, common);
+        turbo::cli::check_output_folder(output);
+        turbo::cli::check_binary_stdout(output, "a stack");
+        const auto t0 = std::chrono::steady_clock::now();
+        turbo::LayerStack stack = turbo::read_stack_file(input);
+        const turbo::RefineReport r = turbo::refine(stack, o);
+        turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (r.inverted_after > 0)
+            std::cerr << "turbo-refine: note: " << r.inverted_after << " inverted triangles remain; min tau "
+                      << r.min_tau_after << "\n";
+        if (!r.converged)
+            std::cerr << "turbo-refine: note: smoothing and swapping after the last batch did not settle\n";
+        if (common.verbose) {
+            std::fprintf(stderr, "turbo-refine: %d vertices inserted in %zu batches, min tau %.4f -> %.4f; %.3f s\n",
+                         r.inserted, r.steps.size(), r.min_tau_before, r.min_tau_after, seconds);
+            for (std::size_t n = 0; n < r.steps.size(); ++n) {
+                const auto& s = r.steps[n];
+                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices (worst tube %.4f), %d rounds, %d swaps, min tau %.4f\n",
+                             n + 1, s.inserted, s.worst, s.rounds, s.swaps, s.min_tau);
+            }
+        }
+        return 0;
+    });
+}
