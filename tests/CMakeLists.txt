@@ -112,7 +112,7 @@ cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/r
 cli_test(mesh.bad_format 1 "unknown output format '.vtu'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.vtu)
 cli_test(mesh.missing_blade 1 "nothere.blade: cannot open" ${DRIVER} mesh nothere.blade -o ${TMP}/x.om)
 cli_test(mesh.bad_advance 1 "--advance must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --advance -1 -o ${TMP}/x.om)
-cli_test(mesh.missing_folder 1 "does not exist" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --layers 3 -o /nonexistent/dir/x.om)
+cli_test(mesh.missing_folder 1 "does not exist" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --layers 3 --add 0 -o /nonexistent/dir/x.om)
 
 # Benchmarks (not run by ctest): build/tests/bench/bench_source, bench_map, bench_smooth, bench_swap
 find_package(benchmark QUIET)

@@ -67,10 +67,11 @@ TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
         EXPECT_LE(q.periodic_error, 1e-12 * st.period());
         EXPECT_EQ(q.nodes, static_cast<int>(m.n_vertices()));
     }
-    for (int s = 0; s < static_cast<int>(r.steps.size()); ++s)
-        if (!r.steps[static_cast<std::size_t>(s)].rejected) {
-            EXPECT_GE(r.steps[static_cast<std::size_t>(s)].min_tau, r.min_tau_before);
-        }
+    double prev = r.min_tau_before;
+    for (const RefineStep& s : r.steps) {
+        EXPECT_GE(s.min_tau, prev);  // every batch keeps or raises the min tau
+        prev = s.min_tau;
+    }
 }
 
 TEST(Refine, RejectsUnsetLayersAndBadOptions) {

@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
                          r.inserted, r.steps.size(), r.min_tau_before, r.min_tau_after, seconds);
             for (std::size_t n = 0; n < r.steps.size(); ++n) {
                 const auto& s = r.steps[n];
-                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices (worst tube %.4f), %d rounds, %d swaps, min tau %.4f\n",
-                             n + 1, s.inserted, s.worst, s.rounds, s.swaps, s.min_tau);
+                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices kept, %d undone (worst tube %.4f), %d rounds, %d swaps, min tau %.4f\n",
+                             n + 1, s.inserted, s.rejected, s.worst, s.rounds, s.swaps, s.min_tau);
             }
         }
         return 0;

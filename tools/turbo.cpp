@@ -108,8 +108,7 @@ int mesh(int argc, char** argv) {
     turbo::SourceOptions so;
     turbo::AdvanceOptions ao;
     turbo::ImproveOptions io;
-    turbo::RefineOptions ro;
-    ro.add = 0;  // node insertion is off until its defaults beat the paper (issue 7)
+    turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     po::options_description opts("turbo mesh options");
     opts.add_options()
@@ -183,12 +182,12 @@ int mesh(int argc, char** argv) {
         int rejected = 0;
         for (const auto& s : rr.steps) rejected += s.rejected;
         times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted in " +
-                                                   std::to_string(rr.steps.size() - static_cast<std::size_t>(rejected)) +
-                                                   " batches (" + std::to_string(rejected) + " undone)" +
+                                                   std::to_string(rr.steps.size()) + " batches (" +
+                                                   std::to_string(rejected) + " candidates undone)" +
                                                    fmt(", min tau %.4f", rr.min_tau_after)));
         if (rr.inserted < ro.add)
             std::cerr << "turbo mesh: note: " << rr.inserted << " of " << ro.add
-                      << " vertices inserted: further batches lowered the min tau and were undone\n";
+                      << " vertices inserted: no further candidate raised the quality around it\n";
         final_tau = rr.min_tau_after;
         final_inverted = rr.inverted_after;
         settled = rr.converged;

@@ -17,6 +17,38 @@ double tube_min_tau(const LayerStack& st, OpenMesh::FaceHandle f) {
     return t;
 }
 
+namespace {
+
+double faces_min(const LayerStack& st, const std::vector<char>* region) {
+    const TriMesh& m = st.mesh();
+    double t = 1.0;
+    for (const auto f : m.faces()) {
+        if (region) {
+            bool in = false;
+            for (const auto v : m.fv_range(f)) in |= (*region)[static_cast<std::size_t>(v.idx())] != 0;
+            if (!in) continue;
+        }
+        t = std::min(t, tube_min_tau(st, f));
+    }
+    return t;
+}
+
+// Marks \p v and its neighbours in \p region (grown to the mesh's vertex count).
+void mark_ring(const TriMesh& m, OpenMesh::VertexHandle v, std::vector<char>& region) {
+    region.resize(m.n_vertices(), 0);
+    region[static_cast<std::size_t>(v.idx())] = 1;
+    for (const auto w : m.vv_range(v)) region[static_cast<std::size_t>(w.idx())] = 1;
+}
+
+OpenMesh::FaceHandle find_face(const TriMesh& m, const std::array<int, 3>& t) {
+    const auto h = m.find_halfedge(OpenMesh::VertexHandle(t[0]), OpenMesh::VertexHandle(t[1]));
+    if (!h.is_valid() || m.is_boundary(h)) return OpenMesh::FaceHandle();
+    if (m.to_vertex_handle(m.next_halfedge_handle(h)).idx() != t[2]) return OpenMesh::FaceHandle();
+    return m.face_handle(h);
+}
+
+}  // namespace
+
 RefineReport refine(LayerStack& st, const RefineOptions& o) {
     if (o.add < 0) throw InvalidInputError("node insertion: the count to add must not be negative");
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0))
@@ -27,45 +59,44 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset: map the stack first");
     RefineReport rep;
     rep.converged = o.add == 0;
-    auto overall = [&](double& min_tau, int& inverted) {
-        min_tau = 1.0;
-        inverted = 0;
-        for (const auto& q : stack_quality(st)) {
-            min_tau = std::min(min_tau, q.min_tau);
-            inverted += q.inverted;
-        }
-    };
-    int inverted = 0;
-    overall(rep.min_tau_before, inverted);
+    rep.min_tau_before = faces_min(st, nullptr);
     const int batch = std::max(1, static_cast<int>(std::ceil(o.step_fraction * o.add)));
     TriMesh& m = st.mesh();  // the mesh of st: assignments to st below keep this reference valid
-    double current = rep.min_tau_before;
-    std::size_t skip = 0;  // candidates passed over after a batch that did not help
-    int failures = 0;
-    while (rep.inserted < o.add && failures < o.max_failures) {
+    SwapOptions local_swap = o.improve.swap;
+    SmoothOptions local_smooth = o.improve.smooth;
+    local_smooth.iterations = std::min(local_smooth.iterations, 20);
+    while (rep.inserted < o.add) {
         const int want = std::min(batch, o.add - rep.inserted);
-        std::vector<std::pair<double, int>> tubes;
-        for (const auto f : m.faces()) tubes.emplace_back(tube_min_tau(st, f), f.idx());
+        // Candidates: the worst tubes first, as vertex triples (face indices move with splits).
+        std::vector<std::pair<double, std::array<int, 3>>> tubes;
+        for (const auto f : m.faces()) {
+            const double t = tube_min_tau(st, f);
+            if (!(t > 0.0)) continue;  // a centroid split needs a positive triangle on every layer
+            std::array<int, 3> c{};
+            std::size_t i = 0;
+            for (const auto v : m.fv_range(f)) c[i++] = v.idx();
+            tubes.push_back({t, c});
+        }
         std::sort(tubes.begin(), tubes.end());
         RefineStep step;
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
         std::vector<char> touched(m.n_vertices(), 0);
-        std::vector<OpenMesh::FaceHandle> chosen;
-        std::size_t seen = 0;
-        for (const auto& [t, idx] : tubes) {
-            if (static_cast<int>(chosen.size()) == want) break;
-            if (!(t > 0.0)) continue;  // a centroid split needs a positive triangle on every layer
-            const OpenMesh::FaceHandle f(idx);
+        int tried = 0;
+        for (const auto& [t, tri] : tubes) {
+            if (step.inserted == want || tried == 4 * want) break;
+            const OpenMesh::FaceHandle f = find_face(m, tri);
+            if (!f.is_valid()) continue;
             bool free = true;
-            for (const auto v : m.fv_range(f)) free &= !touched[static_cast<std::size_t>(v.idx())];
+            for (int v : tri) free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
             if (!free) continue;
-            if (seen++ < skip) continue;
-            for (const auto v : m.fv_range(f)) touched[static_cast<std::size_t>(v.idx())] = 1;
-            chosen.push_back(f);
-        }
-        if (chosen.empty()) break;  // nothing left to try
-        const LayerStack before = st;
-        for (const auto f : chosen) {
+            ++tried;
+            // Insert, swap and smooth around the new vertex; keep it only if the triangles
+            // around it get better and nothing else gets worse than the current minimum.
+            const double global = faces_min(st, nullptr);
+            std::vector<char> region;
+            for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
+            const double before = faces_min(st, &region);
+            const LayerStack saved = st;
             std::vector<Vec2> at(static_cast<std::size_t>(L));
             for (int k = 0; k < L; ++k) {
                 const auto c = face_corners(st, k, f);
@@ -73,29 +104,42 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
             const auto v = st.add_vertex(VertexRole::interior, at);
             m.split(f, v);
+            st.rebuild_topology();
+            local_swap.seed.clear();
+            for (const auto e : m.ve_range(v)) local_swap.seed.push_back(e.idx());
+            for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
+            step.swaps += swap_edges(st, local_swap).swaps;
+            local_smooth.nodes.clear();
+            local_smooth.nodes.push_back(v.idx());
+            for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
+            smooth_layers(st, local_smooth);
+            mark_ring(m, v, region);
+            if (faces_min(st, &region) > before + 1e-12 && faces_min(st, nullptr) >= global) {
+                ++step.inserted;
+                region.resize(m.n_vertices(), 0);
+                touched.resize(m.n_vertices(), 0);
+                for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
+            } else {
+                st = saved;
+                ++step.rejected;
+            }
         }
-        st.rebuild_topology();
-        step.inserted = static_cast<int>(chosen.size());
+        if (step.inserted == 0) break;  // no candidate helps: stop short of `add`
+        rep.inserted += step.inserted;
         const ImproveReport ir = smooth_and_swap(st, o.improve);
         for (const auto& r : ir.rounds) step.swaps += r.swaps;
         step.rounds = static_cast<int>(ir.rounds.size());
         step.min_tau = ir.min_tau_after;
-        if (ir.min_tau_after < current) {
-            // The batch lowered the worst tube: undo it, try the next candidates.
-            st = before;
-            step.rejected = true;
-            skip += chosen.size();
-            ++failures;
-        } else {
-            current = ir.min_tau_after;
-            rep.inserted += step.inserted;
-            rep.converged = ir.converged;
-            skip = 0;
-        }
+        rep.converged = ir.converged;
         rep.steps.push_back(step);
         if (o.on_step) o.on_step(rep.inserted, o.add);
     }
-    overall(rep.min_tau_after, rep.inverted_after);
+    rep.min_tau_after = 1.0;
+    rep.inverted_after = 0;
+    for (const auto& q : stack_quality(st)) {
+        rep.min_tau_after = std::min(rep.min_tau_after, q.min_tau);
+        rep.inverted_after += q.inverted;
+    }
     return rep;
 }
 

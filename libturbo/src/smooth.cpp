@@ -89,6 +89,7 @@ bool fan(const std::vector<std::pair<int, int>>& far, std::vector<int>& out, boo
 struct Plan {
     std::vector<std::array<int, 3>> triangles;
     std::vector<Item> items;
+    std::vector<int> scored;  // the triangles the report scores when only some nodes move; empty: all
 };
 
 Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole>& role,
@@ -100,7 +101,15 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
     const FarEdges far = far_edges(n, plan.triangles, &faces_of);
     std::vector<int> chain, other;
     auto contains = [](const std::vector<int>& c, int v) { return std::find(c.begin(), c.end(), v) != c.end(); };
+    std::vector<char> wanted(n, o.nodes.empty() ? 1 : 0);
+    for (int v : o.nodes)
+        if (v >= 0 && static_cast<std::size_t>(v) < n) {
+            wanted[static_cast<std::size_t>(v)] = 1;
+            const int p = partner[static_cast<std::size_t>(v)];
+            if (p >= 0 && static_cast<std::size_t>(p) < n) wanted[static_cast<std::size_t>(p)] = 1;
+        }
     for (std::size_t v = 0; v < n; ++v) {
+        if (!wanted[v]) continue;
         bool closed = false;
         if (!fan(far[v], chain, closed)) continue;
         Item it;
@@ -150,6 +159,11 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
                 continue;
         }
         plan.items.push_back(std::move(it));
+    }
+    if (!o.nodes.empty()) {
+        for (const Item& it : plan.items) plan.scored.insert(plan.scored.end(), it.faces.begin(), it.faces.end());
+        std::sort(plan.scored.begin(), plan.scored.end());
+        plan.scored.erase(std::unique(plan.scored.begin(), plan.scored.end()), plan.scored.end());
     }
     return plan;
 }
@@ -235,10 +249,15 @@ private:
     void layer_quality(double& min_tau, int& inverted) const {
         min_tau = 1.0;
         inverted = 0;
-        for (const auto& t : plan_.triangles) {
+        auto score = [&](const std::array<int, 3>& t) {
             const double q = tau(at(t[0]), at(t[1]), at(t[2]));
             min_tau = std::min(min_tau, q);
             inverted += q <= 0.0;
+        };
+        if (plan_.scored.empty()) {
+            for (const auto& t : plan_.triangles) score(t);
+        } else {
+            for (int f : plan_.scored) score(plan_.triangles[static_cast<std::size_t>(f)]);
         }
     }
 

@@ -86,7 +86,14 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
         if (q.improves(o.margin)) queue.emplace(q.before, e.idx(), stamp[i]);
     };
     for (int pass = 0; pass < o.max_passes; ++pass) {
-        for (const auto e : m.edges()) push(e);
+        if (o.seed.empty()) {
+            for (const auto e : m.edges()) push(e);
+        } else if (pass == 0) {
+            for (int e : o.seed)
+                if (e >= 0 && static_cast<std::size_t>(e) < ne) push(OpenMesh::EdgeHandle(e));
+        } else {
+            break;  // a seeded swap runs one queue
+        }
         int swaps = 0;
         while (!queue.empty()) {
             const auto [value, idx, s] = queue.top();

@@ -1,12 +1,14 @@
 // Benchmarks of edge swapping (turbo-swap) and of the whole driver (turbo mesh) on rotor88 at
 // the paper's resolution (51 layers, O-grid 120 x 10, 480 source nodes on the hub).
 // SwapEdges: swap_edges on the mapped (background) and smoothed stack; reports swaps per second.
-// TurboMesh: source, advancing (10 %), smoothing and swapping as `turbo mesh` runs them, with
-// 1 and 2 threads; wall time (UseRealTime) and the CPU time of all threads.
+// TurboMesh: source, advancing (10 %), smoothing and swapping, node insertion (400) as `turbo
+// mesh` runs them by default, with 1 and 2 threads; wall time (UseRealTime) and the CPU time of
+// all threads.
 // Run: build/tests/bench/bench_swap
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
 #include "turbo/map.h"
+#include "turbo/refine.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
 #include "turbo/swap.h"
@@ -56,8 +58,12 @@ void TurboMesh(benchmark::State& state) {
     for (auto _ : state) {
         turbo::LayerStack st = turbo::build_source(rotor88(), turbo::SourceOptions{});
         turbo::advance_layers(st, ao);
-        const turbo::ImproveReport r = turbo::smooth_and_swap(st, ao.improve);
+        turbo::smooth_and_swap(st, ao.improve);
+        turbo::RefineOptions ro;
+        ro.improve = ao.improve;
+        const turbo::RefineReport r = turbo::refine(st, ro);
         state.counters["min_tau"] = r.min_tau_after;
+        state.counters["inserted"] = r.inserted;
         benchmark::DoNotOptimize(st.mesh().n_faces());
     }
 }

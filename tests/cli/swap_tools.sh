@@ -7,10 +7,10 @@ rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 blade=$meshes/rotor88.blade
 # The driver and the pipe of single tools doing the same steps give the same bytes.
-"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 -q -o "$dir/driver.om"
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --add 0 -q -o "$dir/driver.om"
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-advance" --advance 0.4 | "$bin/turbo-swap" --with-smoothing >"$dir/pipe.om"
 cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
-"$bin/turbo" mesh "$blade" --layers 6 --advance 0 -q -o "$dir/driver0.om"
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 -q -o "$dir/driver0.om"
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" --method patched -q 2>/dev/null | "$bin/turbo-smooth" |
     "$bin/turbo-swap" --with-smoothing >"$dir/pipe0.om"
 cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth | swap differ"
@@ -22,15 +22,15 @@ cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
 cmp "$dir/driver_ni.om" "$dir/pipe_ni.om" || fail "turbo mesh --add and the pipe through turbo-refine differ"
 "$bin/turbo-quality" --json "$dir/pipe_ni.om" | grep -q '"inverted": [1-9]' && fail "inverted triangles after refine"
 # Thread count and reruns do not change the bytes.
-"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --threads 2 -q -o "$dir/threads.om"
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --add 0 --threads 2 -q -o "$dir/threads.om"
 cmp "$dir/driver.om" "$dir/threads.om" || fail "thread count changes turbo mesh's output"
 # The result: every layer set, no inverted triangle, exact pairs.
 "$bin/turbo-quality" --json "$dir/driver.om" >"$dir/q.json"
 grep -q '"set_layers": 6' "$dir/q.json" || fail "not every layer set"
 grep -q '"inverted": [1-9]' "$dir/q.json" && fail "inverted triangles in the result"
 # The summary and the progress lines.
-"$bin/turbo" mesh "$blade" --layers 6 --advance 0 -o "$dir/v.om" 2>"$dir/err"
-for stage in source advance swap write; do grep -q "turbo mesh: $stage" "$dir/err" || fail "no $stage line"; done
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 10 -o "$dir/v.om" 2>"$dir/err"
+for stage in source advance swap refine write; do grep -q "turbo mesh: $stage" "$dir/err" || fail "no $stage line"; done
 grep -q "0 inverted triangles" "$dir/err" || fail "no summary"
 # turbo-swap alone: swaps something on a smoothed stack, then nothing more.
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/smoothed.om"

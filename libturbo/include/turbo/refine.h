@@ -17,7 +17,6 @@ struct RefineOptions {
     int add = 400;               ///< vertices to insert (the paper: 400)
     double step_fraction = 0.25; ///< per batch, this fraction of `add` (at least one vertex)
     ImproveOptions improve;      ///< the smoothing and swapping after each batch
-    int max_failures = 8;        ///< batches undone (they lowered the min tau) before giving up
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
 };
@@ -28,7 +27,7 @@ struct RefineStep {
     double worst = 0.0;    ///< the worst tube's min tau before the batch
     int swaps = 0, rounds = 0;
     double min_tau = 0.0;  ///< after the batch's smoothing and swapping
-    bool rejected = false; ///< the batch lowered the min tau and was undone
+    int rejected = 0;      ///< candidates tried and undone (they did not help)
 };
 
 /// \brief What refine did.
@@ -43,13 +42,14 @@ struct RefineReport {
 /// \brief The min tau of face \p f over every layer: its tube's worst.
 double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 
-/// \brief Inserts up to options.add vertices in batches: each batch splits the worst tubes
-/// (lowest min tau over the layers, ties by face index) whose triangle is positive on every
-/// layer, no two split faces sharing a vertex, at each layer's centroid, then smooths and
-/// swaps. A centroid split of a positive triangle gives three positive triangles, so insertion
-/// never inverts anything. A batch after which the min tau is lower than before it is undone
-/// and the next candidates are tried; after `max_failures` such batches (or with no candidate
-/// left) insertion stops short of `add`, so refine never lowers the min tau.
+/// \brief Inserts up to options.add vertices in batches of `step_fraction` of it. Candidates are
+/// the tubes with the lowest min tau over the layers whose triangle is positive on every layer;
+/// each is split at every layer's own centroid (three positive triangles: nothing inverts), the
+/// edges around the new vertex are swapped and it and its neighbours smoothed on every layer;
+/// the insertion is kept only if the min tau of the triangles around it rose and the overall
+/// min tau did not fall, else undone. Candidates near a kept insertion wait for the next batch;
+/// after each batch the whole stack is smoothed and swapped until it settles. A batch that
+/// keeps nothing ends insertion short of `add`. So refine never lowers the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
 RefineReport refine(LayerStack& stack, const RefineOptions& options = {});
 

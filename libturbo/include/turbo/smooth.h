@@ -32,6 +32,9 @@ struct SmoothOptions {
     bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
     int threads = 1;              ///< layers smoothed in parallel (the result does not depend on it)
     std::vector<int> layers;      ///< smooth_layers: these layers (set); empty: every set layer
+    /// Only these vertices may move (a periodic pair if either is listed); empty: every vertex.
+    /// The report's min tau and inverted counts then cover the triangles they touch only.
+    std::vector<int> nodes;
 };
 
 /// \brief What smoothing did on one layer. Sweeps stop when the largest move is within

@@ -19,6 +19,10 @@ struct SwapOptions {
     std::vector<int> layers;  ///< the layers the tube spans; empty: every layer whose interior is set
     /// A swap must raise the tube's min tau by more than this (so that rounding cannot cycle).
     double margin = 1e-12;
+    /// The edges queued first; empty: every edge. Flips re-queue their neighbours as always,
+    /// so swapping spreads from here as far as it improves. Passes after the first take every
+    /// edge only when this is empty.
+    std::vector<int> seed;
 };
 
 /// \brief The quad-tube of one edge: its min tau now and after a flip, over the tube's layers.
