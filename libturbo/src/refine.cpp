@@ -82,6 +82,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
         std::vector<char> touched(m.n_vertices(), 0);
         int tried = 0;
+        double global = faces_min(st, nullptr);  // the overall min tau, updated as insertions are kept
         for (const auto& [t, tri] : tubes) {
             if (step.inserted == want || tried == 4 * want) break;
             const OpenMesh::FaceHandle f = find_face(m, tri);
@@ -92,7 +93,6 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             ++tried;
             // Insert, swap and smooth around the new vertex; keep it only if the triangles
             // around it get better and nothing else gets worse than the current minimum.
-            const double global = faces_min(st, nullptr);
             std::vector<char> region;
             for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
             const double before = faces_min(st, &region);
@@ -114,7 +114,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
             smooth_layers(st, local_smooth);
             mark_ring(m, v, region);
-            if (faces_min(st, &region) > before + 1e-12 && faces_min(st, nullptr) >= global) {
+            const double now = faces_min(st, nullptr);
+            if (faces_min(st, &region) > before + 1e-12 && now >= global) {
+                global = now;
                 ++step.inserted;
                 region.resize(m.n_vertices(), 0);
                 touched.resize(m.n_vertices(), 0);
