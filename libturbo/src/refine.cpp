@@ -92,41 +92,79 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (!free) continue;
             ++tried;
             // Insert, swap and smooth around the new vertex; keep it only if the triangles
-            // around it get better and nothing else gets worse than the current minimum.
-            std::vector<char> region;
-            for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
-            const double before = faces_min(st, &region);
-            const LayerStack saved = st;
-            std::vector<Vec2> at(static_cast<std::size_t>(L));
-            for (int k = 0; k < L; ++k) {
-                const auto c = face_corners(st, k, f);
-                at[static_cast<std::size_t>(k)] = (c[0] + c[1] + c[2]) / 3.0;
-            }
-            const auto v = st.add_vertex(VertexRole::interior, at);
-            m.split(f, v);
-            st.rebuild_topology();
-            local_swap.seed.clear();
-            for (const auto e : m.ve_range(v)) local_swap.seed.push_back(e.idx());
-            for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
-            step.swaps += swap_edges(st, local_swap).swaps;
-            local_smooth.nodes.clear();
-            local_smooth.nodes.push_back(v.idx());
-            for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
-            smooth_layers(st, local_smooth);
-            mark_ring(m, v, region);
-            const double now = faces_min(st, nullptr);
-            if (faces_min(st, &region) > before + 1e-12 && now >= global) {
-                global = now;
-                ++step.inserted;
-                region.resize(m.n_vertices(), 0);
-                touched.resize(m.n_vertices(), 0);
-                for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
-            } else {
+            // around it get better and nothing else gets worse than the current minimum. First
+            // at the triangle's centroid; if that does not help, at the midpoint of the edge
+            // opposite its largest angle on its worst layer (when that edge is interior).
+            auto attempt = [&](bool at_edge) {
+                OpenMesh::EdgeHandle e;
+                if (at_edge) {
+                    int kw = 0;
+                    double tw = 2.0;
+                    for (int k = 0; k < L; ++k) {
+                        const auto c = face_corners(st, k, f);
+                        const double q = tau(c[0], c[1], c[2]);
+                        if (q < tw) {
+                            tw = q;
+                            kw = k;
+                        }
+                    }
+                    const auto c = face_corners(st, kw, f);
+                    const auto a = angles_deg(c[0], c[1], c[2]);
+                    const std::size_t i = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
+                    const auto h = m.find_halfedge(OpenMesh::VertexHandle(tri[(i + 1) % 3]), OpenMesh::VertexHandle(tri[(i + 2) % 3]));
+                    if (!h.is_valid()) return false;
+                    e = m.edge_handle(h);
+                    if (m.is_boundary(e)) return false;
+                    if (!(tube_min_tau(st, m.face_handle(m.opposite_halfedge_handle(h))) > 0.0)) return false;
+                }
+                std::vector<char> region;
+                for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
+                if (at_edge)
+                    for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
+                        mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
+                const double before = faces_min(st, &region);
+                const LayerStack saved = st;
+                std::vector<Vec2> at(static_cast<std::size_t>(L));
+                for (int k = 0; k < L; ++k) {
+                    if (at_edge) {
+                        const auto h = m.halfedge_handle(e, 0);
+                        at[static_cast<std::size_t>(k)] =
+                            0.5 * (st.point(k, m.from_vertex_handle(h)) + st.point(k, m.to_vertex_handle(h)));
+                    } else {
+                        const auto c = face_corners(st, k, f);
+                        at[static_cast<std::size_t>(k)] = (c[0] + c[1] + c[2]) / 3.0;
+                    }
+                }
+                const auto v = st.add_vertex(VertexRole::interior, at);
+                if (at_edge) m.split(e, v);
+                else m.split(f, v);
+                st.rebuild_topology();
+                local_swap.seed.clear();
+                for (const auto ve : m.ve_range(v)) local_swap.seed.push_back(ve.idx());
+                for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
+                step.swaps += swap_edges(st, local_swap).swaps;
+                local_smooth.nodes.clear();
+                local_smooth.nodes.push_back(v.idx());
+                for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
+                smooth_layers(st, local_smooth);
+                mark_ring(m, v, region);
+                const double now = faces_min(st, nullptr);
+                if (faces_min(st, &region) > before + 1e-12 && now >= global) {
+                    global = now;
+                    ++step.inserted;
+                    region.resize(m.n_vertices(), 0);
+                    touched.resize(m.n_vertices(), 0);
+                    for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
+                    return true;
+                }
                 st = saved;
                 ++step.rejected;
-            }
+                return false;
+            };
+            if (!attempt(false)) attempt(true);
         }
         if (step.inserted == 0) break;  // no candidate helps: stop short of `add`
+        const bool last = step.inserted < std::max(1, want / 20);  // hardly any helps: this batch is the last
         rep.inserted += step.inserted;
         const ImproveReport ir = smooth_and_swap(st, o.improve);
         for (const auto& r : ir.rounds) step.swaps += r.swaps;
@@ -135,6 +173,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         rep.converged = ir.converged;
         rep.steps.push_back(step);
         if (o.on_step) o.on_step(rep.inserted, o.add);
+        if (last) break;
     }
     rep.min_tau_after = 1.0;
     rep.inverted_after = 0;

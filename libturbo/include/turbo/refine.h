@@ -47,9 +47,11 @@ double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 /// each is split at every layer's own centroid (three positive triangles: nothing inverts), the
 /// edges around the new vertex are swapped and it and its neighbours smoothed on every layer;
 /// the insertion is kept only if the min tau of the triangles around it rose and the overall
-/// min tau did not fall, else undone. Candidates near a kept insertion wait for the next batch;
-/// after each batch the whole stack is smoothed and swapped until it settles. A batch that
-/// keeps nothing ends insertion short of `add`. So refine never lowers the min tau.
+/// min tau did not fall, else undone, and the midpoint of the edge opposite the triangle's
+/// largest angle (on its worst layer; interior edges only) is tried the same way. Candidates
+/// near a kept insertion wait for the next batch; after each batch the whole stack is smoothed
+/// and swapped until it settles. A batch keeping fewer than 1/20 of its vertices is the last, so
+/// insertion may stop short of `add`. refine never lowers the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
 RefineReport refine(LayerStack& stack, const RefineOptions& options = {});
 
