@@ -7,6 +7,7 @@
 
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
+#include "turbo/map.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
 #include "turbo/source.h"
@@ -62,8 +63,33 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
     return buf;
 }
 
+// One row of the paper's Tables 1-2 (Kim & Cizmas 2002): its figures and ours over all layers.
+struct Row {
+    const char* name;
+    double paper_tau;
+    const char* paper_angles;
+    bool have = false;
+    double tau = 0.0, min_angle = 0.0, max_angle = 0.0;
+    int inverted = 0;
+};
+
+void measure(Row& r, const turbo::LayerStack& st) {
+    r.have = true;
+    r.tau = 1.0;
+    r.min_angle = 180.0;
+    r.max_angle = 0.0;
+    r.inverted = 0;
+    for (const auto& q : turbo::stack_quality(st)) {
+        r.tau = std::min(r.tau, q.min_tau);
+        r.min_angle = std::min(r.min_angle, q.min_angle);
+        r.max_angle = std::max(r.max_angle, q.max_angle);
+        r.inverted += q.inverted;
+    }
+}
+
 // The one-screen summary of the result.
-void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char*, double>>& times) {
+void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char*, double>>& times,
+             const std::vector<Row>& rows) {
     const auto q = turbo::stack_quality(st);
     double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
@@ -99,6 +125,16 @@ void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char
         total += s;
     }
     std::fprintf(stderr, " total %.3f s\n", total);
+    std::fprintf(stderr, "\n  the paper's Tables 1-2 (Kim & Cizmas 2002) and ours, over all layers:\n");
+    std::fprintf(stderr, "  %-34s %9s %15s | %9s %17s %8s\n", "case", "paper tau", "paper angles", "ours tau",
+                 "ours angles (deg)", "inverted");
+    for (const Row& r : rows) {
+        if (!r.have) continue;
+        char ours[40];
+        std::snprintf(ours, sizeof ours, "%.2f .. %.2f", r.min_angle, r.max_angle);
+        std::fprintf(stderr, "  %-34s %9.4f %15s | %9.4f %17s %8d\n", r.name, r.paper_tau, r.paper_angles, r.tau, ours,
+                     r.inverted);
+    }
 }
 
 int mesh(int argc, char** argv) {
@@ -156,6 +192,25 @@ int mesh(int argc, char** argv) {
     times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
                                                " triangles on layer " + std::to_string(sr.source_layer) +
                                                fmt(", min tau %.4f", sr.min_tau)));
+    std::vector<Row> rows{{"mapping only (all from the source)", -0.6994, "-"},
+                          {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
+                          {"MS + ES", 0.2137, "3.5 .. 150.0"},
+                          {"MS + ES + NI", 0.2512, "11.9 .. 147.3"}};
+    if (!common.quiet) {
+        // The first two rows of the summary, on a copy: every layer mapped from the source at
+        // once, then smoothed (the stages the advancing procedure interleaves).
+        progress.start("tables");
+        turbo::LayerStack copy = stack;
+        turbo::MapOptions mo;
+        mo.method = ao.method;
+        mo.steps = ao.map_steps;
+        mo.threads = io.smooth.threads;
+        turbo::map_layers(copy, mo);
+        measure(rows[0], copy);
+        turbo::smooth_layers(copy, io.smooth);
+        measure(rows[1], copy);
+        times.emplace_back("tables", progress.done(fmt("mapping only %.4f, MS %.4f (for the summary)", rows[0].tau, rows[1].tau)));
+    }
     progress.start("advance");
     ao.on_step = [&](int done, int total) { progress.bar(done, total, "control layers"); };
     const turbo::AdvanceReport ar = turbo::advance_layers(stack, ao);
@@ -170,6 +225,7 @@ int mesh(int argc, char** argv) {
     for (const auto& r : ir.rounds) swaps += r.swaps;
     times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
                                              std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
+    measure(rows[2], stack);
     double final_tau = ir.min_tau_after;
     int final_inverted = ir.inverted_after;
     bool settled = ir.converged;
@@ -188,6 +244,7 @@ int mesh(int argc, char** argv) {
         if (rr.inserted < ro.add)
             std::cerr << "turbo mesh: note: " << rr.inserted << " of " << ro.add
                       << " vertices inserted: no further candidate raised the quality around it\n";
+        measure(rows[3], stack);
         final_tau = rr.min_tau_after;
         final_inverted = rr.inverted_after;
         settled = rr.converged;
@@ -199,7 +256,7 @@ int mesh(int argc, char** argv) {
         std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
     if (!settled)
         std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
-    if (!common.quiet) summary(stack, times);
+    if (!common.quiet) summary(stack, times, rows);
     return 0;
 }
 

@@ -32,6 +32,8 @@ grep -q '"inverted": [1-9]' "$dir/q.json" && fail "inverted triangles in the res
 "$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 10 -o "$dir/v.om" 2>"$dir/err"
 for stage in source advance swap refine write; do grep -q "turbo mesh: $stage" "$dir/err" || fail "no $stage line"; done
 grep -q "0 inverted triangles" "$dir/err" || fail "no summary"
+for row in "mapping only" "MS (all" "MS + ES  " "MS + ES + NI"; do grep -q "  $row" "$dir/err" || fail "no '$row' row"; done
+cmp -s "$dir/v.om" "$dir/driver0.om" && fail "--add 10 changed nothing"
 # turbo-swap alone: swaps something on a smoothed stack, then nothing more.
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/smoothed.om"
 "$bin/turbo-swap" "$dir/smoothed.om" -v -o "$dir/swapped.om" 2>"$dir/err"
