@@ -74,17 +74,12 @@ struct Row {
 };
 
 void measure(Row& r, const turbo::LayerStack& st) {
+    const turbo::OverallQuality q = turbo::overall_quality(st);
     r.have = true;
-    r.tau = 1.0;
-    r.min_angle = 180.0;
-    r.max_angle = 0.0;
-    r.inverted = 0;
-    for (const auto& q : turbo::stack_quality(st)) {
-        r.tau = std::min(r.tau, q.min_tau);
-        r.min_angle = std::min(r.min_angle, q.min_angle);
-        r.max_angle = std::max(r.max_angle, q.max_angle);
-        r.inverted += q.inverted;
-    }
+    r.tau = q.min_tau;
+    r.min_angle = q.min_angle;
+    r.max_angle = q.max_angle;
+    r.inverted = q.inverted;
 }
 
 // The one-screen summary of the result.

@@ -98,11 +98,9 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     std::sort(rest.begin(), rest.end());
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
     if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
-    rep.min_tau = 1.0;
-    for (const LayerQuality& q : stack_quality(st)) {
-        rep.min_tau = std::min(rep.min_tau, q.min_tau);
-        rep.inverted += q.inverted;
-    }
+    const OverallQuality q = overall_quality(st);
+    rep.min_tau = q.min_tau;
+    rep.inverted = q.inverted;
     return rep;
 }
 

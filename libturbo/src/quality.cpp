@@ -86,4 +86,16 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
     return out;
 }
 
+OverallQuality overall_quality(const LayerStack& stack) {
+    OverallQuality o;
+    for (const LayerQuality& q : stack_quality(stack)) {
+        if (!q.set) continue;
+        o.min_tau = std::min(o.min_tau, q.min_tau);
+        o.inverted += q.inverted;
+        o.min_angle = std::min(o.min_angle, q.min_angle);
+        o.max_angle = std::max(o.max_angle, q.max_angle);
+    }
+    return o;
+}
+
 }  // namespace turbo

@@ -175,12 +175,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         if (o.on_step) o.on_step(rep.inserted, o.add);
         if (last) break;
     }
-    rep.min_tau_after = 1.0;
-    rep.inverted_after = 0;
-    for (const auto& q : stack_quality(st)) {
-        rep.min_tau_after = std::min(rep.min_tau_after, q.min_tau);
-        rep.inverted_after += q.inverted;
-    }
+    const OverallQuality q = overall_quality(st);
+    rep.min_tau_after = q.min_tau;
+    rep.inverted_after = q.inverted;
     return rep;
 }
 

@@ -39,4 +39,13 @@ struct LayerQuality {
 /// \brief Statistics of every layer.
 std::vector<LayerQuality> stack_quality(const LayerStack& stack);
 
+/// \brief The worst over the set layers of a stack: min tau, inverted triangles (summed),
+/// smallest and largest angle.
+struct OverallQuality {
+    double min_tau = 1.0;
+    int inverted = 0;
+    double min_angle = 180.0, max_angle = 0.0;
+};
+OverallQuality overall_quality(const LayerStack& stack);
+
 }  // namespace turbo
