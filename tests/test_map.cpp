@@ -14,9 +14,14 @@ using namespace turbo;
 
 namespace {
 
+// The paper's set-up: the source on the hub, the ribs along the camber-line angles (up to 60
+// deg) and not smoothed, the hardest case for the mappings.
 LayerStack make_stack(const std::string& name, int layers) {
     SourceOptions o;
     o.layers = layers;
+    o.source_span = 0.0;
+    o.periodic_angle_limit = 60.0;
+    o.rib_smoothing = 0.0;
     return build_source(BladeSurface(generate_blade(preset(name))), o);
 }
 
@@ -175,6 +180,16 @@ TEST(Map, ExactForAnAffineChangeOfTheWholeDomain) {
         EXPECT_LT(max_interior_difference(st, k, A, b), 1e-12) << map_method_name(m);
         EXPECT_EQ(rep.inverted[static_cast<std::size_t>(k)], 0);
     }
+}
+
+// At the defaults (mid-span source, smoothed ribs) the default patched mapping leaves every node
+// inside its layer and no triangle inverted.
+TEST(Map, RotorAtTheDefaultsPatchedIsClean) {
+    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), SourceOptions{});
+    MapReport rep;
+    map_layers(st, MapOptions{}, &rep);
+    for (const auto& q : stack_quality(st)) EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
+    for (int k = 0; k < st.layer_count(); ++k) EXPECT_EQ(nodes_outside_domain(st, k), 0) << "layer " << k;
 }
 
 TEST(Map, RotorAtThePapersResolutionKeepsEveryNodeInsideItsLayer) {

@@ -87,7 +87,64 @@ TEST(Refine, RejectsUnsetLayersAndBadOptions) {
     o.add = -1;
     EXPECT_THROW(refine(st, o), InvalidInputError);
     o.add = 0;
+    o.size_tolerance = 0.5;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o.size_tolerance = 1.5;
+    o.grading = 0.0;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o.grading = 0.8;
     const RefineReport r = refine(st, o);
     EXPECT_EQ(r.inserted, 0);
     EXPECT_TRUE(r.steps.empty());
+}
+
+// The length scale is each layer's own ring spacing at its ring nodes (and at their images one
+// pitch up and down), and grows away from the ring no faster than the grading.
+TEST(Refine, SizeFieldFollowsEveryLayersRing) {
+    const LayerStack st = improved_rotor(3);
+    const SizeField size(st, 0.8);
+    const int ni = st.ni();
+    for (int k = 0; k < st.layer_count(); ++k) {
+        for (int i = 0; i < ni; ++i) {
+            const Vec2 p = st.point(k, OpenMesh::VertexHandle(i));
+            const Vec2 next = st.point(k, OpenMesh::VertexHandle((i + 1) % ni));
+            const Vec2 prev = st.point(k, OpenMesh::VertexHandle((i + ni - 1) % ni));
+            const double spacing = 0.5 * ((next - p).norm() + (p - prev).norm());
+            EXPECT_LE(size.at(k, p), spacing + 1e-15);
+            EXPECT_NEAR(size.at(k, p + Vec2(0.0, st.period())), size.at(k, p), 1e-15);
+            const Vec2 away = p + Vec2(0.003, 0.004);  // 0.005 away
+            EXPECT_LE(size.at(k, away), size.at(k, p) + 0.8 * 0.005 + 1e-15);
+            EXPECT_GE(size.at(k, away), size.at(k, p) - 0.8 * 0.005 - 1e-15);
+        }
+    }
+    // The tip's ring is shorter than the hub's: its length scale at the ring is finer.
+    double hub = 0.0, tip = 0.0;
+    for (int i = 0; i < ni; ++i) {
+        hub += size.at(0, st.point(0, OpenMesh::VertexHandle(i)));
+        tip += size.at(2, st.point(2, OpenMesh::VertexHandle(i)));
+    }
+    EXPECT_LT(tip, 0.8 * hub);
+}
+
+// --until-size: tubes too large for a tight length scale get vertices; fewer remain too large;
+// the min tau does not fall and nothing inverts.
+TEST(Refine, UntilSizeSplitsTheTubesTooLarge) {
+    LayerStack st = improved_rotor(3);
+    RefineOptions o;
+    o.until_size = true;
+    o.size_tolerance = 1.0;
+    o.step_fraction = 0.5;
+    o.improve.smooth.threads = 2;
+    const RefineReport r = refine(st, o);
+    ASSERT_GT(r.oversize_before, 0);
+    EXPECT_LT(r.oversize_after, r.oversize_before);
+    int by_size = 0;
+    for (const RefineStep& s : r.steps) by_size += s.by_size;
+    EXPECT_GT(by_size, 0);
+    EXPECT_GE(r.min_tau_after, r.min_tau_before);
+    EXPECT_EQ(r.inverted_after, 0);
+    for (const auto& q : stack_quality(st)) {
+        EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
+        EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+    }
 }

@@ -17,6 +17,7 @@ namespace {
 LayerStack mapped_rotor(int layers) {
     SourceOptions so;
     so.layers = layers;
+    so.source_span = 0.0;  // the hub: the paper's source layer
     LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     MapOptions mo;
     mo.method = MapMethod::background;  // the paper's mapping, which leaves inverted cells
@@ -132,6 +133,7 @@ TEST(Smooth, NoPeriodicAndNoSlideKeepThoseNodes) {
 TEST(Smooth, RejectsMissingOrUnsetLayersAndBadOptions) {
     SourceOptions so;
     so.layers = 5;
+    so.source_span = 0.0;  // the hub: the paper's source layer
     LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     EXPECT_THROW(smooth_layer(st, 42), InvalidInputError);
     EXPECT_THROW(smooth_layer(st, 3), InvalidInputError);  // only the source layer is set

@@ -19,6 +19,7 @@ namespace {
 LayerStack source_rotor(int layers) {
     SourceOptions so;
     so.layers = layers;
+    so.source_span = 0.0;  // the hub: the paper's source layer
     return build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
 }
 

@@ -140,6 +140,9 @@ po::options_description source_options(Options& o, SourceFlags& f, const char* t
         ("outlet", po::value(&f.outlet), "axial position of the outlet; default likewise downstream")
         ("periodic-angle-limit", po::value(&o.periodic_angle_limit)->default_value(o.periodic_angle_limit),
          "largest angle (deg) from the axial direction of the periodic ribs' straight parts")
+        ("rib-smoothing", po::value(&o.rib_smoothing)->default_value(o.rib_smoothing),
+         "width of the Gaussian smoothing the periodic ribs, times the blade's meridional extent "
+         "(0: the camber line and straight parts as they are)")
         ("grading", po::value(&o.grading)->default_value(o.grading),
          "growth rate of the source triangles' size away from the O-grid")
         ("min-angle", po::value(&o.min_angle)->default_value(o.min_angle),
@@ -223,6 +226,30 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
     if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
     finish_smoothing_options(o.smooth, f, c);
+}
+
+/// The node insertion options of turbo-refine and turbo mesh: --add, --step-fraction,
+/// --until-size, --size-tolerance. \p add_help says what --add does in the tool.
+template <class Refine>
+po::options_description refine_options(Refine& o, const char* add_help) {
+    po::options_description d("node insertion options (see turbo-refine)");
+    d.add_options()
+        ("add", po::value(&o.add)->default_value(o.add), add_help)
+        ("step-fraction", po::value(&o.step_fraction)->default_value(o.step_fraction, shortest(o.step_fraction)),
+         "fraction of --add (with --until-size: of the tubes too large) inserted per batch before smoothing and swapping")
+        ("until-size", po::bool_switch(&o.until_size),
+         "insert until every triangle tube meets the length scale (the source mesh's size field on each layer's own "
+         "O-grid ring), instead of --add vertices")
+        ("size-tolerance", po::value(&o.size_tolerance)->default_value(o.size_tolerance, shortest(o.size_tolerance)),
+         "a tube meets the length scale while its triangles' equilateral side is at most this many times it");
+    return d;
+}
+
+template <class Refine>
+void finish_refine_options(const Refine& o) {
+    if (o.add < 0) throw UsageError("--add must not be negative");
+    if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
+    if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");
 }
 
 /// A whole input, read into memory: \p input names a file, or stdin for "" or "-".

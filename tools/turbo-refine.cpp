@@ -20,19 +20,16 @@ int main(int argc, char** argv) {
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)")
-            ("add", po::value(&o.add)->default_value(o.add), "vertices to insert")
-            ("step-fraction", po::value(&o.step_fraction)->default_value(o.step_fraction, turbo::cli::shortest(o.step_fraction)),
-             "fraction of --add inserted per batch before smoothing and swapping");
-        opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
+            ;
+        opts.add(turbo::cli::refine_options(o, "vertices to insert"))
+            .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-refine", "[stack.om] [-o OUT.om] [--add 400] [--step-fraction 0.25]", argc, argv,
+        if (!turbo::cli::parse("turbo-refine", "[stack.om] [-o OUT.om] [--add 400 | --until-size] [--step-fraction 0.25]", argc, argv,
                                opts, common, pos))
             return 0;
-        if (o.add < 0) throw turbo::cli::UsageError("--add must not be negative");
-        if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0))
-            throw turbo::cli::UsageError("--step-fraction must lie in (0, 1]");
+        turbo::cli::finish_refine_options(o);
         turbo::cli::finish_improve_options(o.improve, flags, common);
         turbo::cli::check_output_folder(output);
         turbo::cli::check_binary_stdout(output, "a stack");
@@ -47,12 +44,15 @@ int main(int argc, char** argv) {
         if (!r.converged)
             std::cerr << "turbo-refine: note: smoothing and swapping after the last batch did not settle\n";
         if (common.verbose) {
-            std::fprintf(stderr, "turbo-refine: %d vertices inserted in %zu batches, min tau %.4f -> %.4f; %.3f s\n",
-                         r.inserted, r.steps.size(), r.min_tau_before, r.min_tau_after, seconds);
+            std::fprintf(stderr, "turbo-refine: %d vertices inserted in %zu batches, min tau %.4f -> %.4f; "
+                         "tubes too large for the length scale %d -> %d (largest ratio %.2f); %.3f s\n",
+                         r.inserted, r.steps.size(), r.min_tau_before, r.min_tau_after, r.oversize_before,
+                         r.oversize_after, r.max_size_ratio_after, seconds);
             for (std::size_t n = 0; n < r.steps.size(); ++n) {
                 const auto& s = r.steps[n];
-                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices kept, %d undone (worst tube %.4f), %d rounds, %d swaps, min tau %.4f\n",
-                             n + 1, s.inserted, s.rejected, s.worst, s.rounds, s.swaps, s.min_tau);
+                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices kept (%d for size), %d undone (worst tube %.4f, %d too large), "
+                             "%d rounds, %d swaps, min tau %.4f\n",
+                             n + 1, s.inserted, s.by_size, s.rejected, s.worst, s.oversize, s.rounds, s.swaps, s.min_tau);
             }
         }
         return 0;

@@ -151,11 +151,10 @@ int mesh(int argc, char** argv) {
         ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer")
         ("advance", po::value(&ao.step)->default_value(ao.step, turbo::cli::shortest(ao.step)),
          "span fraction between control layers; 0: map every layer from the source at once")
-        ("add", po::value(&ro.add)->default_value(ro.add), "vertices to insert in the worst tubes (turbo-refine; 0: none)")
-        ("step-fraction", po::value(&ro.step_fraction)->default_value(ro.step_fraction, turbo::cli::shortest(ro.step_fraction)),
-         "fraction of --add inserted per batch");
+        ;
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
+        .add(turbo::cli::refine_options(ro, "vertices to insert in the worst tubes (0: none)"))
         .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer, per batch)"))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;
@@ -168,9 +167,7 @@ int mesh(int argc, char** argv) {
         throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
                                      "' (this version writes .om stacks; volume formats come with turbo-extrude)");
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-    if (ro.add < 0) throw turbo::cli::UsageError("--add must not be negative");
-    if (!(ro.step_fraction > 0.0 && ro.step_fraction <= 1.0))
-        throw turbo::cli::UsageError("--step-fraction must lie in (0, 1]");
+    turbo::cli::finish_refine_options(ro);
     turbo::cli::finish_source_options(so, source_flags);
     turbo::cli::finish_improve_options(io, smooth_flags, common);
     ao.method = turbo::map_method(method);
@@ -224,7 +221,7 @@ int mesh(int argc, char** argv) {
     double final_tau = ir.min_tau_after;
     int final_inverted = ir.inverted_after;
     bool settled = ir.converged;
-    if (ro.add > 0) {
+    if (ro.add > 0 || ro.until_size) {
         progress.start("refine");
         ro.improve = io;
         ro.improve.on_round = nullptr;
@@ -236,7 +233,10 @@ int mesh(int argc, char** argv) {
                                                    std::to_string(rr.steps.size()) + " batches (" +
                                                    std::to_string(rejected) + " candidates undone)" +
                                                    fmt(", min tau %.4f", rr.min_tau_after)));
-        if (rr.inserted < ro.add)
+        if (ro.until_size && rr.oversize_after > 0)
+            std::cerr << "turbo mesh: note: " << rr.oversize_after
+                      << " triangle tubes remain larger than the length scale: no insertion in them kept the quality\n";
+        else if (!ro.until_size && rr.inserted < ro.add)
             std::cerr << "turbo mesh: note: " << rr.inserted << " of " << ro.add
                       << " vertices inserted: no further candidate raised the quality around it\n";
         measure(rows[3], stack);

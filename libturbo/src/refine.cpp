@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace turbo {
 
@@ -49,24 +50,83 @@ OpenMesh::FaceHandle find_face(const TriMesh& m, const std::array<int, 3>& t) {
 
 }  // namespace
 
+SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), period_(st.period()) {
+    const int ni = st.ni();
+    ring_.resize(static_cast<std::size_t>(st.layer_count()));
+    spacing_.resize(ring_.size());
+    for (int k = 0; k < st.layer_count(); ++k) {
+        auto& r = ring_[static_cast<std::size_t>(k)];
+        auto& h = spacing_[static_cast<std::size_t>(k)];
+        for (int i = 0; i < ni; ++i) r.push_back(st.point(k, OpenMesh::VertexHandle(i)));
+        for (int i = 0; i < ni; ++i)
+            h.push_back(0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[static_cast<std::size_t>(i)]).norm() +
+                               (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm()));
+    }
+}
+
+double SizeField::at(int k, const Vec2& x) const {
+    const auto& r = ring_[static_cast<std::size_t>(k)];
+    const auto& h = spacing_[static_cast<std::size_t>(k)];
+    double best = std::numeric_limits<double>::infinity();
+    for (const double shift : {0.0, period_, -period_}) {
+        const Vec2 y(x.x(), x.y() - shift);
+        for (std::size_t i = 0; i < r.size(); ++i) best = std::min(best, h[i] + grading_ * (y - r[i]).norm());
+    }
+    return best;
+}
+
+double SizeField::ratio(const LayerStack& st, OpenMesh::FaceHandle f) const {
+    double worst = 0.0;
+    for (int k = 0; k < st.layer_count(); ++k) {
+        const auto c = face_corners(st, k, f);
+        const double area = 0.5 * std::abs(cross(c[1] - c[0], c[2] - c[0]));
+        const double side = std::sqrt(4.0 * area / std::sqrt(3.0));
+        worst = std::max(worst, side / at(k, (c[0] + c[1] + c[2]) / 3.0));
+    }
+    return worst;
+}
+
 RefineReport refine(LayerStack& st, const RefineOptions& o) {
     if (o.add < 0) throw InvalidInputError("node insertion: the count to add must not be negative");
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0))
         throw InvalidInputError("node insertion: the step fraction must lie in (0, 1]");
+    if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0))
+        throw InvalidInputError("node insertion: the size tolerance must lie in [1, 100]");
+    if (!(o.grading > 0.0 && o.grading <= 2.0))
+        throw InvalidInputError("node insertion: the length scale's grading must lie in (0, 2]");
     const int L = st.layer_count();
     for (int k = 0; k < L; ++k)
         if (!st.layer(k).interior_set)
             throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset: map the stack first");
     RefineReport rep;
-    rep.converged = o.add == 0;
+    rep.converged = o.add == 0 && !o.until_size;
     rep.min_tau_before = faces_min(st, nullptr);
     const int batch = std::max(1, static_cast<int>(std::ceil(o.step_fraction * o.add)));
     TriMesh& m = st.mesh();  // the mesh of st: assignments to st below keep this reference valid
     SwapOptions local_swap = o.improve.swap;
     SmoothOptions local_smooth = o.improve.smooth;
     local_smooth.iterations = std::min(local_smooth.iterations, 20);
-    while (rep.inserted < o.add) {
-        const int want = std::min(batch, o.add - rep.inserted);
+    const SizeField size(st, o.grading);
+    auto oversize = [&] {
+        std::vector<std::pair<double, std::array<int, 3>>> big;
+        for (const auto f : m.faces()) {
+            const double r = size.ratio(st, f);
+            if (!(r > o.size_tolerance) || !(tube_min_tau(st, f) > 0.0)) continue;
+            std::array<int, 3> c{};
+            std::size_t i = 0;
+            for (const auto v : m.fv_range(f)) c[i++] = v.idx();
+            big.push_back({-r, c});  // largest ratio first
+        }
+        std::sort(big.begin(), big.end());
+        return big;
+    };
+    rep.oversize_before = static_cast<int>(oversize().size());
+    const std::size_t cap = 4 * m.n_vertices();  // --until-size: at most this many, whatever happens
+    while (o.until_size || rep.inserted < o.add) {
+        const auto big = oversize();
+        if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) break;
+        const int want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
+                                      : std::min(batch, o.add - rep.inserted);
         // Candidates: the worst tubes first, as vertex triples (face indices move with splits).
         std::vector<std::pair<double, std::array<int, 3>>> tubes;
         for (const auto f : m.faces()) {
@@ -80,90 +140,100 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         std::sort(tubes.begin(), tubes.end());
         RefineStep step;
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
+        step.oversize = static_cast<int>(big.size());
         std::vector<char> touched(m.n_vertices(), 0);
-        int tried = 0;
         double global = faces_min(st, nullptr);  // the overall min tau, updated as insertions are kept
-        for (const auto& [t, tri] : tubes) {
-            if (step.inserted == want || tried == 4 * want) break;
-            const OpenMesh::FaceHandle f = find_face(m, tri);
-            if (!f.is_valid()) continue;
-            bool free = true;
-            for (int v : tri) free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
-            if (!free) continue;
-            ++tried;
-            // Insert, swap and smooth around the new vertex; keep it only if the triangles
-            // around it get better and nothing else gets worse than the current minimum. First
-            // at the triangle's centroid; if that does not help, at the midpoint of the edge
-            // opposite its largest angle on its worst layer (when that edge is interior).
-            auto attempt = [&](bool at_edge) {
-                OpenMesh::EdgeHandle e;
-                if (at_edge) {
-                    int kw = 0;
-                    double tw = 2.0;
-                    for (int k = 0; k < L; ++k) {
-                        const auto c = face_corners(st, k, f);
-                        const double q = tau(c[0], c[1], c[2]);
-                        if (q < tw) {
-                            tw = q;
-                            kw = k;
-                        }
-                    }
-                    const auto c = face_corners(st, kw, f);
-                    const auto a = angles_deg(c[0], c[1], c[2]);
-                    const std::size_t i = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
-                    const auto h = m.find_halfedge(OpenMesh::VertexHandle(tri[(i + 1) % 3]), OpenMesh::VertexHandle(tri[(i + 2) % 3]));
-                    if (!h.is_valid()) return false;
-                    e = m.edge_handle(h);
-                    if (m.is_boundary(e)) return false;
-                    if (!(tube_min_tau(st, m.face_handle(m.opposite_halfedge_handle(h))) > 0.0)) return false;
-                }
-                std::vector<char> region;
-                for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
-                if (at_edge)
-                    for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
-                        mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
-                const double before = faces_min(st, &region);
-                const LayerStack saved = st;
-                std::vector<Vec2> at(static_cast<std::size_t>(L));
+        // Insert, swap and smooth around the new vertex; keep it only if the triangles around it
+        // get better (for size: no worse) and nothing else gets worse than the current minimum.
+        // First at the triangle's centroid; if that does not help, at the midpoint of the edge
+        // opposite its largest angle on its worst layer (when that edge is interior).
+        auto attempt = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri, bool at_edge, bool for_size) {
+            OpenMesh::EdgeHandle e;
+            if (at_edge) {
+                int kw = 0;
+                double tw = 2.0;
                 for (int k = 0; k < L; ++k) {
-                    if (at_edge) {
-                        const auto h = m.halfedge_handle(e, 0);
-                        at[static_cast<std::size_t>(k)] =
-                            0.5 * (st.point(k, m.from_vertex_handle(h)) + st.point(k, m.to_vertex_handle(h)));
-                    } else {
-                        const auto c = face_corners(st, k, f);
-                        at[static_cast<std::size_t>(k)] = (c[0] + c[1] + c[2]) / 3.0;
+                    const auto c = face_corners(st, k, f);
+                    const double q = tau(c[0], c[1], c[2]);
+                    if (q < tw) {
+                        tw = q;
+                        kw = k;
                     }
                 }
-                const auto v = st.add_vertex(VertexRole::interior, at);
-                if (at_edge) m.split(e, v);
-                else m.split(f, v);
-                st.rebuild_topology();
-                local_swap.seed.clear();
-                for (const auto ve : m.ve_range(v)) local_swap.seed.push_back(ve.idx());
-                for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
-                step.swaps += swap_edges(st, local_swap).swaps;
-                local_smooth.nodes.clear();
-                local_smooth.nodes.push_back(v.idx());
-                for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
-                smooth_layers(st, local_smooth);
-                mark_ring(m, v, region);
-                const double now = faces_min(st, nullptr);
-                if (faces_min(st, &region) > before + 1e-12 && now >= global) {
-                    global = now;
-                    ++step.inserted;
-                    region.resize(m.n_vertices(), 0);
-                    touched.resize(m.n_vertices(), 0);
-                    for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
-                    return true;
+                const auto c = face_corners(st, kw, f);
+                const auto a = angles_deg(c[0], c[1], c[2]);
+                const std::size_t i = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
+                const auto h = m.find_halfedge(OpenMesh::VertexHandle(tri[(i + 1) % 3]), OpenMesh::VertexHandle(tri[(i + 2) % 3]));
+                if (!h.is_valid()) return false;
+                e = m.edge_handle(h);
+                if (m.is_boundary(e)) return false;
+                if (!(tube_min_tau(st, m.face_handle(m.opposite_halfedge_handle(h))) > 0.0)) return false;
+            }
+            std::vector<char> region;
+            for (int v : tri) mark_ring(m, OpenMesh::VertexHandle(v), region);
+            if (at_edge)
+                for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
+                    mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
+            const double before = faces_min(st, &region);
+            const LayerStack saved = st;
+            std::vector<Vec2> at(static_cast<std::size_t>(L));
+            for (int k = 0; k < L; ++k) {
+                if (at_edge) {
+                    const auto h = m.halfedge_handle(e, 0);
+                    at[static_cast<std::size_t>(k)] =
+                        0.5 * (st.point(k, m.from_vertex_handle(h)) + st.point(k, m.to_vertex_handle(h)));
+                } else {
+                    const auto c = face_corners(st, k, f);
+                    at[static_cast<std::size_t>(k)] = (c[0] + c[1] + c[2]) / 3.0;
                 }
-                st = saved;
-                ++step.rejected;
-                return false;
-            };
-            if (!attempt(false)) attempt(true);
+            }
+            const auto v = st.add_vertex(VertexRole::interior, at);
+            if (at_edge) m.split(e, v);
+            else m.split(f, v);
+            st.rebuild_topology();
+            local_swap.seed.clear();
+            for (const auto ve : m.ve_range(v)) local_swap.seed.push_back(ve.idx());
+            for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
+            step.swaps += swap_edges(st, local_swap).swaps;
+            local_smooth.nodes.clear();
+            local_smooth.nodes.push_back(v.idx());
+            for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
+            smooth_layers(st, local_smooth);
+            mark_ring(m, v, region);
+            const double now = faces_min(st, nullptr);
+            const double after = faces_min(st, &region);
+            if ((for_size ? after >= before : after > before + 1e-12) && now >= global) {
+                global = now;
+                ++step.inserted;
+                if (for_size) ++step.by_size;
+                region.resize(m.n_vertices(), 0);
+                touched.resize(m.n_vertices(), 0);
+                for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
+                return true;
+            }
+            st = saved;
+            ++step.rejected;
+            return false;
+        };
+        auto pass = [&](const std::vector<std::pair<double, std::array<int, 3>>>& list, bool for_size, int limit) {
+            int tried = 0;
+            for (const auto& [key, tri] : list) {
+                if (step.inserted == want || tried == limit) break;
+                const OpenMesh::FaceHandle f = find_face(m, tri);
+                if (!f.is_valid()) continue;
+                bool free = true;
+                for (int v : tri) free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
+                if (!free) continue;
+                ++tried;
+                if (!attempt(f, tri, false, for_size)) attempt(f, tri, true, for_size);
+            }
+        };
+        pass(tubes, false, 4 * want);           // quality: the worst tubes
+        pass(big, true, 4 * (want - step.inserted));  // size: the largest against the length scale
+        if (step.inserted == 0) {  // no candidate helps: stop short of `add`
+            if (rep.steps.empty()) rep.converged = true;  // nothing changed: nothing to settle
+            break;
         }
-        if (step.inserted == 0) break;  // no candidate helps: stop short of `add`
         const bool last = step.inserted < std::max(1, want / 20);  // hardly any helps: this batch is the last
         rep.inserted += step.inserted;
         const ImproveReport ir = smooth_and_swap(st, o.improve);
@@ -176,6 +246,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         if (last) break;
     }
     const OverallQuality q = overall_quality(st);
+    rep.oversize_after = static_cast<int>(oversize().size());
+    for (const auto f : m.faces()) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, size.ratio(st, f));
     rep.min_tau_after = q.min_tau;
     rep.inverted_after = q.inverted;
     return rep;

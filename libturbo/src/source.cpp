@@ -77,12 +77,20 @@ struct LayerPlan {
     double m_in = 0.0, m_out = 0.0;
     std::vector<Vec2> lower;  // from the inlet to the outlet
     std::vector<double> lower_s;
+    std::size_t le = 1, te = 0;  // lower[le], lower[te]: where the rib passes the leading and trailing edges
+};
+
+// A rib and the indices of its points abreast of the leading and trailing edges, which split it
+// into its three pieces.
+struct Rib {
+    std::vector<Vec2> points;
+    std::size_t le = 1, te = 0;
 };
 
 // The lower periodic rib: the camber line shifted half a period down, continued straight to
 // the inlet and outlet along the camber-line angles at the edges (limited to `limit`).
-std::vector<Vec2> periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
-                               double limit, int k) {
+Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
+                 double limit, double smoothing, int k) {
     const std::vector<Vec2> camber = camber_line(sec, 100).points;
     const std::size_t n = camber.size();
     if (n < 8)
@@ -111,7 +119,50 @@ std::vector<Vec2> periodic_rib(const LayerSection& sec, double m_in, double m_ou
     line.insert(line.end(), camber.begin(), camber.end());
     line.push_back(end);
     for (Vec2& p : line) p.y() -= 0.5 * period;
-    return line;
+    if (!(smoothing > 0.0)) return Rib{line, 1, line.size() - 2};
+    // theta(m') smoothed by a Gaussian of width `smoothing` x the blade's extent in m', the
+    // polyline extended along its straight end parts: straight parts longer than three widths
+    // keep their ends, the kinks where the camber line meets them round off.
+    const double sigma = smoothing * (te.x() - le.x());
+    auto theta_at = [&](double m) {
+        if (m <= line.front().x()) {
+            const Vec2 d = line[1] - line[0];
+            return line[0].y() + d.y() / d.x() * (m - line[0].x());
+        }
+        if (m >= line.back().x()) {
+            const Vec2 d = line[line.size() - 1] - line[line.size() - 2];
+            return line.back().y() + d.y() / d.x() * (m - line.back().x());
+        }
+        const auto it = std::upper_bound(line.begin(), line.end(), m,
+                                         [](double x, const Vec2& q) { return x < q.x(); });
+        const Vec2& b = *it;
+        const Vec2& a = *(it - 1);
+        return a.y() + (b.y() - a.y()) * (m - a.x()) / (b.x() - a.x());
+    };
+    // Sampled uniformly in m' on each of the three pieces (about 400 points in all), the
+    // pieces meeting abreast of the leading and trailing edges as before.
+    const int taps = 60;
+    auto smoothed = [&](double m) {
+        double sum = 0.0, weight = 0.0;
+        for (int j = -taps; j <= taps; ++j) {
+            const double u = 3.0 * j / taps;  // in widths
+            const double w = std::exp(-0.5 * u * u);
+            sum += w * theta_at(m + u * sigma);
+            weight += w;
+        }
+        return Vec2(m, sum / weight);
+    };
+    Rib rib;
+    const double ends[4] = {m_in, le.x(), te.x(), m_out};
+    rib.points.push_back(smoothed(m_in));
+    for (int piece = 0; piece < 3; ++piece) {
+        const double a = ends[piece], b = ends[piece + 1];
+        const int n = std::max(4, static_cast<int>(std::lround(400.0 * (b - a) / (m_out - m_in))));
+        for (int i = 1; i <= n; ++i) rib.points.push_back(smoothed(i == n ? b : a + (b - a) * i / n));
+        if (piece == 0) rib.le = rib.points.size() - 1;
+        if (piece == 1) rib.te = rib.points.size() - 1;
+    }
+    return rib;
 }
 
 std::vector<Vec2> ring_of(const OGridBlock& g) {
@@ -142,6 +193,8 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                 std::to_string(o.source_nodes) + ")");
     if (!(o.periodic_angle_limit > 0.0 && o.periodic_angle_limit <= 80.0))
         throw InvalidInputError("--periodic-angle-limit must lie in (0, 80] degrees");
+    if (!(o.rib_smoothing >= 0.0 && o.rib_smoothing <= 2.0))
+        throw InvalidInputError("--rib-smoothing must lie in [0, 2]");
     if (!(o.grading > 0.0 && o.grading <= 2.0))
         throw InvalidInputError("--grading must lie in (0, 2]");
     if (!(o.min_angle > 0.0 && o.min_angle <= 30.0))
@@ -221,20 +274,32 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         const LayerSurface& surf = p.section.surface;
         p.m_in = surf.m_at_axial(z_in);
         p.m_out = surf.m_at_axial(z_out);
-        p.lower = periodic_rib(p.section, p.m_in, p.m_out, period, limit, k);
-        p.lower_s = arc_lengths(p.lower);
-        // The O-grid must lie inside the passage, clear of both periodic ribs.
-        std::vector<Vec2> upper = p.lower;
-        for (Vec2& q : upper) q.y() += period;
-        std::vector<Vec2> outer = p.lower;
-        outer.insert(outer.end(), upper.rbegin(), upper.rend());
+        // The O-grid must lie inside the passage, clear of both periodic ribs: the rib is
+        // smoothed less (at last not at all) until it is.
         const std::vector<Vec2> ring = ring_of(p.ogrid);
-        bool inside = true;
-        for (const Vec2& q : ring) inside = inside && point_in_polygon(q, outer);
-        if (!inside || polyline_crosses(p.lower, ring) || polyline_crosses(upper, ring))
+        auto fits = [&](const std::vector<Vec2>& lower) {
+            std::vector<Vec2> upper = lower;
+            for (Vec2& q : upper) q.y() += period;
+            std::vector<Vec2> outer = lower;
+            outer.insert(outer.end(), upper.rbegin(), upper.rend());
+            bool inside = true;
+            for (const Vec2& q : ring) inside = inside && point_in_polygon(q, outer);
+            return inside && !polyline_crosses(lower, ring) && !polyline_crosses(upper, ring);
+        };
+        bool ok = false;
+        for (double s = o.rib_smoothing; !ok; s = s > 0.01 * o.rib_smoothing ? 0.5 * s : 0.0) {
+            Rib rib = periodic_rib(p.section, p.m_in, p.m_out, period, limit, s, k);
+            p.lower = std::move(rib.points);
+            p.le = rib.le;
+            p.te = rib.te;
+            ok = fits(p.lower);
+            if (s == 0.0) break;
+        }
+        if (!ok)
             throw MeshingError(on_layer(k, spans[k]) +
                                ": the O-grid does not fit in the blade passage (it reaches a "
                                "periodic boundary): reduce --first-cell, --growth or nj");
+        p.lower_s = arc_lengths(p.lower);
     }
 
     // The source mesh.
@@ -398,7 +463,8 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
            << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
            << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
            << " source-span=" << o.source_span << " inlet=" << z_in << " outlet=" << z_out
-           << " periodic-angle-limit=" << o.periodic_angle_limit << " grading=" << o.grading
+           << " periodic-angle-limit=" << o.periodic_angle_limit
+           << " rib-smoothing=" << o.rib_smoothing << " grading=" << o.grading
            << " min-angle=" << o.min_angle;
         stack.settings = os.str();
     }
@@ -474,7 +540,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     // rib against the blade as the stagger and the extensions change with span).
     auto piece_ends = [&](const LayerPlan& p) {
         const double total = p.lower_s.back();
-        return std::pair{p.lower_s[1] / total, p.lower_s[p.lower_s.size() - 2] / total};
+        return std::pair{p.lower_s[p.le] / total, p.lower_s[p.te] / total};
     };
     const auto [src_le, src_te] = piece_ends(sp);
     auto rib_point = [&](int k, double f) {

@@ -6,13 +6,13 @@ rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 # The pipe of the paper's method so far: the smoothed stack has no inverted triangle although
 # the mapping left some, and its periodic pairs are exact.
-"$bin/turbo-source" "$meshes/rotor88.blade" | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/piped.om" 2>"$dir/err"
+"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/piped.om" 2>"$dir/err"
 [ ! -s "$dir/err" ] || fail "smoothing rotor88 reported: $(cat "$dir/err")"
 "$bin/turbo-quality" --json "$dir/piped.om" >"$dir/q.json"
 grep -q '"inverted": 0,' "$dir/q.json" || fail "inverted triangles after smoothing"
 grep -q '"inverted": [1-9]' "$dir/q.json" && fail "inverted triangles after smoothing"
 # Same bytes for any thread count and from run to run.
-"$bin/turbo-source" "$meshes/rotor88.blade" | "$bin/turbo-map" -q -o "$dir/mapped.om" 2>/dev/null
+"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q -o "$dir/mapped.om" 2>/dev/null
 "$bin/turbo-smooth" "$dir/mapped.om" --threads 2 -o "$dir/threads.om"
 cmp "$dir/piped.om" "$dir/threads.om" || fail "thread count changes the output"
 "$bin/turbo-smooth" "$dir/mapped.om" -o "$dir/again.om"
@@ -24,7 +24,7 @@ cmp -s "$dir/piped.om" "$dir/fixed.om" && fail "--no-periodic --no-slide changed
 grep -q "36 inverted triangles remain on 24 layers" "$dir/err" || fail "-q silenced the inverted-triangle note"
 cmp "$dir/mapped.om" "$dir/none.om" || fail "--iterations 0 changed the stack"
 # An unmapped stack: its set layer is smoothed, the others are reported.
-"$bin/turbo-source" "$meshes/rotor88.blade" -o "$dir/source.om"
+"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 -o "$dir/source.om"
 "$bin/turbo-smooth" "$dir/source.om" -q -o "$dir/source_s.om" 2>"$dir/err"
 grep -q "50 layers have no interior nodes" "$dir/err" || fail "unset layers not reported"
 # A planar OFF mesh: a perturbed 6 x 6 grid, one node pushed across its neighbour.

@@ -15,7 +15,7 @@ grep -q "periodic error 0" "$dir/q.txt" || fail "periodic error"
 [ "$(grep -c unset "$dir/q.txt")" -eq 50 ] || fail "expected 50 unset layers"
 "$bin/turbo-quality" --json <"$dir/direct.om" | grep -q '"set_layers": 1' || fail "json"
 # One layer as OFF, scored by turbo-quality too.
-"$bin/turbo-convert" -i "$dir/direct.om" --layer 0 -o "$dir/hub.off"
+"$bin/turbo-convert" -i "$dir/direct.om" --layer 25 -o "$dir/hub.off"  # the source layer (mid-span)
 head -1 "$dir/hub.off" | grep -q '^OFF$' || fail "OFF header"
 "$bin/turbo-quality" "$dir/hub.off" | grep -q ", 0 inverted" || fail "OFF quality"
 # Refusals leave nothing behind.

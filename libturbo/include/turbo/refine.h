@@ -16,6 +16,11 @@ namespace turbo {
 struct RefineOptions {
     int add = 400;               ///< vertices to insert (the paper: 400)
     double step_fraction = 0.25; ///< per batch, this fraction of `add` (at least one vertex)
+    /// Insert until no tube is larger than `size_tolerance` times the length scale (SizeField),
+    /// ignoring `add`; each batch is `step_fraction` of the tubes still too large.
+    bool until_size = false;
+    double size_tolerance = 1.5; ///< a tube meets the length scale up to this ratio
+    double grading = 0.8;        ///< the length scale's growth away from the O-grid (as the source's)
     ImproveOptions improve;      ///< the smoothing and swapping after each batch
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
@@ -28,6 +33,8 @@ struct RefineStep {
     int swaps = 0, rounds = 0;
     double min_tau = 0.0;  ///< after the batch's smoothing and swapping
     int rejected = 0;      ///< candidates tried and undone (they did not help)
+    int by_size = 0;       ///< of `inserted`, how many in tubes too large for the length scale
+    int oversize = 0;      ///< tubes too large before the batch
 };
 
 /// \brief What refine did.
@@ -37,21 +44,47 @@ struct RefineReport {
     bool converged = false;  ///< the last batch's smoothing and swapping settled
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
+    int oversize_before = 0, oversize_after = 0;  ///< tubes larger than size_tolerance x the length scale
+    double max_size_ratio_after = 0.0;
+};
+
+/// \brief The target length scale of every layer: the source mesh's size field, each layer
+/// with its own O-grid ring: at x, the smallest over the ring nodes i (and their images one
+/// pitch up and down) of spacing_i + grading |x - ring_i|, so that it follows the ring's spacing
+/// next to the O-grid (finer toward the tip of a rotor, where the ring is shorter) and grows
+/// away from it as the source mesh does.
+class SizeField {
+public:
+    /// \brief From the ring of every layer of \p stack; \p grading as the source mesh's.
+    explicit SizeField(const LayerStack& stack, double grading = 0.8);
+    /// \brief The length scale at \p x on layer \p k.
+    double at(int k, const Vec2& x) const;
+    /// \brief The tube's size against the length scale: over the layers, the largest ratio of
+    /// the triangle's equilateral side (the side of the equilateral triangle of its area) to the
+    /// length scale at its centroid.
+    double ratio(const LayerStack& stack, OpenMesh::FaceHandle f) const;
+
+private:
+    double grading_, period_;
+    std::vector<std::vector<Vec2>> ring_;
+    std::vector<std::vector<double>> spacing_;
 };
 
 /// \brief The min tau of face \p f over every layer: its tube's worst.
 double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 
-/// \brief Inserts up to options.add vertices in batches of `step_fraction` of it. Candidates are
-/// the tubes with the lowest min tau over the layers whose triangle is positive on every layer;
-/// each is split at every layer's own centroid (three positive triangles: nothing inverts), the
-/// edges around the new vertex are swapped and it and its neighbours smoothed on every layer;
-/// the insertion is kept only if the min tau of the triangles around it rose and the overall
-/// min tau did not fall, else undone, and the midpoint of the edge opposite the triangle's
-/// largest angle (on its worst layer; interior edges only) is tried the same way. Candidates
-/// near a kept insertion wait for the next batch; after each batch the whole stack is smoothed
-/// and swapped until it settles. A batch keeping fewer than 1/20 of its vertices is the last, so
-/// insertion may stop short of `add`. refine never lowers the min tau.
+/// \brief Inserts up to options.add vertices (or, with until_size, until every tube meets the
+/// length scale) in batches of `step_fraction` of it. Candidates are first the tubes with the
+/// lowest min tau over the layers, then the tubes largest against the length scale (SizeField),
+/// all with a triangle positive on every layer; each is split at every layer's own centroid
+/// (three positive triangles: nothing inverts), the edges around the new vertex are swapped and
+/// it and its neighbours smoothed on every layer; the insertion is kept only if the min tau of
+/// the triangles around it rose (for a size candidate: did not fall) and the overall min tau did
+/// not fall, else undone, and the midpoint of the edge opposite the triangle's largest angle (on
+/// its worst layer; interior edges only) is tried the same way. Candidates near a kept insertion
+/// wait for the next batch; after each batch the whole stack is smoothed and swapped until it
+/// settles. A batch keeping fewer than 1/20 of its vertices is the last, so insertion may stop
+/// short of `add`. refine never lowers the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
 RefineReport refine(LayerStack& stack, const RefineOptions& options = {});
 

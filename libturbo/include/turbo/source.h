@@ -19,13 +19,19 @@ struct SourceOptions {
     double cluster = 0.0;         ///< first layer spacing at both endwalls (0: uniform)
     OGridOptions ogrid;           ///< 120 x 10 nodes
     int source_nodes = 480;       ///< target node count of the source mesh, O-grid ring excluded
-    double source_span = 0.0;     ///< span fraction of the source layer (the nearest layer)
+    /// Span fraction of the source layer (the nearest layer): mid-span by default, whose
+    /// topology is the compromise between the hub's and the tip's shapes of the passage.
+    double source_span = 0.5;
     std::optional<double> inlet;  ///< axial position of the inlet, metres (z; x for cascades)
     std::optional<double> outlet; ///< axial position of the outlet, metres
     /// The periodic ribs leave the leading and trailing edges along the camber-line angles,
     /// limited to this many degrees from the axial direction so that they meet the inlet and
     /// outlet at no less than 90 minus this angle.
-    double periodic_angle_limit = 60.0;
+    double periodic_angle_limit = 10.0;
+    /// The ribs' theta(m') is smoothed by a Gaussian this many times the blade's extent in m'
+    /// wide (rounding the kinks where the camber line meets the straight parts), less where the
+    /// O-grid would reach a rib; 0: the camber line itself.
+    double rib_smoothing = 0.4;
     double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid
     double min_angle = 25.0;      ///< refinement bound on the source triangles' angles (degrees)
 };
