@@ -204,7 +204,27 @@ public:
             rep.empty_kernel_nodes.clear();
             for (std::size_t n = 0; n < plan_.items.size(); ++n) {
                 if (!usable_[n]) continue;
+                // A node whose last visit left it in place, with nothing it looks at moved since,
+                // would stay again: skipped, its empty-kernel verdict repeated. Exact: visits are
+                // a function of the node's submesh alone.
+                bool changed = last_visit_[n] == 0;
+                for (int u : watch_[n]) changed = changed || last_move_[static_cast<std::size_t>(u)] >= last_visit_[n];
+                if (!changed) {
+                    if (last_empty_[n]) {
+                        ++rep.empty_kernels;
+                        rep.empty_kernel_nodes.push_back(plan_.items[n].node);
+                    }
+                    continue;
+                }
+                last_visit_[n] = ++clock_;
+                const int empty_before = rep.empty_kernels;
                 const double moved = visit(n, rep);
+                last_empty_[n] = rep.empty_kernels > empty_before;
+                if (moved > 0.0) {
+                    const Item& it = plan_.items[n];
+                    last_move_[static_cast<std::size_t>(it.node)] = clock_;
+                    if (it.kind == Kind::periodic) last_move_[static_cast<std::size_t>(it.partner)] = clock_;
+                }
                 largest = std::max(largest, moved);
             }
             ++rep.sweeps;
@@ -227,6 +247,19 @@ private:
         offset_.assign(n, Vec2::Zero());
         dir_.assign(n, Vec2::Zero());
         usable_.assign(n, 1);
+        last_visit_.assign(n, 0);
+        last_empty_.assign(n, 0);
+        last_move_.assign(x_.size(), 0);
+        clock_ = 0;
+        watch_.assign(n, {});
+        for (std::size_t i = 0; i < n; ++i) {
+            auto& w = watch_[i];
+            for (int f : plan_.items[i].faces)
+                for (int v : plan_.triangles[static_cast<std::size_t>(f)]) w.push_back(v);
+            for (int v : plan_.items[i].ring) w.push_back(v);
+            std::sort(w.begin(), w.end());
+            w.erase(std::unique(w.begin(), w.end()), w.end());
+        }
         for (std::size_t i = 0; i < n; ++i) {
             const Item& it = plan_.items[i];
             if (it.kind == Kind::periodic) {
@@ -405,6 +438,11 @@ private:
     std::vector<Vec2> offset_, dir_;
     std::vector<char> usable_;
     std::vector<Vec2> ring_, kernel_;
+    // Which items need a visit: the clock at each item's last visit and at each vertex's last move.
+    std::vector<unsigned long> last_visit_, last_move_;
+    std::vector<char> last_empty_;
+    std::vector<std::vector<int>> watch_;  // per item: every vertex its visit reads
+    unsigned long clock_ = 0;
 };
 
 void check_options(const SmoothOptions& o) {
