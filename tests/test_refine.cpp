@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 using namespace turbo;
@@ -36,8 +37,10 @@ TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
     RefineOptions o;
     o.add = 24;
     o.step_fraction = 0.5;
+    o.remove = false;  // insertion alone: vertex indices stay (RemovalKeepsTheBoundaryAndThePairs)
     o.improve.smooth.threads = 2;
     const RefineReport r = refine(st, o);
+    EXPECT_EQ(r.removed, 0);
     ASSERT_FALSE(r.steps.empty());
     EXPECT_GT(r.inserted, 0);
     EXPECT_LE(r.inserted, 24);
@@ -72,6 +75,54 @@ TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
         EXPECT_GE(s.min_tau, prev);  // every batch keeps or raises the min tau
         prev = s.min_tau;
     }
+}
+
+// With removal (the default), boundary vertices are never removed: the roles' counts other
+// than interior, the ring and corners stay where they were, every periodic vertex keeps a
+// partner one pitch away (its partner's partner itself), counts follow, nothing inverts.
+TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
+    LayerStack st = improved_rotor(4);
+    const LayerStack before = st;
+    RefineOptions o;
+    o.add = 40;
+    o.step_fraction = 0.5;
+    o.improve.smooth.threads = 2;
+    const RefineReport r = refine(st, o);
+    EXPECT_GT(r.removed, 0);  // the case this test is for
+    const TriMesh& m = st.mesh();
+    EXPECT_EQ(m.n_vertices() + static_cast<std::size_t>(r.removed), before.mesh().n_vertices() + static_cast<std::size_t>(r.inserted));
+    EXPECT_EQ(m.n_faces() + 2 * static_cast<std::size_t>(r.removed), before.mesh().n_faces() + 2 * static_cast<std::size_t>(r.inserted));
+    EXPECT_GE(r.min_tau_after, r.min_tau_before);
+    auto census = [](const LayerStack& s) {
+        std::array<int, 7> n{};
+        for (const auto v : s.mesh().vertices()) ++n[static_cast<std::size_t>(s.role(v))];
+        return n;
+    };
+    const auto a = census(before), b = census(st);
+    for (std::size_t i = 1; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << role_name(static_cast<VertexRole>(i));
+    for (int i = 0; i < st.ni(); ++i)
+        for (int k = 0; k < st.layer_count(); ++k)
+            EXPECT_EQ(st.point(k, OpenMesh::VertexHandle(i)), before.point(k, OpenMesh::VertexHandle(i)));
+    for (const auto v : m.vertices()) {
+        EXPECT_TRUE(m.is_manifold(v));
+        const VertexRole role = st.role(v);
+        const bool paired = role == VertexRole::periodic_lower || role == VertexRole::periodic_upper || role == VertexRole::corner;
+        if (!paired) {
+            if (role != VertexRole::inlet && role != VertexRole::outlet) {
+                EXPECT_EQ(st.partner(v), -1);
+            }
+            continue;
+        }
+        const int p = st.partner(v);
+        ASSERT_GE(p, 0);
+        ASSERT_LT(p, static_cast<int>(m.n_vertices()));
+        EXPECT_EQ(st.partner(OpenMesh::VertexHandle(p)), v.idx());
+        for (int k = 0; k < st.layer_count(); ++k) {
+            const double dy = st.point(k, OpenMesh::VertexHandle(p)).y() - st.point(k, v).y();
+            EXPECT_NEAR(std::abs(dy), st.period(), 1e-12 * st.period());
+        }
+    }
+    for (const auto& q : stack_quality(st)) EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
 }
 
 TEST(Refine, RejectsUnsetLayersAndBadOptions) {

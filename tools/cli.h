@@ -228,10 +228,15 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     finish_smoothing_options(o.smooth, f, c);
 }
 
+/// The negated switches of the node insertion options.
+struct RefineFlags {
+    bool no_remove = false;
+};
+
 /// The node insertion options of turbo-refine and turbo mesh: --add, --step-fraction,
 /// --until-size, --size-tolerance. \p add_help says what --add does in the tool.
 template <class Refine>
-po::options_description refine_options(Refine& o, const char* add_help) {
+po::options_description refine_options(Refine& o, RefineFlags& f, const char* add_help) {
     po::options_description d("node insertion options (see turbo-refine)");
     d.add_options()
         ("add", po::value(&o.add)->default_value(o.add), add_help)
@@ -241,12 +246,16 @@ po::options_description refine_options(Refine& o, const char* add_help) {
          "insert until every triangle tube meets the length scale (the source mesh's size field on each layer's own "
          "O-grid ring), instead of --add vertices")
         ("size-tolerance", po::value(&o.size_tolerance)->default_value(o.size_tolerance, shortest(o.size_tolerance)),
-         "a tube meets the length scale while its triangles' equilateral side is at most this many times it");
+         "a tube meets the length scale while its triangles' equilateral side is at most this many times it")
+        ("no-remove", po::bool_switch(&f.no_remove),
+         "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
+         "layer is collapsed if that helps)");
     return d;
 }
 
 template <class Refine>
-void finish_refine_options(const Refine& o) {
+void finish_refine_options(Refine& o, const RefineFlags& f) {
+    o.remove = !f.no_remove;
     if (o.add < 0) throw UsageError("--add must not be negative");
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
     if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");

@@ -15,13 +15,14 @@ int main(int argc, char** argv) {
         turbo::cli::Common common;
         turbo::cli::SmoothFlags flags;
         std::string input, output;
+        turbo::cli::RefineFlags refine_flags;
         turbo::RefineOptions o;
         po::options_description opts("turbo-refine options");
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)")
             ;
-        opts.add(turbo::cli::refine_options(o, "vertices to insert"))
+        opts.add(turbo::cli::refine_options(o, refine_flags, "vertices to insert"))
             .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
         if (!turbo::cli::parse("turbo-refine", "[stack.om] [-o OUT.om] [--add 400 | --until-size] [--step-fraction 0.25]", argc, argv,
                                opts, common, pos))
             return 0;
-        turbo::cli::finish_refine_options(o);
+        turbo::cli::finish_refine_options(o, refine_flags);
         turbo::cli::finish_improve_options(o.improve, flags, common);
         turbo::cli::check_output_folder(output);
         turbo::cli::check_binary_stdout(output, "a stack");
@@ -44,15 +45,15 @@ int main(int argc, char** argv) {
         if (!r.converged)
             std::cerr << "turbo-refine: note: smoothing and swapping after the last batch did not settle\n";
         if (common.verbose) {
-            std::fprintf(stderr, "turbo-refine: %d vertices inserted in %zu batches, min tau %.4f -> %.4f; "
+            std::fprintf(stderr, "turbo-refine: %d vertices inserted, %d removed in %zu batches, min tau %.4f -> %.4f; "
                          "tubes too large for the length scale %d -> %d (largest ratio %.2f); %.3f s\n",
-                         r.inserted, r.steps.size(), r.min_tau_before, r.min_tau_after, r.oversize_before,
+                         r.inserted, r.removed, r.steps.size(), r.min_tau_before, r.min_tau_after, r.oversize_before,
                          r.oversize_after, r.max_size_ratio_after, seconds);
             for (std::size_t n = 0; n < r.steps.size(); ++n) {
                 const auto& s = r.steps[n];
-                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices kept (%d for size), %d undone (worst tube %.4f, %d too large), "
+                std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices inserted (%d for size), %d removed, %d undone (worst tube %.4f, %d too large), "
                              "%d rounds, %d swaps, min tau %.4f\n",
-                             n + 1, s.inserted, s.by_size, s.rejected, s.worst, s.oversize, s.rounds, s.swaps, s.min_tau);
+                             n + 1, s.inserted, s.by_size, s.removed, s.rejected, s.worst, s.oversize, s.rounds, s.swaps, s.min_tau);
             }
         }
         return 0;

@@ -139,6 +139,7 @@ int mesh(int argc, char** argv) {
     turbo::SourceOptions so;
     turbo::AdvanceOptions ao;
     turbo::ImproveOptions io;
+    turbo::cli::RefineFlags refine_flags;
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     po::options_description opts("turbo mesh options");
@@ -154,7 +155,7 @@ int mesh(int argc, char** argv) {
         ;
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
-        .add(turbo::cli::refine_options(ro, "vertices to insert in the worst tubes (0: none)"))
+        .add(turbo::cli::refine_options(ro, refine_flags, "vertices to insert in the worst tubes (0: none)"))
         .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer, per batch)"))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;
@@ -167,7 +168,7 @@ int mesh(int argc, char** argv) {
         throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
                                      "' (this version writes .om stacks; volume formats come with turbo-extrude)");
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-    turbo::cli::finish_refine_options(ro);
+    turbo::cli::finish_refine_options(ro, refine_flags);
     turbo::cli::finish_source_options(so, source_flags);
     turbo::cli::finish_improve_options(io, smooth_flags, common);
     ao.method = turbo::map_method(method);
@@ -229,16 +230,17 @@ int mesh(int argc, char** argv) {
         const turbo::RefineReport rr = turbo::refine(stack, ro);
         int rejected = 0;
         for (const auto& s : rr.steps) rejected += s.rejected;
-        times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted in " +
+        times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted, " +
+                                                   std::to_string(rr.removed) + " removed in " +
                                                    std::to_string(rr.steps.size()) + " batches (" +
                                                    std::to_string(rejected) + " candidates undone)" +
                                                    fmt(", min tau %.4f", rr.min_tau_after)));
         if (ro.until_size && rr.oversize_after > 0)
             std::cerr << "turbo mesh: note: " << rr.oversize_after
                       << " triangle tubes remain larger than the length scale: no insertion in them kept the quality\n";
-        else if (!ro.until_size && rr.inserted < ro.add)
-            std::cerr << "turbo mesh: note: " << rr.inserted << " of " << ro.add
-                      << " vertices inserted: no further candidate raised the quality around it\n";
+        else if (!ro.until_size && rr.inserted - rr.removed < ro.add)
+            std::cerr << "turbo mesh: note: " << rr.inserted - rr.removed << " of " << ro.add
+                      << " vertices added: no further candidate kept the quality around it\n";
         measure(rows[3], stack);
         final_tau = rr.min_tau_after;
         final_inverted = rr.inverted_after;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace turbo {
 
@@ -42,6 +43,8 @@ void mark_ring(const TriMesh& m, OpenMesh::VertexHandle v, std::vector<char>& re
 }
 
 OpenMesh::FaceHandle find_face(const TriMesh& m, const std::array<int, 3>& t) {
+    for (int v : t)
+        if (v < 0 || static_cast<std::size_t>(v) >= m.n_vertices()) return OpenMesh::FaceHandle();
     const auto h = m.find_halfedge(OpenMesh::VertexHandle(t[0]), OpenMesh::VertexHandle(t[1]));
     if (!h.is_valid() || m.is_boundary(h)) return OpenMesh::FaceHandle();
     if (m.to_vertex_handle(m.next_halfedge_handle(h)).idx() != t[2]) return OpenMesh::FaceHandle();
@@ -104,14 +107,17 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     const int batch = std::max(1, static_cast<int>(std::ceil(o.step_fraction * o.add)));
     TriMesh& m = st.mesh();  // the mesh of st: assignments to st below keep this reference valid
     SwapOptions local_swap = o.improve.swap;
+    local_swap.measure = false;  // only the count is used
+    local_swap.rebuild = false;  // refine rebuilds once at its end
+    bool changed = false;
     SmoothOptions local_smooth = o.improve.smooth;
     local_smooth.iterations = std::min(local_smooth.iterations, 20);
     const SizeField size(st, o.grading);
-    auto oversize = [&] {
+    auto oversize = [&](double tolerance) {
         std::vector<std::pair<double, std::array<int, 3>>> big;
         for (const auto f : m.faces()) {
             const double r = size.ratio(st, f);
-            if (!(r > o.size_tolerance) || !(tube_min_tau(st, f) > 0.0)) continue;
+            if (!(r > tolerance) || !(tube_min_tau(st, f) > 0.0)) continue;
             std::array<int, 3> c{};
             std::size_t i = 0;
             for (const auto v : m.fv_range(f)) c[i++] = v.idx();
@@ -120,13 +126,25 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         std::sort(big.begin(), big.end());
         return big;
     };
-    rep.oversize_before = static_cast<int>(oversize().size());
+    rep.oversize_before = static_cast<int>(oversize(o.size_tolerance).size());
     const std::size_t cap = 4 * m.n_vertices();  // --until-size: at most this many, whatever happens
-    while (o.until_size || rep.inserted < o.add) {
-        const auto big = oversize();
+    int batches = 0;
+    // Tubes where no change helped, with the versions of their corners then; a vertex's version
+    // rises whenever a kept change or the batch's smoothing reaches it.
+    std::map<std::array<int, 3>, unsigned long> failed, failed_size;
+    std::vector<unsigned long> version(m.n_vertices(), 0);
+    auto bump = [&](const std::vector<char>& region) {
+        version.resize(m.n_vertices(), 0);
+        for (std::size_t i = 0; i < region.size() && i < version.size(); ++i) version[i] += region[i] ? 1 : 0;
+    };
+    const int max_batches = 16 * static_cast<int>(std::ceil(1.0 / o.step_fraction));
+    while (o.until_size || rep.inserted - rep.removed < o.add) {
+        // --until-size: the tubes too large; with --add, every tube, largest against the length
+        // scale first, to make up the count where the quality candidates do not.
+        const auto big = oversize(o.until_size ? o.size_tolerance : 0.0);
         if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) break;
         const int want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
-                                      : std::min(batch, o.add - rep.inserted);
+                                      : std::min(batch, o.add - (rep.inserted - rep.removed));
         // Candidates: the worst tubes first, as vertex triples (face indices move with splits).
         std::vector<std::pair<double, std::array<int, 3>>> tubes;
         for (const auto f : m.faces()) {
@@ -140,13 +158,34 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         std::sort(tubes.begin(), tubes.end());
         RefineStep step;
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
-        step.oversize = static_cast<int>(big.size());
+        step.oversize = static_cast<int>(std::count_if(big.begin(), big.end(), [&](const auto& b) { return -b.first > o.size_tolerance; }));
         std::vector<char> touched(m.n_vertices(), 0);
-        double global = faces_min(st, nullptr);  // the overall min tau, updated as insertions are kept
+        const double global = faces_min(st, nullptr);  // the overall min tau at the batch's start: kept changes never go below it
         // Insert, swap and smooth around the new vertex; keep it only if the triangles around it
         // get better (for size: no worse) and nothing else gets worse than the current minimum.
         // First at the triangle's centroid; if that does not help, at the midpoint of the edge
         // opposite its largest angle on its worst layer (when that edge is interior).
+        // Local smoothing after a change, on the layers where the region's min tau is not yet
+        // clear of what the change must beat (the others pass already; the batch's smoothing
+        // then polishes every layer).
+        auto smooth_where_needed = [&](const std::vector<char>& region, double bar) {
+            local_smooth.layers.clear();
+            std::vector<OpenMesh::FaceHandle> faces;
+            for (const auto f : m.faces()) {
+                bool in = false;
+                for (const auto v : m.fv_range(f)) in |= region[static_cast<std::size_t>(v.idx())] != 0;
+                if (in) faces.push_back(f);
+            }
+            for (int k = 0; k < L; ++k) {
+                double t = 1.0;
+                for (const auto f : faces) {
+                    const auto c = face_corners(st, k, f);
+                    t = std::min(t, tau(c[0], c[1], c[2]));
+                }
+                if (t < bar + 0.05) local_smooth.layers.push_back(k);
+            }
+            if (!local_smooth.layers.empty()) smooth_layers(st, local_smooth);
+        };
         auto attempt = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri, bool at_edge, bool for_size) {
             OpenMesh::EdgeHandle e;
             if (at_edge) {
@@ -175,7 +214,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
                     mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
             const double before = faces_min(st, &region);
-            const LayerStack saved = st;
+            TriMesh saved = m;  // the mesh holds everything a change touches (O-grids stay)
             std::vector<Vec2> at(static_cast<std::size_t>(L));
             for (int k = 0; k < L; ++k) {
                 if (at_edge) {
@@ -190,7 +229,6 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             const auto v = st.add_vertex(VertexRole::interior, at);
             if (at_edge) m.split(e, v);
             else m.split(f, v);
-            st.rebuild_topology();
             local_swap.seed.clear();
             for (const auto ve : m.ve_range(v)) local_swap.seed.push_back(ve.idx());
             for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
@@ -198,55 +236,168 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             local_smooth.nodes.clear();
             local_smooth.nodes.push_back(v.idx());
             for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
-            smooth_layers(st, local_smooth);
             mark_ring(m, v, region);
-            const double now = faces_min(st, nullptr);
+            smooth_where_needed(region, before);
+            // Smoothing moved v and its ring only, and a swap never lowers its tubes' min: the
+            // triangles changed are all in the region, so the overall min cannot fall below the
+            // batch's if the region's does not.
             const double after = faces_min(st, &region);
-            if ((for_size ? after >= before : after > before + 1e-12) && now >= global) {
-                global = now;
+            if ((for_size ? after >= before : after > before + 1e-12) && after >= global) {
                 ++step.inserted;
                 if (for_size) ++step.by_size;
                 region.resize(m.n_vertices(), 0);
                 touched.resize(m.n_vertices(), 0);
                 for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
+                bump(region);
                 return true;
             }
-            st = saved;
+            st.adopt_mesh(std::move(saved));
+            ++step.rejected;
+            return false;
+        };
+        // Removal, the counterpart where the worst layer is crowded (a vertex of high valence with
+        // a small angle): the shortest edge of the triangle on its worst layer is collapsed, an
+        // interior end into the other (to the edge's midpoint on every layer if both are
+        // interior; a boundary end stays where it is). Kept on the same terms as an insertion.
+        auto collapse = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri) {
+            int kw = 0;
+            double tw = 2.0;
+            for (int k = 0; k < L; ++k) {
+                const auto c = face_corners(st, k, f);
+                const double q = tau(c[0], c[1], c[2]);
+                if (q < tw) {
+                    tw = q;
+                    kw = k;
+                }
+            }
+            // Edges by length on the worst layer, shortest first; the first that may go.
+            std::array<std::pair<double, int>, 3> edges;
+            for (int i = 0; i < 3; ++i) {
+                const OpenMesh::VertexHandle a(tri[static_cast<std::size_t>(i)]), b(tri[static_cast<std::size_t>((i + 1) % 3)]);
+                edges[static_cast<std::size_t>(i)] = {(st.point(kw, a) - st.point(kw, b)).norm(), i};
+            }
+            std::sort(edges.begin(), edges.end());
+            OpenMesh::HalfedgeHandle h;  // from the vertex removed to the one kept
+            for (const auto& [len, i] : edges) {
+                const OpenMesh::VertexHandle a(tri[static_cast<std::size_t>(i)]), b(tri[static_cast<std::size_t>((i + 1) % 3)]);
+                const bool ia = st.role(a) == VertexRole::interior, ib = st.role(b) == VertexRole::interior;
+                if (!ia && !ib) continue;
+                // Remove the interior end; of two interior ends, the one of higher valence.
+                const bool remove_a = ia && (!ib || m.valence(a) >= m.valence(b));
+                const auto cand = remove_a ? m.find_halfedge(a, b) : m.find_halfedge(b, a);
+                if (cand.is_valid() && m.is_collapse_ok(cand)) {
+                    h = cand;
+                    break;
+                }
+            }
+            if (!h.is_valid()) return false;
+            const OpenMesh::VertexHandle gone = m.from_vertex_handle(h), kept = m.to_vertex_handle(h);
+            std::vector<char> region;
+            mark_ring(m, gone, region);
+            mark_ring(m, kept, region);
+            const double before = faces_min(st, &region);
+            TriMesh saved = m;
+            if (st.role(kept) == VertexRole::interior)
+                for (int k = 0; k < L; ++k) st.set_point(k, kept, 0.5 * (st.point(k, gone) + st.point(k, kept)));
+            m.collapse(h);
+            // Compact: the last vertex takes the removed one's index; partners follow.
+            const int removed = gone.idx(), last = static_cast<int>(m.n_vertices()) - 1;
+            m.garbage_collection();
+            const int kept_idx = kept.idx() == last ? removed : kept.idx();
+            if (last != removed)
+                for (const auto v : m.vertices())
+                    if (st.partner(v) == last) st.set_partner(v, removed);
+            const OpenMesh::VertexHandle kv(kept_idx);
+            local_swap.seed.clear();
+            for (const auto ve : m.ve_range(kv)) local_swap.seed.push_back(ve.idx());
+            for (const auto hh : m.voh_range(kv)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(hh)).idx());
+            step.swaps += swap_edges(st, local_swap).swaps;
+            local_smooth.nodes.clear();
+            if (st.role(kv) == VertexRole::interior) local_smooth.nodes.push_back(kv.idx());
+            for (const auto w : m.vv_range(kv)) local_smooth.nodes.push_back(w.idx());
+            std::sort(local_smooth.nodes.begin(), local_smooth.nodes.end());
+            std::vector<char> now_region;
+            mark_ring(m, kv, now_region);
+            smooth_where_needed(now_region, before);
+            const double after = faces_min(st, &now_region);
+            if (after > before + 1e-12 && after >= global) {
+                ++step.removed;
+                touched.resize(m.n_vertices(), 0);
+                for (std::size_t i = 0; i < now_region.size(); ++i) touched[i] |= now_region[i];
+                touched[static_cast<std::size_t>(std::min(removed, static_cast<int>(m.n_vertices()) - 1))] = 1;
+                // The last vertex took the removed one's index: its version goes with it, bumped.
+                if (removed < last) version[static_cast<std::size_t>(removed)] = version[static_cast<std::size_t>(last)] + 1;
+                version.resize(m.n_vertices());
+                bump(now_region);
+                return true;
+            }
+            st.adopt_mesh(std::move(saved));
             ++step.rejected;
             return false;
         };
         auto pass = [&](const std::vector<std::pair<double, std::array<int, 3>>>& list, bool for_size, int limit) {
             int tried = 0;
             for (const auto& [key, tri] : list) {
-                if (step.inserted == want || tried == limit) break;
+                if (step.inserted - step.removed >= want || tried >= limit) break;
                 const OpenMesh::FaceHandle f = find_face(m, tri);
                 if (!f.is_valid()) continue;
                 bool free = true;
                 for (int v : tri) free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
                 if (!free) continue;
+                // A tube every change failed in, unchanged since: not tried again.
+                std::array<int, 3> corners = tri;
+                std::sort(corners.begin(), corners.end());
+                version.resize(m.n_vertices(), 0);
+                unsigned long stamp = 0;
+                for (int v : tri) stamp += version[static_cast<std::size_t>(v)];
+                auto& failures = for_size ? failed_size : failed;
+                const auto known = failures.find(corners);
+                if (known != failures.end() && known->second == stamp) continue;
                 ++tried;
-                if (!attempt(f, tri, false, for_size)) attempt(f, tri, true, for_size);
+                if (!attempt(f, tri, false, for_size) && !attempt(f, tri, true, for_size) &&
+                    !(!for_size && o.remove && collapse(f, tri)))
+                    failures[corners] = stamp;
             }
         };
         pass(tubes, false, 4 * want);           // quality: the worst tubes
-        pass(big, true, 4 * (want - step.inserted));  // size: the largest against the length scale
-        if (step.inserted == 0) {  // no candidate helps: stop short of `add`
+        pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
+        const int kept = step.inserted + step.removed;
+        if (kept == 0) {  // no candidate helps: stop short of `add`
             if (rep.steps.empty()) rep.converged = true;  // nothing changed: nothing to settle
             break;
         }
-        const bool last = step.inserted < std::max(1, want / 20);  // hardly any helps: this batch is the last
+        // Hardly any helps, or (removals not counting toward `add`) too many batches: the last.
+        const bool last = kept < std::max(1, want / 20) || ++batches >= max_batches;
         rep.inserted += step.inserted;
-        const ImproveReport ir = smooth_and_swap(st, o.improve);
+        rep.removed += step.removed;
+        changed = true;
+        // The stack had settled before the batch: smooth where the batch changed it (the kept
+        // changes' rings and one ring more), swapping anywhere.
+        ImproveOptions batch_improve = o.improve;
+        {
+            touched.resize(m.n_vertices(), 0);
+            std::vector<char> near = touched;
+            for (const auto v : m.vertices())
+                if (touched[static_cast<std::size_t>(v.idx())])
+                    for (const auto w : m.vv_range(v)) near[static_cast<std::size_t>(w.idx())] = 1;
+            batch_improve.smooth.nodes.clear();
+            for (std::size_t i = 0; i < near.size(); ++i)
+                if (near[i]) batch_improve.smooth.nodes.push_back(static_cast<int>(i));
+        }
+        const ImproveReport ir = smooth_and_swap(st, batch_improve);
+        for (int v : batch_improve.smooth.nodes) ++version[static_cast<std::size_t>(v)];
         for (const auto& r : ir.rounds) step.swaps += r.swaps;
         step.rounds = static_cast<int>(ir.rounds.size());
         step.min_tau = ir.min_tau_after;
         rep.converged = ir.converged;
         rep.steps.push_back(step);
-        if (o.on_step) o.on_step(rep.inserted, o.add);
+        if (o.on_step) o.on_step(rep.inserted - rep.removed, o.add);
         if (last) break;
     }
+    // The halfedge layout a file copy of the stack would have (refine's own changes skip it).
+    if (changed) st.rebuild_topology();
     const OverallQuality q = overall_quality(st);
-    rep.oversize_after = static_cast<int>(oversize().size());
+    rep.oversize_after = static_cast<int>(oversize(o.size_tolerance).size());
     for (const auto f : m.faces()) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, size.ratio(st, f));
     rep.min_tau_after = q.min_tau;
     rep.inverted_after = q.inverted;

@@ -72,7 +72,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
     if (!(o.margin >= 0.0)) throw InvalidInputError("swapping: the margin must be a non-negative number");
     const std::vector<int> layers = tube_layers(st, o.layers);
     SwapReport rep;
-    layers_quality(st, layers, rep.min_tau_before, rep.inverted_before);
+    if (o.measure) layers_quality(st, layers, rep.min_tau_before, rep.inverted_before);
     TriMesh& m = st.mesh();
     const std::size_t ne = m.n_edges();
     // Worst tube first; ties by edge index, so the order (and the result) is deterministic.
@@ -114,8 +114,8 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
         rep.swaps += swaps;
         if (swaps == 0) break;
     }
-    if (rep.swaps > 0) st.rebuild_topology();  // the layout a file copy of the stack would have
-    layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
+    if (rep.swaps > 0 && o.rebuild) st.rebuild_topology();  // the layout a file copy of the stack would have
+    if (o.measure) layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;
 }
 

@@ -14,13 +14,16 @@ namespace turbo {
 
 /// \brief Options of refine.
 struct RefineOptions {
-    int add = 400;               ///< vertices to insert (the paper: 400)
+    int add = 400;               ///< vertices to add, net of removals (the paper: 400 inserted)
     double step_fraction = 0.25; ///< per batch, this fraction of `add` (at least one vertex)
     /// Insert until no tube is larger than `size_tolerance` times the length scale (SizeField),
     /// ignoring `add`; each batch is `step_fraction` of the tubes still too large.
     bool until_size = false;
     double size_tolerance = 1.5; ///< a tube meets the length scale up to this ratio
     double grading = 0.8;        ///< the length scale's growth away from the O-grid (as the source's)
+    /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
+    /// the triangle's shortest edge on its worst layer).
+    bool remove = true;
     ImproveOptions improve;      ///< the smoothing and swapping after each batch
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
@@ -34,12 +37,14 @@ struct RefineStep {
     double min_tau = 0.0;  ///< after the batch's smoothing and swapping
     int rejected = 0;      ///< candidates tried and undone (they did not help)
     int by_size = 0;       ///< of `inserted`, how many in tubes too large for the length scale
+    int removed = 0;       ///< vertices removed (edges collapsed) in worst tubes no split helped
     int oversize = 0;      ///< tubes too large before the batch
 };
 
 /// \brief What refine did.
 struct RefineReport {
     int inserted = 0;
+    int removed = 0;  ///< vertices removed where no split helped (RefineOptions::remove)
     std::vector<RefineStep> steps;
     bool converged = false;  ///< the last batch's smoothing and swapping settled
     double min_tau_before = 0.0, min_tau_after = 0.0;
@@ -73,18 +78,21 @@ private:
 /// \brief The min tau of face \p f over every layer: its tube's worst.
 double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 
-/// \brief Inserts up to options.add vertices (or, with until_size, until every tube meets the
-/// length scale) in batches of `step_fraction` of it. Candidates are first the tubes with the
-/// lowest min tau over the layers, then the tubes largest against the length scale (SizeField),
-/// all with a triangle positive on every layer; each is split at every layer's own centroid
-/// (three positive triangles: nothing inverts), the edges around the new vertex are swapped and
-/// it and its neighbours smoothed on every layer; the insertion is kept only if the min tau of
-/// the triangles around it rose (for a size candidate: did not fall) and the overall min tau did
-/// not fall, else undone, and the midpoint of the edge opposite the triangle's largest angle (on
-/// its worst layer; interior edges only) is tried the same way. Candidates near a kept insertion
-/// wait for the next batch; after each batch the whole stack is smoothed and swapped until it
-/// settles. A batch keeping fewer than 1/20 of its vertices is the last, so insertion may stop
-/// short of `add`. refine never lowers the min tau.
+/// \brief Adds options.add vertices net (or, with until_size, inserts until every tube meets
+/// the length scale) in batches of `step_fraction` of it. Candidates are first the tubes with
+/// the lowest min tau over the layers, then the tubes largest against the length scale
+/// (SizeField; with until_size only those above the tolerance), all with a triangle positive on
+/// every layer. Each is split at every layer's own centroid (three positive triangles: nothing
+/// inverts), the edges around the new vertex are swapped and it and its neighbours smoothed on
+/// every layer; the insertion is kept only if the min tau of the triangles around it rose (for a
+/// size candidate: did not fall) and the overall min tau did not fall, else undone, and the
+/// midpoint of the edge opposite the triangle's largest angle (on its worst layer; interior
+/// edges only) is tried the same way. Where neither split helps a worst tube (and `remove`),
+/// the triangle's shortest edge on its worst layer is collapsed (an interior vertex removed),
+/// kept on the same terms. Candidates near a kept change wait for the next batch; after each
+/// batch the whole stack is smoothed and swapped until it settles. A batch keeping fewer than
+/// 1/20 of its vertices is the last, so insertion may stop short of `add`. refine never lowers
+/// the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
 RefineReport refine(LayerStack& stack, const RefineOptions& options = {});
 

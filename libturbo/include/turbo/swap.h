@@ -23,6 +23,12 @@ struct SwapOptions {
     /// so swapping spreads from here as far as it improves. Passes after the first take every
     /// edge only when this is empty.
     std::vector<int> seed;
+    /// Measure the stack's min tau and inverted count before and after (the report's fields; two
+    /// passes over every tube). Callers that need only the swaps turn it off.
+    bool measure = true;
+    /// Rebuild the halfedge structure after swapping (the layout a file copy would have).
+    /// Callers that make further changes and rebuild once at the end turn it off.
+    bool rebuild = true;
 };
 
 /// \brief The quad-tube of one edge: its min tau now and after a flip, over the tube's layers.
