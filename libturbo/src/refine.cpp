@@ -186,6 +186,24 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
             if (!local_smooth.layers.empty()) smooth_layers(st, local_smooth);
         };
+        // After a split or a collapse at \p c: swap around it (the queue seeded there), smooth it
+        // (if interior) and its ring where needed, add its ring to \p region and return the
+        // region's min tau. Smoothing moved c and its ring only, and a swap never lowers its
+        // tubes' min: the triangles changed are all in the region, so the overall min cannot
+        // fall below the batch's if the region's does not.
+        auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double before) {
+            local_swap.seed.clear();
+            for (const auto ve : m.ve_range(c)) local_swap.seed.push_back(ve.idx());
+            for (const auto h : m.voh_range(c)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
+            step.swaps += swap_edges(st, local_swap).swaps;
+            local_smooth.nodes.clear();
+            if (st.role(c) == VertexRole::interior) local_smooth.nodes.push_back(c.idx());
+            for (const auto w : m.vv_range(c)) local_smooth.nodes.push_back(w.idx());
+            std::sort(local_smooth.nodes.begin(), local_smooth.nodes.end());
+            mark_ring(m, c, region);
+            smooth_where_needed(region, before);
+            return faces_min(st, &region);
+        };
         auto attempt = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri, bool at_edge, bool for_size) {
             OpenMesh::EdgeHandle e;
             if (at_edge) {
@@ -229,19 +247,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             const auto v = st.add_vertex(VertexRole::interior, at);
             if (at_edge) m.split(e, v);
             else m.split(f, v);
-            local_swap.seed.clear();
-            for (const auto ve : m.ve_range(v)) local_swap.seed.push_back(ve.idx());
-            for (const auto h : m.voh_range(v)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
-            step.swaps += swap_edges(st, local_swap).swaps;
-            local_smooth.nodes.clear();
-            local_smooth.nodes.push_back(v.idx());
-            for (const auto w : m.vv_range(v)) local_smooth.nodes.push_back(w.idx());
-            mark_ring(m, v, region);
-            smooth_where_needed(region, before);
-            // Smoothing moved v and its ring only, and a swap never lowers its tubes' min: the
-            // triangles changed are all in the region, so the overall min cannot fall below the
-            // batch's if the region's does not.
-            const double after = faces_min(st, &region);
+            const double after = settle(v, region, before);
             if ((for_size ? after >= before : after > before + 1e-12) && after >= global) {
                 ++step.inserted;
                 if (for_size) ++step.by_size;
@@ -307,19 +313,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (last != removed)
                 for (const auto v : m.vertices())
                     if (st.partner(v) == last) st.set_partner(v, removed);
-            const OpenMesh::VertexHandle kv(kept_idx);
-            local_swap.seed.clear();
-            for (const auto ve : m.ve_range(kv)) local_swap.seed.push_back(ve.idx());
-            for (const auto hh : m.voh_range(kv)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(hh)).idx());
-            step.swaps += swap_edges(st, local_swap).swaps;
-            local_smooth.nodes.clear();
-            if (st.role(kv) == VertexRole::interior) local_smooth.nodes.push_back(kv.idx());
-            for (const auto w : m.vv_range(kv)) local_smooth.nodes.push_back(w.idx());
-            std::sort(local_smooth.nodes.begin(), local_smooth.nodes.end());
             std::vector<char> now_region;
-            mark_ring(m, kv, now_region);
-            smooth_where_needed(now_region, before);
-            const double after = faces_min(st, &now_region);
+            const double after = settle(OpenMesh::VertexHandle(kept_idx), now_region, before);
             if (after > before + 1e-12 && after >= global) {
                 ++step.removed;
                 touched.resize(m.n_vertices(), 0);
