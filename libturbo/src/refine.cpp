@@ -35,6 +35,21 @@ double faces_min(const LayerStack& st, const std::vector<char>* region) {
     return t;
 }
 
+// The layer where face \p f's tau is lowest (the first of equals).
+int worst_layer(const LayerStack& st, OpenMesh::FaceHandle f) {
+    int worst = 0;
+    double t = 2.0;
+    for (int k = 0; k < st.layer_count(); ++k) {
+        const auto c = face_corners(st, k, f);
+        const double q = tau(c[0], c[1], c[2]);
+        if (q < t) {
+            t = q;
+            worst = k;
+        }
+    }
+    return worst;
+}
+
 // Marks \p v and its neighbours in \p region (grown to the mesh's vertex count).
 void mark_ring(const TriMesh& m, OpenMesh::VertexHandle v, std::vector<char>& region) {
     region.resize(m.n_vertices(), 0);
@@ -207,16 +222,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         auto attempt = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri, bool at_edge, bool for_size) {
             OpenMesh::EdgeHandle e;
             if (at_edge) {
-                int kw = 0;
-                double tw = 2.0;
-                for (int k = 0; k < L; ++k) {
-                    const auto c = face_corners(st, k, f);
-                    const double q = tau(c[0], c[1], c[2]);
-                    if (q < tw) {
-                        tw = q;
-                        kw = k;
-                    }
-                }
+                const int kw = worst_layer(st, f);
                 const auto c = face_corners(st, kw, f);
                 const auto a = angles_deg(c[0], c[1], c[2]);
                 const std::size_t i = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
@@ -266,16 +272,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // interior end into the other (to the edge's midpoint on every layer if both are
         // interior; a boundary end stays where it is). Kept on the same terms as an insertion.
         auto collapse = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri) {
-            int kw = 0;
-            double tw = 2.0;
-            for (int k = 0; k < L; ++k) {
-                const auto c = face_corners(st, k, f);
-                const double q = tau(c[0], c[1], c[2]);
-                if (q < tw) {
-                    tw = q;
-                    kw = k;
-                }
-            }
+            const int kw = worst_layer(st, f);
             // Edges by length on the worst layer, shortest first; the first that may go.
             std::array<std::pair<double, int>, 3> edges;
             for (int i = 0; i < 3; ++i) {
