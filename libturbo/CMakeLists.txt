@@ -31,6 +31,8 @@ add_library(turbo
     src/swap.cpp
     src/advance.cpp
     src/refine.cpp
+    src/extrude.cpp
+    src/volume_check.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

@@ -1,4 +1,4 @@
-// The only file that includes CGAL: 2-D constrained Delaunay triangulation and refinement.
+// One of the two files that include CGAL (with volume_check.cpp): 2-D constrained Delaunay triangulation and refinement.
 #include "source_mesh.h"
 
 #include "turbo/error.h"
