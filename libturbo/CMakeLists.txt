@@ -3,6 +3,9 @@ find_package(OpenMesh REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# CGNS (Debian libcgns-dev, built on HDF5): no CMake package, so by header and library.
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)  # /usr/include: nothing to add
+find_library(CGNS_LIBRARY cgns REQUIRED)
 
 configure_file(include/turbo/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/turbo/version.h
                @ONLY)
@@ -33,6 +36,8 @@ add_library(turbo
     src/refine.cpp
     src/extrude.cpp
     src/volume_check.cpp
+    src/volume_io.cpp
+    src/cgns_io.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC
@@ -40,7 +45,7 @@ target_include_directories(turbo PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(turbo PUBLIC Eigen3::Eigen OpenMeshCore
-                      PRIVATE CGAL::CGAL PkgConfig::CAIRO $<BUILD_INTERFACE:turbo_warnings>)
+                      PRIVATE CGAL::CGAL PkgConfig::CAIRO ${CGNS_LIBRARY} $<BUILD_INTERFACE:turbo_warnings>)
 
 target_compile_features(turbo PUBLIC cxx_std_20)
 set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -7,11 +7,13 @@
 
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
+#include "turbo/extrude.h"
 #include "turbo/map.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
+#include "turbo/volume_io.h"
 
 #include <chrono>
 #include <cstdio>
@@ -142,10 +144,16 @@ int mesh(int argc, char** argv) {
     turbo::cli::RefineFlags refine_flags;
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
+    turbo::ExtrudeOptions extrude_options;
+    bool msh22 = false;
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
-        ("output,o", po::value(&output), "output file; its extension decides the format (.om: the stack)");
+        ("output,o", po::value(&output),
+         "output file; its extension decides the format: .om (the stack), or the volume mesh as "
+         ".vtu, .msh, .cgns or .su2 (see turbo-extrude)")
+        ("tets", po::bool_switch(&extrude_options.tets), "volume mesh: split every cell into tetrahedra")
+        ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)");
     po::options_description stages("mapping, advancing and node insertion options (see turbo-map, turbo-advance, turbo-refine)");
     stages.add_options()
         ("method", po::value(&method)->default_value(method), "mapping method: background, patched or harmonic")
@@ -164,9 +172,18 @@ int mesh(int argc, char** argv) {
     if (input.empty()) throw turbo::cli::UsageError("no blade file given");
     if (output.empty()) throw turbo::cli::UsageError("no output given: -o OUT.om");
     const std::string ext = std::filesystem::path(output).extension().string();
-    if (ext != ".om")
-        throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
-                                     "' (this version writes .om stacks; volume formats come with turbo-extrude)");
+    const bool volume = ext != ".om";
+    if (volume) {
+        try {
+            turbo::volume_format(output);
+        } catch (const turbo::InvalidInputError&) {
+            throw turbo::cli::UsageError("-o " + output + ": unknown output format '" + ext +
+                                         "' (give .om for the stack, or .vtu, .msh, .cgns, .su2 for the volume mesh)");
+        }
+    }
+    if ((extrude_options.tets || msh22) && !volume) throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
+    if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh) throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
+    turbo::cli::check_output_folder(output);
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
     turbo::cli::finish_refine_options(ro, refine_flags);
     turbo::cli::finish_source_options(so, source_flags);
@@ -246,9 +263,20 @@ int mesh(int argc, char** argv) {
         final_inverted = rr.inverted_after;
         settled = rr.converged;
     }
-    progress.start("write");
-    turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
-    times.emplace_back("write", progress.done(output));
+    if (volume) {
+        progress.start("extrude");
+        extrude_options.threads = common.threads;
+        const turbo::VolumeMesh mesh = turbo::extrude(stack, extrude_options);
+        turbo::certify_volume(mesh, common.threads);  // exit 2 naming the cell
+        times.emplace_back("extrude", progress.done(std::to_string(mesh.cell_count()) + " cells, valid"));
+        progress.start("write");
+        turbo::write_volume_file(output, mesh, msh22);
+        times.emplace_back("write", progress.done(output));
+    } else {
+        progress.start("write");
+        turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+        times.emplace_back("write", progress.done(output));
+    }
     if (final_inverted > 0)
         std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
     if (!settled)

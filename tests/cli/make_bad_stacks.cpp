@@ -1,7 +1,9 @@
 // make_bad_stacks DIR: writes well-formed stack files that mapping must refuse:
 // DIR/no_faces.om (no source triangulation) and DIR/bad_ribs.om (a periodic pair that is not
-// one pitch apart on layer 2).
+// one pitch apart on layer 2); and one that extrusion must refuse: DIR/folded.om (a mapped and
+// smoothed cascade stack with an interior vertex of layer 2 thrown across its neighbours).
 
+#include "turbo/advance.h"
 #include "turbo/preset.h"
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
@@ -38,5 +40,19 @@ int main(int argc, char** argv) {
         }
     std::ofstream out(dir + "/bad_ribs.om", std::ios::binary);
     turbo::write_stack(out, st);
+    {
+        turbo::LayerStack c = turbo::build_source(turbo::BladeSurface(turbo::generate_blade(turbo::preset("cascade"))), o);
+        turbo::advance_layers(c);
+        for (const auto v : c.mesh().vertices())
+            if (c.role(v) == turbo::VertexRole::interior) {
+                turbo::Vec2 far = c.point(2, v);
+                for (const auto u : c.mesh().vv_range(v)) far = far + 3.0 * (c.point(2, u) - c.point(2, v));
+                c.set_point(2, v, far);
+                break;
+            }
+        std::ofstream f(dir + "/folded.om", std::ios::binary);
+        turbo::write_stack(f, c);
+        if (!f) return 1;
+    }
     return out ? 0 : 1;
 }

@@ -1,0 +1,495 @@
+// Volume mesh writers: VTK XML (.vtu, .vtp), Gmsh MSH 4.1, SU2, and the file dispatcher. CGNS
+// lives in cgns_io.cpp (the only file that includes the CGNS library).
+
+#include "turbo/volume_io.h"
+
+#include "turbo/error.h"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <unistd.h>
+
+namespace turbo {
+
+namespace fs = std::filesystem;
+
+VolumeFormat volume_format(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (e == ".vtu") return VolumeFormat::vtu;
+    if (e == ".msh") return VolumeFormat::msh;
+    if (e == ".cgns") return VolumeFormat::cgns;
+    if (e == ".su2") return VolumeFormat::su2;
+    throw InvalidInputError(path + ": unknown volume mesh format '" + e + "' (give .vtu, .msh, .cgns or .su2)");
+}
+
+namespace {
+
+// A text buffer flushed to the stream in large pieces; numbers by std::to_chars (shortest
+// round-trip form for doubles).
+class Text {
+public:
+    explicit Text(std::ostream& out) : out_(out) { buf_.reserve(1 << 20); }
+    ~Text() = default;
+    Text& operator<<(const char* s) {
+        buf_.append(s);
+        return spill();
+    }
+    Text& operator<<(const std::string& s) {
+        buf_.append(s);
+        return spill();
+    }
+    Text& operator<<(char c) {
+        buf_.push_back(c);
+        return spill();
+    }
+    template <class T>
+    Text& num(T v) {
+        char b[32];
+        const auto r = std::to_chars(b, b + sizeof b, v);
+        buf_.append(b, r.ptr);
+        return spill();
+    }
+    void finish() {
+        out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+        buf_.clear();
+        if (!out_) throw IOError("write error");
+    }
+
+private:
+    Text& spill() {
+        if (buf_.size() > (1u << 20)) finish();
+        return *this;
+    }
+    std::ostream& out_;
+    std::string buf_;
+};
+
+const PatchFaces& pf(const VolumeMesh& m, int p) { return m.patches[static_cast<std::size_t>(p)]; }
+
+// VTK's order of a cell given in ours (Gmsh's): the wedge's triangles turn the other way.
+void vtk_order(CellType t, const NodeId* n, NodeId* out) {
+    if (t == CellType::prism) {
+        const NodeId o[6] = {n[0], n[2], n[1], n[3], n[5], n[4]};
+        std::copy(o, o + 6, out);
+    } else {
+        std::copy(n, n + static_cast<int>(t), out);
+    }
+}
+int vtk_type(CellType t) { return t == CellType::hex ? 12 : t == CellType::prism ? 13 : 10; }
+
+static_assert(std::endian::native == std::endian::little, "the VTK and binary writers assume a little-endian host");
+
+// Appended raw VTK data: blocks of (UInt64 byte count, bytes).
+struct Appended {
+    std::string data;
+    std::size_t add(const void* p, std::size_t bytes) {
+        const std::size_t offset = data.size();
+        const std::uint64_t n = bytes;
+        data.append(reinterpret_cast<const char*>(&n), sizeof n);
+        data.append(static_cast<const char*>(p), bytes);
+        return offset;
+    }
+    template <class T>
+    std::size_t add(const std::vector<T>& v) {
+        return add(v.data(), v.size() * sizeof(T));
+    }
+};
+
+void vtk_tail(std::ostream& out, const Appended& a) {
+    out << "  <AppendedData encoding=\"raw\">\n   _";
+    out.write(a.data.data(), static_cast<std::streamsize>(a.data.size()));
+    out << "\n  </AppendedData>\n</VTKFile>\n";
+    if (!out) throw IOError("write error");
+}
+
+std::vector<double> flat_points(const VolumeMesh& m, const std::vector<NodeId>* subset = nullptr) {
+    std::vector<double> p;
+    auto put = [&](const Vec3& x) { p.insert(p.end(), {x.x(), x.y(), x.z()}); };
+    if (subset)
+        for (NodeId g : *subset) put(m.nodes[static_cast<std::size_t>(g)]);
+    else
+        for (const Vec3& x : m.nodes) put(x);
+    return p;
+}
+
+// Gmsh (both versions): physical surface p + 1 for patch p, physical volume patch_count + 1.
+void msh_physical_names(Text& t) {
+    t << "$PhysicalNames\n";
+    t.num(patch_count + 1) << '\n';
+    for (int p = 0; p < patch_count; ++p) {
+        t << "2 ";
+        t.num(p + 1) << " \"" << patch_name(static_cast<Patch>(p)) << "\"\n";
+    }
+    t << "3 ";
+    t.num(patch_count + 1) << " \"" << volume_name() << "\"\n$EndPhysicalNames\n";
+}
+
+// Gmsh's $Periodic (both versions; the affine line starts "16" in 4.1, "Affine" in 2.2): slave
+// periodic_upper, master periodic_lower, the map from master to slave, the node pairs.
+void msh_periodic(Text& t, const VolumeMesh& m, const char* affine) {
+    t << "$Periodic\n1\n2 ";
+    t.num(static_cast<int>(Patch::periodic_upper) + 1) << ' ';
+    t.num(static_cast<int>(Patch::periodic_lower) + 1) << '\n' << affine;
+    for (double v : m.periodic_transform()) {
+        t << ' ';
+        t.num(v);
+    }
+    t << '\n';
+    t.num(m.periodic.size()) << '\n';
+    for (const auto& [lower, upper] : m.periodic) {
+        t.num(upper + 1) << ' ';
+        t.num(lower + 1) << '\n';
+    }
+    t << "$EndPeriodic\n";
+}
+
+}  // namespace
+
+void write_vtu(std::ostream& out, const VolumeMesh& m) {
+    std::vector<std::int64_t> conn, offsets;
+    std::vector<std::uint8_t> types;
+    std::vector<std::int32_t> layer;
+    conn.reserve(m.cell_count() * 6);
+    for (const CellBlock& b : m.cells) {
+        const int n = b.nodes_per_cell();
+        NodeId o[8];
+        for (std::size_t c = 0; c < b.size(); ++c) {
+            vtk_order(b.type, b.nodes.data() + c * static_cast<std::size_t>(n), o);
+            conn.insert(conn.end(), o, o + n);
+            offsets.push_back(static_cast<std::int64_t>(conn.size()));
+            types.push_back(static_cast<std::uint8_t>(vtk_type(b.type)));
+            layer.push_back(b.layer[c]);
+        }
+    }
+    Appended a;
+    const std::size_t op = a.add(flat_points(m)), oc = a.add(conn), oo = a.add(offsets), ot = a.add(types), ol = a.add(layer);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<!-- libturbo volume mesh \"" << volume_name() << "\": hexahedra (O-grid) and wedges (triangle region), "
+        << "or tetrahedra; cell data layer: the cell lies between layers layer and layer + 1 -->\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "  <UnstructuredGrid>\n"
+        << "    <Piece NumberOfPoints=\"" << m.nodes.size() << "\" NumberOfCells=\"" << types.size() << "\">\n"
+        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << op << "\"/>\n      </Points>\n"
+        << "      <Cells>\n"
+        << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << oc << "\"/>\n"
+        << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"" << oo << "\"/>\n"
+        << "        <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"" << ot << "\"/>\n"
+        << "      </Cells>\n"
+        << "      <CellData Scalars=\"layer\">\n"
+        << "        <DataArray type=\"Int32\" Name=\"layer\" format=\"appended\" offset=\"" << ol << "\"/>\n"
+        << "      </CellData>\n"
+        << "    </Piece>\n  </UnstructuredGrid>\n";
+    vtk_tail(out, a);
+}
+
+void write_vtp_patches(std::ostream& out, const VolumeMesh& m) {
+    // The boundary nodes, ascending, renumbered.
+    std::vector<NodeId> used;
+    for (const PatchFaces& p : m.patches) {
+        used.insert(used.end(), p.triangles.begin(), p.triangles.end());
+        used.insert(used.end(), p.quads.begin(), p.quads.end());
+    }
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    auto local = [&](NodeId g) { return static_cast<std::int64_t>(std::lower_bound(used.begin(), used.end(), g) - used.begin()); };
+    std::vector<std::int64_t> conn, offsets, ids(used.begin(), used.end());
+    std::vector<std::int32_t> patch;
+    for (int p = 0; p < patch_count; ++p) {
+        for (int nv : {3, 4}) {
+            const auto& f = nv == 3 ? pf(m, p).triangles : pf(m, p).quads;
+            for (std::size_t i = 0; i < f.size(); i += static_cast<std::size_t>(nv)) {
+                for (int j = 0; j < nv; ++j) conn.push_back(local(f[i + static_cast<std::size_t>(j)]));
+                offsets.push_back(static_cast<std::int64_t>(conn.size()));
+                patch.push_back(p);
+            }
+        }
+    }
+    std::string names;
+    for (int p = 0; p < patch_count; ++p) names += std::string(p ? " " : "") + std::to_string(p) + " " + patch_name(static_cast<Patch>(p));
+    Appended a;
+    const std::size_t op = a.add(flat_points(m, &used)), on = a.add(ids), oc = a.add(conn), oo = a.add(offsets), oq = a.add(patch);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<!-- libturbo boundary patches, cell data patch: " << names << " -->\n"
+        << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        << "  <PolyData>\n"
+        << "    <FieldData>\n      <DataArray type=\"String\" Name=\"patch_names\" NumberOfTuples=\"" << patch_count << "\" format=\"ascii\">\n       ";
+    for (int p = 0; p < patch_count; ++p) {  // VTK's ascii strings: bytes as numbers, each string ended by 0
+        for (const char* c = patch_name(static_cast<Patch>(p)); *c; ++c) out << " " << static_cast<int>(*c);
+        out << " 0";
+    }
+    out << "\n      </DataArray>\n    </FieldData>\n"
+        << "    <Piece NumberOfPoints=\"" << used.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" << patch.size() << "\">\n"
+        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << op << "\"/>\n      </Points>\n"
+        << "      <PointData Scalars=\"node\">\n        <DataArray type=\"Int64\" Name=\"node\" format=\"appended\" offset=\"" << on << "\"/>\n      </PointData>\n"
+        << "      <Polys>\n"
+        << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << oc << "\"/>\n"
+        << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"" << oo << "\"/>\n"
+        << "      </Polys>\n"
+        << "      <CellData Scalars=\"patch\">\n        <DataArray type=\"Int32\" Name=\"patch\" format=\"appended\" offset=\"" << oq << "\"/>\n      </CellData>\n"
+        << "    </Piece>\n  </PolyData>\n";
+    vtk_tail(out, a);
+}
+
+void write_msh(std::ostream& out, const VolumeMesh& m) {
+    Text t(out);
+    const int P = patch_count, fluid_tag = P + 1;
+    t << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+    msh_physical_names(t);
+    // Node classification: the first patch holding a node, else the volume.
+    const std::size_t n = m.nodes.size();
+    std::vector<int> entity(n, 0);  // 0 volume, p + 1 surface
+    for (int p = P - 1; p >= 0; --p)
+        for (int nv : {3, 4})
+            for (NodeId g : nv == 3 ? pf(m, p).triangles : pf(m, p).quads) entity[static_cast<std::size_t>(g)] = p + 1;
+    // Entities with their bounding boxes.
+    std::vector<Vec3> lo(static_cast<std::size_t>(P + 1), Vec3::Constant(std::numeric_limits<double>::infinity()));
+    std::vector<Vec3> hi(static_cast<std::size_t>(P + 1), -lo[0]);
+    for (int p = 0; p < P; ++p)
+        for (int nv : {3, 4})
+            for (NodeId g : nv == 3 ? pf(m, p).triangles : pf(m, p).quads) {
+                lo[static_cast<std::size_t>(p + 1)] = lo[static_cast<std::size_t>(p + 1)].cwiseMin(m.nodes[static_cast<std::size_t>(g)]);
+                hi[static_cast<std::size_t>(p + 1)] = hi[static_cast<std::size_t>(p + 1)].cwiseMax(m.nodes[static_cast<std::size_t>(g)]);
+            }
+    for (const Vec3& x : m.nodes) {
+        lo[0] = lo[0].cwiseMin(x);
+        hi[0] = hi[0].cwiseMax(x);
+    }
+    auto box = [&](int e) {
+        const Vec3& a = lo[static_cast<std::size_t>(e)];
+        const Vec3& b = hi[static_cast<std::size_t>(e)];
+        for (double v : {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}) {
+            t << ' ';
+            t.num(std::isfinite(v) ? v : 0.0);
+        }
+    };
+    t << "$Entities\n0 0 ";
+    t.num(P) << " 1\n";
+    for (int p = 0; p < P; ++p) {
+        t.num(p + 1);
+        box(p + 1);
+        t << " 1 ";
+        t.num(p + 1) << " 0\n";
+    }
+    t << "1";
+    box(0);
+    t << " 1 ";
+    t.num(fluid_tag) << ' ';
+    t.num(P);
+    for (int p = 0; p < P; ++p) {
+        t << ' ';
+        t.num(p + 1);
+    }
+    t << "\n$EndEntities\n";
+    // Nodes by entity block (tags are ids + 1, ascending within a block).
+    std::vector<std::vector<NodeId>> block(static_cast<std::size_t>(P + 1));
+    for (std::size_t g = 0; g < n; ++g) block[static_cast<std::size_t>(entity[g])].push_back(static_cast<NodeId>(g));
+    int nblocks = 0;
+    for (const auto& b : block) nblocks += b.empty() ? 0 : 1;
+    t << "$Nodes\n";
+    t.num(nblocks) << ' ';
+    t.num(n) << " 1 ";
+    t.num(n) << '\n';
+    for (int e = 0; e <= P; ++e) {
+        const auto& b = block[static_cast<std::size_t>(e)];
+        if (b.empty()) continue;
+        t << (e == 0 ? "3 1" : "2 ");
+        if (e > 0) t.num(e);
+        t << " 0 ";
+        t.num(b.size()) << '\n';
+        for (NodeId g : b) t.num(g + 1) << '\n';
+        for (NodeId g : b) {
+            const Vec3& x = m.nodes[static_cast<std::size_t>(g)];
+            t.num(x.x()) << ' ';
+            t.num(x.y()) << ' ';
+            t.num(x.z()) << '\n';
+        }
+    }
+    t << "$EndNodes\n";
+    // Elements: volume blocks, then per patch triangles and quads.
+    std::size_t nel = m.cell_count() + m.face_count();
+    int eblocks = 0;
+    for (const CellBlock& b : m.cells) eblocks += b.size() ? 1 : 0;
+    for (int p = 0; p < P; ++p) eblocks += (pf(m, p).triangles.empty() ? 0 : 1) + (pf(m, p).quads.empty() ? 0 : 1);
+    t << "$Elements\n";
+    t.num(eblocks) << ' ';
+    t.num(nel) << " 1 ";
+    t.num(nel) << '\n';
+    std::size_t tag = 1;
+    auto elements = [&](int dim, int entity_tag, int type, const std::vector<NodeId>& ids, int nv) {
+        if (ids.empty()) return;
+        t.num(dim) << ' ';
+        t.num(entity_tag) << ' ';
+        t.num(type) << ' ';
+        t.num(ids.size() / static_cast<std::size_t>(nv)) << '\n';
+        for (std::size_t i = 0; i < ids.size(); i += static_cast<std::size_t>(nv)) {
+            t.num(tag++);
+            for (int j = 0; j < nv; ++j) {
+                t << ' ';
+                t.num(ids[i + static_cast<std::size_t>(j)] + 1);
+            }
+            t << '\n';
+        }
+    };
+    for (const CellBlock& b : m.cells)
+        elements(3, 1, b.type == CellType::hex ? 5 : b.type == CellType::prism ? 6 : 4, b.nodes, b.nodes_per_cell());
+    for (int p = 0; p < P; ++p) {
+        elements(2, p + 1, 2, pf(m, p).triangles, 3);
+        elements(2, p + 1, 3, pf(m, p).quads, 4);
+    }
+    t << "$EndElements\n";
+    msh_periodic(t, m, "16");
+    t.finish();
+}
+
+void write_msh22(std::ostream& out, const VolumeMesh& m) {
+    Text t(out);
+    const int P = patch_count, fluid_tag = P + 1;
+    t << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
+    msh_physical_names(t);
+    t << "$Nodes\n";
+    t.num(m.nodes.size()) << '\n';
+    for (std::size_t g = 0; g < m.nodes.size(); ++g) {
+        const Vec3& x = m.nodes[g];
+        t.num(g + 1) << ' ';
+        t.num(x.x()) << ' ';
+        t.num(x.y()) << ' ';
+        t.num(x.z()) << '\n';
+    }
+    t << "$EndNodes\n$Elements\n";
+    t.num(m.cell_count() + m.face_count()) << '\n';
+    std::size_t tag = 1;
+    auto elements = [&](int type, int physical, const std::vector<NodeId>& ids, int nv) {
+        for (std::size_t i = 0; i < ids.size(); i += static_cast<std::size_t>(nv)) {
+            t.num(tag++) << ' ';
+            t.num(type) << " 2 ";
+            t.num(physical) << ' ';
+            t.num(physical);
+            for (int j = 0; j < nv; ++j) {
+                t << ' ';
+                t.num(ids[i + static_cast<std::size_t>(j)] + 1);
+            }
+            t << '\n';
+        }
+    };
+    for (const CellBlock& b : m.cells)
+        elements(b.type == CellType::hex ? 5 : b.type == CellType::prism ? 6 : 4, fluid_tag, b.nodes, b.nodes_per_cell());
+    for (int p = 0; p < P; ++p) {
+        elements(2, p + 1, pf(m, p).triangles, 3);
+        elements(3, p + 1, pf(m, p).quads, 4);
+    }
+    t << "$EndElements\n";
+    msh_periodic(t, m, "Affine");
+    t.finish();
+}
+
+void write_su2(std::ostream& out, const VolumeMesh& m) {
+    Text t(out);
+    t << "% libturbo volume mesh \"" << volume_name() << "\" (VTK cell types and node order)\nNDIME= 3\nNELEM= ";
+    t.num(m.cell_count()) << '\n';
+    std::size_t e = 0;
+    for (const CellBlock& b : m.cells) {
+        const int n = b.nodes_per_cell();
+        NodeId o[8];
+        for (std::size_t c = 0; c < b.size(); ++c) {
+            vtk_order(b.type, b.nodes.data() + c * static_cast<std::size_t>(n), o);
+            t.num(vtk_type(b.type));
+            for (int j = 0; j < n; ++j) {
+                t << ' ';
+                t.num(o[j]);
+            }
+            t << ' ';
+            t.num(e++) << '\n';
+        }
+    }
+    t << "NPOIN= ";
+    t.num(m.nodes.size()) << '\n';
+    for (std::size_t g = 0; g < m.nodes.size(); ++g) {
+        const Vec3& x = m.nodes[g];
+        t.num(x.x()) << ' ';
+        t.num(x.y()) << ' ';
+        t.num(x.z()) << ' ';
+        t.num(g) << '\n';
+    }
+    t << "NMARK= ";
+    t.num(patch_count) << '\n';
+    for (int p = 0; p < patch_count; ++p) {
+        t << "MARKER_TAG= " << patch_name(static_cast<Patch>(p)) << "\nMARKER_ELEMS= ";
+        t.num(pf(m, p).size()) << '\n';
+        for (int nv : {3, 4}) {
+            const auto& f = nv == 3 ? pf(m, p).triangles : pf(m, p).quads;
+            for (std::size_t i = 0; i < f.size(); i += static_cast<std::size_t>(nv)) {
+                t.num(nv == 3 ? 5 : 9);
+                for (int j = 0; j < nv; ++j) {
+                    t << ' ';
+                    t.num(f[i + static_cast<std::size_t>(j)]);
+                }
+                t << '\n';
+            }
+        }
+    }
+    t.finish();
+}
+
+std::vector<std::string> write_volume_file(const std::string& path, const VolumeMesh& m, bool msh22) {
+    const VolumeFormat format = volume_format(path);
+    const fs::path target(path);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw IOError(path + ": the folder " + dir.string() + " does not exist");
+    std::vector<std::string> files{path};
+    if (format == VolumeFormat::vtu) files.push_back((dir / (target.stem().string() + ".patches.vtp")).string());
+    for (const std::string& f : files)
+        if (fs::is_directory(f, ec)) throw IOError(f + ": is a directory");
+    static unsigned counter = 0;
+    std::vector<std::string> tmp;
+    for (const std::string& f : files) {
+        const fs::path p(f);
+        tmp.push_back((dir / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++))).string());
+    }
+    auto stream = [&](const std::string& f, const std::string& name, void (*write)(std::ostream&, const VolumeMesh&)) {
+        std::ofstream out(f, std::ios::binary | std::ios::trunc);
+        if (!out) throw IOError(name + ": cannot create a file in " + dir.string());
+        try {
+            write(out, m);
+        } catch (const IOError& e) {
+            throw IOError(name + ": " + e.what());
+        }
+        out.flush();
+        if (!out) throw IOError(name + ": write error");
+    };
+    try {
+        switch (format) {
+            case VolumeFormat::vtu:
+                stream(tmp[0], files[0], write_vtu);
+                stream(tmp[1], files[1], write_vtp_patches);
+                break;
+            case VolumeFormat::msh: stream(tmp[0], files[0], msh22 ? write_msh22 : write_msh); break;
+            case VolumeFormat::su2: stream(tmp[0], files[0], write_su2); break;
+            case VolumeFormat::cgns:
+                try {
+                    write_cgns(tmp[0], m);
+                } catch (const IOError& e) {
+                    throw IOError(files[0] + ": " + e.what());
+                }
+                break;
+        }
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            fs::rename(tmp[i], files[i], ec);
+            if (ec) throw IOError(files[i] + ": cannot rename the finished file: " + ec.message());
+        }
+    } catch (...) {
+        for (const std::string& f : tmp) fs::remove(f, ec);
+        throw;
+    }
+    return files;
+}
+
+}  // namespace turbo

@@ -1,0 +1,103 @@
+#!/bin/sh
+# extrude_tools.sh BINDIR MESHES TMPDIR BAD_STACKS_PROGRAM: turbo-extrude on rotor88, flared and
+# cascade in every format, read back by the readers CFD users use: Gmsh (gmsh -check and a
+# round trip through Gmsh's writer), cgnscheck, VTK's XML readers (python3-vtk9), OpenFOAM's
+# gmshToFoam + checkMesh. Every reader is required (the README's install command installs
+# them); a missing one fails the test rather than skipping it.
+set -eu
+bin=$1; meshes=$2; dir=$3; make_bad=$4
+here=$(dirname "$0")
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "FAIL: $*"; exit 1; }
+for p in gmsh cgnscheck cgnsdiff /usr/bin/python3; do
+    command -v "$p" >/dev/null 2>&1 || fail "$p is not installed (apt-get install gmsh cgns-convert python3-vtk9)"
+done
+[ -f /usr/share/openfoam/etc/bashrc ] || fail "OpenFOAM is not installed (apt-get install openfoam)"
+/usr/bin/python3 -c "import vtk" 2>/dev/null || fail "python3-vtk9 is not installed"
+# The count printed by turbo-extrude: "N nodes, A hexahedra, B prisms; F boundary faces".
+count() { sed -n "s/^turbo-extrude: .*[ ,]\([0-9][0-9]*\) $2[,;].*/\1/p" "$1"; }
+nodes_of() { sed -n 's/^turbo-extrude: \([0-9][0-9]*\) nodes.*/\1/p' "$1"; }
+foam() {  # foam MESH.msh (2.2): gmshToFoam keeping our orientation, then checkMesh must say OK
+    case=$dir/foam-$(basename "$1" .msh)
+    rm -rf "$case"; mkdir -p "$case/system"
+    cat >"$case/system/controlDict" <<'DICT'
+FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }
+application none; startFrom startTime; startTime 0; stopAt endTime; endTime 1; deltaT 1;
+writeControl timeStep; writeInterval 1; writeFormat ascii; writePrecision 17; writeCompression off;
+timeFormat general; timePrecision 6; runTimeModifiable false;
+DICT
+    cat >"$case/system/fvSchemes" <<'DICT'
+FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }
+ddtSchemes { default Euler; } gradSchemes { default Gauss linear; } divSchemes { default none; }
+laplacianSchemes { default Gauss linear corrected; } interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+DICT
+    echo 'FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }' >"$case/system/fvSolution"
+    bash -c ". /usr/share/openfoam/etc/bashrc >/dev/null 2>&1; gmshToFoam -keepOrientation -case '$case' '$1' >'$case/gmshToFoam.log' 2>&1 && checkMesh -case '$case' >'$case/checkMesh.log' 2>&1" ||
+        fail "OpenFOAM failed on $1 (see $case)"
+    grep -q "^Mesh OK." "$case/checkMesh.log" || { grep '\*\*\*' "$case/checkMesh.log"; fail "checkMesh: $1"; }
+    for p in hub shroud blade inlet outlet periodic_lower periodic_upper; do
+        grep -Eq "^ +$p +[0-9]+ +[0-9]+ +ok" "$case/checkMesh.log" || fail "checkMesh: patch $p of $1"
+    done
+    ! grep -q defaultFaces "$case/checkMesh.log" || fail "checkMesh: faces outside every patch in $1"
+}
+gmsh_counts() {  # gmsh_counts MESH.msh NODES ELEMENTS
+    gmsh -check "$1" >"$1.gmsh.log" 2>&1 || fail "gmsh -check $1"
+    ! grep -q "Error" "$1.gmsh.log" || { grep Error "$1.gmsh.log"; fail "gmsh reports an error on $1"; }
+    grep -q "Info *: $2 nodes" "$1.gmsh.log" || fail "gmsh did not read $2 nodes from $1"
+    grep -q "Info *: $3 elements" "$1.gmsh.log" || fail "gmsh did not read $3 elements from $1"
+}
+for b in rotor88 flared cascade; do
+    "$bin/turbo" mesh "$meshes/$b.blade" --add 0 --threads 2 -q -o "$dir/$b.om"
+    for mode in hybrid tets; do
+        flag=; [ $mode = tets ] && flag=--tets
+        s=$dir/$b-$mode
+        for f in vtu msh cgns su2; do
+            "$bin/turbo-extrude" "$dir/$b.om" -o "$s.$f" $flag --threads 2 2>"$s.$f.log" || { cat "$s.$f.log"; fail "extrude $b $mode $f"; }
+        done
+        "$bin/turbo-extrude" "$dir/$b.om" -o "$s-22.msh" --msh2 $flag -q
+        log=$s.msh.log
+        n=$(nodes_of "$log"); faces=$(count "$log" "boundary faces")
+        if [ $mode = tets ]; then cells=$(count "$log" tetrahedra); else cells=$(( $(count "$log" hexahedra) + $(count "$log" prisms) )); fi
+        [ -n "$n" ] && [ -n "$cells" ] && [ -n "$faces" ] || fail "no counts in $log"
+        # Same bytes from 1 and 2 threads, and run to run (CGNS: same content; HDF5 stamps times).
+        "$bin/turbo-extrude" "$dir/$b.om" -o "$s-1.vtu" $flag --threads 1 -q
+        "$bin/turbo-extrude" "$dir/$b.om" -o "$s-1.msh" $flag --threads 1 -q
+        "$bin/turbo-extrude" "$dir/$b.om" -o "$s-1.su2" $flag --threads 1 -q
+        "$bin/turbo-extrude" "$dir/$b.om" -o "$s-1.cgns" $flag --threads 1 -q
+        cmp "$s.vtu" "$s-1.vtu" && cmp "$s.patches.vtp" "$s-1.patches.vtp" && cmp "$s.msh" "$s-1.msh" && cmp "$s.su2" "$s-1.su2" ||
+            fail "$b $mode: output differs between runs"
+        [ -z "$(cgnsdiff -d "$s.cgns" "$s-1.cgns")" ] || fail "$b $mode: CGNS content differs between runs"
+        # Gmsh reads both versions; its own re-write of ours reads back the same and keeps the
+        # periodic section.
+        gmsh_counts "$s.msh" "$n" $((cells + faces))
+        gmsh_counts "$s-22.msh" "$n" $((cells + faces))
+        gmsh "$s.msh" -0 -format msh41 -o "$s-rt.msh" >/dev/null 2>&1 || fail "gmsh could not re-write $s.msh"
+        gmsh_counts "$s-rt.msh" "$n" $((cells + faces))
+        grep -q '^\$Periodic' "$s-rt.msh" || fail "gmsh dropped the periodic section of $s.msh"
+        # CGNS: no error or warning.
+        cgnscheck "$s.cgns" >"$s.cgns.check" 2>&1 || fail "cgnscheck $s.cgns"
+        ! grep -Eiq "error|warning" "$s.cgns.check" || { cat "$s.cgns.check"; fail "cgnscheck complains about $s.cgns"; }
+        # VTK.
+        /usr/bin/python3 "$here/vtk_check.py" "$s.vtu" "$s.patches.vtp" "$cells" "$faces" || fail "VTK on $s.vtu"
+        # SU2: the counts in its header.
+        grep -q "^NELEM= $cells\$" "$s.su2" && grep -q "^NPOIN= $n\$" "$s.su2" && grep -q "^NMARK= 7\$" "$s.su2" || fail "SU2 counts in $s.su2"
+        # OpenFOAM.
+        foam "$s-22.msh"
+    done
+done
+# A stack with a folded prism: exit 2 naming the cell and its layers, nothing written.
+"$make_bad" "$dir"
+for f in vtu msh cgns su2; do
+    if "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/folded.$f" 2>"$dir/err"; then fail "a folded stack was extruded"; fi
+    rc=0; "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/folded.$f" 2>"$dir/err" || rc=$?
+    [ $rc -eq 2 ] || fail "exit $rc for a folded stack, expected 2"
+    [ "$(wc -l <"$dir/err")" -eq 1 ] && grep -q "between layers" "$dir/err" || { cat "$dir/err"; fail "message for a folded stack"; }
+    [ ! -e "$dir/folded.$f" ] && [ ! -e "$dir/folded.patches.vtp" ] || fail "output left behind for a folded stack"
+done
+# An existing file is left untouched by a failed run.
+cp "$dir/cascade-hybrid.msh" "$dir/keep.msh"
+if "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/keep.msh" 2>/dev/null; then fail "folded"; fi
+cmp "$dir/keep.msh" "$dir/cascade-hybrid.msh" || fail "a failed run changed an existing file"
+[ -z "$(ls -A "$dir" | grep '\.tmp\.')" ] || fail "temporary files left behind"
+echo ok
