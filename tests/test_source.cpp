@@ -118,6 +118,22 @@ TEST(Source, Rotor88At101LayersWithAMidSpanSource) {
     check_stack(st, rep, "rotor88 mid", 480);
 }
 
+TEST(Source, ManySourceNodesRefinementEnds) {
+    // 4000 and 8000 source nodes used to hang in the refinement: a size below the O-grid ring's
+    // spacing no triangle on the ring could meet, circumcentres beyond unsplittable ring edges,
+    // and points refused for ever near the ribs. Now each ends (the last by keeping every
+    // boundary segment whole), at the requested count.
+    const BladeSurface blade(generate_blade(preset("rotor88")));
+    for (int n : {4000, 8000}) {
+        SourceOptions o;
+        o.layers = 5;
+        o.source_nodes = n;
+        SourceReport rep;
+        const LayerStack st = build_source(blade, o, &rep);
+        check_stack(st, rep, "rotor88 with " + std::to_string(n) + " source nodes", n);
+    }
+}
+
 TEST(Source, BladeGenImport) {
     const auto dir = temp_dir("source-bladegen");
     const BladeSurface blade(read_blade(write_bladegen(dir, generate_blade(preset("flared"))).string()));

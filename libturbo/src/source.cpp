@@ -314,12 +314,17 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     const double grading = o.grading;
     double h_far = 0.0;
     // The size: the O-grid ring's spacing, growing linearly away from it up to h_far.
+    // Graded up from the ring's spacing to h_far; where the ring is coarser than h_far (many
+    // source nodes), graded down from it instead: a triangle on a ring edge can never be smaller
+    // than that edge, and asking for it would keep the refinement going for ever.
     const std::function<double(const Vec2&)> size = [&](const Vec2& x) {
-        double h = h_far;
-        for (int i = 0; i < ni; ++i)
-            h = std::min(h, spacing[static_cast<std::size_t>(i)] +
-                                grading * (x - ring[static_cast<std::size_t>(i)]).norm());
-        return h;
+        double h = h_far, floor = 0.0;
+        for (int i = 0; i < ni; ++i) {
+            const double s = spacing[static_cast<std::size_t>(i)], d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
+            h = std::min(h, s + d);
+            floor = std::max(floor, s - d);
+        }
+        return std::max(h, floor);
     };
     const std::function<double(const Vec2&)> size_periodic = [&](const Vec2& x) {
         return std::min(size(x), size(Vec2(x.x(), x.y() + period)));
@@ -346,6 +351,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     Boundary bnd;
     detail::PlanarMesh mesh;
     std::vector<Vec2> outer;
+    bool relaxed = false;  // the refinement fell back to the 20.7 deg bound
     auto build = [&](double hf) {
         h_far = hf;
         bnd.lower_f = graded_fractions(sp.lower, size_periodic, 2);
@@ -397,7 +403,16 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
             if (clear) dom.extra.push_back(apex);
         }
         const double sine = std::sin(o.min_angle * pi / 180.0);
-        mesh = detail::triangulate(dom, size, sine * sine);
+        try {
+            mesh = detail::triangulate(dom, size, sine * sine);
+        } catch (const detail::RefinementStuck&) {
+            // Above about 20.7 deg Ruppert's refinement need not end; at that bound it does.
+            if (o.min_angle <= 20.7) throw;
+            mesh = detail::triangulate(dom, size, 0.125);
+            if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.min_angle) +
+                                             " deg; refined with the 20.7 deg bound, which always ends");
+            relaxed = true;
+        }
         return static_cast<int>(mesh.points.size()) - ni;
     };
     {

@@ -1,6 +1,8 @@
 // One of the two files that include CGAL (with volume_check.cpp): 2-D constrained Delaunay triangulation and refinement.
 #include "source_mesh.h"
 
+#include <type_traits>
+
 #include "turbo/error.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -75,8 +77,30 @@ public:
             const double area = 2.0 * CGAL::to_double(CGAL::area(pa, pb, pc));
             const Vec2 centroid((pa.x() + pb.x() + pc.x()) / 3.0, (pa.y() + pb.y() + pc.y()) / 3.0);
             const double h = (*size_)(centroid);
-            q = Quality(area * area / (l[2] * l[1]), l[2] / (h * h));
-            return operator()(q);
+            // The size test looks at the longest edge refinement can split: ring edges (both ends
+            // on the O-grid ring) are never split, so one longer than the size asked for near the
+            // ring would make its triangle bad for ever and the refinement would not end.
+            auto ring = [&](int i, int j) { return fh->vertex(i)->info().ring && fh->vertex(j)->info().ring; };
+            double longest = 0.0;
+            if (!ring(1, 2)) longest = std::max(longest, a);
+            if (!ring(2, 0)) longest = std::max(longest, b);
+            if (!ring(0, 1)) longest = std::max(longest, c);
+            q = Quality(area * area / (l[2] * l[1]), longest / (h * h));
+            const CGAL::Mesh_2::Face_badness badness = operator()(q);
+            if (badness == CGAL::Mesh_2::NOT_BAD) return badness;
+            // Its refinement point, the circumcentre, beyond a ring edge (inside the O-grid) can
+            // be inserted neither there nor by splitting that edge (ring edges stay whole): no
+            // refinement can mend this triangle, so it stands (else the refinement never ends).
+            const Point cc = CGAL::circumcenter(pa, pb, pc);
+            for (int i = 0; i < 3; ++i) {
+                const int j = (i + 1) % 3, k = (i + 2) % 3;
+                if (!ring(i, j)) continue;
+                const Point& u = fh->vertex(i)->point();
+                const Point& v = fh->vertex(j)->point();
+                if (CGAL::orientation(u, v, cc) != CGAL::orientation(u, v, fh->vertex(k)->point()))
+                    return CGAL::Mesh_2::NOT_BAD;
+            }
+            return badness;
         }
 
     private:
@@ -126,6 +150,28 @@ struct DomainSideGabriel : public CGAL::Mesh_2::Is_locally_conforming_Gabriel<CD
     }
 };
 
+// Throws MeshingError once the triangulation has grown past `max_vertices`: a refinement that
+// would not end (a size or angle no insertion can meet), named by where it was inserting.
+// Throws RefinementStuck once the triangulation has grown past `max_vertices`, or after a long
+// run of steps that added no point (a point refused for ever), naming where it was refining.
+struct Progress {
+    std::size_t max_vertices = 0;
+    std::size_t last_count = 0, idle = 0;
+    void check(const CDT& tr) {
+        const std::size_t n = tr.number_of_vertices();
+        idle = n == last_count ? idle + 1 : 0;
+        last_count = n;
+        if (n <= max_vertices && idle <= 100000) return;
+        Point last = tr.finite_vertices_begin()->point();
+        for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
+            if (v->info().v == 0) last = v->point();
+        throw RefinementStuck("the source mesh's refinement does not end (" +
+                              std::string(n > max_vertices ? "over " + std::to_string(max_vertices) + " points"
+                                                           : "100000 steps without a new point") +
+                              ", near (m', theta) = (" + std::to_string(last.x()) + ", " + std::to_string(last.y()) + "))");
+    }
+};
+
 // CGAL's Delaunay_mesher_2 with the domain-side conformity test; each refine_mesh() call
 // re-marks the domain and rescans, so points inserted between calls are taken into account.
 class PassageMesher {
@@ -142,12 +188,16 @@ public:
         seeds_.assign(b, e);
         mark_ = mark;
     }
-    void refine_mesh() {
+    // Refines until no triangle is bad, giving up as Progress says.
+    void refine_mesh(Progress& progress) {
         CGAL::Delaunay_mesher_2<CDT, GradedCriteria>::mark_facets(tr_, seeds_.begin(), seeds_.end(), mark_);
         clusters_.create_clusters();
         edges_.scan_triangulation();
         faces_.scan_triangulation();
-        faces_.refine(visitor_);
+        while (!faces_.is_algorithm_done()) {
+            faces_.one_step(visitor_);
+            progress.check(tr_);
+        }
     }
 
 private:
@@ -189,6 +239,17 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
     for (const Vec2& p : domain.extra) cdt.insert(Point(p.x(), p.y()));
     const std::size_t n_outer = domain.outer.size(), n_input = n_outer + domain.hole.size();
 
+    // The most points a graded mesh of this domain can need: its area filled at the smallest
+    // size asked anywhere on its boundary, ten times over.
+    Progress progress;
+    {
+        double h_min = 1e300;
+        for (const auto* poly : {&domain.outer, &domain.hole})
+            for (const Vec2& p : *poly) h_min = std::min(h_min, size(p));
+        const double area = std::abs(signed_area(domain.outer)) - std::abs(signed_area(domain.hole));
+        const double fill = area / (std::sqrt(3.0) / 4.0 * h_min * h_min);
+        progress.max_vertices = static_cast<std::size_t>(std::min(1e9, 10.0 * fill)) + 10 * n_input + 1000;
+    }
     const GradedCriteria::SizeFn fn = size;
     Mesher mesher(cdt, GradedCriteria(aspect_bound, &fn));
     const std::vector<Point> seeds{Point(domain.hole_seed.x(), domain.hole_seed.y())};
@@ -228,7 +289,15 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
     };
     ring_split = false;
     for (int round = 0; round < 50; ++round) {
-        mesher.refine_mesh();
+        if constexpr (std::is_same_v<Mesher, PassageMesher>) {
+            mesher.refine_mesh(progress);
+        } else {
+            mesher.init();
+            while (!mesher.is_refinement_done()) {
+                mesher.try_one_step_refine_mesh();
+                progress.check(cdt);
+            }
+        }
         if (!split_outer) break;
         // Points added on constraints: on the hole, give up; on a paired segment, add the image.
         std::vector<std::pair<Vec2, int>> missing;
@@ -318,7 +387,12 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
 PlanarMesh triangulate(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
                        double aspect_bound) {
     bool ring_split = false;
-    PlanarMesh m = run<PassageMesher>(domain, size, aspect_bound, true, ring_split);
+    PlanarMesh m;
+    try {
+        m = run<PassageMesher>(domain, size, aspect_bound, true, ring_split);
+    } catch (const RefinementStuck&) {
+        ring_split = true;  // as when the ring would be split: keep every boundary segment whole
+    }
     if (!ring_split) return m;
     return run<CGAL::Delaunay_mesher_no_edge_refinement_2<CDT, GradedCriteria>>(
         domain, size, aspect_bound, false, ring_split);

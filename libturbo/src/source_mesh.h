@@ -2,6 +2,7 @@
 // Internal: the constrained Delaunay triangulation with refinement of a planar domain with one
 // hole. CGAL is confined to source_mesh.cpp.
 
+#include "turbo/error.h"
 #include "turbo/geometry.h"
 
 #include <array>
@@ -35,7 +36,16 @@ struct PlanarMesh {
 /// about 20.7 degrees) and its longest edge below size(centroid). Outer segments may be split
 /// (Ruppert), paired segments in pairs; the hole's segments must not be: if the refinement
 /// would split one, the result of a refinement that splits no boundary segment is returned.
+/// Above the 20.7 degree bound Ruppert's refinement need not end: past a point count no graded
+/// mesh of the domain needs, or a long run of steps that add no point, it throws
+/// RefinementStuck.
 PlanarMesh triangulate(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
                        double aspect_bound);
+
+/// \brief The refinement would not end (see triangulate).
+class RefinementStuck : public MeshingError {
+public:
+    using MeshingError::MeshingError;
+};
 
 }  // namespace turbo::detail
