@@ -136,22 +136,19 @@ double orient3(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
 // all be positive, into 8 about its centroid (a new node).
 class TetSplit {
 public:
-    TetSplit(NodeId N, const Vec3* X, std::vector<int> rep) : N_(N), X_(X), rep_(std::move(rep)) {}
+    TetSplit(NodeId N, const Vec3* X, std::vector<int> rep, int slabs)
+        : N_(N), X_(X), rep_(std::move(rep)), slabs_(static_cast<std::size_t>(slabs)) {}
 
     void add_prism(const std::array<NodeId, 6>& p, int layer) {
-        const std::size_t id = prisms_.size();
         prisms_.push_back(p);
         layers_.push_back(layer);
-        for (int i = 0; i < 3; ++i) {
-            const std::size_t f = face_of(p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>((i + 1) % 3)]);
-            cells_of_face_[f].push_back(id);
-        }
     }
 
     // Initial diagonals (the shorter, in the lower partners' coordinates), then repairs: a face
     // of a prism that does not split into 3 positive tetrahedra is flipped where that mends it
     // and mars no neighbour.
     void decide() {
+        number_faces();
         good_.resize(prisms_.size());
         std::array<std::array<NodeId, 4>, 3> t;
         for (std::size_t c = 0; c < prisms_.size(); ++c) good_[c] = split3(c, t);
@@ -159,14 +156,14 @@ public:
             bool changed = false;
             for (std::size_t c = 0; c < prisms_.size(); ++c) {
                 if (good_[c]) continue;
-                const auto& p = prisms_[c];
                 for (int i = 0; i < 3 && !good_[c]; ++i) {
-                    const std::size_t f = face_of(p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>((i + 1) % 3)]);
-                    bits_[f] = !bits_[f];
+                    const std::size_t f = prism_faces_[c][static_cast<std::size_t>(i)];
+                    bits_[f] ^= 1;
                     bool ok = split3(c, t);
                     std::vector<std::pair<std::size_t, bool>> after;
-                    for (std::size_t o : cells_of_face_[f]) {
-                        if (o == c) continue;
+                    for (const std::int64_t oc : cells_of_face_[f]) {
+                        const auto o = static_cast<std::size_t>(oc);
+                        if (oc < 0 || o == c) continue;
                         const bool g = split3(o, t);
                         if (good_[o] && !g) ok = false;
                         after.emplace_back(o, g);
@@ -176,7 +173,7 @@ public:
                         for (const auto& [o, g] : after) good_[o] = g;
                         changed = true;
                     } else {
-                        bits_[f] = !bits_[f];
+                        bits_[f] ^= 1;
                     }
                 }
             }
@@ -207,7 +204,7 @@ public:
                 const std::size_t j = static_cast<std::size_t>((i + 1) % 3), ii = static_cast<std::size_t>(i);
                 const std::array<NodeId, 4> f = {p[ii], p[j], p[j + 3], p[ii + 3]};  // outward
                 // Outward triangles (x, y, z) of the face; (x, z, y, G) is positive.
-                if (first(f)) {
+                if (first(prism_faces_[c][ii], f)) {
                     push(out.nodes, {f[0], f[2], f[1], G});
                     push(out.nodes, {f[0], f[3], f[2], G});
                 } else {
@@ -221,9 +218,11 @@ public:
 
     // Whether the outward side face (u, v, v', u') splits along f[0] - f[2] (else f[1] - f[3]).
     bool first(const std::array<NodeId, 4>& f) const {
-        const std::size_t id = faces_.at(key(f[0], f[1]));
-        const bool from_u = rep(f[0]) < rep(f[1]) ? bits_[id] : !bits_[id];  // diagonal from u's bottom
-        return from_u;
+        return first(face_id(f[0], f[1]), f);
+    }
+    // The same for face number `id`.
+    bool first(std::size_t id, const std::array<NodeId, 4>& f) const {
+        return rep(f[0]) < rep(f[1]) ? bits_[id] != 0 : bits_[id] == 0;  // the diagonal from u's bottom
     }
 
     std::size_t steiner() const { return static_cast<std::size_t>(std::count(good_.begin(), good_.end(), false)); }
@@ -231,25 +230,44 @@ public:
 private:
     int rep(NodeId g) const { return rep_[static_cast<std::size_t>(g % N_)]; }
     NodeId rep_node(NodeId g) const { return g - g % N_ + rep(g); }
-    std::uint64_t key(NodeId u, NodeId v) const {  // bottom nodes of the face
-        const auto k = static_cast<std::uint64_t>(u / N_);
+    // A face is a 2-D edge (named by the lower partners of its ends) on a slab: its number is
+    // slab * E + edge, the E 2-D edges numbered as the first slab's prisms meet them (every slab
+    // has the same), so a slab's faces lie together.
+    std::uint64_t edge_key(NodeId u, NodeId v) const {  // bottom nodes of the face
         auto a = static_cast<std::uint64_t>(rep(u)), b = static_cast<std::uint64_t>(rep(v));
         if (b < a) std::swap(a, b);
-        return (k * static_cast<std::uint64_t>(N_) + a) * static_cast<std::uint64_t>(N_) + b;
+        return a * static_cast<std::uint64_t>(N_) + b;
     }
-    std::size_t face_of(NodeId u, NodeId v) {
-        const auto [it, fresh] = faces_.emplace(key(u, v), bits_.size());
-        if (fresh) {
-            // bit: the diagonal from the bottom of the lower-ranked node; initially the shorter.
-            NodeId a = u, b = v;
-            if (rep(b) < rep(a)) std::swap(a, b);
-            const NodeId ra = rep_node(a), rb = rep_node(b);
-            const double d1 = (X_[rb + N_] - X_[ra]).squaredNorm(), d2 = (X_[ra + N_] - X_[rb]).squaredNorm();
-            bits_.push_back(d1 <= d2);
-            cells_of_face_.emplace_back();
-        }
-        return it->second;
+    std::size_t face_id(NodeId u, NodeId v) const {
+        const auto it = edges_.find(edge_key(u, v));
+        if (it == edges_.end()) throw MeshingError("internal: a quad face of the tetrahedral split is no prism's");
+        return static_cast<std::size_t>(u / N_) * E_ + it->second;
     }
+    void number_faces() {
+        for (std::size_t c = 0; c < prisms_.size() && layers_[c] == layers_[0]; ++c)
+            for (std::size_t i = 0; i < 3; ++i) edges_.emplace(edge_key(prisms_[c][i], prisms_[c][(i + 1) % 3]), edges_.size());
+        E_ = edges_.size();
+        bits_.assign(E_ * slabs_, 2);  // 2: not yet decided
+        cells_of_face_.assign(E_ * slabs_, {-1, -1});
+        prism_faces_.resize(prisms_.size());
+        for (std::size_t c = 0; c < prisms_.size(); ++c)
+            for (std::size_t i = 0; i < 3; ++i) {
+                const NodeId u = prisms_[c][i], v = prisms_[c][(i + 1) % 3];
+                const std::size_t f = face_id(u, v);
+                prism_faces_[c][i] = f;
+                auto& cells = cells_of_face_[f];
+                if (cells[1] >= 0) throw MeshingError("internal: a quad face of the tetrahedral split has three cells");
+                cells[cells[0] < 0 ? 0 : 1] = static_cast<std::int64_t>(c);
+                if (bits_[f] != 2) continue;
+                // bit: the diagonal from the bottom of the lower-ranked node; initially the shorter.
+                NodeId a = u, b = v;
+                if (rep(b) < rep(a)) std::swap(a, b);
+                const NodeId ra = rep_node(a), rb = rep_node(b);
+                const double d1 = (X_[rb + N_] - X_[ra]).squaredNorm(), d2 = (X_[ra + N_] - X_[rb]).squaredNorm();
+                bits_[f] = d1 <= d2 ? 1 : 0;
+            }
+    }
+
     // The 3-tetrahedron split of prism c under the current diagonals, and whether it exists
     // with all three positive (floating point; the certificate is decided exactly later).
     bool split3(std::size_t c, std::array<std::array<NodeId, 4>, 3>& t) const {
@@ -258,7 +276,7 @@ private:
         for (int i = 0; i < 3; ++i) {
             const std::size_t ii = static_cast<std::size_t>(i), j = static_cast<std::size_t>((i + 1) % 3);
             const std::array<NodeId, 4> f = {p[ii], p[j], p[j + 3], p[ii + 3]};
-            diag[ii] = first(f) ? std::pair{f[0], f[2]} : std::pair{f[1], f[3]};
+            diag[ii] = first(prism_faces_[c][ii], f) ? std::pair{f[0], f[2]} : std::pair{f[1], f[3]};
         }
         auto is_diag = [&](NodeId x, NodeId y) {
             for (const auto& [a, b] : diag)
@@ -294,9 +312,11 @@ private:
     std::vector<int> rep_;
     std::vector<std::array<NodeId, 6>> prisms_;
     std::vector<int> layers_;
-    std::unordered_map<std::uint64_t, std::size_t> faces_;
-    std::vector<bool> bits_;
-    std::vector<std::vector<std::size_t>> cells_of_face_;
+    std::size_t slabs_, E_ = 0;
+    std::unordered_map<std::uint64_t, std::size_t> edges_;
+    std::vector<char> bits_;                                  // per face
+    std::vector<std::array<std::int64_t, 2>> cells_of_face_;  // per face: its prisms (-1: none)
+    std::vector<std::array<std::size_t, 3>> prism_faces_;     // per prism: its side faces' numbers
     std::vector<bool> good_;
 };
 
@@ -413,7 +433,7 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
     // Cells.
     const std::size_t Q = quad.size();
     std::vector<Vec3> extra;  // centroids added by the tetrahedral split
-    TetSplit split(N, X, std::move(rep));
+    TetSplit split(N, X, std::move(rep), L - 1);
     if (!o.tets) {
         CellBlock hex{CellType::hex, {}, {}}, prism{CellType::prism, {}, {}};
         hex.nodes.reserve(8 * Q * static_cast<std::size_t>(L - 1));
