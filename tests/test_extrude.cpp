@@ -248,6 +248,12 @@ TEST(ExtrudeCheck, AnInvertedCellIsNamedWithItsLayerAndCorner) {
     const VolumeCheck c = check_volume(vm);
     EXPECT_GT(c.invalid_cells, 0u);
     EXPECT_TRUE(c.first_layer == 2 || c.first_layer == 3) << c.first_layer;
+    // The corner named is one of the moved vertex's twins (on layer 3), or a neighbour of it.
+    ASSERT_GE(c.first_corner, 0);
+    ASSERT_LT(c.first_corner, 6);
+    EXPECT_EQ(vm.cells[static_cast<std::size_t>(c.first_type == CellType::hex ? 0 : 1)]
+                  .nodes[c.first_cell * 6 + static_cast<std::size_t>(c.first_corner)],
+              c.first_node);
     EXPECT_NE(c.describe().find("between layers"), std::string::npos) << c.describe();
     EXPECT_THROW(certify_volume(vm), MeshingError);
 }
@@ -347,6 +353,57 @@ TEST(ExtrudeCheck, JacobianTestAgreesWithSamplingOnRandomPrisms) {
     }
     EXPECT_GT(valid, 100);
     EXPECT_GT(invalid, 10);
+}
+
+TEST(ExtrudeCheck, TwistedHexahedronFails) {
+    // A unit square whose top corners are lifted with sideways shifts: every corner tetrahedron
+    // is positive, but along a vertical edge the Jacobian changes sign.
+    VolumeMesh vm;
+    vm.kind = MachineKind::cascade;
+    vm.period = 10.0;
+    const Vec3 sq[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const Vec3 lift[4] = {{-0.38599953210201643, 0.8928446665764567, 0.0020929939156537902},
+                          {-0.20441460167213754, 0.4238179529650652, 0.12147138349477826},
+                          {0.6664224299870185, 0.2999839145580607, 0.17449539662459151},
+                          {0.9358234950476529, 0.7243432587375669, 0.12053268963282589}};
+    for (const Vec3& p : sq) vm.nodes.push_back(p);
+    for (int i = 0; i < 4; ++i) vm.nodes.push_back(sq[i] + lift[i]);
+    vm.cells.push_back({CellType::hex, {0, 1, 2, 3, 4, 5, 6, 7}, {0}});
+    const auto& X = vm.nodes;
+    auto orient = [&](int p, int q, int r, int s) { return (X[q] - X[p]).cross(X[r] - X[p]).dot(X[s] - X[p]); };
+    for (int i = 0; i < 4; ++i) {
+        const int a = (i + 1) % 4, b = (i + 3) % 4;
+        ASSERT_GT(orient(i, a, b, i + 4), 0.0);
+        ASSERT_GT(orient(i + 4, b + 4, a + 4, i), 0.0);
+    }
+    // The trilinear Jacobian along the vertical edges, sampled: somewhere negative.
+    double lo = 1e300;
+    for (int i = 0; i < 4; ++i) {
+        const int a = (i + 1) % 4, b = (i + 3) % 4;
+        for (int s = 0; s <= 400; ++s) {
+            const double w = s / 400.0;
+            const Vec3 du = (1 - w) * (X[a] - X[i]) + w * (X[a + 4] - X[i + 4]);
+            const Vec3 dv = (1 - w) * (X[b] - X[i]) + w * (X[b + 4] - X[i + 4]);
+            lo = std::min(lo, du.cross(dv).dot(X[i + 4] - X[i]));
+        }
+    }
+    ASSERT_LT(lo, 0.0);
+    const VolumeCheck r = check_volume(vm);
+    EXPECT_EQ(r.invalid_cells, 1u);
+    EXPECT_EQ(r.first_what, "twisted side faces along the vertical edge");
+    // Lifted straight up it passes.
+    for (int i = 0; i < 4; ++i) vm.nodes[static_cast<std::size_t>(4 + i)] = sq[i] + Vec3(0, 0, 0.2);
+    EXPECT_EQ(check_volume(vm).invalid_cells, 0u);
+}
+
+TEST(ExtrudeCheck, NonFiniteCoordinatesAreRefused) {
+    LayerStack st = stack_of("cascade");
+    for (const auto v : st.mesh().vertices())
+        if (st.role(v) == VertexRole::interior) {
+            st.set_point(2, v, Vec2(std::nan(""), 0.0));
+            break;
+        }
+    EXPECT_THROW(extrude(st), InvalidInputError);
 }
 
 TEST(ExtrudeCheck, UnsetLayersAreRefused) {

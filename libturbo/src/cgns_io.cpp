@@ -5,6 +5,7 @@
 
 #include <cgnslib.h>
 
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -45,10 +46,12 @@ private:
 
 void write_cgns(const std::string& path, const VolumeMesh& m) {
     // Debian's libcgns is built with 32-bit cgsize_t: node and element numbers must fit.
-    if (m.nodes.size() + 1 > static_cast<std::size_t>(std::numeric_limits<cgsize_t>::max()) ||
-        m.cell_count() + m.face_count() + 1 > static_cast<std::size_t>(std::numeric_limits<cgsize_t>::max()))
+    std::size_t longest = 0;  // the longest connectivity array: its length is a cgsize_t too
+    for (const CellBlock& b : m.cells) longest = std::max(longest, b.nodes.size());
+    const auto cap = static_cast<std::size_t>(std::numeric_limits<cgsize_t>::max());
+    if (m.nodes.size() + 1 > cap || m.cell_count() + m.face_count() + 1 > cap || longest > cap)
         throw IOError("CGNS: " + std::to_string(m.nodes.size()) + " nodes and " + std::to_string(m.cell_count() + m.face_count()) +
-                      " elements do not fit this CGNS library's " + std::to_string(8 * sizeof(cgsize_t)) + "-bit indices");
+                      " elements (" + std::to_string(longest) + " connectivity entries) do not fit this CGNS library's " + std::to_string(8 * sizeof(cgsize_t)) + "-bit indices");
     CgnsFile file(path);
     const int fn = file.fn();
     int B = 0, Z = 0, C = 0, S = 0, BC = 0, I = 0;

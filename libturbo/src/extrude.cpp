@@ -390,6 +390,10 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
         }
         for (int j = 0; j + 1 < nj; ++j)
             for (int i = 0; i < ni; ++i) out[og(i, j)] = surf.to_3d(g.at(i, j));
+        for (NodeId v = 0; v < N; ++v)
+            if (!out[v].allFinite())
+                throw InvalidInputError("layer " + std::to_string(k) + ": node " + std::to_string(v) +
+                                        " has a coordinate that is not finite");
     });
     const Vec3* X = vm.nodes.data();
 

@@ -150,10 +150,8 @@ struct DomainSideGabriel : public CGAL::Mesh_2::Is_locally_conforming_Gabriel<CD
     }
 };
 
-// Throws MeshingError once the triangulation has grown past `max_vertices`: a refinement that
-// would not end (a size or angle no insertion can meet), named by where it was inserting.
 // Throws RefinementStuck once the triangulation has grown past `max_vertices`, or after a long
-// run of steps that added no point (a point refused for ever), naming where it was refining.
+// run of steps that added no point (a point refused for ever), naming a refinement point.
 struct Progress {
     std::size_t max_vertices = 0;
     std::size_t last_count = 0, idle = 0;

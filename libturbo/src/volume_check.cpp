@@ -130,6 +130,13 @@ Failure check_cell(const Exact& e, const std::vector<Vec3>& X, CellType type, co
                 test(i, "corner", n[i], n[a], n[b], n[i + 4]);
                 test(i + 4, "corner", n[i + 4], n[b + 4], n[a + 4], n[i]);
             }
+            // Along each vertical edge the trilinear Jacobian is the same quadratic as a prism's.
+            for (int i = 0; i < 4 && f.corner < 0; ++i) {
+                const int a = (i + 1) % 4, b = (i + 3) % 4;
+                auto P = [&](int j) -> const Vec3& { return X[static_cast<std::size_t>(n[j])]; };
+                ++tested;
+                if (!edge_ok(P(i), P(a), P(b), P(i + 4), P(a + 4), P(b + 4))) f = {i, "twisted side faces along the vertical edge"};
+            }
             break;
     }
     return f;
@@ -157,7 +164,7 @@ std::string VolumeCheck::describe() const {
         const char* type = first_type == CellType::hex ? "hexahedron" : first_type == CellType::prism ? "prism" : "tetrahedron";
         os << invalid_cells << " of " << cells << " cells are not right-handed; the first: " << type << " "
            << first_cell << " between layers " << first_layer << " and " << first_layer + 1 << ", "
-           << first_what << " at its node " << first_corner;
+           << first_what << " at its corner " << first_corner << " (node " << first_node << ")";
     } else if (max_periodic_error > 1e-12) {
         os << "the periodic surfaces do not match: a node pair is off by " << max_periodic_error
            << " of the passage's size (more than 1e-12)";
@@ -200,7 +207,8 @@ VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
                 r.first_type = b.type;
                 r.first_cell = p.first;
                 r.first_layer = b.layer[p.first];
-                r.first_corner = static_cast<int>(b.nodes[p.first * static_cast<std::size_t>(b.nodes_per_cell()) + static_cast<std::size_t>(p.fail.corner)]);
+                r.first_corner = p.fail.corner;
+                r.first_node = b.nodes[p.first * static_cast<std::size_t>(b.nodes_per_cell()) + static_cast<std::size_t>(p.fail.corner)];
                 r.first_what = p.fail.what;
             }
             r.invalid_cells += p.invalid;
@@ -218,7 +226,7 @@ VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
     const double size = vm.nodes.empty() ? 1.0 : std::max((hi - lo).norm(), std::numeric_limits<double>::min());
     for (const auto& [a, b] : vm.periodic) {
         const double d = (vm.periodic_image(vm.nodes[static_cast<std::size_t>(a)]) - vm.nodes[static_cast<std::size_t>(b)]).norm() / size;
-        r.max_periodic_error = std::max(r.max_periodic_error, d);
+        if (!(d <= r.max_periodic_error)) r.max_periodic_error = d;  // a NaN stays (and fails)
     }
     r.periodic_pairs = vm.periodic.size();
     return r;

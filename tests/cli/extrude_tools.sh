@@ -86,10 +86,10 @@ for b in rotor88 flared cascade; do
         foam "$s-22.msh"
     done
 done
-# A stack with a folded prism: exit 2 naming the cell and its layers, nothing written.
+# A stack with a folded prism: exit 2 naming the cell and its layers, and nothing written (the
+# certificate comes before any file is opened).
 "$make_bad" "$dir"
 for f in vtu msh cgns su2; do
-    if "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/folded.$f" 2>"$dir/err"; then fail "a folded stack was extruded"; fi
     rc=0; "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/folded.$f" 2>"$dir/err" || rc=$?
     [ $rc -eq 2 ] || fail "exit $rc for a folded stack, expected 2"
     [ "$(wc -l <"$dir/err")" -eq 1 ] && grep -q "between layers" "$dir/err" || { cat "$dir/err"; fail "message for a folded stack"; }

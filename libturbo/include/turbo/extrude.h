@@ -94,17 +94,18 @@ struct ExtrudeOptions {
     /// prisms along the diagonal through their O-grid corners (i, j) and (i + 1, j + 1), the same
     /// on every layer. Each quad side face is split along its shorter diagonal (ties: the one
     /// through the smallest node; periodic partners measured and ranked by the lower one, so
-    /// both periodic surfaces split alike): a rule of the face alone, so the two cells sharing
-    /// it agree. A prism then gives 3 tetrahedra where a corner carries two of its diagonals
-    /// and all three are positive, otherwise 8 about a new node at its centroid (numbered after
-    /// the layers' nodes).
+    /// both periodic surfaces split alike). One diagonal per face, so the two cells sharing it
+    /// agree; where a prism would not split into 3 positive tetrahedra, a diagonal of one of its
+    /// faces is flipped if that mends it and mars no neighbour. A prism then gives 3 tetrahedra
+    /// where a corner carries two of its diagonals and all three are positive, otherwise 8 about
+    /// a new node at its centroid (numbered after the layers' nodes).
     bool tets = false;
     int threads = 1;  ///< for the validity check
 };
 
 /// \brief Builds the volume mesh of \p stack (every layer must be set).
-/// \throw InvalidInputError for a stack without an O-grid, unset layers, or an outer boundary
-/// that is not one loop of inlet, periodic and outlet edges.
+/// \throw InvalidInputError for a stack without an O-grid, unset layers, a coordinate that is
+/// not finite, or an outer boundary that is not one loop of inlet, periodic and outlet edges.
 VolumeMesh extrude(const LayerStack& stack, const ExtrudeOptions& options = {});
 
 /// \brief The validity certificate of a volume mesh.
@@ -115,12 +116,13 @@ struct VolumeCheck {
     // and the corner (node index within the cell) whose tetrahedron is not positive.
     CellType first_type = CellType::prism;
     std::size_t first_cell = 0;
-    int first_layer = -1, first_corner = -1;
+    int first_layer = -1, first_corner = -1;  ///< corner: the node's index within the cell
+    NodeId first_node = -1;                   ///< that corner's node id
     std::string first_what;           ///< "corner" or "twisted side faces along the vertical edge"
-    double max_periodic_error = 0.0;  ///< max |image(lower) - upper| / max(|upper|, 1 scale)
+    double max_periodic_error = 0.0;  ///< max |image(lower) - upper| / the nodes' bounding-box diagonal
     std::size_t periodic_pairs = 0;
     double min_volume = 0.0, max_volume = 0.0;  ///< signed cell volumes (floating point)
-    bool valid() const { return invalid_cells == 0 && max_periodic_error <= 1e-12; }
+    bool valid() const { return invalid_cells == 0 && max_periodic_error <= 1e-12; }  // NaN: invalid
     /// \brief One line naming the first invalid cell, its layer and corner (empty if valid).
     std::string describe() const;
 };
@@ -131,8 +133,9 @@ struct VolumeCheck {
 /// Jacobian of the linear prism is linear across the triangle and quadratic along the span, so it
 /// is positive everywhere iff it is positive along the three vertical edges, each a quadratic
 /// decided exactly from its Bernstein coefficients (interval arithmetic, exact rationals where
-/// that is uncertain). Hexahedra: the eight corners. Also the periodic pairs (relative to the
-/// passage's size).
+/// that is uncertain). Hexahedra: the eight corners and the same test along their four vertical
+/// edges (the trilinear Jacobian is bilinear across a layer, so this is necessary, not a proof
+/// for the interior). Also the periodic pairs (relative to the passage's size).
 VolumeCheck check_volume(const VolumeMesh& mesh, int threads = 1);
 
 /// \brief check_volume, throwing MeshingError naming the first invalid cell, its layer and its
