@@ -1,5 +1,7 @@
 #include "turbo/background.h"
 
+#include "outer_loop.h"
+
 #include "turbo/error.h"
 
 #include <algorithm>
@@ -81,29 +83,10 @@ Frame make_frame(const LayerStack& st) {
         if (i >= static_cast<int>(m.n_vertices()) || st.role(OpenMesh::VertexHandle(i)) != VertexRole::interface)
             throw InvalidInputError("vertex " + std::to_string(i) +
                                     " should lie on the O-grid ring (the stack's first ni vertices)");
-    // The outer boundary loop: start from a boundary halfedge leaving a corner.
-    OpenMesh::HalfedgeHandle start;
-    for (const auto h : m.halfedges())
-        if (m.is_boundary(h) && st.role(m.from_vertex_handle(h)) == VertexRole::corner) {
-            start = h;
-            break;
-        }
-    if (!start.is_valid()) throw InvalidInputError("the stack's outer boundary has no corner vertex");
-    std::vector<int> loop;
-    for (auto h = start;;) {
-        loop.push_back(m.from_vertex_handle(h).idx());
-        h = m.next_halfedge_handle(h);
-        if (h == start) break;
-        if (loop.size() > m.n_vertices())
-            throw InvalidInputError("the stack's outer boundary is not a closed loop");
-    }
+    // The outer boundary loop, counter-clockwise from a corner.
+    std::vector<int> loop = detail::outer_boundary_loop(st);
     const int R = st.source_layer;
     auto P = [&](int k, int v) { return st.point(k, OpenMesh::VertexHandle(v)); };
-    {
-        std::vector<Vec2> poly;
-        for (int v : loop) poly.push_back(P(R, v));
-        if (signed_area(poly) < 0.0) std::reverse(loop.begin(), loop.end());
-    }
     // Rotate to the inlet lower corner: the corner with the smallest m', then theta.
     std::size_t first = loop.size();
     for (std::size_t i = 0; i < loop.size(); ++i) {

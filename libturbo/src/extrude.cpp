@@ -3,6 +3,7 @@
 
 #include "turbo/extrude.h"
 
+#include "outer_loop.h"
 #include "parallel.h"
 #include "turbo/error.h"
 
@@ -60,28 +61,9 @@ struct OuterLoop {
 };
 
 OuterLoop outer_loop(const LayerStack& st) {
-    const TriMesh& m = st.mesh();
-    OpenMesh::HalfedgeHandle start;
-    for (const auto h : m.halfedges())
-        if (m.is_boundary(h) && st.role(m.from_vertex_handle(h)) == VertexRole::corner) {
-            start = h;
-            break;
-        }
-    if (!start.is_valid()) throw InvalidInputError("the stack's outer boundary has no corner vertex");
-    std::vector<int> loop;
-    for (auto h = start;;) {
-        loop.push_back(m.from_vertex_handle(h).idx());
-        h = m.next_halfedge_handle(h);
-        if (h == start) break;
-        if (loop.size() > m.n_vertices()) throw InvalidInputError("the stack's outer boundary is not a closed loop");
-    }
+    std::vector<int> loop = detail::outer_boundary_loop(st);
     const int R = st.source_layer;
     auto P = [&](int v) { return st.point(R, OpenMesh::VertexHandle(v)); };
-    {
-        std::vector<Vec2> poly;
-        for (int v : loop) poly.push_back(P(v));
-        if (signed_area(poly) < 0.0) std::reverse(loop.begin(), loop.end());
-    }
     std::vector<std::size_t> corners;
     for (std::size_t i = 0; i < loop.size(); ++i)
         if (st.role(OpenMesh::VertexHandle(loop[i])) == VertexRole::corner) corners.push_back(i);
