@@ -38,6 +38,8 @@ add_library(turbo
     src/volume_check.cpp
     src/volume_io.cpp
     src/cgns_io.cpp
+    src/boundary_surface.cpp
+    src/volume_stats.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC
@@ -50,9 +52,20 @@ target_link_libraries(turbo PUBLIC Eigen3::Eigen OpenMeshCore
 target_compile_features(turbo PUBLIC cxx_std_20)
 set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# turbo::tet: the TetGen baseline (turbo/tet.h). TetGen 1.5 is AGPL v3, so it lives in its own
+# library: turbo::turbo does not depend on it, and only what links turbo::tet (turbo-tet) is
+# bound by its licence. Debian's libtet1.5-dev has no CMake package: by header and library.
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY tet REQUIRED)
+add_library(turbo_tet src/tet.cpp)
+add_library(turbo::tet ALIAS turbo_tet)
+set_target_properties(turbo_tet PROPERTIES EXPORT_NAME tet POSITION_INDEPENDENT_CODE ON)
+target_include_directories(turbo_tet PRIVATE ${TETGEN_INCLUDE_DIR})
+target_link_libraries(turbo_tet PUBLIC turbo PRIVATE ${TETGEN_LIBRARY} $<BUILD_INTERFACE:turbo_warnings>)
+
 # Installation with an exported package: find_package(turbo) then link turbo::turbo.
 include(CMakePackageConfigHelpers)
-install(TARGETS turbo EXPORT turboTargets
+install(TARGETS turbo turbo_tet EXPORT turboTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/turbo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

@@ -11,6 +11,11 @@ foreach(module geometry layer_surface blade_io blade_surface preset quality ogri
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The TetGen baseline: its own test program, the only one linking turbo::tet.
+add_executable(test_tet test_tet.cpp)
+target_link_libraries(test_tet PRIVATE turbo::tet GTest::gtest_main turbo_warnings)
+gtest_discover_tests(test_tet DISCOVERY_TIMEOUT 60)
+
 # The tools, run as a user runs them.
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
 set(BLADE $<TARGET_FILE:turbo-blade>)
@@ -145,3 +150,27 @@ cli_test(extrude.unset_layers 1 "interior nodes are unset: map the stack first" 
 cli_test(extrude.not_a_stack 1 "a libturbo stack was expected" ${EXTRUDE} ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.msh)
 set_tests_properties(cli.extrude.bad_format cli.extrude.no_output cli.extrude.check_and_output cli.extrude.msh2_not_msh
                      cli.extrude.missing_folder cli.extrude.unset_layers PROPERTIES DEPENDS cli.stack_tools)
+
+# The TetGen baseline: turbo-tet's study and TetGen's mesh read back by every reader.
+set(TET $<TARGET_FILE:turbo-tet>)
+add_test(NAME cli.tet_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/tet_tools.sh $<TARGET_FILE_DIR:turbo-tet> ${TURBO_MESHES_DIR} ${TMP}/tet $<TARGET_FILE:make_bad_stacks>)
+set_tests_properties(cli.tet_tools PROPERTIES TIMEOUT 900)
+cli_test(tet.help 0 "--radius-edge" ${TET} --help)
+cli_test(tet.no_output 1 "give -o MESH.vtu, .msh, .cgns or .su2, or --compare" ${TET} ${TMP}/stack/direct.om)
+cli_test(tet.bad_format 1 "unknown volume mesh format '.stl'" ${TET} ${TMP}/stack/direct.om -o ${TMP}/x.stl)
+cli_test(tet.missing_folder 1 "does not exist" ${TET} ${TMP}/stack/direct.om -o /nonexistent/dir/x.msh)
+cli_test(tet.bad_radius_edge 1 "radius-edge bound must exceed 1" ${TET} ${TMP}/stack/direct.om --radius-edge 0.9 -o ${TMP}/x.msh)
+cli_test(tet.bad_dihedral 1 "minimum dihedral angle must lie in" ${TET} ${TMP}/stack/direct.om --min-dihedral 80 -o ${TMP}/x.msh)
+cli_test(tet.bad_volume 1 "maximum volume must be finite" ${TET} ${TMP}/stack/direct.om --max-volume -1 -o ${TMP}/x.msh)
+cli_test(tet.two_bounds 1 "give one of --max-volume, --nodes and --match-nodes" ${TET} ${TMP}/stack/direct.om --nodes 100 --match-nodes -o ${TMP}/x.msh)
+cli_test(tet.json_alone 1 "--json goes with --compare" ${TET} ${TMP}/stack/direct.om --json ${TMP}/x.json -o ${TMP}/x.msh)
+cli_test(tet.blade_without_compare 1 "a blade goes with --compare" ${TET} ${TURBO_MESHES_DIR}/cascade.blade -o ${TMP}/x.msh)
+cli_test(tet.mesh_option_for_stack 1 "--mesh-option goes with a blade input" ${TET} ${TMP}/stack/direct.om --compare --mesh-option=--add)
+cli_test(tet.bad_growth 1 "--growth must exceed 1" ${TET} ${TMP}/stack/direct.om --compare --growth 1)
+cli_test(tet.unset_layers 1 "interior nodes are unset: map the stack first" ${TET} ${TMP}/stack/direct.om -o ${TMP}/x.msh)
+cli_test(tet.not_a_stack 1 "a libturbo stack was expected" ${TET} ${PROJECT_SOURCE_DIR}/README.md -o ${TMP}/x.msh)
+cli_test(tet.surface_format 1 "--surface writes .vtp" ${TET} ${TMP}/stack/direct.om --surface ${TMP}/s.vtk -o ${TMP}/x.msh)
+set_tests_properties(cli.tet.no_output cli.tet.bad_format cli.tet.missing_folder cli.tet.bad_radius_edge cli.tet.bad_dihedral
+                     cli.tet.bad_volume cli.tet.two_bounds cli.tet.json_alone cli.tet.mesh_option_for_stack cli.tet.bad_growth
+                     cli.tet.unset_layers cli.tet.surface_format PROPERTIES DEPENDS cli.stack_tools)

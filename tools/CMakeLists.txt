@@ -22,3 +22,6 @@ target_link_libraries(turbo-driver PRIVATE turbo::turbo Boost::program_options t
 install(TARGETS turbo-driver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 turbo_tool(turbo-refine)
 turbo_tool(turbo-extrude)
+# turbo-tet links TetGen (AGPL v3) through turbo::tet; no other tool does.
+turbo_tool(turbo-tet)
+target_link_libraries(turbo-tet PRIVATE turbo::tet)

@@ -39,11 +39,13 @@ std::size_t VolumeMesh::face_count() const {
     return n;
 }
 
-Vec3 VolumeMesh::periodic_image(const Vec3& p) const {
+Vec3 periodic_map(MachineKind kind, double period, const Vec3& p) {
     if (kind == MachineKind::cascade) return {p.x(), p.y() + period, p.z()};
     const double c = std::cos(period), s = std::sin(period);
     return {c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z()};
 }
+
+Vec3 VolumeMesh::periodic_image(const Vec3& p) const { return periodic_map(kind, period, p); }
 
 std::array<double, 16> VolumeMesh::periodic_transform() const {
     if (kind == MachineKind::cascade) return {1, 0, 0, 0, 0, 1, 0, period, 0, 0, 1, 0, 0, 0, 0, 1};

@@ -162,9 +162,9 @@ std::string VolumeCheck::describe() const {
     std::ostringstream os;
     if (invalid_cells > 0) {
         const char* type = first_type == CellType::hex ? "hexahedron" : first_type == CellType::prism ? "prism" : "tetrahedron";
-        os << invalid_cells << " of " << cells << " cells are not right-handed; the first: " << type << " "
-           << first_cell << " between layers " << first_layer << " and " << first_layer + 1 << ", "
-           << first_what << " at its corner " << first_corner << " (node " << first_node << ")";
+        os << invalid_cells << " of " << cells << " cells are not right-handed; the first: " << type << " " << first_cell;
+        if (first_layer >= 0) os << " between layers " << first_layer << " and " << first_layer + 1;
+        os << ", " << first_what << " at its corner " << first_corner << " (node " << first_node << ")";
     } else if (max_periodic_error > 1e-12) {
         os << "the periodic surfaces do not match: a node pair is off by " << max_periodic_error
            << " of the passage's size (more than 1e-12)";

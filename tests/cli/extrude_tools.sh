@@ -7,46 +7,7 @@
 set -eu
 bin=$1; meshes=$2; dir=$3; make_bad=$4
 here=$(dirname "$0")
-rm -rf "$dir"; mkdir -p "$dir"
-fail() { echo "FAIL: $*"; exit 1; }
-for p in gmsh cgnscheck cgnsdiff /usr/bin/python3; do
-    command -v "$p" >/dev/null 2>&1 || fail "$p is not installed (apt-get install gmsh cgns-convert python3-vtk9)"
-done
-[ -f /usr/share/openfoam/etc/bashrc ] || fail "OpenFOAM is not installed (apt-get install openfoam)"
-/usr/bin/python3 -c "import vtk" 2>/dev/null || fail "python3-vtk9 is not installed"
-# The count printed by turbo-extrude: "N nodes, A hexahedra, B prisms; F boundary faces".
-count() { sed -n "s/^turbo-extrude: .*[ ,]\([0-9][0-9]*\) $2[,;].*/\1/p" "$1"; }
-nodes_of() { sed -n 's/^turbo-extrude: \([0-9][0-9]*\) nodes.*/\1/p' "$1"; }
-foam() {  # foam MESH.msh (2.2): gmshToFoam keeping our orientation, then checkMesh must say OK
-    case=$dir/foam-$(basename "$1" .msh)
-    rm -rf "$case"; mkdir -p "$case/system"
-    cat >"$case/system/controlDict" <<'DICT'
-FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }
-application none; startFrom startTime; startTime 0; stopAt endTime; endTime 1; deltaT 1;
-writeControl timeStep; writeInterval 1; writeFormat ascii; writePrecision 17; writeCompression off;
-timeFormat general; timePrecision 6; runTimeModifiable false;
-DICT
-    cat >"$case/system/fvSchemes" <<'DICT'
-FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }
-ddtSchemes { default Euler; } gradSchemes { default Gauss linear; } divSchemes { default none; }
-laplacianSchemes { default Gauss linear corrected; } interpolationSchemes { default linear; }
-snGradSchemes { default corrected; }
-DICT
-    echo 'FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }' >"$case/system/fvSolution"
-    bash -c ". /usr/share/openfoam/etc/bashrc >/dev/null 2>&1; gmshToFoam -keepOrientation -case '$case' '$1' >'$case/gmshToFoam.log' 2>&1 && checkMesh -case '$case' >'$case/checkMesh.log' 2>&1" ||
-        fail "OpenFOAM failed on $1 (see $case)"
-    grep -q "^Mesh OK." "$case/checkMesh.log" || { grep '\*\*\*' "$case/checkMesh.log"; fail "checkMesh: $1"; }
-    for p in hub shroud blade inlet outlet periodic_lower periodic_upper; do
-        grep -Eq "^ +$p +[0-9]+ +[0-9]+ +ok" "$case/checkMesh.log" || fail "checkMesh: patch $p of $1"
-    done
-    ! grep -q defaultFaces "$case/checkMesh.log" || fail "checkMesh: faces outside every patch in $1"
-}
-gmsh_counts() {  # gmsh_counts MESH.msh NODES ELEMENTS
-    gmsh -check "$1" >"$1.gmsh.log" 2>&1 || fail "gmsh -check $1"
-    ! grep -q "Error" "$1.gmsh.log" || { grep Error "$1.gmsh.log"; fail "gmsh reports an error on $1"; }
-    grep -q "Info *: $2 nodes" "$1.gmsh.log" || fail "gmsh did not read $2 nodes from $1"
-    grep -q "Info *: $3 elements" "$1.gmsh.log" || fail "gmsh did not read $3 elements from $1"
-}
+. "$here/readers.sh"  # fail, foam, gmsh_counts; every reader installed, $dir made afresh
 for b in rotor88 flared cascade; do
     "$bin/turbo" mesh "$meshes/$b.blade" --add 0 --threads 2 -q -o "$dir/$b.om"
     for mode in hybrid tets; do

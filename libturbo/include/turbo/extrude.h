@@ -43,6 +43,10 @@ const char* patch_name(Patch p);
 /// \brief The name of the volume in every format: "fluid".
 inline const char* volume_name() { return "fluid"; }
 
+/// \brief The periodic map of a passage applied to \p p: a rotation by \p period about z
+/// (annular) or a shift by \p period in y (cascade).
+Vec3 periodic_map(MachineKind kind, double period, const Vec3& p);
+
 enum class CellType : int { tet = 4, prism = 6, hex = 8 };  ///< value = node count
 
 /// \brief Cells of one type: node ids (nodes_per_cell each) and each cell's layer (the cell

@@ -1,0 +1,49 @@
+# readers.sh: sourced by the CLI tests (after setting dir): the readers CFD users use, run on
+# our volume meshes. Every reader is required (the README's install command installs them): a
+# missing one fails the test rather than skipping it. Makes $dir afresh.
+#   fail MESSAGE: prints it and exits 1.
+#   foam MESH.msh [shape]: OpenFOAM's gmshToFoam (keeping our orientation) then checkMesh must
+#     say "Mesh OK." with every patch and no faces outside them; with "shape", checks of cell
+#     shape (skewness) may fail, no other (TetGen's slivers are too skewed for checkMesh).
+#   gmsh_counts MESH.msh NODES ELEMENTS: gmsh -check reads them without an error.
+fail() { echo "FAIL: $*"; exit 1; }
+for p in gmsh cgnscheck cgnsdiff /usr/bin/python3; do
+    command -v "$p" >/dev/null 2>&1 || fail "$p is not installed (apt-get install gmsh cgns-convert python3-vtk9)"
+done
+[ -f /usr/share/openfoam/etc/bashrc ] || fail "OpenFOAM is not installed (apt-get install openfoam)"
+/usr/bin/python3 -c "import vtk" 2>/dev/null || fail "python3-vtk9 is not installed"
+rm -rf "$dir"; mkdir -p "$dir"
+foam() {
+    case=$dir/foam-$(basename "$1" .msh)
+    rm -rf "$case"; mkdir -p "$case/system"
+    cat >"$case/system/controlDict" <<'DICT'
+FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }
+application none; startFrom startTime; startTime 0; stopAt endTime; endTime 1; deltaT 1;
+writeControl timeStep; writeInterval 1; writeFormat ascii; writePrecision 17; writeCompression off;
+timeFormat general; timePrecision 6; runTimeModifiable false;
+DICT
+    cat >"$case/system/fvSchemes" <<'DICT'
+FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }
+ddtSchemes { default Euler; } gradSchemes { default Gauss linear; } divSchemes { default none; }
+laplacianSchemes { default Gauss linear corrected; } interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+DICT
+    echo 'FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }' >"$case/system/fvSolution"
+    bash -c ". /usr/share/openfoam/etc/bashrc >/dev/null 2>&1; gmshToFoam -keepOrientation -case '$case' '$1' >'$case/gmshToFoam.log' 2>&1 && checkMesh -case '$case' >'$case/checkMesh.log' 2>&1" ||
+        fail "OpenFOAM failed on $1 (see $case)"
+    if [ "${2:-}" = shape ]; then
+        ! grep '\*\*\*' "$case/checkMesh.log" | grep -v "Max skewness" || fail "checkMesh: $1"
+    else
+        grep -q "^Mesh OK." "$case/checkMesh.log" || { grep '\*\*\*' "$case/checkMesh.log"; fail "checkMesh: $1"; }
+    fi
+    for p in hub shroud blade inlet outlet periodic_lower periodic_upper; do
+        grep -Eq "^ +$p +[0-9]+ +[0-9]+ +ok" "$case/checkMesh.log" || fail "checkMesh: patch $p of $1"
+    done
+    ! grep -q defaultFaces "$case/checkMesh.log" || fail "checkMesh: faces outside every patch in $1"
+}
+gmsh_counts() {
+    gmsh -check "$1" >"$1.gmsh.log" 2>&1 || fail "gmsh -check $1"
+    ! grep -q "Error" "$1.gmsh.log" || { grep Error "$1.gmsh.log"; fail "gmsh reports an error on $1"; }
+    grep -q "Info *: $2 nodes" "$1.gmsh.log" || fail "gmsh did not read $2 nodes from $1"
+    grep -q "Info *: $3 elements" "$1.gmsh.log" || fail "gmsh did not read $3 elements from $1"
+}
