@@ -165,7 +165,6 @@ cli_test(tet.bad_dihedral 1 "minimum dihedral angle must lie in" ${TET} ${TMP}/s
 cli_test(tet.bad_volume 1 "maximum volume must be finite" ${TET} ${TMP}/stack/direct.om --max-volume -1 -o ${TMP}/x.msh)
 cli_test(tet.two_bounds 1 "give one of --max-volume, --nodes and --match-nodes" ${TET} ${TMP}/stack/direct.om --nodes 100 --match-nodes -o ${TMP}/x.msh)
 cli_test(tet.json_alone 1 "--json goes with --compare" ${TET} ${TMP}/stack/direct.om --json ${TMP}/x.json -o ${TMP}/x.msh)
-cli_test(tet.blade_without_compare 1 "a blade goes with --compare" ${TET} ${TURBO_MESHES_DIR}/cascade.blade -o ${TMP}/x.msh)
 cli_test(tet.mesh_option_for_stack 1 "--mesh-option goes with a blade input" ${TET} ${TMP}/stack/direct.om --compare --mesh-option=--add)
 cli_test(tet.bad_growth 1 "--growth must exceed 1" ${TET} ${TMP}/stack/direct.om --compare --growth 1)
 cli_test(tet.unset_layers 1 "interior nodes are unset: map the stack first" ${TET} ${TMP}/stack/direct.om -o ${TMP}/x.msh)

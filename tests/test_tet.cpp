@@ -267,6 +267,13 @@ TEST(TetGen, SwitchesAreCheckedAndSpelledOut) {
     EXPECT_EQ(tetgen_switches(o), "pYzQq1.5/12.5a2.5000000000000001e-09");
     o.quality = false;
     EXPECT_EQ(tetgen_switches(o), "pYzQa2.5000000000000001e-09");
+    // TetGen reads q's numbers without an exponent.
+    o = {};
+    o.min_dihedral = 5e-5;
+    EXPECT_EQ(tetgen_switches(o), "pYzQq2/0.00005");
+    o.min_dihedral = 0;
+    o.radius_edge = 1e6;
+    EXPECT_THROW(tetgen_switches(o), InvalidInputError);
     o = {};
     o.radius_edge = 1.0;
     EXPECT_THROW(tetgen_switches(o), InvalidInputError);
@@ -283,6 +290,32 @@ TEST(TetGen, SwitchesAreCheckedAndSpelledOut) {
 // With -Y TetGen cannot split a tetrahedron whose new node would land on the kept surface, so
 // the bound holds inside, not in every tetrahedron at the boundary (on the 7-layer cascade
 // about 9 % of them exceed it): it must refine, hold on average and for most.
+// TetGen reads back the bounds we give it (a parse of its own), small ones included.
+TEST(TetGen, SmallBoundsAreReadAsGiven) {
+    const BoundarySurface s = boundary_surface(hybrid_of("cascade"));
+    TetOptions o;
+    o.min_dihedral = 5e-5;
+    o.max_volume = 1e-3;  // above every tetrahedron: no effect
+    TetReport rep;
+    EXPECT_NO_THROW(tetrahedralize(s, o, &rep));
+    EXPECT_EQ(rep.switches, "pYzQq2/0.00005a0.001");
+    EXPECT_GT(rep.seconds, 0.0);
+}
+
+// A surface naming a node it does not have is refused, not read out of bounds.
+TEST(TetSurface, BadIndicesAreRefused) {
+    BoundarySurface s = boundary_surface(hybrid_of("cascade"));
+    s.triangles[5][1] = static_cast<NodeId>(s.nodes.size());
+    EXPECT_THROW(check_surface(s), InvalidInputError);
+    EXPECT_THROW(tetrahedralize(s, {}), InvalidInputError);
+    s = boundary_surface(hybrid_of("cascade"));
+    s.patch.pop_back();
+    EXPECT_THROW(check_surface(s), InvalidInputError);
+    s = boundary_surface(hybrid_of("cascade"));
+    s.periodic.emplace_back(-1, 0);
+    EXPECT_THROW(check_surface(s), InvalidInputError);
+}
+
 TEST(TetGen, VolumeBoundRefines) {
     const BoundarySurface s = boundary_surface(hybrid_of("cascade"));
     const std::size_t free = tetgen_of("cascade").cells.at(0).size();

@@ -14,6 +14,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <sstream>
 
@@ -30,9 +32,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Peak resident memory of a stage of this process: the kernel's high-water mark, reset at the
-// stage's start (writing 5 to /proc/self/clear_refs), read at its end. Where the reset is not
-// allowed the mark is the process's peak so far (and the report says so).
+// A /proc/self/status figure (kB), 0 if absent.
+double status_kb(const char* key) {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind(key, 0) == 0) return std::atof(line.c_str() + std::strlen(key));
+    return 0.0;
+}
+
+// The memory a stage of this process needed: the kernel's high-water mark, reset at the
+// stage's start (writing 5 to /proc/self/clear_refs), less the resident memory then. Where the
+// reset is not allowed, the mark is the process's peak so far (and the report says so).
 class PeakMemory {
 public:
     PeakMemory() {
@@ -40,18 +51,14 @@ public:
         f << "5";
         f.flush();
         reset_ = static_cast<bool>(f);
+        start_kb_ = status_kb("VmRSS:");
     }
-    double megabytes() const {
-        std::ifstream f("/proc/self/status");
-        std::string line;
-        while (std::getline(f, line))
-            if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-        return 0.0;
-    }
+    double megabytes() const { return std::max(0.0, status_kb("VmHWM:") - start_kb_) / 1024.0; }
     bool was_reset() const { return reset_; }
 
 private:
     bool reset_ = false;
+    double start_kb_ = 0.0;
 };
 
 // One column of the comparison.
@@ -175,14 +182,24 @@ void print_table(std::ostream& out, const Study& s) {
         out << " " << (r.max_volume > 0.0 ? "a" + sci(r.max_volume) : std::string("no bound")) << " -> "
             << count(static_cast<double>(r.nodes)) << " (" << fixed(r.seconds, 2) << " s)";
     out << "\n";
-    if (!s.memory_reset) out << "peak memory: the process's peak so far (its high-water mark could not be reset)\n";
+    out << "peak memory: what generating the mesh needed: turbo mesh's process (when a blade is given) or this process's "
+           "stage above its start; TetGen: its process above what it shared with this one at its start\n";
+    if (!s.memory_reset) out << "peak memory: this process's peak so far (its high-water mark could not be reset)\n";
 }
 
 std::string json_string(const std::string& v) {
     std::string o = "\"";
     for (char ch : v) {
-        if (ch == '"' || ch == '\\') o += '\\';
-        o += ch;
+        if (ch == '"' || ch == '\\') {
+            o += '\\';
+            o += ch;
+        } else if (static_cast<unsigned char>(ch) < 0x20) {
+            char u[8];
+            std::snprintf(u, sizeof u, "\\u%04x", ch);
+            o += u;
+        } else {
+            o += ch;
+        }
     }
     return o + "\"";
 }
@@ -228,7 +245,7 @@ Child run_driver(const std::string& blade, const std::string& out, int threads, 
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     const std::filesystem::path driver = self.parent_path() / "turbo";
-    if (ec || !std::filesystem::exists(driver))
+    if (ec || !std::filesystem::exists(driver, ec))
         throw turbo::IOError("the driver 'turbo' is not beside turbo-tet (" + driver.string() + "): give a stack instead of a blade");
     std::vector<std::string> args{driver.string(), "mesh", blade, "-o", out, "--threads", std::to_string(threads), "-q"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -236,9 +253,14 @@ Child run_driver(const std::string& blade, const std::string& out, int threads, 
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const auto t0 = Clock::now();
+    // Its stdout to our stderr: our stdout carries only the table.
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
     pid_t pid = 0;
-    if (const int e = ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ); e != 0)
-        throw turbo::IOError("cannot run " + driver.string() + ": " + std::strerror(e));
+    const int e = ::posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (e != 0) throw turbo::IOError("cannot run " + driver.string() + ": " + std::strerror(e));
     int status = 0;
     rusage ru{};
     while (::wait4(pid, &status, 0, &ru) < 0)
@@ -268,14 +290,14 @@ int main(int argc, char** argv) {
         turbo::cli::Common common;
         std::string input, output, json, surface_out;
         bool compare = false, msh22 = false, no_quality = false, match = false;
-        long nodes = 0;
+        long nodes = -1;  // not given
         double growth = 1.2;
         std::vector<std::string> mesh_args;
         turbo::TetOptions o;
         po::options_description opts("turbo-tet options");
         opts.add_options()
-            ("input,i", po::value(&input), "stack (.om; default stdin), or with --compare also a blade (.blade, .inf) "
-                                           "meshed by `turbo mesh` first; also the first argument")
+            ("input,i", po::value(&input), "stack (.om; default stdin), or a blade (.blade, .inf) meshed by "
+                                           "`turbo mesh` first (see --mesh-option); also the first argument")
             ("output,o", po::value(&output), "TetGen's mesh: .vtu (+ NAME.patches.vtp), .msh, .cgns or .su2 (as turbo-extrude)")
             ("msh2", po::bool_switch(&msh22), ".msh as Gmsh 2.2")
             ("radius-edge", po::value(&o.radius_edge)->default_value(o.radius_edge, "2"),
@@ -298,7 +320,7 @@ int main(int argc, char** argv) {
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-tet", "[STACK.om] -o MESH.{vtu,msh,cgns,su2} [options] | --compare [STACK.om | BLADE]",
+        if (!turbo::cli::parse("turbo-tet", "[STACK.om | BLADE] -o MESH.{vtu,msh,cgns,su2} [options] | --compare [--json FILE]",
                                argc, argv, opts, common, pos))
             return 0;
         o.quality = !no_quality;
@@ -306,8 +328,7 @@ int main(int argc, char** argv) {
         if (output.empty() && !compare) throw turbo::cli::UsageError("give -o MESH.vtu, .msh, .cgns or .su2, or --compare");
         if (!json.empty() && !compare) throw turbo::cli::UsageError("--json goes with --compare");
         if (!mesh_args.empty() && !is_blade(input)) throw turbo::cli::UsageError("--mesh-option goes with a blade input");
-        if (is_blade(input) && !compare) throw turbo::cli::UsageError(input + ": a blade goes with --compare (else give a stack: turbo mesh BLADE -o STACK.om)");
-        if (nodes < 0) throw turbo::cli::UsageError("--nodes must be positive");
+        if (nodes == 0 || nodes < -1) throw turbo::cli::UsageError("--nodes must be positive");
         if ((bounded ? 1 : 0) + (nodes > 0 ? 1 : 0) + (match ? 1 : 0) > 1)
             throw turbo::cli::UsageError("give one of --max-volume, --nodes and --match-nodes");
         if (!(growth > 1.0 && std::isfinite(growth))) throw turbo::cli::UsageError("--growth must exceed 1");
@@ -335,15 +356,17 @@ int main(int argc, char** argv) {
         std::optional<Child> driver;
         auto read_hybrid = [&]() -> turbo::LayerStack {
             if (!is_blade(input)) return turbo::read_stack_file(input);
-            const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
-                                              ("turbo-tet." + std::to_string(::getpid()) + ".om");
+            // A private folder for the driver's stack, removed on every path.
+            std::string folder = (std::filesystem::temp_directory_path() / "turbo-tet.XXXXXX").string();
+            if (::mkdtemp(folder.data()) == nullptr) throw turbo::IOError("cannot create a temporary folder: " + std::string(std::strerror(errno)));
             struct Remove {
                 std::filesystem::path p;
                 ~Remove() {
                     std::error_code ec;
-                    std::filesystem::remove(p, ec);
+                    std::filesystem::remove_all(p, ec);
                 }
-            } remove{tmp};
+            } remove{folder};
+            const std::filesystem::path tmp = std::filesystem::path(folder) / "hybrid.om";
             say("meshing " + input + " with turbo mesh");
             driver = run_driver(input, tmp.string(), threads, mesh_args);
             return turbo::read_stack_file(tmp.string());
@@ -354,7 +377,7 @@ int main(int argc, char** argv) {
         Column hybrid, split;
         {
             PeakMemory mem;
-            study.memory_reset = mem.was_reset();
+            study.memory_reset = mem.was_reset();  // and every later stage's
             const auto t0 = Clock::now();
             const turbo::VolumeMesh m = turbo::extrude(stack, {false, threads});
             turbo::certify_volume(m, threads);
@@ -385,6 +408,41 @@ int main(int argc, char** argv) {
         study.surface_triangles = surface.triangles.size();
         say("boundary surface: " + std::to_string(surface.nodes.size()) + " nodes, " + std::to_string(surface.triangles.size()) +
             " triangles, closed and outward");
+        // TetGen.
+        PeakMemory mem;
+        study.memory_reset = study.memory_reset && mem.was_reset();
+        const auto t0 = Clock::now();
+        turbo::TetReport rep;
+        const std::size_t target = nodes > 0 ? static_cast<std::size_t>(nodes) : study.hybrid_nodes;
+        const bool to_nodes = nodes > 0 || match || (compare && !bounded);
+        const turbo::VolumeMesh tet = to_nodes ? turbo::tetrahedralize_to_nodes(surface, o, target, 0.03, 6, &study.runs, &rep)
+                                               : turbo::tetrahedralize(surface, o, &rep);
+        const double all = seconds_since(t0);
+        if (to_nodes && std::abs(static_cast<double>(tet.nodes.size()) - static_cast<double>(target)) > 0.03 * static_cast<double>(target))
+            std::fprintf(stderr, "turbo-tet: note: TetGen's mesh has %zu nodes, not about %zu (the surface alone has %zu): the closest "
+                                 "of %zu runs is kept (with -Y TetGen cannot add a node on the kept surface, and its refinement "
+                                 "stalls near it)\n",
+                         tet.nodes.size(), target, surface.nodes.size(), study.runs.size());
+        if (!to_nodes) study.runs.push_back({o.max_volume, tet.nodes.size(), rep.seconds});
+        study.tetgen_switches = rep.switches;
+        const auto tc = Clock::now();
+        const turbo::VolumeCheck c = turbo::certify_volume(tet, threads);  // exit 2 naming the cell
+        // The mesh's time: its TetGen run (not the runs that only found its volume bound) and its
+        // certificate, as for ours; its memory: TetGen's process's own.
+        const double tet_seconds = rep.seconds + seconds_since(tc);
+        say("TetGen (" + rep.switches + "): " + std::to_string(tet.nodes.size()) + " nodes (" + std::to_string(rep.steiner_nodes) +
+            " inside), " + std::to_string(tet.cell_count()) + " tetrahedra, valid (" + std::to_string(c.predicates) +
+            " exact tests), periodic pairs " + std::to_string(c.periodic_pairs) + " off by " + sci(c.max_periodic_error) +
+            " at most; " + fixed(all, 3) + " s in " + std::to_string(study.runs.size()) + " run(s)");
+        if (compare) {
+            study.columns = {hybrid, split,
+                             measure("TetGen", tet, threads, tet_seconds, std::max(rep.peak_mb, mem.megabytes()),
+                                     "TetGen's run + certificate " + fixed(tet_seconds, 3) + " s (all " + std::to_string(study.runs.size()) +
+                                         " runs to match the node count: " + fixed(all, 3) + " s)" +
+                                         (driver ? ", after turbo mesh" : ""))};
+            add_estimates(study);
+        }
+        // Everything computed: now the files, then the table.
         if (!surface_out.empty()) {
             // The surface as a volume mesh without cells: its patches are what write_vtp_patches writes.
             turbo::VolumeMesh sm;
@@ -398,42 +456,11 @@ int main(int argc, char** argv) {
             turbo::write_file_atomically(surface_out, [&](std::ostream& out) { turbo::write_vtp_patches(out, sm); });
         }
 
-        // TetGen.
-        PeakMemory mem;
-        const auto t0 = Clock::now();
-        turbo::TetReport rep;
-        const std::size_t target = nodes > 0 ? static_cast<std::size_t>(nodes) : study.hybrid_nodes;
-        const bool to_nodes = nodes > 0 || match || (compare && !bounded);
-        const turbo::VolumeMesh tet = to_nodes ? turbo::tetrahedralize_to_nodes(surface, o, target, 0.03, 6, &study.runs, &rep)
-                                               : turbo::tetrahedralize(surface, o, &rep);
-        const double tet_seconds = seconds_since(t0);
-        if (to_nodes && std::abs(static_cast<double>(tet.nodes.size()) - static_cast<double>(target)) > 0.03 * static_cast<double>(target))
-            std::fprintf(stderr, "turbo-tet: note: TetGen's mesh has %zu nodes, not about %zu: its refinement stalls (with -Y it "
-                                 "cannot add a node on the kept surface); the closest of %zu runs is kept\n",
-                         tet.nodes.size(), target, study.runs.size());
-        if (!to_nodes) study.runs.push_back({o.max_volume, tet.nodes.size(), tet_seconds});
-        study.tetgen_switches = rep.switches;
-        const turbo::VolumeCheck c = turbo::certify_volume(tet, threads);  // exit 2 naming the cell
-        say("TetGen (" + rep.switches + "): " + std::to_string(tet.nodes.size()) + " nodes (" + std::to_string(rep.steiner_nodes) +
-            " inside), " + std::to_string(tet.cell_count()) + " tetrahedra, valid (" + std::to_string(c.predicates) +
-            " exact tests), periodic pairs " + std::to_string(c.periodic_pairs) + " off by " + sci(c.max_periodic_error) +
-            " at most; " + fixed(tet_seconds, 3) + " s in " + std::to_string(study.runs.size()) + " run(s)");
         if (!output.empty())
             for (const std::string& f : turbo::write_volume_file(output, tet, msh22)) say("wrote " + f);
         if (compare) {
-            // The last run is the mesh's time (the runs before it only found its volume bound);
-            // its memory is TetGen's process's peak (or this process's, if larger).
-            const double all = seconds_since(t0);
-            const double last = study.runs.empty() ? all : study.runs.back().seconds;
-            study.columns = {hybrid, split,
-                             measure("TetGen", tet, threads, last, std::max(mem.megabytes(), rep.peak_mb),
-                                     "TetGen's run " + fixed(last, 3) + " s (all " + std::to_string(study.runs.size()) +
-                                         " runs to match the node count " + fixed(all, 3) + " s)" +
-                                         (driver ? ", after turbo mesh" : ""))};
-            add_estimates(study);
-            print_table(std::cout, study);
-            std::cout.flush();
             if (!json.empty()) turbo::write_file_atomically(json, [&](std::ostream& out) { write_json(out, study); });
+            turbo::cli::write_output("-", [&](std::ostream& out) { print_table(out, study); });
         }
         return 0;
     });

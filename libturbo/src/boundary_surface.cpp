@@ -100,6 +100,24 @@ std::string SurfaceCheck::describe() const {
 }
 
 SurfaceCheck check_surface(const BoundarySurface& s) {
+    // Indices in range first: what follows relies on them.
+    const NodeId n = static_cast<NodeId>(s.nodes.size());
+    if (s.patch.size() != s.triangles.size())
+        throw InvalidInputError("the surface has " + std::to_string(s.triangles.size()) + " triangles but " +
+                                std::to_string(s.patch.size()) + " patch entries");
+    for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+        for (NodeId v : s.triangles[t])
+            if (v < 0 || v >= n)
+                throw InvalidInputError("surface triangle " + std::to_string(t) + " names node " + std::to_string(v) + " of " +
+                                        std::to_string(n));
+        if (static_cast<int>(s.patch[t]) < 0 || static_cast<int>(s.patch[t]) >= patch_count)
+            throw InvalidInputError("surface triangle " + std::to_string(t) + " has no patch (" +
+                                    std::to_string(static_cast<int>(s.patch[t])) + ")");
+    }
+    for (const auto& [a, b] : s.periodic)
+        if (a < 0 || a >= n || b < 0 || b >= n)
+            throw InvalidInputError("a periodic pair (" + std::to_string(a) + ", " + std::to_string(b) + ") names a node outside the surface's " +
+                                    std::to_string(n));
     SurfaceCheck r;
     r.triangles = s.triangles.size();
     // Directed edges, sorted by their undirected key: each undirected edge must be run once each way.

@@ -16,6 +16,8 @@
 #include <cstdint>
 #include <sstream>
 
+#include <csignal>
+#include <cstdint>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
@@ -42,12 +44,14 @@ public:
         for (std::size_t i = 0; i < s.nodes.size(); ++i)
             for (int k = 0; k < 3; ++k) io_.pointlist[3 * i + static_cast<std::size_t>(k)] = s.nodes[i][k];
         // One facet per triangle, marked with its patch + 1 (TetGen's 0 means "no marker").
-        io_.numberoffacets = static_cast<int>(s.triangles.size());
+        // Every facet initialised (empty) before the next allocation, so that tetgenio's
+        // destructor frees only what exists if one of them throws.
         io_.facetlist = new tetgenio::facet[s.triangles.size()];
+        for (std::size_t t = 0; t < s.triangles.size(); ++t) tetgenio::init(&io_.facetlist[t]);
+        io_.numberoffacets = static_cast<int>(s.triangles.size());
         io_.facetmarkerlist = new int[s.triangles.size()];
         for (std::size_t t = 0; t < s.triangles.size(); ++t) {
             tetgenio::facet& f = io_.facetlist[t];
-            tetgenio::init(&f);
             f.numberofpolygons = 1;
             f.polygonlist = new tetgenio::polygon[1];
             tetgenio::init(&f.polygonlist[0]);
@@ -93,10 +97,10 @@ const char* reason(int code) {
 }
 
 double orient(const double* p, const int* t) {
-    const double* a = p + 3 * t[0];
-    const double* b = p + 3 * t[1];
-    const double* c = p + 3 * t[2];
-    const double* d = p + 3 * t[3];
+    const double* a = p + 3 * static_cast<std::size_t>(t[0]);
+    const double* b = p + 3 * static_cast<std::size_t>(t[1]);
+    const double* c = p + 3 * static_cast<std::size_t>(t[2]);
+    const double* d = p + 3 * static_cast<std::size_t>(t[3]);
     const Vec3 u(b[0] - a[0], b[1] - a[1], b[2] - a[2]), v(c[0] - a[0], c[1] - a[1], c[2] - a[2]),
         w(d[0] - a[0], d[1] - a[1], d[2] - a[2]);
     return u.dot(v.cross(w));
@@ -169,6 +173,31 @@ bool read_all(int fd, void* data, std::size_t n) {
 struct Header {
     std::int64_t code = 0;  // 0: done; else TetGen's failure code
     std::int64_t points = 0, corners = 0, tets = 0, trifaces = 0;
+    std::int64_t baseline_kb = 0;  // the child's resident memory before TetGen ran
+};
+
+// This process's resident memory (VmRSS), kB; 0 if unknown.
+std::int64_t resident_kb() {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (f == nullptr) return 0;
+    char line[256];
+    long kb = 0;
+    while (std::fgets(line, sizeof line, f) != nullptr)
+        if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) break;
+    std::fclose(f);
+    return kb;
+}
+
+// Reaps the child on every path: killed and waited for if the parent leaves early (an
+// exception between fork and wait4), so no zombie is left.
+struct ChildGuard {
+    pid_t pid = -1;
+    ~ChildGuard() {
+        if (pid <= 0) return;
+        ::kill(pid, SIGKILL);
+        while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+        }
+    }
 };
 struct TetgenOutput {
     Header h;
@@ -199,9 +228,14 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
         // into the same file rather than the terminal.
         ::dup2(printed.fd(), STDOUT_FILENO);
         ::dup2(printed.fd(), STDERR_FILENO);
-        std::setvbuf(stdout, nullptr, _IONBF, 0);
-        ::setenv("LIBC_FATAL_STDERR_", "1", 1);
         Header h;
+        std::setvbuf(stdout, nullptr, _IONBF, 0);
+        // TetGen 1.5.0 aborts when it gives up (see above): no core dump of this copy of the
+        // caller's memory.
+        const rlimit no_core{0, 0};
+        ::setrlimit(RLIMIT_CORE, &no_core);
+        // Memory in use when TetGen starts (the caller's, shared with it), for TetGen's own peak.
+        h.baseline_kb = resident_kb();
         tetgenio out;
         try {
             ::tetrahedralize(&b, in, &out);
@@ -222,18 +256,25 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
                  write_all(pipe.fd[1], out.trifacelist, sizeof(int) * 3 * static_cast<std::size_t>(h.trifaces));
         ::_exit(ok ? 0 : 3);
     }
+    ChildGuard guard{pid};
     pipe.close_end(1);
     TetgenOutput r;
     bool got = read_all(pipe.fd[0], &r.h, sizeof r.h);
+    bool malformed = false;
     if (got && r.h.code == 0) {
-        got = r.h.points >= 0 && r.h.tets >= 0 && r.h.trifaces >= 0 && (r.h.corners == 4 || r.h.tets == 0);
-        if (got) {
+        malformed = !(r.h.points >= 0 && r.h.points <= INT32_MAX && r.h.tets >= 0 && r.h.tets <= INT32_MAX &&
+                      r.h.trifaces >= 0 && r.h.trifaces <= INT32_MAX && (r.h.corners == 4 || r.h.tets == 0));
+        got = !malformed && r.h.points >= 0 && r.h.tets >= 0 && r.h.trifaces >= 0 && (r.h.corners == 4 || r.h.tets == 0);
+        if (got) try {
             r.points.resize(3 * static_cast<std::size_t>(r.h.points));
             r.tets.resize(4 * static_cast<std::size_t>(r.h.tets));
             r.trifaces.resize(3 * static_cast<std::size_t>(r.h.trifaces));
             got = read_all(pipe.fd[0], r.points.data(), sizeof(double) * r.points.size()) &&
                   read_all(pipe.fd[0], r.tets.data(), sizeof(int) * r.tets.size()) &&
                   read_all(pipe.fd[0], r.trifaces.data(), sizeof(int) * r.trifaces.size());
+        } catch (const std::bad_alloc&) {
+            throw MeshingError("TetGen's mesh (" + std::to_string(r.h.points) + " nodes, " + std::to_string(r.h.tets) +
+                               " tetrahedra) does not fit in memory twice");
         }
     }
     pipe.close_end(0);
@@ -241,8 +282,11 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
     rusage ru{};
     while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
     }
-    r.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
-    if (got && r.h.code != 0) r.failure = reason(static_cast<int>(r.h.code));
+    guard.pid = -1;
+    // TetGen's own peak: the child's, less what it shared with the caller when it started.
+    r.peak_mb = static_cast<double>(std::max<std::int64_t>(0, ru.ru_maxrss - r.h.baseline_kb)) / 1024.0;
+    if (malformed) r.failure = "its process sent a malformed result";
+    else if (got && r.h.code != 0) r.failure = reason(static_cast<int>(r.h.code));
     else if (WIFSIGNALED(status))
         // TetGen 1.5.0 aborts in its double free after giving up: its printed text says why.
         r.failure = "it gave up and its process died (signal " + std::to_string(WTERMSIG(status)) + ")";
@@ -260,17 +304,29 @@ std::string tetgen_switches(const TetOptions& o) {
         throw InvalidInputError("the minimum dihedral angle must lie in [0, 70) degrees, not " + std::to_string(o.min_dihedral));
     if (!(o.max_volume >= 0.0 && std::isfinite(o.max_volume)))
         throw InvalidInputError("the maximum volume must be finite and >= 0, not " + std::to_string(o.max_volume));
+    // TetGen reads the numbers after q and a by hand: digits and '.' (and for a, an exponent),
+    // so q's values are written without an exponent.
+    auto plain = [](double v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.17g", v);
+        if (std::strchr(b, 'e') != nullptr) {
+            std::snprintf(b, sizeof b, "%.12f", v);
+            for (std::size_t n = std::strlen(b); n > 0 && b[n - 1] == '0'; --n) b[n - 1] = '\0';
+            if (b[std::strlen(b) - 1] == '.') b[std::strlen(b) - 1] = '\0';
+        }
+        return std::string(b);
+    };
+    if (o.quality && !(o.radius_edge < 1e6))
+        throw InvalidInputError("the radius-edge bound must be below 1e6, not " + std::to_string(o.radius_edge));
     std::string s;
     s += "p";  // the input is a piecewise linear complex (our closed surface), to be tetrahedralized
     s += "Y";  // keep the surface as given: no Steiner node on it, so both periodic surfaces stay alike
     s += "z";  // number points and tetrahedra from 0, as the input
     s += "Q";  // quiet (what it still prints goes to a file, see run_tetgen)
     if (o.quality) {
-        char q[64];
         // q<ratio>/<angle>: refine until every tetrahedron's circumradius / shortest edge is at
         // most <ratio> and (where TetGen manages) its dihedral angles at least <angle> degrees.
-        std::snprintf(q, sizeof q, "q%.17g/%.17g", o.radius_edge, o.min_dihedral);
-        s += q;
+        s += "q" + plain(o.radius_edge) + "/" + plain(o.min_dihedral);
     }
     if (o.max_volume > 0.0) {
         char a[64];
@@ -288,9 +344,16 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
     std::vector<char> sw(switches.begin(), switches.end());
     sw.push_back('\0');
     if (!b.parse_commandline(sw.data())) throw InvalidInputError("TetGen refused the switches " + switches);
-    if (options.max_volume > 0.0 && b.maxvolume != options.max_volume)
-        throw InvalidInputError("TetGen read the volume bound as " + std::to_string(b.maxvolume) + " from " + switches);
+    // TetGen must have read what we meant (its parser is its own).
+    auto near = [](double a, double e) { return std::abs(a - e) <= 1e-9 * std::max(1.0, std::abs(e)); };
+    if ((options.max_volume > 0.0 && b.maxvolume != options.max_volume) ||
+        (options.quality && (!near(b.minratio, options.radius_edge) || !near(b.mindihedral, options.min_dihedral))))
+        throw Error("internal error: TetGen read the switches " + switches + " as ratio " + std::to_string(b.minratio) +
+                    ", dihedral " + std::to_string(b.mindihedral) + ", volume " + std::to_string(b.maxvolume));
+    if (surface.nodes.size() > static_cast<std::size_t>(INT32_MAX / 3) || surface.triangles.size() > static_cast<std::size_t>(INT32_MAX))
+        throw InvalidInputError("the surface has " + std::to_string(surface.nodes.size()) + " nodes: more than TetGen's int indices hold");
 
+    const auto t0 = std::chrono::steady_clock::now();
     TetgenInput in(surface);
     const TetgenOutput out = run_tetgen(b, in.get());
     if (!out.failure.empty()) {
@@ -317,7 +380,8 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
                 where += ", the first triangle " + std::to_string(it->second) + " (" + patch_name(surface.patch[it->second]) +
                          ", nodes " + std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " + std::to_string(k[2]) + ")";
         }
-        throw MeshingError("TetGen failed: " + (where.empty() ? out.failure : where + "; " + out.failure) +
+        const bool said = out.failure == reason(3);  // "the surface intersects itself" once
+        throw MeshingError("TetGen failed: " + (where.empty() ? out.failure : said ? where : where + "; " + out.failure) +
                            (out.printed.empty() ? "" : " (TetGen: " + out.printed + ")"));
     }
 
@@ -345,6 +409,8 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
     // TetGen's handedness is one for all its tetrahedra; ours is orient > 0 (taken by majority,
     // so a tetrahedron against it shows in the certificate instead of being flipped).
     std::size_t negative = 0;
+    for (int v : out.tets)
+        if (v < 0 || v >= out.h.points) throw MeshingError("TetGen's output names node " + std::to_string(v) + " of " + std::to_string(out.h.points));
     for (std::size_t t = 0; t < nt; ++t) negative += orient(out.points.data(), out.tets.data() + 4 * t) < 0.0 ? 1 : 0;
     const bool swap = 2 * negative > nt;
     for (std::size_t t = 0; t < nt; ++t) {
@@ -367,6 +433,7 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
         report->steiner_nodes = m.nodes.size() - n_in;
         report->boundary_faces = static_cast<std::size_t>(out.h.trifaces);
         report->peak_mb = out.peak_mb;
+        report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     return m;
 }
@@ -378,10 +445,8 @@ VolumeMesh tetrahedralize_to_nodes(const BoundarySurface& surface, TetOptions op
     const double boundary = static_cast<double>(surface.nodes.size());
     auto run = [&](double volume, TetReport* r) {
         options.max_volume = volume;
-        const auto t0 = std::chrono::steady_clock::now();
         VolumeMesh m = tetrahedralize(surface, options, r);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (runs != nullptr) runs->push_back({volume, m.nodes.size(), s});
+        if (runs != nullptr) runs->push_back({volume, m.nodes.size(), r->seconds});
         return m;
     };
     auto off = [&](const VolumeMesh& m) {

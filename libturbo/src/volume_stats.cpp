@@ -117,7 +117,8 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                     const Vec3 e[3] = {X[static_cast<std::size_t>(n[q.e1])] - o, X[static_cast<std::size_t>(n[q.e2])] - o,
                                        X[static_cast<std::size_t>(n[q.e3])] - o};
                     const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
-                    p.jmin = std::min(p.jmin, scale * e[0].dot(e[1].cross(e[2])) / (l[0] * l[1] * l[2]));
+                    const double j = scale * e[0].dot(e[1].cross(e[2])) / (l[0] * l[1] * l[2]);
+                    p.jmin = std::min(p.jmin, std::isfinite(j) ? j : 0.0);  // a zero-length edge: degenerate
                     for (int m = 0; m < 3; ++m) {
                         p.edge_sum += l[m];
                         ++p.edges;
@@ -221,10 +222,12 @@ TetEstimate estimate_tets_for_wall_spacing(double volume, double wall_area, doub
         e.graded = e.uniform;
         return e;
     }
-    const double depth = (far - wall) / (growth - 1.0);  // where the size reaches `far`
-    const double layer = std::min(volume, wall_area * depth);
-    e.graded = wall_area * (1.0 / (wall * wall) - 1.0 / (far * far)) / (2.0 * c * (growth - 1.0)) +
-               (volume - layer) / (c * far * far * far);
+    // Where the size reaches `far`; if the passage ends before that, the layer stops at its
+    // volume, at the size reached there.
+    const double depth = std::min((far - wall) / (growth - 1.0), volume / wall_area);
+    const double reached = wall + (growth - 1.0) * depth;
+    e.graded = wall_area * (1.0 / (wall * wall) - 1.0 / (reached * reached)) / (2.0 * c * (growth - 1.0)) +
+               (volume - wall_area * depth) / (c * far * far * far);
     return e;
 }
 

@@ -1,6 +1,6 @@
 #!/bin/sh
 # consumer.sh BUILD SOURCE TMPDIR: install libturbo and build a project that uses
-# find_package(turbo) and links turbo::turbo.
+# find_package(turbo) and links turbo::turbo and turbo::tet.
 set -eu
 build=$1; src=$2; dir=$3
 rm -rf "$dir"

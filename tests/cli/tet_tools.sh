@@ -61,6 +61,11 @@ done
     --json "$dir/blade.json" >"$dir/blade.table" 2>"$dir/blade.log" || { cat "$dir/blade.log"; fail "turbo-tet --compare BLADE"; }
 grep -q "turbo mesh [0-9.]* s + extrusion" "$dir/blade.table" || fail "the hybrid time does not cover turbo mesh"
 /usr/bin/python3 -c "import json,sys; d=json.load(open('$dir/blade.json')); assert d['meshes'][0]['nodes'] > 0" || fail "blade json"
+# A blade to TetGen's mesh directly (through turbo mesh's stack): the same as from the stack.
+"$bin/turbo" mesh "$meshes/cascade.blade" --layers 5 --add 0 -q -o "$dir/c5.om"
+"$bin/turbo-tet" "$dir/c5.om" -o "$dir/c5-stack.msh" -q
+"$bin/turbo-tet" "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=5 --mesh-option=--add --mesh-option=0 -o "$dir/c5-blade.msh" -q
+cmp "$dir/c5-stack.msh" "$dir/c5-blade.msh" || fail "a blade and its stack give different TetGen meshes"
 # A failing driver: its exit code (1 for bad options), one line of ours after its message.
 rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=1 2>"$dir/err" >/dev/null || rc=$?
 [ $rc -eq 1 ] && grep -q "turbo mesh .* failed" "$dir/err" || { cat "$dir/err"; fail "exit $rc for a failing turbo mesh"; }

@@ -54,6 +54,8 @@ struct SurfaceCheck {
 
 /// \brief Checks that \p s is a closed two-manifold, consistently oriented with outward normals,
 /// and that its periodic_lower faces map onto its periodic_upper faces.
+/// \throw InvalidInputError if a triangle or periodic pair names a node that does not exist, or a
+/// triangle has no patch.
 SurfaceCheck check_surface(const BoundarySurface& s);
 
 }  // namespace turbo

@@ -33,7 +33,8 @@ struct TetReport {
     std::string switches;        ///< the switch string TetGen ran with
     std::size_t input_nodes = 0, steiner_nodes = 0;  ///< the surface's nodes, the interior nodes TetGen added
     std::size_t boundary_faces = 0;  ///< boundary faces in TetGen's output (= the surface's triangles, -Y)
-    double peak_mb = 0.0;            ///< the peak resident memory of TetGen's process, MB
+    double peak_mb = 0.0;            ///< TetGen's process's peak resident memory less what it shared with the caller at its start, MB
+    double seconds = 0.0;            ///< wall time of the run (the surface handed to TetGen, TetGen, its mesh taken back)
 };
 
 /// \brief Tetrahedralizes the passage bounded by \p surface with TetGen, the surface preserved
@@ -42,9 +43,10 @@ struct TetReport {
 /// Tetrahedra in extrude.h's node order (orient(p0, p1, p2, p3) > 0), cell layer -1. TetGen runs
 /// in a child process (fork): its printing goes to a temporary file (the caller's stdout is
 /// untouched) and is quoted on failure, and neither its known double free on failure (TetGen
-/// 1.5.0) nor any crash of it can take the caller down.
+/// 1.5.0) nor any crash of it can take the caller down. Call it while no other thread of the
+/// caller runs (fork copies only the calling thread: a lock another thread holds stays held).
 /// \throw InvalidInputError if \p surface is not closed, manifold and outward (check_surface),
-/// or an option is out of range.
+/// too large for TetGen's int indices, or an option is out of range.
 /// \throw MeshingError naming TetGen's reason when it fails (a self-intersecting surface, close
 /// facets, a too small feature, an internal error) or its output breaks the contract above.
 VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& options, TetReport* report = nullptr);
