@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
             ("compare", po::bool_switch(&compare),
              "print the study of the hybrid mesh, it split into tetrahedra, and TetGen's (at the hybrid's node "
              "count unless --max-volume or --nodes), on stdout")
-            ("json", po::value(&json), "with --compare: also write the study as JSON to this file")
+            ("json", po::value(&json), "with --compare: also write the study as JSON to this file (-: to stdout instead of the table)")
             ("growth", po::value(&growth)->default_value(growth, "1.2"),
              "with --compare: the size growth per cell of the graded tet estimate (> 1)")
             ("surface", po::value(&surface_out), "also write the boundary surface TetGen meshes (.vtp, patches as cell data)")
@@ -343,7 +343,7 @@ int main(int argc, char** argv) {
             if (std::filesystem::path(surface_out).extension() != ".vtp") throw turbo::cli::UsageError("--surface writes .vtp");
             turbo::cli::check_output_folder(surface_out);
         }
-        if (!json.empty()) turbo::cli::check_output_folder(json);
+        if (!json.empty() && json != "-") turbo::cli::check_output_folder(json);
         const int threads = common.threads;
         auto say = [&](const std::string& line) {
             if (!common.quiet) std::fprintf(stderr, "turbo-tet: %s\n", line.c_str());
@@ -459,8 +459,12 @@ int main(int argc, char** argv) {
         if (!output.empty())
             for (const std::string& f : turbo::write_volume_file(output, tet, msh22)) say("wrote " + f);
         if (compare) {
-            if (!json.empty()) turbo::write_file_atomically(json, [&](std::ostream& out) { write_json(out, study); });
-            turbo::cli::write_output("-", [&](std::ostream& out) { print_table(out, study); });
+            if (json == "-") {
+                turbo::cli::write_output("-", [&](std::ostream& out) { write_json(out, study); });
+            } else {
+                if (!json.empty()) turbo::write_file_atomically(json, [&](std::ostream& out) { write_json(out, study); });
+                turbo::cli::write_output("-", [&](std::ostream& out) { print_table(out, study); });
+            }
         }
         return 0;
     });

@@ -66,6 +66,9 @@ grep -q "turbo mesh [0-9.]* s + extrusion" "$dir/blade.table" || fail "the hybri
 "$bin/turbo-tet" "$dir/c5.om" -o "$dir/c5-stack.msh" -q
 "$bin/turbo-tet" "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=5 --mesh-option=--add --mesh-option=0 -o "$dir/c5-blade.msh" -q
 cmp "$dir/c5-stack.msh" "$dir/c5-blade.msh" || fail "a blade and its stack give different TetGen meshes"
+# --json -: the JSON on stdout instead of the table.
+"$bin/turbo-tet" "$dir/c5.om" --compare --json - -q >"$dir/c5.json" || fail "--json -"
+/usr/bin/python3 -c "import json; d=json.load(open('$dir/c5.json')); assert len(d['meshes']) == 3" || fail "--json - is not JSON"
 # A failing driver: its exit code (1 for bad options), one line of ours after its message.
 rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=1 2>"$dir/err" >/dev/null || rc=$?
 [ $rc -eq 1 ] && grep -q "turbo mesh .* failed" "$dir/err" || { cat "$dir/err"; fail "exit $rc for a failing turbo mesh"; }
