@@ -8,6 +8,9 @@ set -eu
 bin=$1; meshes=$2; dir=$3; make_bad=$4
 here=$(dirname "$0")
 . "$here/readers.sh"  # fail, foam, gmsh_counts; every reader installed, $dir made afresh
+# The count printed by turbo-extrude: "N nodes, A hexahedra, B prisms; F boundary faces".
+count() { sed -n "s/^turbo-extrude: .*[ ,]\([0-9][0-9]*\) $2[,;].*/\1/p" "$1"; }
+nodes_of() { sed -n 's/^turbo-extrude: \([0-9][0-9]*\) nodes.*/\1/p' "$1"; }
 for b in rotor88 flared cascade; do
     "$bin/turbo" mesh "$meshes/$b.blade" --add 0 --threads 2 -q -o "$dir/$b.om"
     for mode in hybrid tets; do
