@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <random>
 
 using namespace turbo;
 
@@ -39,6 +41,34 @@ TEST(Geometry, SelfIntersection) {
     EXPECT_FALSE(find_self_intersection(circle));
     std::swap(circle[300], circle[302]);
     EXPECT_TRUE(find_self_intersection(circle));
+}
+
+// Rings of up to 32 vertices are checked pair by pair, longer ones by a sweep; both must give
+// the first intersecting pair (smallest indices). On random rings of 33 to 60 vertices (the
+// sweep) the answer equals every pair's, with touching and collinear cases from a coarse grid.
+TEST(Geometry, SelfIntersectionSweepEqualsEveryPair) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> grid(0, 6);
+    int hits = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const std::size_t n = 33 + static_cast<std::size_t>(trial % 28);
+        std::vector<Vec2> ring;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double a = 2 * M_PI * static_cast<double>(i) / static_cast<double>(n);
+            // A circle with a few vertices moved onto a coarse grid: crossings, touchings, overlaps.
+            ring.emplace_back(10 * std::cos(a), 10 * std::sin(a));
+            if (grid(rng) == 0) ring.back() = Vec2(grid(rng) - 3, grid(rng) - 3);
+        }
+        std::optional<std::pair<std::size_t, std::size_t>> all;
+        for (std::size_t i = 0; i < n && !all; ++i)
+            for (std::size_t j = i + 2; j < n && !all; ++j)
+                if (!(i == 0 && j == n - 1) && segments_intersect(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]))
+                    all = std::pair<std::size_t, std::size_t>{i, j};
+        ASSERT_EQ(find_self_intersection(ring), all) << "trial " << trial;
+        hits += all ? 1 : 0;
+    }
+    EXPECT_GT(hits, 100);  // the test saw both kinds
+    EXPECT_LT(hits, 400);
 }
 
 TEST(Geometry, FarthestPair) {

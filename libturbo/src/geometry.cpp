@@ -99,6 +99,18 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
     const std::vector<Vec2>& polygon) {
     const std::size_t n = polygon.size();
     if (n < 4) return std::nullopt;
+    if (n <= 32) {
+        // Small rings (the smoother's submeshes, hundreds of millions of calls): every pair, no
+        // allocation. The sweep below visits every pair whose x ranges overlap, which every
+        // intersecting pair does, so both report the same first pair.
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = i + 2; j < n; ++j) {
+                if (i == 0 && j == n - 1) continue;  // neighbours share a point
+                if (segments_intersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n]))
+                    return std::pair<std::size_t, std::size_t>{i, j};
+            }
+        return std::nullopt;
+    }
     std::vector<Seg> segs = edges_of(polygon, 0);
     std::optional<std::pair<std::size_t, std::size_t>> best;
     sweep(segs, [&](const Seg& s, const Seg& t) {

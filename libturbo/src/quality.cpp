@@ -10,13 +10,6 @@ namespace {
 constexpr double rad2deg = 180.0 / 3.14159265358979323846;
 }
 
-double tau(const Vec2& a, const Vec2& b, const Vec2& c) {
-    const Vec2 e12 = b - a, e13 = c - a, e23 = c - b;
-    const double den = e12.squaredNorm() + e13.squaredNorm() + e23.squaredNorm();
-    if (den == 0.0) return 0.0;
-    return 2.0 * std::sqrt(3.0) * cross(e12, e13) / den;
-}
-
 std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c) {
     auto at = [](const Vec2& p, const Vec2& q, const Vec2& r) {
         const Vec2 u = q - p, v = r - p;

@@ -376,7 +376,7 @@ private:
         if (type == BoundaryType::convex || type == BoundaryType::star) {
             if (slides) {
                 const auto [lo, hi] = line_kernel(n, x);
-                kernel_ = kernel(ring_);
+                kernel(ring_, kernel_, kernel_scratch_);
                 if (!(lo < hi) || kernel_.empty()) {
                     ++rep.empty_kernels;
                     rep.empty_kernel_nodes.push_back(it.node);
@@ -396,7 +396,7 @@ private:
                     }
                 }
             } else {
-                kernel_ = kernel(ring_);
+                kernel(ring_, kernel_, kernel_scratch_);
                 if (kernel_.empty()) {
                     ++rep.empty_kernels;
                     rep.empty_kernel_nodes.push_back(it.node);
@@ -437,7 +437,7 @@ private:
     const SmoothOptions& o_;
     std::vector<Vec2> offset_, dir_;
     std::vector<char> usable_;
-    std::vector<Vec2> ring_, kernel_;
+    std::vector<Vec2> ring_, kernel_, kernel_scratch_;
     // Which items need a visit: the clock at each item's last visit and at each vertex's last move.
     std::vector<unsigned long> last_visit_, last_move_;
     std::vector<char> last_empty_;

@@ -49,11 +49,20 @@ BoundaryType classify_boundary(const std::vector<Vec2>& ring) {
 }
 
 std::vector<Vec2> kernel(const std::vector<Vec2>& ring) {
+    std::vector<Vec2> poly, scratch;
+    kernel(ring, poly, scratch);
+    return poly;
+}
+
+void kernel(const std::vector<Vec2>& ring, std::vector<Vec2>& poly, std::vector<Vec2>& next) {
+    poly.clear();
     const std::size_t n = ring.size();
-    if (n < 3) return {};
+    if (n < 3) return;
     const auto [lo, hi] = box(ring);
-    std::vector<Vec2> poly{lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
-    std::vector<Vec2> next;
+    poly.push_back(lo);
+    poly.push_back(Vec2(hi.x(), lo.y()));
+    poly.push_back(hi);
+    poly.push_back(Vec2(lo.x(), hi.y()));
     for (std::size_t e = 0; e < n && !poly.empty(); ++e) {
         const Vec2 a = ring[e], d = ring[(e + 1) % n] - a;
         if (d.squaredNorm() == 0.0) continue;
@@ -70,8 +79,7 @@ std::vector<Vec2> kernel(const std::vector<Vec2>& ring) {
         if (poly.size() < 3) poly.clear();
     }
     // No interior: the common node has nowhere to make every triangle positive.
-    if (poly.size() < 3 || !(signed_area(poly) > 1e-14 * squared_size(ring))) return {};
-    return poly;
+    if (poly.size() < 3 || !(signed_area(poly) > 1e-14 * squared_size(ring))) poly.clear();
 }
 
 Vec2 kernel_centroid(const std::vector<Vec2>& k) {

@@ -31,6 +31,9 @@ BoundaryType classify_boundary(const std::vector<Vec2>& ring);
 /// ring's bounding box by each edge's half-plane in turn, so degenerate or tangled rings give
 /// an empty or small kernel, never a wrong one.
 std::vector<Vec2> kernel(const std::vector<Vec2>& ring);
+/// \brief kernel(ring) into \p out, reusing its storage and \p scratch's (no allocation once
+/// they have grown: the smoother calls it for every visit).
+void kernel(const std::vector<Vec2>& ring, std::vector<Vec2>& out, std::vector<Vec2>& scratch);
 
 /// \brief The area centroid of a kernel (or of any convex polygon with positive area); for a
 /// kernel of zero area (a segment or a point), the mean of its vertices.
