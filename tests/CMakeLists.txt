@@ -116,6 +116,9 @@ set_tests_properties(cli.refine.unset_layers PROPERTIES DEPENDS cli.stack_tools)
 cli_test(mesh.no_command 1 "no command given" ${DRIVER})
 cli_test(mesh.unknown_command 1 "unknown command 'extrude'" ${DRIVER} extrude)
 cli_test(mesh.help 0 "mesh BLADE -o OUT.om" ${DRIVER} --help)
+# --timings on stderr (stdout carries data), also with -q: every stage and node insertion's parts.
+add_test(NAME cli.mesh.timings
+         COMMAND sh -c "'${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 10 -q --timings -o '${TMP}/timings.om' 2>&1 >/dev/null | grep -q 'candidates tried'")
 cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade)
 cli_test(mesh.bad_format 1 "unknown output format '.stl'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.stl)
 cli_test(mesh.tets_for_a_stack 1 "--tets and --msh2 go with a volume mesh" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --tets -o ${TMP}/x.om)

@@ -17,6 +17,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace {
@@ -134,6 +136,29 @@ void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char
     }
 }
 
+// turbo mesh --timings: every stage's wall time and share, node insertion's parts, peak memory.
+void print_timings(const std::vector<std::pair<const char*, double>>& times, const turbo::RefineReport* rr) {
+    double total = 0.0;
+    for (const auto& [stage, s] : times) total += s;
+    rusage ru{};
+    ::getrusage(RUSAGE_SELF, &ru);
+    std::fprintf(stderr, "\nturbo mesh: timings (wall seconds, share of %.3f s; peak memory %.1f MB)\n", total,
+                 static_cast<double>(ru.ru_maxrss) / 1024.0);
+    auto line = [&](const char* what, double s) {
+        std::fprintf(stderr, "  %-34s %10.3f s %6.1f %%\n", what, s, total > 0.0 ? 100.0 * s / total : 0.0);
+    };
+    for (const auto& [stage, s] : times) {
+        line(stage, s);
+        if (rr != nullptr && std::string(stage) == "refine") {
+            line("  scoring the tubes", rr->seconds_scoring);
+            const std::string c = "  " + std::to_string(rr->candidates) + " candidates tried";
+            line(c.c_str(), rr->seconds_candidates);
+            const std::string b = "  " + std::to_string(rr->steps.size()) + " batches' smoothing + swapping";
+            line(b.c_str(), rr->seconds_batches);
+        }
+    }
+}
+
 int mesh(int argc, char** argv) {
     turbo::cli::Common common;
     turbo::cli::SourceFlags source_flags;
@@ -145,7 +170,7 @@ int mesh(int argc, char** argv) {
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     turbo::ExtrudeOptions extrude_options;
-    bool msh22 = false;
+    bool msh22 = false, timings = false;
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
@@ -153,7 +178,8 @@ int mesh(int argc, char** argv) {
          "output file; its extension decides the format: .om (the stack), or the volume mesh as "
          ".vtu, .msh, .cgns or .su2 (see turbo-extrude)")
         ("tets", po::bool_switch(&extrude_options.tets), "volume mesh: split every cell into tetrahedra")
-        ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)");
+        ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)")
+        ("timings", po::bool_switch(&timings), "print where the time went, stage by stage (also with -q), and the peak memory");
     po::options_description stages("mapping, advancing and node insertion options (see turbo-map, turbo-advance, turbo-refine)");
     stages.add_options()
         ("method", po::value(&method)->default_value(method), "mapping method: background, patched or harmonic")
@@ -239,6 +265,7 @@ int mesh(int argc, char** argv) {
     double final_tau = ir.min_tau_after;
     int final_inverted = ir.inverted_after;
     bool settled = ir.converged;
+    std::optional<turbo::RefineReport> refined;
     if (ro.add > 0 || ro.until_size) {
         progress.start("refine");
         ro.improve = io;
@@ -259,6 +286,7 @@ int mesh(int argc, char** argv) {
             std::cerr << "turbo mesh: note: " << rr.inserted - rr.removed << " of " << ro.add
                       << " vertices added: no further candidate kept the quality around it\n";
         measure(rows[3], stack);
+        refined = rr;
         final_tau = rr.min_tau_after;
         final_inverted = rr.inverted_after;
         settled = rr.converged;
@@ -282,6 +310,7 @@ int mesh(int argc, char** argv) {
     if (!settled)
         std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
     if (!common.quiet) summary(stack, times, rows);
+    if (timings) print_timings(times, refined ? &*refined : nullptr);
     return 0;
 }
 

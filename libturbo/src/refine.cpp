@@ -4,6 +4,7 @@
 #include "turbo/quality.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -153,9 +154,12 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         for (std::size_t i = 0; i < region.size() && i < version.size(); ++i) version[i] += region[i] ? 1 : 0;
     };
     const int max_batches = 16 * static_cast<int>(std::ceil(1.0 / o.step_fraction));
+    using Clock = std::chrono::steady_clock;
+    auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     while (o.until_size || rep.inserted - rep.removed < o.add) {
         // --until-size: the tubes too large; with --add, every tube, largest against the length
         // scale first, to make up the count where the quality candidates do not.
+        const auto t_scoring = Clock::now();
         const auto big = oversize(o.until_size ? o.size_tolerance : 0.0);
         if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) break;
         const int want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
@@ -171,6 +175,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             tubes.push_back({t, c});
         }
         std::sort(tubes.begin(), tubes.end());
+        rep.seconds_scoring += since(t_scoring);
         RefineStep step;
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
         step.oversize = static_cast<int>(std::count_if(big.begin(), big.end(), [&](const auto& b) { return -b.first > o.size_tolerance; }));
@@ -351,8 +356,11 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                     failures[corners] = stamp;
             }
         };
+        const auto t_candidates = Clock::now();
         pass(tubes, false, 4 * want);           // quality: the worst tubes
         pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
+        rep.seconds_candidates += since(t_candidates);
+        rep.candidates += step.inserted + step.removed + step.rejected;
         const int kept = step.inserted + step.removed;
         if (kept == 0) {  // no candidate helps: stop short of `add`
             if (rep.steps.empty()) rep.converged = true;  // nothing changed: nothing to settle
@@ -376,7 +384,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             for (std::size_t i = 0; i < near.size(); ++i)
                 if (near[i]) batch_improve.smooth.nodes.push_back(static_cast<int>(i));
         }
+        const auto t_batch = Clock::now();
         const ImproveReport ir = smooth_and_swap(st, batch_improve);
+        rep.seconds_batches += since(t_batch);
         for (int v : batch_improve.smooth.nodes) ++version[static_cast<std::size_t>(v)];
         for (const auto& r : ir.rounds) step.swaps += r.swaps;
         step.rounds = static_cast<int>(ir.rounds.size());

@@ -51,6 +51,11 @@ struct RefineReport {
     int inverted_after = 0;
     int oversize_before = 0, oversize_after = 0;  ///< tubes larger than size_tolerance x the length scale
     double max_size_ratio_after = 0.0;
+    /// \brief Where the time went (wall seconds; turbo mesh --timings): scoring the tubes (tau
+    /// and the length scale of every tube, per batch), the candidates' changes (split or
+    /// collapse, swaps and local smoothing, kept or undone), the batches' smoothing and swapping.
+    double seconds_scoring = 0.0, seconds_candidates = 0.0, seconds_batches = 0.0;
+    int candidates = 0;  ///< changes tried (kept or undone)
 };
 
 /// \brief The target length scale of every layer: the source mesh's size field, each layer
