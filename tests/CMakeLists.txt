@@ -39,6 +39,11 @@ cli_test(blade.no_mode 1 "exactly one of" ${BLADE})
 cli_test(blade.threads_zero 1 "--threads must be at least 1" ${BLADE} --threads 0 --preset rotor88)
 cli_test(blade.bad_layers 1 "--layers" ${BLADE} --info ${TURBO_MESHES_DIR}/rotor88.blade --layers 1)
 cli_test(blade.bad_cluster 1 "first layer spacing" ${BLADE} --info ${TURBO_MESHES_DIR}/rotor88.blade --layers 11 --cluster 0.5)
+# Malformed input for every reader (.blade, BladeGen .inf and its curves, .off, .om), through
+# the real tools: exit 1, one line naming the file and line (issue 11).
+add_test(NAME cli.bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE_DIR:turbo-blade> ${TURBO_MESHES_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad-input ${TMP}/bad-input)
 add_test(NAME cli.blade.no_partial_output
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_partial_output.sh ${BLADE} ${TMP}/partial)
 add_test(NAME cli.blade.presets_match

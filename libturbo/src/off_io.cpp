@@ -2,6 +2,7 @@
 
 #include "turbo/error.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <istream>
@@ -86,8 +87,12 @@ PolyMesh read_off(std::istream& in, const std::string& name) {
     for (long f = 0; f < nf; ++f) {
         const long n = t.integer("a face's vertex count", 3, 1000);
         std::vector<int> face;
-        for (long k = 0; k < n; ++k)
-            face.push_back(static_cast<int>(t.integer("a vertex index", 0, nv - 1)));
+        for (long k = 0; k < n; ++k) {
+            const int v = static_cast<int>(t.integer("a vertex index", 0, nv - 1));
+            if (std::find(face.begin(), face.end(), v) != face.end())
+                t.fail("face " + std::to_string(f) + " names vertex " + std::to_string(v) + " twice");
+            face.push_back(v);
+        }
         m.faces.push_back(std::move(face));
     }
     return m;
