@@ -127,6 +127,12 @@ std::string count(double v) {
     return out;
 }
 
+// The hybrid mesh's time to generate over TetGen's (the first and last columns).
+double time_ratio(const Study& s) {
+    const double t = s.columns.back().seconds;
+    return t > 0.0 ? s.columns.front().seconds / t : 0.0;
+}
+
 void print_table(std::ostream& out, const Study& s) {
     std::vector<std::pair<std::string, std::vector<std::string>>> rows;
     auto row = [&](const std::string& label, const std::function<std::string(const Column&)>& f) {
@@ -175,6 +181,7 @@ void print_table(std::ostream& out, const Study& s) {
     for (const auto& [label, cells] : rows) line(label, cells);
     out << "\ntime to generate: ";
     for (std::size_t k = 0; k < s.columns.size(); ++k) out << (k ? "; " : "") << s.columns[k].name << ": " << s.columns[k].from;
+    out << "\nhybrid time / TetGen time: " << fixed(time_ratio(s), 2);
     out << "\nTetGen: switches " << s.tetgen_switches << " on the hybrid mesh's boundary surface (" << count(static_cast<double>(s.surface_nodes))
         << " nodes, " << count(static_cast<double>(s.surface_triangles)) << " triangles); runs to match "
         << count(static_cast<double>(s.hybrid_nodes)) << " nodes:";
@@ -217,7 +224,8 @@ void write_json(std::ostream& out, const Study& s) {
     for (std::size_t k = 0; k < s.runs.size(); ++k)
         out << (k ? ", " : "") << "{\"max_volume\": " << json_number(s.runs[k].max_volume) << ", \"nodes\": " << s.runs[k].nodes
             << ", \"seconds\": " << json_number(s.runs[k].seconds) << "}";
-    out << "],\n  \"growth\": " << json_number(s.growth) << ",\n  \"meshes\": [\n";
+    out << "],\n  \"growth\": " << json_number(s.growth) << ",\n  \"hybrid_over_tetgen_time\": " << json_number(time_ratio(s))
+        << ",\n  \"meshes\": [\n";
     for (std::size_t k = 0; k < s.columns.size(); ++k) {
         const Column& c = s.columns[k];
         const turbo::VolumeStats& t = c.stats;

@@ -13,7 +13,8 @@ for b in rotor88 flared cascade; do
     # The study, with TetGen's mesh written: stdout holds the table and nothing else.
     "$bin/turbo-tet" "$dir/$b.om" --compare --json "$s.json" -o "$s.msh" --threads 2 >"$s.table" 2>"$s.log" ||
         { cat "$s.log"; fail "turbo-tet --compare $b"; }
-    grep -q "^| min scaled Jacobian" "$s.table" && grep -q "^| time to generate" "$s.table" || fail "$b: no table"
+    grep -q "^| min scaled Jacobian" "$s.table" && grep -q "^| time to generate" "$s.table" &&
+        grep -q "^hybrid time / TetGen time: [0-9.]*$" "$s.table" || fail "$b: no table"
     /usr/bin/python3 - "$s.json" <<'PY' || fail "$b: the comparison's figures"
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -32,6 +33,7 @@ assert h["wall_spacing_mean"] < g["wall_spacing_mean"]
 assert h["tets_for_wall_spacing_graded"] > g["tetrahedra"]
 assert 0 < h["min_dihedral_deg"] < 90 < h["max_dihedral_deg"] < 180 and h["min_scaled_jacobian"] > 0
 assert all(x["seconds"] >= 0 and x["peak_memory_mb"] > 0 for x in m.values())
+assert abs(d["hybrid_over_tetgen_time"] - h["seconds"] / g["seconds"]) <= 1e-9 * d["hybrid_over_tetgen_time"]
 print("ok:", sys.argv[1], h["nodes"], g["nodes"], g["tetrahedra"])
 PY
     n=$(sed -n 's/^turbo-tet: TetGen ([^)]*): \([0-9]*\) nodes.*/\1/p' "$s.log")
