@@ -7,7 +7,7 @@
 set -eu
 bin=$1; meshes=$2; dir=$3; make_bad=$4
 here=$(dirname "$0")
-. "$here/readers.sh"  # fail, foam, gmsh_counts; every reader installed, $dir made afresh
+. "$here/readers.sh"  # fail, foam, gmsh_counts, cgns_clean, su2_counts; every reader installed, $dir made afresh
 # The count printed by turbo-extrude: "N nodes, A hexahedra, B prisms; F boundary faces".
 count() { sed -n "s/^turbo-extrude: .*[ ,]\([0-9][0-9]*\) $2[,;].*/\1/p" "$1"; }
 nodes_of() { sed -n 's/^turbo-extrude: \([0-9][0-9]*\) nodes.*/\1/p' "$1"; }
@@ -40,12 +40,11 @@ for b in rotor88 flared cascade; do
         gmsh_counts "$s-rt.msh" "$n" $((cells + faces))
         grep -q '^\$Periodic' "$s-rt.msh" || fail "gmsh dropped the periodic section of $s.msh"
         # CGNS: no error or warning.
-        cgnscheck "$s.cgns" >"$s.cgns.check" 2>&1 || fail "cgnscheck $s.cgns"
-        ! grep -Eiq "error|warning" "$s.cgns.check" || { cat "$s.cgns.check"; fail "cgnscheck complains about $s.cgns"; }
+        cgns_clean "$s.cgns"
         # VTK.
         /usr/bin/python3 "$here/vtk_check.py" "$s.vtu" "$s.patches.vtp" "$cells" "$faces" || fail "VTK on $s.vtu"
         # SU2: the counts in its header.
-        grep -q "^NELEM= $cells\$" "$s.su2" && grep -q "^NPOIN= $n\$" "$s.su2" && grep -q "^NMARK= 7\$" "$s.su2" || fail "SU2 counts in $s.su2"
+        su2_counts "$s.su2" "$cells" "$n"
         # OpenFOAM.
         foam "$s-22.msh"
     done

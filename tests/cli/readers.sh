@@ -6,6 +6,8 @@
 #     say "Mesh OK." with every patch and no faces outside them; with "shape", checks of cell
 #     shape (skewness) may fail, no other (TetGen's slivers are too skewed for checkMesh).
 #   gmsh_counts MESH.msh NODES ELEMENTS: gmsh -check reads them without an error.
+#   cgns_clean MESH.cgns: cgnscheck passes with no error or warning.
+#   su2_counts MESH.su2 CELLS NODES: the SU2 header's counts (and 7 markers).
 fail() { echo "FAIL: $*"; exit 1; }
 for p in gmsh cgnscheck cgnsdiff /usr/bin/python3; do
     command -v "$p" >/dev/null 2>&1 || fail "$p is not installed (apt-get install gmsh cgns-convert python3-vtk9)"
@@ -46,4 +48,11 @@ gmsh_counts() {
     ! grep -q "Error" "$1.gmsh.log" || { grep Error "$1.gmsh.log"; fail "gmsh reports an error on $1"; }
     grep -q "Info *: $2 nodes" "$1.gmsh.log" || fail "gmsh did not read $2 nodes from $1"
     grep -q "Info *: $3 elements" "$1.gmsh.log" || fail "gmsh did not read $3 elements from $1"
+}
+cgns_clean() {
+    cgnscheck "$1" >"$1.check" 2>&1 || fail "cgnscheck $1"
+    ! grep -Eiq "error|warning" "$1.check" || { cat "$1.check"; fail "cgnscheck complains about $1"; }
+}
+su2_counts() {
+    grep -q "^NELEM= $2\$" "$1" && grep -q "^NPOIN= $3\$" "$1" && grep -q "^NMARK= 7\$" "$1" || fail "SU2 counts in $1"
 }

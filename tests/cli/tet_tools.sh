@@ -6,7 +6,7 @@
 set -eu
 bin=$1; meshes=$2; dir=$3; make_bad=$4
 here=$(dirname "$0")
-. "$here/readers.sh"  # fail, foam, gmsh_counts; every reader installed, $dir made afresh
+. "$here/readers.sh"  # fail, foam, gmsh_counts, cgns_clean, su2_counts; every reader installed, $dir made afresh
 for b in rotor88 flared cascade; do
     "$bin/turbo" mesh "$meshes/$b.blade" --add 0 --threads 2 -q -o "$dir/$b.om"
     s=$dir/$b-tet
@@ -52,10 +52,9 @@ PY
     gmsh_counts "$s.msh" "$n" $((cells + faces))
     gmsh_counts "$s-22.msh" "$n" $((cells + faces))
     grep -q '^\$Periodic' "$s.msh" || fail "no periodic section in $s.msh"
-    cgnscheck "$s.cgns" >"$s.cgns.check" 2>&1 || fail "cgnscheck $s.cgns"
-    ! grep -Eiq "error|warning" "$s.cgns.check" || { cat "$s.cgns.check"; fail "cgnscheck complains about $s.cgns"; }
+    cgns_clean "$s.cgns"
     /usr/bin/python3 "$here/vtk_check.py" "$s.vtu" "$s.patches.vtp" "$cells" "$faces" || fail "VTK on $s.vtu"
-    grep -q "^NELEM= $cells\$" "$s.su2" && grep -q "^NPOIN= $n\$" "$s.su2" && grep -q "^NMARK= 7\$" "$s.su2" || fail "SU2 counts in $s.su2"
+    su2_counts "$s.su2" "$cells" "$n"
     foam "$s-22.msh" shape
 done
 # A blade given: the driver meshes it first (timed), with the options passed on.
