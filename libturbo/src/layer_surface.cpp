@@ -93,7 +93,7 @@ MeridionalMap::MeridionalMap(const Blade& blade) : kind_(blade.kind), period_(bl
     }
     // Every cell between matched points must be a positively oriented quadrilateral: hub
     // below shroud, the two curves apart everywhere.
-    int negative = 0, positive = 0;
+    int negative = 0;
     std::size_t bad = 0;
     for (std::size_t i = 0; i + 1 < t_.size(); ++i) {
         const Vec2 dh = hub_[i + 1] - hub_[i], ds = shroud_[i + 1] - shroud_[i];
@@ -101,7 +101,6 @@ MeridionalMap::MeridionalMap(const Blade& blade) : kind_(blade.kind), period_(bl
                              cross(ds, shroud_[i] - hub_[i]), cross(ds, shroud_[i + 1] - hub_[i + 1])};
         const bool pos = c[0] > 0 && c[1] > 0 && c[2] > 0 && c[3] > 0;
         const bool neg = c[0] < 0 && c[1] < 0 && c[2] < 0 && c[3] < 0;
-        positive += pos;
         negative += neg;
         if (!pos && bad == 0) bad = i + 1;
     }

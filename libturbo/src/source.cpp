@@ -557,7 +557,10 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         const double total = p.lower_s.back();
         return std::pair{p.lower_s[p.le] / total, p.lower_s[p.te] / total};
     };
-    const auto [src_le, src_te] = piece_ends(sp);
+    // Plain variables, not a structured binding: lambdas capture those only since C++20, which
+    // clang 14 (the sanitizer and fuzzing build) does not implement.
+    const std::pair<double, double> src_ends = piece_ends(sp);
+    const double src_le = src_ends.first, src_te = src_ends.second;
     auto rib_point = [&](int k, double f) {
         const LayerPlan& p = plan[static_cast<std::size_t>(k)];
         const auto [le, te] = piece_ends(p);

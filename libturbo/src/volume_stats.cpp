@@ -101,7 +101,9 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
     // Shape: dihedral angles and scaled Jacobians at every corner.
     Part all;
     for (const CellBlock& b : vm.cells) {
-        const auto [cs, ncs] = corners(b.type);
+        const auto corner_list = corners(b.type);  // no structured binding: the lambda below captures (clang 14)
+        const auto cs = corner_list.first;
+        const auto ncs = corner_list.second;
         const double scale = b.type == CellType::tet ? std::numbers::sqrt2 : b.type == CellType::prism ? 2.0 / std::sqrt(3.0) : 1.0;
         const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell()), chunk = 1 << 14;
         const int nchunks = static_cast<int>((b.size() + chunk - 1) / chunk);
@@ -164,7 +166,9 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
     }
     std::vector<double> height(wall_faces.size(), -1.0), area(wall_faces.size(), 0.0);
     for (const CellBlock& b : vm.cells) {
-        const auto [fs, nfs] = faces(b.type);
+        const auto face_list = faces(b.type);  // no structured binding: captured below (clang 14)
+        const auto fs = face_list.first;
+        const auto nfs = face_list.second;
         const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell());
         for (std::size_t i = 0; i < b.size(); ++i) {
             const NodeId* n = b.nodes.data() + i * npc;
