@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace turbo {
@@ -231,6 +232,90 @@ BladeDesign preset(const std::string& name) {
         throw InvalidInputError("unknown preset '" + name + "' (known: " + names + ")");
     }
     return d;
+}
+
+namespace {
+
+// splitmix64 (Steele, Lea, Flood 2014): portable, unlike the standard distributions.
+class Random {
+public:
+    explicit Random(std::uint64_t seed) : state_(seed) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+        return z ^ (z >> 31);
+    }
+    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
+    int integer(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
+
+private:
+    std::uint64_t state_;
+};
+
+}  // namespace
+
+RandomBlade random_blade(std::uint64_t seed) {
+    Random rng(seed);
+    RandomBlade r;
+    for (int draw = 0; draw < 1000; ++draw) {
+        BladeDesign d;
+        d.name = "random" + std::to_string(seed);
+        const bool annular = rng.uniform(0.0, 1.0) < 0.85;
+        d.kind = annular ? MachineKind::annular : MachineKind::cascade;
+        d.blade_count = rng.integer(12, 80);
+        const double ratio = rng.uniform(0.4, 0.9), r_tip = 1.0, r_hub = ratio * r_tip;
+        const double hub_slope = rng.uniform(-0.1, 0.1), shroud_slope = rng.uniform(-0.05, 0.05);
+        d.pitch = 0.1;
+        const double cascade_span = rng.uniform(0.5, 3.0) * d.pitch;
+        const double pitch_hub = annular ? 2.0 * pi * r_hub / d.blade_count : d.pitch;
+        const double pitch_tip = annular ? 2.0 * pi * r_tip / d.blade_count : d.pitch;
+        const double variation = rng.uniform(0.0, 100.0) * (rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0);
+        const double mean = rng.uniform(-25.0, 25.0);
+        SectionDesign* ends[2] = {&d.at_hub, &d.at_tip};
+        const double pitches[2] = {pitch_hub, pitch_tip};
+        bool ok = true;
+        for (int e = 0; e < 2; ++e) {
+            SectionDesign& s = *ends[e];
+            s.stagger_deg = mean + (e == 0 ? 0.5 : -0.5) * variation;
+            s.camber_deg = rng.uniform(0.0, 120.0);
+            s.chord = rng.uniform(0.6, 2.0) * pitches[e];
+            s.thickness = rng.uniform(0.02, 0.25);
+            s.le_radius = s.thickness * rng.uniform(0.10, 0.20);
+            s.te_radius = s.thickness * rng.uniform(0.05, 0.10);
+            if (std::abs(s.stagger_deg) + s.camber_deg / 2.0 > 80.0) ok = false;
+            if (pitches[e] * std::cos(s.stagger_deg * deg) < 2.0 * s.thickness * s.chord) ok = false;
+        }
+        r.layers = rng.integer(2, 101);
+        if (!ok) {
+            ++r.redraws;
+            continue;
+        }
+        // The domain: the inlet and outlet sit half the largest axial chord beyond the blade.
+        const double half = 1.5 * std::max(d.at_hub.chord, d.at_tip.chord);
+        if (annular) {
+            d.hub = {{-half, r_hub * (1.0 - hub_slope)}, {half, r_hub * (1.0 + hub_slope)}};
+            d.shroud = {{-half, r_tip * (1.0 - shroud_slope)}, {half, r_tip * (1.0 + shroud_slope)}};
+        } else {
+            d.span_hub = 0.0;
+            d.span_shroud = cascade_span;
+        }
+        char line[400];
+        const SectionDesign &h = d.at_hub, &t = d.at_tip;
+        if (annular)
+            std::snprintf(line, sizeof line, "annular, %d blades, hub/tip %.3f", d.blade_count, ratio);
+        else
+            std::snprintf(line, sizeof line, "cascade, span %.3f pitches", cascade_span / d.pitch);
+        std::string text = line;
+        std::snprintf(line, sizeof line,
+                      ", hub/tip: stagger %.1f/%.1f deg, camber %.1f/%.1f deg, solidity %.2f/%.2f, thickness %.1f/%.1f %%, %d layers",
+                      h.stagger_deg, t.stagger_deg, h.camber_deg, t.camber_deg, h.chord / pitch_hub, t.chord / pitch_tip,
+                      100.0 * h.thickness, 100.0 * t.thickness, r.layers);
+        r.summary = text + line;
+        r.design = std::move(d);
+        return r;
+    }
+    throw InvalidInputError("random blade " + std::to_string(seed) + ": 1000 draws gave no blade row");
 }
 
 }  // namespace turbo

@@ -13,6 +13,7 @@
 
 #include "turbo/blade.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,34 @@ std::vector<std::string> preset_names();
 
 /// \brief The design of a bundled preset. \throw InvalidInputError for an unknown name.
 BladeDesign preset(const std::string& name);
+
+/// \brief A random blade row for stress runs (issue 11), and the layer count to mesh it with.
+///
+/// Drawn from a fixed seed by a portable generator (splitmix64; the same seed gives the same
+/// blade on every platform). The ranges, each uniform:
+/// - kind: annular (85 %) or linear cascade (15 %);
+/// - annular: 12 .. 80 blades, tip radius 1 m, hub / tip radius ratio 0.4 .. 0.9 at the blade,
+///   hub and shroud straight lines sloped by up to +-10 % and +-5 % of their radius over the
+///   domain; cascade: pitch 0.1 m, span 0.5 .. 3 pitches;
+/// - solidity (chord / pitch at the section's radius) 0.6 .. 2.0 at hub and at tip;
+/// - stagger variation hub to tip 0 .. 100 deg, either sign, about a mean stagger -25 .. 25 deg;
+/// - camber 0 .. 120 deg at hub and at tip;
+/// - maximum thickness 2 .. 25 % of the chord at hub and at tip; leading-edge radius 10 .. 20 %
+///   and trailing-edge radius 5 .. 10 % of the thickness;
+/// - layers 2 .. 101.
+/// A draw that is no blade row is drawn again (counted in `redraws`): a camber line turning
+/// upstream (|stagger| + camber / 2 > 80 deg at hub or tip: the method's periodic boundaries
+/// follow the camber line), or neighbours closer than twice the thickness (pitch * cos(stagger)
+/// < 2 * thickness * chord: the passage would be shut).
+struct RandomBlade {
+    BladeDesign design;
+    int layers = 2;
+    int redraws = 0;
+    std::string summary;  ///< the drawn parameters, one line
+};
+
+/// \brief The random blade row of \p seed (see RandomBlade). \throw InvalidInputError if 1000
+/// draws in a row give no blade row (not expected: about one draw in three is redrawn).
+RandomBlade random_blade(std::uint64_t seed);
 
 }  // namespace turbo
