@@ -215,6 +215,158 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
     if (!out) throw IOError("cannot write the stack");
 }
 
+// OpenMesh's .om reader trusts what it reads: a halfedge index out of range is written out of
+// bounds, a vector property's length is allocated as read. The checksum stops corruption, not a
+// crafted file (libFuzzer made one in minutes: it learns the checksum the reader compares), so
+// before OpenMesh sees the bytes they are walked here, chunk by chunk as OpenMesh 9's reader
+// (file format 2.2) will read them, and only what write_stack writes is let through: the
+// vertex positions as doubles, the topology of vertices, halfedges and faces with every index
+// in range, and libturbo's named properties with their exact types and sizes.
+class OmPrecheck {
+public:
+    OmPrecheck(const std::string& bytes, const std::string& name) : b_(bytes), name_(name) {}
+
+    void run() {
+        need(16, "the OpenMesh header");
+        if (b_[2] != 'T') fail("not a triangle mesh");
+        if (static_cast<unsigned char>(b_[3]) != kOmVersion) fail("an .om format version other than 2.2");
+        nv_ = u32(4);
+        nf_ = u32(8);
+        ne_ = u32(12);
+        at_ = 16;
+        // Every entity takes bytes somewhere in the file: counts beyond its size are a lie.
+        if (nv_ > b_.size() || nf_ > b_.size() || ne_ > b_.size()) fail("entity counts larger than the file");
+        bool pos = false, vtopo = false, htopo = false, ftopo = false;
+        while (at_ < b_.size()) {
+            need(2, "a chunk header");
+            const unsigned h = static_cast<unsigned char>(b_[at_]) | static_cast<unsigned>(static_cast<unsigned char>(b_[at_ + 1])) << 8;
+            at_ += 2;
+            const unsigned named = (h >> 1) & 1u, entity = (h >> 2) & 7u, type = (h >> 5) & 15u;
+            const unsigned is_float = (h >> 10) & 1u, dim = (h >> 11) & 7u, bits = (h >> 14) & 3u;
+            std::string prop;
+            if (named) prop = property_name();
+            if (entity == 7) {  // the end: OpenMesh's reader stops here
+                if (at_ != b_.size()) fail("bytes after the end chunk");
+                break;
+            }
+            if (type == 6) {
+                custom(entity, prop);
+            } else if (type == 0 && entity == 0 && !named) {  // positions
+                if (!is_float || bits != 1 || dim != 2) fail("vertex positions not stored as 3 doubles");
+                if (pos) fail("two position chunks");
+                pos = true;
+                skip(std::size_t{nv_} * 24, "the vertex positions");
+            } else if (type == 7 && !named && (entity == 0 || entity == 2 || entity == 6)) {
+                if (bits > 2) fail("topology indices wider than 32 bits");
+                const std::size_t width = std::size_t{1} << bits;
+                if (entity == 0) {
+                    if (vtopo) fail("two vertex topology chunks");
+                    vtopo = true;
+                    for (std::uint32_t v = 0; v < nv_; ++v) index(width, -1, 2 * std::int64_t{ne_}, "a vertex's halfedge");
+                } else if (entity == 6) {
+                    if (htopo) fail("two halfedge topology chunks");
+                    htopo = true;
+                    for (std::uint64_t e = 0; e < 2 * std::uint64_t{ne_}; ++e) {
+                        index(width, 0, 2 * std::int64_t{ne_}, "a halfedge's next halfedge");
+                        index(width, 0, nv_, "a halfedge's vertex");
+                        index(width, -1, nf_, "a halfedge's face");
+                    }
+                } else {
+                    if (ftopo) fail("two face topology chunks");
+                    ftopo = true;
+                    for (std::uint32_t f = 0; f < nf_; ++f) index(width, 0, 2 * std::int64_t{ne_}, "a face's halfedge");
+                }
+            } else {
+                fail("a chunk libturbo does not write (entity " + std::to_string(entity) + ", type " + std::to_string(type) + ")");
+            }
+        }
+        if ((nv_ > 0 && (!pos || !vtopo)) || (ne_ > 0 && !htopo) || (nf_ > 0 && !ftopo)) fail("positions or topology missing");
+        if (at_ != b_.size() || (static_cast<unsigned char>(b_[at_ - 2]) >> 2 & 7u) != 7u) fail("no end chunk");
+    }
+
+private:
+    static constexpr unsigned kOmVersion = (2u << 5) | 2u;  // OpenMesh's mk_version(2, 2)
+
+    [[noreturn]] void fail(const std::string& why) const {
+        throw InvalidInputError(name_ + ": corrupt .om stack at byte " + std::to_string(at_) + ": " + why);
+    }
+    void need(std::size_t n, const char* what) const {
+        if (n > b_.size() - at_) fail(std::string("truncated in ") + what);
+    }
+    void skip(std::size_t n, const char* what) {
+        need(n, what);
+        at_ += n;
+    }
+    std::uint32_t u32(std::size_t at) const {
+        std::uint32_t v;
+        std::memcpy(&v, b_.data() + at, 4);
+        return v;
+    }
+    std::string property_name() {
+        need(1, "a property name");
+        const std::size_t n = static_cast<unsigned char>(b_[at_]);
+        need(1 + n, "a property name");
+        std::string s = b_.substr(at_ + 1, n);
+        at_ += 1 + n;
+        return s;
+    }
+    // A signed index of `width` bytes in [lo, hi).
+    void index(std::size_t width, std::int64_t lo, std::int64_t hi, const char* what) {
+        need(width, what);
+        std::int64_t v = 0;
+        if (width == 1) v = static_cast<std::int8_t>(b_[at_]);
+        if (width == 2) { std::int16_t x; std::memcpy(&x, b_.data() + at_, 2); v = x; }
+        if (width == 4) { std::int32_t x; std::memcpy(&x, b_.data() + at_, 4); v = x; }
+        if (v < lo || v >= hi) fail(std::string(what) + " out of range (" + std::to_string(v) + ")");
+        at_ += width;
+    }
+    // A named custom property of write_stack: its type and its data block.
+    void custom(unsigned entity, const std::string& prop) {
+        const std::string type = property_name();
+        need(4, "a property's size");
+        const std::size_t block = u32(at_);
+        at_ += 4;
+        need(block, "a property's data");
+        const std::size_t end = at_ + block;
+        auto is = [&](unsigned e, const char* t) { return entity == e && type == t; };
+        auto fail_prop = [&](const std::string& why) {
+            fail("property " + prop + " (" + type + ", " + std::to_string(block) + " bytes) " + why);
+        };
+        if (prop == "turbo:role" || prop == "turbo:partner") {
+            if (!is(0, "int32_t") || block != std::size_t{nv_} * 4) fail_prop("is not one int per vertex");
+        } else if (prop.rfind("turbo:q:", 0) == 0) {
+            if (!is(0, "Vec2d") || block != std::size_t{nv_} * 16) fail_prop("is not one (m', theta) per vertex");
+        } else if (prop == "turbo:meta") {
+            // std::string: a 16-bit length, then the characters.
+            if (!is(1, "std::string") || block < 2) fail_prop("is not a string");
+            std::uint16_t len;
+            std::memcpy(&len, b_.data() + at_, 2);
+            if (std::size_t{len} + 2 != block) fail_prop("has a length that does not match its size");
+        } else if (prop == "turbo:spans" || prop == "turbo:hub" || prop == "turbo:shroud" || prop.rfind("turbo:ogrid:", 0) == 0) {
+            // std::vector<double>: a 32-bit count, then the doubles.
+            if (!is(1, "std::vector<double>") || block < 4) fail_prop("is not a list of doubles");
+            if (std::size_t{u32(at_)} * 8 + 4 != block) fail_prop("has a count that does not match its size");
+        } else {
+            fail("a property libturbo does not write ('" + prop + "')");
+        }
+        at_ = end;
+    }
+
+    const std::string& b_;
+    const std::string& name_;
+    std::size_t at_ = 0;
+    std::uint32_t nv_ = 0, nf_ = 0, ne_ = 0;
+};
+
+void detail::repair_stack_header(std::string& bytes) {
+    const auto [cv, nv] = header_fields(bytes);
+    if (cv == std::string::npos) return;
+    char field[32];
+    std::snprintf(field, sizeof field, "%020zu", bytes.size());
+    bytes.replace(nv, kBytesWidth, field, kBytesWidth);
+    bytes.replace(cv, kChecksumWidth, hex_checksum(bytes, cv));
+}
+
 LayerStack read_stack(std::istream& in, const std::string& name) {
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) throw IOError(name + ": read error");
@@ -239,6 +391,7 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
             throw InvalidInputError(name + ": the stack's checksum does not match: the file is "
                                     "corrupt");
     }
+    OmPrecheck(bytes, name).run();
     TriMesh m;
     {
         QuietOpenMesh quiet;

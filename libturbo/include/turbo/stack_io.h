@@ -39,4 +39,11 @@ struct OffOptions {
 /// \throw InvalidInputError if the layer's interior nodes are unset or k is out of range.
 void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const OffOptions& o = {});
 
+namespace detail {
+/// \brief For the fuzzer (tests/fuzz): rewrites the byte count and the checksum in the header of
+/// the `.om` bytes \p bytes to match them, so that damaged bytes reach the parser behind the
+/// checksum. No-op if the header's fields are not found.
+void repair_stack_header(std::string& bytes);
+}  // namespace detail
+
 }  // namespace turbo
