@@ -46,6 +46,11 @@ public:
                      "##############################", width - fill, "", done, total, what);
         std::fflush(stderr);
     }
+    const char* stage() const { return stage_; }
+    // Clears a bar left on the terminal (before an error line).
+    void clear() const {
+        if (!quiet_ && tty_) std::fprintf(stderr, "\r\033[K");
+    }
     double done(const std::string& summary) {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
         if (!quiet_) {
@@ -220,97 +225,104 @@ int mesh(int argc, char** argv) {
 
     turbo::cli::check_output_folder(output);
     Progress progress(common.quiet);
-    std::vector<std::pair<const char*, double>> times;
-    progress.start("source");
-    const turbo::BladeSurface blade(turbo::read_blade(input));
-    turbo::SourceReport sr;
-    turbo::LayerStack stack = turbo::build_source(blade, so, &sr);
-    times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
-                                               " triangles on layer " + std::to_string(sr.source_layer) +
-                                               fmt(", min tau %.4f", sr.min_tau)));
-    std::vector<Row> rows{{"mapping only (all from the source)", -0.6994, "-"},
-                          {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
-                          {"MS + ES", 0.2137, "3.5 .. 150.0"},
-                          {"MS + ES + NI", 0.2512, "11.9 .. 147.3"}};
-    if (!common.quiet) {
-        // The first two rows of the summary, on a copy: every layer mapped from the source at
-        // once, then smoothed (the stages the advancing procedure interleaves).
-        progress.start("tables");
-        turbo::LayerStack copy = stack;
-        turbo::MapOptions mo;
-        mo.method = ao.method;
-        mo.steps = ao.map_steps;
-        mo.threads = io.smooth.threads;
-        turbo::map_layers(copy, mo);
-        measure(rows[0], copy);
-        turbo::smooth_layers(copy, io.smooth);
-        measure(rows[1], copy);
-        times.emplace_back("tables", progress.done(fmt("mapping only %.4f, MS %.4f (for the summary)", rows[0].tau, rows[1].tau)));
+    // A failure of the method (exit 2) names the stage it happened in, then the layer and the
+    // cell as the stage said them.
+    try {
+        std::vector<std::pair<const char*, double>> times;
+        progress.start("source");
+        const turbo::BladeSurface blade(turbo::read_blade(input));
+        turbo::SourceReport sr;
+        turbo::LayerStack stack = turbo::build_source(blade, so, &sr);
+        times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
+                                                   " triangles on layer " + std::to_string(sr.source_layer) +
+                                                   fmt(", min tau %.4f", sr.min_tau)));
+        std::vector<Row> rows{{"mapping only (all from the source)", -0.6994, "-"},
+                              {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
+                              {"MS + ES", 0.2137, "3.5 .. 150.0"},
+                              {"MS + ES + NI", 0.2512, "11.9 .. 147.3"}};
+        if (!common.quiet) {
+            // The first two rows of the summary, on a copy: every layer mapped from the source at
+            // once, then smoothed (the stages the advancing procedure interleaves).
+            progress.start("tables");
+            turbo::LayerStack copy = stack;
+            turbo::MapOptions mo;
+            mo.method = ao.method;
+            mo.steps = ao.map_steps;
+            mo.threads = io.smooth.threads;
+            turbo::map_layers(copy, mo);
+            measure(rows[0], copy);
+            turbo::smooth_layers(copy, io.smooth);
+            measure(rows[1], copy);
+            times.emplace_back("tables", progress.done(fmt("mapping only %.4f, MS %.4f (for the summary)", rows[0].tau, rows[1].tau)));
+        }
+        progress.start("advance");
+        ao.on_step = [&](int done, int total) { progress.bar(done, total, "control layers"); };
+        const turbo::AdvanceReport ar = turbo::advance_layers(stack, ao);
+        times.emplace_back("advance", progress.done(std::to_string(ar.control_layers.size()) + " control layers, " +
+                                                    std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
+                                                    " mapping" + fmt(", min tau %.4f", ar.min_tau)));
+        progress.start("swap");
+        int round = 0;
+        io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };
+        const turbo::ImproveReport ir = turbo::smooth_and_swap(stack, io);
+        int swaps = 0;
+        for (const auto& r : ir.rounds) swaps += r.swaps;
+        times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
+                                                 std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
+        measure(rows[2], stack);
+        double final_tau = ir.min_tau_after;
+        int final_inverted = ir.inverted_after;
+        bool settled = ir.converged;
+        std::optional<turbo::RefineReport> refined;
+        if (ro.add > 0 || ro.until_size) {
+            progress.start("refine");
+            ro.improve = io;
+            ro.improve.on_round = nullptr;
+            ro.on_step = [&](int done, int total) { progress.bar(done, total, "vertices"); };
+            const turbo::RefineReport rr = turbo::refine(stack, ro);
+            int rejected = 0;
+            for (const auto& s : rr.steps) rejected += s.rejected;
+            times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted, " +
+                                                       std::to_string(rr.removed) + " removed in " +
+                                                       std::to_string(rr.steps.size()) + " batches (" +
+                                                       std::to_string(rejected) + " candidates undone)" +
+                                                       fmt(", min tau %.4f", rr.min_tau_after)));
+            if (ro.until_size && rr.oversize_after > 0)
+                std::cerr << "turbo mesh: note: " << rr.oversize_after
+                          << " triangle tubes remain larger than the length scale: no insertion in them kept the quality\n";
+            else if (!ro.until_size && rr.inserted - rr.removed < ro.add)
+                std::cerr << "turbo mesh: note: " << rr.inserted - rr.removed << " of " << ro.add
+                          << " vertices added: no further candidate kept the quality around it\n";
+            measure(rows[3], stack);
+            refined = rr;
+            final_tau = rr.min_tau_after;
+            final_inverted = rr.inverted_after;
+            settled = rr.converged;
+        }
+        if (volume) {
+            progress.start("extrude");
+            extrude_options.threads = common.threads;
+            const turbo::VolumeMesh mesh = turbo::extrude(stack, extrude_options);
+            turbo::certify_volume(mesh, common.threads);  // exit 2 naming the cell
+            times.emplace_back("extrude", progress.done(std::to_string(mesh.cell_count()) + " cells, valid"));
+            progress.start("write");
+            turbo::write_volume_file(output, mesh, msh22);
+            times.emplace_back("write", progress.done(output));
+        } else {
+            progress.start("write");
+            turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
+            times.emplace_back("write", progress.done(output));
+        }
+        if (final_inverted > 0)
+            std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
+        if (!settled)
+            std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
+        if (!common.quiet) summary(stack, times, rows);
+        if (timings) print_timings(times, refined ? &*refined : nullptr);
+    } catch (const turbo::MeshingError& e) {
+        progress.clear();
+        throw turbo::MeshingError(std::string(progress.stage()) + " stage: " + e.what());
     }
-    progress.start("advance");
-    ao.on_step = [&](int done, int total) { progress.bar(done, total, "control layers"); };
-    const turbo::AdvanceReport ar = turbo::advance_layers(stack, ao);
-    times.emplace_back("advance", progress.done(std::to_string(ar.control_layers.size()) + " control layers, " +
-                                                std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
-                                                " mapping" + fmt(", min tau %.4f", ar.min_tau)));
-    progress.start("swap");
-    int round = 0;
-    io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };
-    const turbo::ImproveReport ir = turbo::smooth_and_swap(stack, io);
-    int swaps = 0;
-    for (const auto& r : ir.rounds) swaps += r.swaps;
-    times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
-                                             std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
-    measure(rows[2], stack);
-    double final_tau = ir.min_tau_after;
-    int final_inverted = ir.inverted_after;
-    bool settled = ir.converged;
-    std::optional<turbo::RefineReport> refined;
-    if (ro.add > 0 || ro.until_size) {
-        progress.start("refine");
-        ro.improve = io;
-        ro.improve.on_round = nullptr;
-        ro.on_step = [&](int done, int total) { progress.bar(done, total, "vertices"); };
-        const turbo::RefineReport rr = turbo::refine(stack, ro);
-        int rejected = 0;
-        for (const auto& s : rr.steps) rejected += s.rejected;
-        times.emplace_back("refine", progress.done(std::to_string(rr.inserted) + " vertices inserted, " +
-                                                   std::to_string(rr.removed) + " removed in " +
-                                                   std::to_string(rr.steps.size()) + " batches (" +
-                                                   std::to_string(rejected) + " candidates undone)" +
-                                                   fmt(", min tau %.4f", rr.min_tau_after)));
-        if (ro.until_size && rr.oversize_after > 0)
-            std::cerr << "turbo mesh: note: " << rr.oversize_after
-                      << " triangle tubes remain larger than the length scale: no insertion in them kept the quality\n";
-        else if (!ro.until_size && rr.inserted - rr.removed < ro.add)
-            std::cerr << "turbo mesh: note: " << rr.inserted - rr.removed << " of " << ro.add
-                      << " vertices added: no further candidate kept the quality around it\n";
-        measure(rows[3], stack);
-        refined = rr;
-        final_tau = rr.min_tau_after;
-        final_inverted = rr.inverted_after;
-        settled = rr.converged;
-    }
-    if (volume) {
-        progress.start("extrude");
-        extrude_options.threads = common.threads;
-        const turbo::VolumeMesh mesh = turbo::extrude(stack, extrude_options);
-        turbo::certify_volume(mesh, common.threads);  // exit 2 naming the cell
-        times.emplace_back("extrude", progress.done(std::to_string(mesh.cell_count()) + " cells, valid"));
-        progress.start("write");
-        turbo::write_volume_file(output, mesh, msh22);
-        times.emplace_back("write", progress.done(output));
-    } else {
-        progress.start("write");
-        turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
-        times.emplace_back("write", progress.done(output));
-    }
-    if (final_inverted > 0)
-        std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
-    if (!settled)
-        std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
-    if (!common.quiet) summary(stack, times, rows);
-    if (timings) print_timings(times, refined ? &*refined : nullptr);
     return 0;
 }
 
