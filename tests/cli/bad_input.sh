@@ -1,7 +1,7 @@
 #!/bin/sh
 # bad_input.sh BINDIR MESHES BADDIR TMPDIR: malformed inputs for every reader, through the real
-# tools: the small ones are files in tests/bad-input/, the ones derived from a valid blade or
-# stack are made here. Each must exit with its code (1: bad input) and one line on stderr naming
+# tools: the files in tests/bad-input/ (blades, BladeGen folders, OFF layers), and damaged
+# copies of a stack the tools write, made here (binary and checksummed). Each must exit with its code (1: bad input) and one line on stderr naming
 # the file (and line, where there is one) with the expected fragment, and print nothing on stdout.
 set -eu
 bin=$1; meshes=$2; bad=$3; dir=$4
@@ -27,36 +27,35 @@ blade "$bad/blade_empty.blade" "blade_empty.blade: empty file"
 blade "$bad/blade_truncated.blade" "blade_truncated.blade:13: expected 3 numbers"
 blade "$bad/blade_garbage.blade" "blade_garbage.blade:1: binary data"
 blade "$bad/blade_onlyheader.blade" "units missing"
-# .blade: a valid blade with one thing wrong.
-sed '1s/.*/libturbo-blade 9/' "$B" >"$d/version.blade"; blade "$d/version.blade" "version.blade:1: unsupported libturbo-blade format version '9'"
-sed '1s/.*/notablade 1/' "$B" >"$d/magic.blade"; blade "$d/magic.blade" "magic.blade:1: not a libturbo blade file"
-sed 's/^units m/units furlong/' "$B" >"$d/units.blade"; blade "$d/units.blade" "units.blade:4: unknown length unit 'furlong'"
-grep -v '^units' "$B" >"$d/nounits.blade"; blade "$d/nounits.blade" "nounits.blade: units missing"
-sed '7s/^[^ ]*/nan/' "$B" >"$d/nan.blade"; blade "$d/nan.blade" "nan.blade:7: 'nan' is not a finite number"
-sed '7s/^[^ ]*/inf/' "$B" >"$d/inf.blade"; blade "$d/inf.blade" "inf.blade:7: 'inf' is not a finite number"
-sed 's/^annular 50/annular 0/' "$B" >"$d/count0.blade"; blade "$d/count0.blade" "count0.blade:5: the blade count must be a whole number >= 1"
-sed 's/^annular 50/annular 2.5/' "$B" >"$d/countfrac.blade"; blade "$d/countfrac.blade" "countfrac.blade:5: the blade count must be"
-sed '12s/218/99999999999/' "$B" >"$d/hugecount.blade"; blade "$d/hugecount.blade" "hugecount.blade:"
-sed '12s/218/-5/' "$B" >"$d/negcount.blade"; blade "$d/negcount.blade" "negcount.blade:12: expected a positive whole number for the point count"
-sed '12s/218/2/' "$B" >"$d/toofew.blade"; blade "$d/toofew.blade" "toofew.blade:15: unknown keyword"
-sed '7s/.*/-0.3 3/;8s/.*/0.3 3/' "$B" >"$d/hub_above.blade"; blade "$d/hub_above.blade" "hub_above.blade:6: the hub curve lies above the shroud curve"
-sed '13s/.*/0.5 0.5 0.5/;14s/.*/0.5 0.5 0.5/' "$B" >"$d/duplicate.blade"; blade "$d/duplicate.blade" "duplicate.blade:13: section 1 (at 0 % span): point 2 repeats the point before it"
-awk 'NR==14{print "1 2"; next} {print}' "$B" >"$d/short.blade"; blade "$d/short.blade" "short.blade:14: expected 3 numbers (x y z), got '1 2'"
-awk 'NR==14{print "1 2 3 4"; next} {print}' "$B" >"$d/long.blade"; blade "$d/long.blade" "long.blade:14: expected 3 numbers (x y z), got '1 2 3 4'"
-awk 'NR==41{a=$0; next} NR==151{print; print a; next} {print}' "$B" >"$d/selfcross.blade"; blade "$d/selfcross.blade" "selfcross.blade:13: section 1 (at 0 % span) intersects itself"
+# .blade: a valid small blade with one thing wrong (made by tests/bad-input/regenerate.sh).
+for f in version:"blade_version.blade:1: unsupported libturbo-blade format version '9'" \
+         magic:"blade_magic.blade:1: not a libturbo blade file" \
+         units:"blade_units.blade:4: unknown length unit 'furlong'" nounits:"blade_nounits.blade: units missing" \
+         nan:"blade_nan.blade:7: 'nan' is not a finite number" inf:"blade_inf.blade:7: 'inf' is not a finite number" \
+         count0:"blade_count0.blade:5: the blade count must be a whole number >= 1" \
+         countfrac:"blade_countfrac.blade:5: the blade count must be" \
+         hugecount:"blade_hugecount.blade:50: expected 3 numbers (x y z), got 'section 37 at 50 % span'" \
+         negcount:"blade_negcount.blade:12: expected a positive whole number for the point count" \
+         toofew:"blade_toofew.blade:15: unknown keyword" \
+         hub_above:"blade_hub_above.blade:6: the hub curve lies above the shroud curve" \
+         duplicate:"blade_duplicate.blade:13: section 1 (at 0 % span): point 2 repeats the point before it" \
+         short:"blade_short.blade:14: expected 3 numbers (x y z), got '1 2'" \
+         long:"blade_long.blade:14: expected 3 numbers (x y z), got '1 2 3 4'" \
+         selfcross:"blade_selfcross.blade:13: section 1 (at 0 % span) intersects itself" \
+         crossing:"blade_crossing.blade:51: section 2 (at 50 % span) crosses the section before it" \
+         nospan:"blade_nospan.blade:51: section 2 (at 50 % span) lies at 50 % span: the blade can be extended by at most 5 %"; do
+    blade "$bad/blade_${f%%:*}.blade" "${f#*:}"
+done
 mkdir -p "$d/dir.blade"; blade "$d/dir.blade" "dir.blade: is a directory"
 blade "$d/nothere.blade" "nothere.blade: cannot open"
-# BladeGen .inf and its curve files.
-inf() {  # inf NAME: a copy of the bundled export to break
-    rm -rf "$d/$1"; cp -r "$meshes/bladegen-rotor88" "$d/$1"; echo "$d/$1"
-}
-x=$(inf inf_missing); rm "$x/hub.curve"; blade "$x/BladeGen.inf" "BladeGen.inf:8: Hub Data File"
-x=$(inf inf_units); sed -i 's/Geometry Units: MM/Geometry Units: LEAGUES/' "$x/BladeGen.inf"; blade "$x/BladeGen.inf" "BladeGen.inf:5: unknown length unit 'LEAGUES'"
-x=$(inf inf_axis); sed -i 's/Axis of Rotation: X/Axis of Rotation: Q/' "$x/BladeGen.inf"; blade "$x/BladeGen.inf" "BladeGen.inf:2: unknown axis of rotation 'Q'"
-x=$(inf inf_empty); : >"$x/profile.curve"; blade "$x/BladeGen.inf" "profile.curve: no points in the curve file"
-x=$(inf inf_garbage); head -c 2000 "$bad/blade_garbage.blade" >"$x/shroud.curve"; blade "$x/BladeGen.inf" "shroud.curve:1: binary data"
-x=$(inf inf_nan); awk 'done != 1 && /^ *-?[0-9]/ {sub(/^ *-?[0-9][0-9.eE+-]*/, "nan"); done = 1} {print}' "$x/profile.curve" >"$x/p" && mv "$x/p" "$x/profile.curve"
-blade "$x/BladeGen.inf" "profile.curve:2: 'nan' is not a finite number"
+# BladeGen .inf and its curve files: a folder each.
+for f in missing:"inf_missing/BladeGen.inf:8: Hub Data File" units:"inf_units/BladeGen.inf:5: unknown length unit 'LEAGUES'" \
+         axis:"inf_axis/BladeGen.inf:2: unknown axis of rotation 'Q'" empty:"inf_empty/profile.curve: no points in the curve file" \
+         garbage:"inf_garbage/shroud.curve:1: binary data" nan:"inf_nan/profile.curve:2: 'nan' is not a finite number" \
+         splitter:"inf_splitter/BladeGen.inf:4: blade sets with splitter blades are not supported" \
+         nokey:"inf_nokey/BladeGen.inf: 'Geometry Units:' is missing"; do
+    blade "$bad/inf_${f%%:*}/BladeGen.inf" "${f#*:}"
+done
 # .off layers.
 for f in coff:"neither a libturbo stack (.om) nor an OFF mesh" header_only:"truncated: expected the vertex count" \
          index_range:"off_index_range.off:6: expected a vertex index, got '5'" negative_index:"off_negative_index.off:6: expected a vertex index, got '-1'" \
