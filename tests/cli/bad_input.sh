@@ -78,5 +78,7 @@ stack "$d/corrupt.om" "corrupt.om: the stack's checksum does not match"
 { head -c 8 "$d/good.om"; printf '\377\377\377\377\377\377\377\377'; tail -c +17 "$d/good.om"; } >"$d/hugecount.om"
 stack "$d/hugecount.om" "hugecount.om:"
 mkdir -p "$d/dir.om"; stack "$d/dir.om" "dir.om: is a directory"
+# A crafted stack with a valid checksum and a halfedge's face out of range (made by fuzz_om).
+stack "$bad/om_crafted_index.om" "om_crafted_index.om: corrupt .om stack at byte 8850: a halfedge's face out of range"
 [ $n -ge 40 ] || fail "only $n malformed inputs"
 echo "ok: $n malformed inputs refused"
