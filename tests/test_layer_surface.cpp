@@ -20,6 +20,11 @@ Blade endwalls(std::vector<Vec2> hub, std::vector<Vec2> shroud) {
 
 Blade cylinder() { return endwalls({{-0.5, 1.0}, {0.5, 1.0}}, {{-0.5, 2.0}, {0.5, 2.0}}); }
 Blade cone() { return endwalls({{-0.5, 1.0}, {0.5, 1.3}}, {{-0.5, 2.0}, {0.5, 2.4}}); }
+// Straight endwalls that would meet 13 % of the domain upstream of the inlet (a random blade
+// row's: the inverse map once took the apex root there and returned spans of 1e17).
+Blade converging() {
+    return endwalls({{-0.184144, 0.98793}, {0.184144, 0.808987}}, {{-0.184144, 1.00844}, {0.184144, 0.991558}});
+}
 Blade flared() {
     std::vector<Vec2> shroud;
     for (int i = 0; i <= 30; ++i) {
@@ -85,6 +90,7 @@ TEST(LayerSurface, CylinderIsZOverR) {
 TEST(LayerSurface, RoundTripCylinder) { check_round_trips(cylinder()); }
 TEST(LayerSurface, RoundTripCone) { check_round_trips(cone()); }
 TEST(LayerSurface, RoundTripFlared) { check_round_trips(flared()); }
+TEST(LayerSurface, RoundTripConverging) { check_round_trips(converging()); }
 TEST(LayerSurface, ConformalCylinder) { check_conformal(cylinder()); }
 TEST(LayerSurface, ConformalCone) { check_conformal(cone()); }
 TEST(LayerSurface, ConformalFlared) { check_conformal(flared()); }

@@ -161,6 +161,13 @@ Vec2 MeridionalMap::to_ts(const Vec2& p) const {
                 f -= cross(F, js) / det;
                 s -= cross(jf, F) / det;
             }
+            // A root where the patch degenerates (straight endwalls that meet when extended:
+            // C + f D = 0 there, any s maps to the same point) gives no inverse: keep only a
+            // finite (f, s) that maps back to p.
+            const Vec2 back = f * B + s * C + f * s * D;
+            if (!std::isfinite(f) || !std::isfinite(s) ||
+                !((back - Q).norm() <= 1e-9 * (C.norm() + B.norm() + Q.norm())))
+                continue;
             // Outside [0, 1] only the first and last cells extrapolate.
             double out = std::max({0.0, -f, f - 1.0});
             if ((f < 0.0 && i != 0) || (f > 1.0 && i + 1 != cells)) out += 1.0;
