@@ -97,9 +97,10 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
         throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
     for (std::size_t i = 0; i + 1 < n; ++i)
         if (!(camber[i + 1].x() > camber[i].x()))
-            throw InvalidInputError(on_layer(k, sec.surface.span()) +
-                                    ": the camber line turns back upstream; the periodic "
-                                    "boundaries cannot follow it");
+            // A valid blade the method cannot mesh (exit 2, not bad input).
+            throw MeshingError(on_layer(k, sec.surface.span()) +
+                               ": the camber line turns back upstream; the periodic "
+                               "boundaries cannot follow it");
     const Vec2 le = camber.front(), te = camber.back();
     if (!(sec.leading_edge().x() > m_in) || !(sec.trailing_edge().x() < m_out))
         throw InvalidInputError(on_layer(k, sec.surface.span()) +
