@@ -265,7 +265,8 @@ RandomBlade random_blade(std::uint64_t seed) {
         d.kind = annular ? MachineKind::annular : MachineKind::cascade;
         d.blade_count = rng.integer(12, 80);
         const double ratio = rng.uniform(0.4, 0.9), r_tip = 1.0, r_hub = ratio * r_tip;
-        const double hub_slope = rng.uniform(-0.1, 0.1), shroud_slope = rng.uniform(-0.05, 0.05);
+        // Endwall slopes as fractions of the annulus height, so the passage stays open.
+        const double hub_slope = rng.uniform(-0.2, 0.2), shroud_slope = rng.uniform(-0.1, 0.1);
         d.pitch = 0.1;
         const double cascade_span = rng.uniform(0.5, 3.0) * d.pitch;
         const double pitch_hub = annular ? 2.0 * pi * r_hub / d.blade_count : d.pitch;
@@ -283,7 +284,7 @@ RandomBlade random_blade(std::uint64_t seed) {
             s.thickness = rng.uniform(0.02, 0.25);
             s.le_radius = s.thickness * rng.uniform(0.10, 0.20);
             s.te_radius = s.thickness * rng.uniform(0.05, 0.10);
-            if (std::abs(s.stagger_deg) + s.camber_deg / 2.0 > 80.0) ok = false;
+            if (std::abs(s.stagger_deg) + s.camber_deg / 2.0 > 75.0) ok = false;
             if (pitches[e] * std::cos(s.stagger_deg * deg) < 2.0 * s.thickness * s.chord) ok = false;
         }
         r.layers = rng.integer(2, 101);
@@ -294,8 +295,9 @@ RandomBlade random_blade(std::uint64_t seed) {
         // The domain: the inlet and outlet sit half the largest axial chord beyond the blade.
         const double half = 1.5 * std::max(d.at_hub.chord, d.at_tip.chord);
         if (annular) {
-            d.hub = {{-half, r_hub * (1.0 - hub_slope)}, {half, r_hub * (1.0 + hub_slope)}};
-            d.shroud = {{-half, r_tip * (1.0 - shroud_slope)}, {half, r_tip * (1.0 + shroud_slope)}};
+            const double height = r_tip - r_hub;
+            d.hub = {{-half, r_hub - hub_slope * height}, {half, r_hub + hub_slope * height}};
+            d.shroud = {{-half, r_tip - shroud_slope * height}, {half, r_tip + shroud_slope * height}};
         } else {
             d.span_hub = 0.0;
             d.span_shroud = cascade_span;

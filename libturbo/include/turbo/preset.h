@@ -62,8 +62,8 @@ BladeDesign preset(const std::string& name);
 /// blade on every platform). The ranges, each uniform:
 /// - kind: annular (85 %) or linear cascade (15 %);
 /// - annular: 12 .. 80 blades, tip radius 1 m, hub / tip radius ratio 0.4 .. 0.9 at the blade,
-///   hub and shroud straight lines sloped by up to +-10 % and +-5 % of their radius over the
-///   domain; cascade: pitch 0.1 m, span 0.5 .. 3 pitches;
+///   hub and shroud straight lines whose radii change over the domain by up to +-40 % and
+///   +-20 % of the annulus height; cascade: pitch 0.1 m, span 0.5 .. 3 pitches;
 /// - solidity (chord / pitch at the section's radius) 0.6 .. 2.0 at hub and at tip;
 /// - stagger variation hub to tip 0 .. 100 deg, either sign, about a mean stagger -25 .. 25 deg;
 /// - camber 0 .. 120 deg at hub and at tip;
@@ -71,7 +71,7 @@ BladeDesign preset(const std::string& name);
 ///   and trailing-edge radius 5 .. 10 % of the thickness;
 /// - layers 2 .. 101.
 /// A draw that is no blade row is drawn again (counted in `redraws`): a camber line turning
-/// upstream (|stagger| + camber / 2 > 80 deg at hub or tip: the method's periodic boundaries
+/// upstream (|stagger| + camber / 2 > 75 deg at hub or tip: the method's periodic boundaries
 /// follow the camber line), or neighbours closer than twice the thickness (pitch * cos(stagger)
 /// < 2 * thickness * chord: the passage would be shut).
 struct RandomBlade {
