@@ -147,7 +147,10 @@ endif()
 set(EXTRUDE $<TARGET_FILE:turbo-extrude>)
 add_test(NAME cli.extrude_tools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/extrude_tools.sh $<TARGET_FILE_DIR:turbo-extrude> ${TURBO_MESHES_DIR} ${TMP}/extrude $<TARGET_FILE:make_bad_stacks>)
-set_tests_properties(cli.extrude_tools PROPERTIES TIMEOUT 900)
+# Label "readers": the two end-to-end reader studies (Gmsh, cgnscheck, VTK, OpenFOAM, TetGen on
+# every bundled blade at the paper's resolution), left out of the sanitizer run for time; the
+# code they drive runs under the sanitizers in cli.determinism, test_extrude and test_tet.
+set_tests_properties(cli.extrude_tools PROPERTIES TIMEOUT 900 LABELS readers)
 cli_test(extrude.help 0 "--tets" ${EXTRUDE} --help)
 cli_test(extrude.bad_format 1 "unknown volume mesh format '.stl'" ${EXTRUDE} ${TMP}/stack/direct.om -o ${TMP}/x.stl)
 cli_test(extrude.no_output 1 "give -o MESH.vtu" ${EXTRUDE} ${TMP}/stack/direct.om)
@@ -163,7 +166,7 @@ set_tests_properties(cli.extrude.bad_format cli.extrude.no_output cli.extrude.ch
 set(TET $<TARGET_FILE:turbo-tet>)
 add_test(NAME cli.tet_tools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/tet_tools.sh $<TARGET_FILE_DIR:turbo-tet> ${TURBO_MESHES_DIR} ${TMP}/tet $<TARGET_FILE:make_bad_stacks>)
-set_tests_properties(cli.tet_tools PROPERTIES TIMEOUT 900)
+set_tests_properties(cli.tet_tools PROPERTIES TIMEOUT 900 LABELS readers)
 cli_test(tet.help 0 "--radius-edge" ${TET} --help)
 cli_test(tet.no_output 1 "give -o MESH.vtu, .msh, .cgns or .su2, or --compare" ${TET} ${TMP}/stack/direct.om)
 cli_test(tet.bad_format 1 "unknown volume mesh format '.stl'" ${TET} ${TMP}/stack/direct.om -o ${TMP}/x.stl)
@@ -181,3 +184,25 @@ cli_test(tet.surface_format 1 "--surface writes .vtp" ${TET} ${TMP}/stack/direct
 set_tests_properties(cli.tet.no_output cli.tet.bad_format cli.tet.missing_folder cli.tet.bad_radius_edge cli.tet.bad_dihedral
                      cli.tet.bad_volume cli.tet.two_bounds cli.tet.json_alone cli.tet.mesh_option_for_stack cli.tet.bad_growth
                      cli.tet.unset_layers cli.tet.surface_format PROPERTIES DEPENDS cli.stack_tools)
+
+# Stress (issue 11): random blade rows from fixed seeds through the driver; each gives a certified
+# mesh or exits 2 with one line. CI runs 20; the full run is
+#   build/tests/random_blades --bin build/tools --work /tmp/stress --count 200
+find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+add_executable(random_blades stress/random_blades.cpp)
+target_link_libraries(random_blades PRIVATE turbo::turbo Boost::program_options turbo_warnings)
+add_test(NAME stress.random_blades_20
+         COMMAND random_blades --bin $<TARGET_FILE_DIR:turbo-driver> --work ${TMP}/stress --first 1 --count 20 --jobs 2)
+set_tests_properties(stress.random_blades_20 PROPERTIES TIMEOUT 1800)
+add_subdirectory(fuzz)
+
+# Determinism (issue 11): byte-identical output run to run, for 1 and 2 threads, driver and pipe.
+add_test(NAME cli.determinism
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh $<TARGET_FILE_DIR:turbo-driver> ${TURBO_MESHES_DIR} ${TMP}/determinism)
+set_tests_properties(cli.determinism PROPERTIES TIMEOUT 900)
+# A failure of the method through the driver: exit 2, the stage and the layer named.
+cli_test(mesh.fat_ogrid 2 "turbo: source stage: layer 0 \\(span 0\\): the O-grid" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --first-cell 0.05 -o ${TMP}/x.om)
+cli_test(blade.random_bad_seed 1 "--random takes a seed 0 .. 18446744073709551615, not '-4'" ${BLADE} --random -4)
+cli_test(blade.random_and_preset 1 "exactly one of" ${BLADE} --random 4 --preset rotor88)
+add_test(NAME cli.blade.random
+         COMMAND sh -c "'${BLADE}' --random 7 -o '${TMP}/random7.blade' 2>&1 | grep -q '2 layers' && '${BLADE}' --random 7 -q | cmp - '${TMP}/random7.blade' && '${BLADE}' --info '${TMP}/random7.blade' | grep -q 'stagger hub'")
