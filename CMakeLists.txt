@@ -12,6 +12,23 @@ endif()
 option(TURBO_BUILD_TOOLS "Build the turbo-* command-line tools" ON)
 option(TURBO_BUILD_TESTS "Build the test suite" ON)
 option(TURBO_WERROR "Treat compiler warnings as errors" OFF)
+option(TURBO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TURBO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies coverage instrumentation)" OFF)
+
+# Sanitizers (issue 11): every target, the library included, so the whole test suite runs under
+# them; any report is fatal. Consumers of an installed sanitized library link the runtimes
+# through turbo::turbo's interface.
+if(TURBO_SANITIZE)
+    set(TURBO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_compile_options(${TURBO_SANITIZER_FLAGS})
+    add_link_options(-fsanitize=address,undefined)
+endif()
+if(TURBO_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "TURBO_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 add_library(turbo_warnings INTERFACE)
 target_compile_options(turbo_warnings INTERFACE -Wall -Wextra -Wpedantic

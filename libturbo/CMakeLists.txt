@@ -50,6 +50,9 @@ target_link_libraries(turbo PUBLIC Eigen3::Eigen OpenMeshCore
                       PRIVATE CGAL::CGAL PkgConfig::CAIRO ${CGNS_LIBRARY} $<BUILD_INTERFACE:turbo_warnings>)
 
 target_compile_features(turbo PUBLIC cxx_std_20)
+if(TURBO_SANITIZE)
+    target_link_options(turbo INTERFACE -fsanitize=address,undefined)
+endif()
 set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # turbo::tet: the TetGen baseline (turbo/tet.h). TetGen 1.5 is AGPL v3, so it lives in its own
