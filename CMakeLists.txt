@@ -13,7 +13,8 @@ option(TURBO_BUILD_TOOLS "Build the turbo-* command-line tools" ON)
 option(TURBO_BUILD_TESTS "Build the test suite" ON)
 option(TURBO_WERROR "Treat compiler warnings as errors" OFF)
 option(TURBO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(TURBO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies coverage instrumentation)" OFF)
+option(TURBO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the readers get coverage instrumentation)" OFF)
+set(TURBO_STRESS_COUNT 20 CACHE STRING "Random blades meshed by the ctest stress run (stress.random_blades)")
 
 # Sanitizers (issue 11): every target, the library included, so the whole test suite runs under
 # them; any report is fatal. Consumers of an installed sanitized library link the runtimes
@@ -27,7 +28,8 @@ if(TURBO_FUZZ)
     if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
         message(FATAL_ERROR "TURBO_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
     endif()
-    add_compile_options(-fsanitize=fuzzer-no-link)
+    # Coverage for libFuzzer on the readers' sources only (libturbo/CMakeLists.txt): on the
+    # meshing code its comparison tracing would slow the sanitizer test run many times over.
 endif()
 
 add_library(turbo_warnings INTERFACE)

@@ -50,6 +50,12 @@ target_link_libraries(turbo PUBLIC Eigen3::Eigen OpenMeshCore
                       PRIVATE CGAL::CGAL PkgConfig::CAIRO ${CGNS_LIBRARY} $<BUILD_INTERFACE:turbo_warnings>)
 
 target_compile_features(turbo PUBLIC cxx_std_20)
+if(TURBO_FUZZ)
+    # What the fuzz targets read and validate: libFuzzer's coverage feedback comes from these.
+    set_source_files_properties(src/blade.cpp src/blade_io.cpp src/blade_surface.cpp src/layer_surface.cpp
+                                src/geometry.cpp src/off_io.cpp src/stack.cpp src/stack_io.cpp
+                                PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 if(TURBO_SANITIZE)
     target_link_options(turbo INTERFACE -fsanitize=address,undefined)
 endif()

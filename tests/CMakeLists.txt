@@ -186,14 +186,15 @@ set_tests_properties(cli.tet.no_output cli.tet.bad_format cli.tet.missing_folder
                      cli.tet.unset_layers cli.tet.surface_format PROPERTIES DEPENDS cli.stack_tools)
 
 # Stress (issue 11): random blade rows from fixed seeds through the driver; each gives a certified
-# mesh or exits 2 with one line. CI runs 20; the full run is
+# mesh or exits 2 with one line. CI runs 20 (TURBO_STRESS_COUNT; 2 in the sanitizer build, where
+# a blade takes minutes); the full run is
 #   build/tests/random_blades --bin build/tools --work /tmp/stress --count 200
 find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
 add_executable(random_blades stress/random_blades.cpp)
 target_link_libraries(random_blades PRIVATE turbo::turbo Boost::program_options turbo_warnings)
-add_test(NAME stress.random_blades_20
-         COMMAND random_blades --bin $<TARGET_FILE_DIR:turbo-driver> --work ${TMP}/stress --first 1 --count 20 --jobs 2)
-set_tests_properties(stress.random_blades_20 PROPERTIES TIMEOUT 1800)
+add_test(NAME stress.random_blades
+         COMMAND random_blades --bin $<TARGET_FILE_DIR:turbo-driver> --work ${TMP}/stress --first 1 --count ${TURBO_STRESS_COUNT} --jobs 2)
+set_tests_properties(stress.random_blades PROPERTIES TIMEOUT 1800)
 add_subdirectory(fuzz)
 
 # Determinism (issue 11): byte-identical output run to run, for 1 and 2 threads, driver and pipe.
