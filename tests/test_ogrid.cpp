@@ -77,3 +77,24 @@ TEST(OGrid, RejectsBadOptions) {
     o.first_cell = -1;
     EXPECT_THROW(build_ogrid(sec, 0.12, o, 0), InvalidInputError);
 }
+
+// Thin sections (2 .. 3 % thick) whose trailing-edge circle is smaller than the wall spacing:
+// the node at the trailing edge (u = 1, not the circle's downstream tip) has neighbours at
+// unequal distances and the chord's normal points back into the blade. These random blades'
+// O-grids folded at quad i = 59 before the safe normals (stress run seeds 69, 169, 180, 198).
+TEST(OGrid, ValidAtSharpTrailingEdgesOfRandomBlades) {
+    for (std::uint64_t seed : {69u, 169u, 180u, 198u}) {
+        const RandomBlade rb = random_blade(seed);
+        const BladeSurface blade(generate_blade(rb.design));
+        const std::vector<double> spans = layer_spans(rb.layers);
+        for (std::size_t k = 0; k < spans.size(); ++k) {
+            const LayerSection sec = blade.section(spans[k]);
+            OGridBlock g;
+            ASSERT_NO_THROW(g = build_ogrid(sec, chord_of(sec), OGridOptions{}, static_cast<int>(k)))
+                << "seed " << seed << " layer " << k;
+            const OGridQuality q = ogrid_quality(g);
+            EXPECT_EQ(q.invalid_quads, 0) << "seed " << seed << " layer " << k;
+            EXPECT_EQ(g.at(g.ni / 2, 0), sec.trailing_edge());
+        }
+    }
+}

@@ -122,10 +122,12 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
     const int n = o.ni;
     std::vector<Vec2> normal(static_cast<std::size_t>(n)), tmp(normal.size());
     double height = h1;
-    for (int j = 1; j < o.nj; ++j, height *= o.growth) {
-        // Outward normals of the current front (right of the counter-clockwise direction),
-        // smoothed more the farther from the wall so that fronts stay untangled at concave
-        // sides and fan out evenly round the edges.
+    // Marches row j from row j - 1. The normals are those of the chords (i - 1, i + 1),
+    // smoothed; with `safe`, any normal that does not point out of both edges at its node (a
+    // sharp edge met by unequal spacings: the chord turns the normal past the shorter edge) is
+    // replaced by the bisector of the two edges' normals, which always does, and the row is
+    // not evened out afterwards.
+    auto march = [&](int j, double height, bool safe) {
         for (int i = 0; i < n; ++i) {
             const Vec2 d = g.at((i + 1) % n, j - 1) - g.at((i + n - 1) % n, j - 1);
             normal[static_cast<std::size_t>(i)] = Vec2(d.y(), -d.x()).normalized();
@@ -140,12 +142,23 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
                         .normalized();
             normal.swap(tmp);
         }
+        if (safe)
+            for (int i = 0; i < n; ++i) {
+                const Vec2 t1 = (g.at(i, j - 1) - g.at((i + n - 1) % n, j - 1)).normalized();
+                const Vec2 t2 = (g.at((i + 1) % n, j - 1) - g.at(i, j - 1)).normalized();
+                Vec2& v = normal[static_cast<std::size_t>(i)];
+                if (!(cross(t1, v) < 0.0 && cross(t2, v) < 0.0)) {
+                    const Vec2 s = t1 + t2;
+                    v = Vec2(s.y(), -s.x()).normalized();
+                }
+            }
         for (int i = 0; i < n; ++i) {
             const Vec2& p = g.at(i, j - 1);
             g.at(i, j) = p + normal[static_cast<std::size_t>(i)] * (height / layer.scale(p.x()));
         }
-        // Even out the spacing along the new front (tangential Laplacian), away from the wall.
-        if (j >= 2) {
+        // Even out the spacing along the new front (tangential Laplacian), away from the wall;
+        // not with `safe`: it would move the nodes off the safe normals.
+        if (j >= 2 && !safe) {
             for (int i = 0; i < n; ++i) {
                 const Vec2 &a = g.at((i + n - 1) % n, j), &b = g.at((i + 1) % n, j), &p = g.at(i, j);
                 const Vec2 t = (b - a).normalized();
@@ -153,20 +166,36 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
             }
             for (int i = 0; i < n; ++i) g.at(i, j) = tmp[static_cast<std::size_t>(i)];
         }
-        // Every quad of the new row must be valid.
+    };
+    // The first quad of row j - 1 with a corner Jacobian <= 0, or -1.
+    auto fold = [&](int j) {
         for (int i = 0; i < n; ++i) {
             Vec2 p[4];
             quad_corners(g, i, j - 1, p);
-            for (int c = 0; c < 4; ++c) {
-                if (!(cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]) > 0.0)) {
-                    std::ostringstream os;
-                    os << "layer " << layer_index << " (span " << layer.span()
-                       << "): the O-grid folds at quad i = " << i << ", j = " << j - 1
-                       << " (first cell " << h1 << " m, growth " << o.growth
-                       << "): reduce --first-cell, --growth or nj";
-                    throw MeshingError(os.str());
-                }
-            }
+            for (int c = 0; c < 4; ++c)
+                if (!(cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]) > 0.0)) return i;
+        }
+        return -1;
+    };
+    for (int j = 1; j < o.nj; ++j, height *= o.growth) {
+        // Outward normals of the current front (right of the counter-clockwise direction),
+        // smoothed more the farther from the wall so that fronts stay untangled at concave
+        // sides and fan out evenly round the edges. Every quad of the new row must be valid;
+        // a row that folds is marched again with the safe normals (rows that do not fold are
+        // exactly as without them).
+        march(j, height, false);
+        int bad = fold(j);
+        if (bad >= 0) {
+            march(j, height, true);
+            bad = fold(j);
+        }
+        if (bad >= 0) {
+            std::ostringstream os;
+            os << "layer " << layer_index << " (span " << layer.span()
+               << "): the O-grid folds at quad i = " << bad << ", j = " << j - 1
+               << " (first cell " << h1 << " m, growth " << o.growth
+               << "): reduce --first-cell, --growth or nj";
+            throw MeshingError(os.str());
         }
     }
     return g;
