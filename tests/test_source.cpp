@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <sstream>
 
 using namespace turbo;
@@ -168,4 +169,20 @@ TEST(Source, BadOptions) {
     o = {};
     o.ogrid.first_cell = 0.05;
     EXPECT_THROW(build_source(blade, o), MeshingError);
+}
+
+// Thick (20 .. 24 %), strongly cambered (117 .. 120 deg) sections whose inscribed-circle camber
+// line turns back upstream close to an edge: the turning end pieces are cut off and the periodic
+// boundaries follow the rest (stress run seeds 60 and 67 exited 2 before).
+TEST(Source, CamberLineTurningBackAtAnEdge) {
+    for (std::uint64_t seed : {60u, 67u}) {
+        const RandomBlade rb = random_blade(seed);
+        const BladeSurface blade(generate_blade(rb.design));
+        SourceOptions o;
+        o.layers = rb.layers;
+        SourceReport rep;
+        std::unique_ptr<LayerStack> st;
+        ASSERT_NO_THROW(st = std::make_unique<LayerStack>(build_source(blade, o, &rep))) << "seed " << seed;
+        check_stack(*st, rep, "random " + std::to_string(seed), 480);
+    }
 }

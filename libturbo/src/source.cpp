@@ -91,16 +91,29 @@ struct Rib {
 // the inlet and outlet along the camber-line angles at the edges (limited to `limit`).
 Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
                  double limit, double smoothing, int k) {
-    const std::vector<Vec2> camber = camber_line(sec, 100).points;
-    const std::size_t n = camber.size();
-    if (n < 8)
-        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
-    for (std::size_t i = 0; i + 1 < n; ++i)
-        if (!(camber[i + 1].x() > camber[i].x()))
+    std::vector<Vec2> camber = camber_line(sec, 100).points;
+    // The camber line must advance downstream. The centres of inscribed circles of a thick,
+    // strongly cambered section can turn back close to an edge (where the circles shrink into
+    // the edge's own circle) although the section's sides still advance: such end pieces, up to
+    // a fifth of the line at each end, are cut off and the straight continuation starts where
+    // the line still advances. A line that turns back farther in is not followed.
+    if (camber.size() >= 8) {
+        const std::size_t m = camber.size(), mid = m / 2;
+        std::size_t a = mid, b = mid;
+        while (a > 0 && camber[a - 1].x() < camber[a].x()) --a;
+        while (b + 1 < m && camber[b + 1].x() > camber[b].x()) ++b;
+        if (5 * a > m || 5 * (m - 1 - b) > m)
             // A valid blade the method cannot mesh (exit 2, not bad input).
             throw MeshingError(on_layer(k, sec.surface.span()) +
                                ": the camber line turns back upstream; the periodic "
                                "boundaries cannot follow it");
+        if (a > 0 || b + 1 < m)
+            camber = std::vector<Vec2>(camber.begin() + static_cast<std::ptrdiff_t>(a),
+                                       camber.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+    }
+    const std::size_t n = camber.size();
+    if (n < 8)
+        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
     const Vec2 le = camber.front(), te = camber.back();
     if (!(sec.leading_edge().x() > m_in) || !(sec.trailing_edge().x() < m_out))
         throw InvalidInputError(on_layer(k, sec.surface.span()) +
