@@ -131,3 +131,24 @@ TEST(StackIO, OffLayerLiesOnItsSurface) {
     EXPECT_THROW(write_layer_off(os, st, 1, {}), InvalidInputError);   // interior unset
     EXPECT_THROW(write_layer_off(os, st, 99, {}), InvalidInputError);  // no such layer
 }
+
+// Behind a repaired checksum (what the fuzzer reaches): a stack whose end chunk was cut off is
+// refused by name, whatever its last bytes happen to be.
+TEST(StackIO, MissingEndChunkIsRefusedBehindTheChecksum) {
+    const std::string good = bytes_of(rotor_stack());
+    ASSERT_GE(good.size(), 2u);
+    // OpenMesh's end chunk: a 2-byte chunk header with entity 7 (bits 2 .. 4), last in the file.
+    ASSERT_EQ((static_cast<unsigned char>(good[good.size() - 2]) >> 2) & 7u, 7u);
+    for (unsigned char filler : {0x00, 0x1c, 0xff}) {
+        std::string a = good.substr(0, good.size() - 2);
+        // The last position or property bytes, whatever they are, must not pass as the end.
+        a[a.size() - 2] = static_cast<char>(filler);
+        detail::repair_stack_header(a);
+        try {
+            parse(a);
+            ADD_FAILURE() << "accepted a stack without its end chunk (filler " << int(filler) << ")";
+        } catch (const InvalidInputError& e) {
+            EXPECT_NE(std::string(e.what()).find("test.om"), std::string::npos) << e.what();
+        }
+    }
+}

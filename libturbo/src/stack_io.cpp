@@ -236,7 +236,7 @@ public:
         at_ = 16;
         // Every entity takes bytes somewhere in the file: counts beyond its size are a lie.
         if (nv_ > b_.size() || nf_ > b_.size() || ne_ > b_.size()) fail("entity counts larger than the file");
-        bool pos = false, vtopo = false, htopo = false, ftopo = false;
+        bool pos = false, vtopo = false, htopo = false, ftopo = false, ended = false;
         while (at_ < b_.size()) {
             need(2, "a chunk header");
             const unsigned h = static_cast<unsigned char>(b_[at_]) | static_cast<unsigned>(static_cast<unsigned char>(b_[at_ + 1])) << 8;
@@ -247,6 +247,7 @@ public:
             if (named) prop = property_name();
             if (entity == 7) {  // the end: OpenMesh's reader stops here
                 if (at_ != b_.size()) fail("bytes after the end chunk");
+                ended = true;
                 break;
             }
             if (type == 6) {
@@ -281,7 +282,7 @@ public:
             }
         }
         if ((nv_ > 0 && (!pos || !vtopo)) || (ne_ > 0 && !htopo) || (nf_ > 0 && !ftopo)) fail("positions or topology missing");
-        if (at_ != b_.size() || (static_cast<unsigned char>(b_[at_ - 2]) >> 2 & 7u) != 7u) fail("no end chunk");
+        if (!ended) fail("no end chunk");
     }
 
 private:
