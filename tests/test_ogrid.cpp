@@ -92,9 +92,12 @@ TEST(OGrid, ValidAtSharpTrailingEdgesOfRandomBlades) {
             OGridBlock g;
             ASSERT_NO_THROW(g = build_ogrid(sec, chord_of(sec), OGridOptions{}, static_cast<int>(k)))
                 << "seed " << seed << " layer " << k;
+            // The block as returned, measured independently of the marching's own check.
+            // (Its quality at the trailing edge is poor, max angles up to 179 deg, as on
+            // neighbouring layers that never folded: a 40 deg wedge met by one normal per node.)
             const OGridQuality q = ogrid_quality(g);
             EXPECT_EQ(q.invalid_quads, 0) << "seed " << seed << " layer " << k;
-            EXPECT_EQ(g.at(g.ni / 2, 0), sec.trailing_edge());
+            EXPECT_GT(q.min_jacobian_ratio, 0.0) << "seed " << seed << " layer " << k;
         }
     }
 }

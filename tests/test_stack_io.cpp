@@ -148,7 +148,8 @@ TEST(StackIO, MissingEndChunkIsRefusedBehindTheChecksum) {
             parse(a);
             ADD_FAILURE() << "accepted a stack without its end chunk (filler " << int(filler) << ")";
         } catch (const InvalidInputError& e) {
-            EXPECT_NE(std::string(e.what()).find("test.om"), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind("test.om", 0), 0u) << e.what();
+            EXPECT_NE(std::string(e.what()).find("no end chunk"), std::string::npos) << e.what();
         }
     }
 }

@@ -102,7 +102,7 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
         std::size_t a = mid, b = mid;
         while (a > 0 && camber[a - 1].x() < camber[a].x()) --a;
         while (b + 1 < m && camber[b + 1].x() > camber[b].x()) ++b;
-        if (5 * a > m || 5 * (m - 1 - b) > m)
+        if (5 * a > m || 5 * (m - 1 - b) > m || b - a + 1 < 8)
             // A valid blade the method cannot mesh (exit 2, not bad input).
             throw MeshingError(on_layer(k, sec.surface.span()) +
                                ": the camber line turns back upstream; the periodic "
