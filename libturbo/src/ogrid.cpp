@@ -88,6 +88,11 @@ void quad_corners(const OGridBlock& g, int i, int j, Vec2 p[4]) {
     p[3] = g.at(i1, j);
 }
 
+// Cross product of the two edges at corner c of quad p (positive: the corner is valid).
+double corner_cross(const Vec2 p[4], int c) {
+    return cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]);
+}
+
 }  // namespace
 
 OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& o,
@@ -173,7 +178,7 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
             Vec2 p[4];
             quad_corners(g, i, j - 1, p);
             for (int c = 0; c < 4; ++c)
-                if (!(cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]) > 0.0)) return i;
+                if (!(corner_cross(p, c) > 0.0)) return i;
         }
         return -1;
     };
@@ -213,7 +218,7 @@ OGridQuality ogrid_quality(const OGridBlock& g) {
             double jmin = 1e300, jmax = -1e300;
             for (int c = 0; c < 4; ++c) {
                 const Vec2 a = p[(c + 1) % 4] - p[c], b = p[(c + 3) % 4] - p[c];
-                const double jac = cross(a, b);
+                const double jac = corner_cross(p, c);
                 jmin = std::min(jmin, jac);
                 jmax = std::max(jmax, jac);
                 const double ang = std::atan2(jac, a.dot(b)) * 180.0 / pi;

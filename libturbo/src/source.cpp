@@ -92,12 +92,14 @@ struct Rib {
 Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
                  double limit, double smoothing, int k) {
     std::vector<Vec2> camber = camber_line(sec, 100).points;
+    if (camber.size() < 8)
+        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
     // The camber line must advance downstream. The centres of inscribed circles of a thick,
     // strongly cambered section can turn back close to an edge (where the circles shrink into
     // the edge's own circle) although the section's sides still advance: such end pieces, up to
     // a fifth of the line at each end, are cut off and the straight continuation starts where
     // the line still advances. A line that turns back farther in is not followed.
-    if (camber.size() >= 8) {
+    {
         const std::size_t m = camber.size(), mid = m / 2;
         std::size_t a = mid, b = mid;
         while (a > 0 && camber[a - 1].x() < camber[a].x()) --a;
@@ -107,13 +109,10 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
             throw MeshingError(on_layer(k, sec.surface.span()) +
                                ": the camber line turns back upstream; the periodic "
                                "boundaries cannot follow it");
-        if (a > 0 || b + 1 < m)
-            camber = std::vector<Vec2>(camber.begin() + static_cast<std::ptrdiff_t>(a),
-                                       camber.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+        camber.erase(camber.begin() + static_cast<std::ptrdiff_t>(b) + 1, camber.end());
+        camber.erase(camber.begin(), camber.begin() + static_cast<std::ptrdiff_t>(a));
     }
     const std::size_t n = camber.size();
-    if (n < 8)
-        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
     const Vec2 le = camber.front(), te = camber.back();
     if (!(sec.leading_edge().x() > m_in) || !(sec.trailing_edge().x() < m_out))
         throw InvalidInputError(on_layer(k, sec.surface.span()) +
