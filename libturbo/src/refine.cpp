@@ -36,6 +36,27 @@ double faces_min(const LayerStack& st, const std::vector<char>* region) {
     return t;
 }
 
+// The faces with a corner in \p region.
+std::vector<OpenMesh::FaceHandle> region_faces(const TriMesh& m, const std::vector<char>& region) {
+    std::vector<OpenMesh::FaceHandle> faces;
+    for (const auto f : m.faces()) {
+        bool in = false;
+        for (const auto v : m.fv_range(f)) in |= region[static_cast<std::size_t>(v.idx())] != 0;
+        if (in) faces.push_back(f);
+    }
+    return faces;
+}
+
+// The min tau of \p faces on layer k.
+double faces_min_on(const LayerStack& st, int k, const std::vector<OpenMesh::FaceHandle>& faces) {
+    double t = 1.0;
+    for (const auto f : faces) {
+        const auto c = face_corners(st, k, f);
+        t = std::min(t, tau(c[0], c[1], c[2]));
+    }
+    return t;
+}
+
 // The layer where face \p f's tau is lowest (the first of equals).
 int worst_layer(const LayerStack& st, OpenMesh::FaceHandle f) {
     int worst = 0;
@@ -80,16 +101,52 @@ SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), 
         for (int i = 0; i < ni; ++i)
             h.push_back(0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[static_cast<std::size_t>(i)]).norm() +
                                (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm()));
+        auto& order = by_x_.emplace_back(static_cast<std::size_t>(ni));
+        for (int i = 0; i < ni; ++i) order[static_cast<std::size_t>(i)] = i;
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+            return r[static_cast<std::size_t>(a)].x() < r[static_cast<std::size_t>(b)].x();
+        });
+        min_spacing_.push_back(h.empty() ? 0.0 : *std::min_element(h.begin(), h.end()));
     }
 }
 
 double SizeField::at(int k, const Vec2& x) const {
     const auto& r = ring_[static_cast<std::size_t>(k)];
     const auto& h = spacing_[static_cast<std::size_t>(k)];
+    const auto& order = by_x_[static_cast<std::size_t>(k)];
+    const double h_min = min_spacing_[static_cast<std::size_t>(k)];
     double best = std::numeric_limits<double>::infinity();
-    for (const double shift : {0.0, period_, -period_}) {
-        const Vec2 y(x.x(), x.y() - shift);
-        for (std::size_t i = 0; i < r.size(); ++i) best = std::min(best, h[i] + grading_ * (y - r[i]).norm());
+    auto visit = [&](std::size_t i) {
+        for (const double shift : {0.0, period_, -period_}) {
+            const Vec2 y(x.x(), x.y() - shift);
+            best = std::min(best, h[i] + grading_ * (y - r[i]).norm());
+        }
+    };
+    // Outward in m' from x: a node at |dm'| cannot give less than h_min + grading |dm'| (kept
+    // with a margin for rounding, so the minimum is exactly the brute-force one).
+    auto beyond = [&](std::size_t i) { return h_min + grading_ * std::abs(x.x() - r[i].x()) * (1.0 - 1e-12) > best; };
+    const auto mid = std::lower_bound(order.begin(), order.end(), x.x(),
+                                      [&](int i, double v) { return r[static_cast<std::size_t>(i)].x() < v; });
+    auto up = mid;
+    auto down = mid;
+    bool go_up = up != order.end(), go_down = down != order.begin();
+    while (go_up || go_down) {
+        if (go_up) {
+            const auto i = static_cast<std::size_t>(*up);
+            if (beyond(i)) go_up = false;
+            else {
+                visit(i);
+                go_up = ++up != order.end();
+            }
+        }
+        if (go_down) {
+            const auto i = static_cast<std::size_t>(*(down - 1));
+            if (beyond(i)) go_down = false;
+            else {
+                visit(i);
+                go_down = --down != order.begin();
+            }
+        }
     }
     return best;
 }
@@ -185,33 +242,17 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // get better (for size: no worse) and nothing else gets worse than the current minimum.
         // First at the triangle's centroid; if that does not help, at the midpoint of the edge
         // opposite its largest angle on its worst layer (when that edge is interior).
-        // Local smoothing after a change, on the layers where the region's min tau is not yet
-        // clear of what the change must beat (the others pass already; the batch's smoothing
-        // then polishes every layer).
-        auto smooth_where_needed = [&](const std::vector<char>& region, double bar) {
-            local_smooth.layers.clear();
-            std::vector<OpenMesh::FaceHandle> faces;
-            for (const auto f : m.faces()) {
-                bool in = false;
-                for (const auto v : m.fv_range(f)) in |= region[static_cast<std::size_t>(v.idx())] != 0;
-                if (in) faces.push_back(f);
-            }
-            for (int k = 0; k < L; ++k) {
-                double t = 1.0;
-                for (const auto f : faces) {
-                    const auto c = face_corners(st, k, f);
-                    t = std::min(t, tau(c[0], c[1], c[2]));
-                }
-                if (t < bar + 0.05) local_smooth.layers.push_back(k);
-            }
-            if (!local_smooth.layers.empty()) smooth_layers(st, local_smooth);
-        };
         // After a split or a collapse at \p c: swap around it (the queue seeded there), smooth it
-        // (if interior) and its ring where needed, add its ring to \p region and return the
-        // region's min tau. Smoothing moved c and its ring only, and a swap never lowers its
-        // tubes' min: the triangles changed are all in the region, so the overall min cannot
-        // fall below the batch's if the region's does not.
-        auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double before) {
+        // (if interior) and its ring, add its ring to \p region and return the region's min tau.
+        // Smoothing moved c and its ring only, and a swap never lowers its tubes' min: the
+        // triangles changed are all in the region, so the overall min cannot fall below the
+        // batch's if the region's does not. Smoothed are the layers where the region's min tau
+        // is not yet clear of what the change must beat (bar + 0.05; the others pass already,
+        // and the batch's smoothing then polishes every layer). The layers are independent, so
+        // they are taken worst first and the trial ends at the first layer that fails (\p fails:
+        // the verdict on a value), returning that layer's min: a trial that passes did the same
+        // work and gives the same stack as smoothing every such layer at once.
+        auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double bar, auto&& fails) {
             local_swap.seed.clear();
             for (const auto ve : m.ve_range(c)) local_swap.seed.push_back(ve.idx());
             for (const auto h : m.voh_range(c)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
@@ -221,8 +262,25 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             for (const auto w : m.vv_range(c)) local_smooth.nodes.push_back(w.idx());
             std::sort(local_smooth.nodes.begin(), local_smooth.nodes.end());
             mark_ring(m, c, region);
-            smooth_where_needed(region, before);
-            return faces_min(st, &region);
+            const std::vector<OpenMesh::FaceHandle> faces = region_faces(m, region);
+            std::vector<std::pair<double, int>> layers;  // (the region's min tau, layer) to smooth
+            double result = 1.0;
+            for (int k = 0; k < L; ++k) {
+                const double t = faces_min_on(st, k, faces);
+                if (t < bar + 0.05) layers.push_back({t, k});
+                else result = std::min(result, t);
+            }
+            if (fails(result)) return result;
+            std::sort(layers.begin(), layers.end());
+            if (!layers.empty()) {
+                const NodeSmoother smoother(st, local_smooth);
+                for (const auto& [t, k] : layers) {
+                    smoother.run(st, k);
+                    result = std::min(result, faces_min_on(st, k, faces));
+                    if (fails(result)) return result;
+                }
+            }
+            return result;
         };
         auto attempt = [&](OpenMesh::FaceHandle f, const std::array<int, 3>& tri, bool at_edge, bool for_size) {
             OpenMesh::EdgeHandle e;
@@ -258,8 +316,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             const auto v = st.add_vertex(VertexRole::interior, at);
             if (at_edge) m.split(e, v);
             else m.split(f, v);
-            const double after = settle(v, region, before);
-            if ((for_size ? after >= before : after > before + 1e-12) && after >= global) {
+            auto fails = [&](double t) { return !((for_size ? t >= before : t > before + 1e-12) && t >= global); };
+            if (!fails(settle(v, region, before, fails))) {
                 ++step.inserted;
                 if (for_size) ++step.by_size;
                 region.resize(m.n_vertices(), 0);
@@ -316,8 +374,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 for (const auto v : m.vertices())
                     if (st.partner(v) == last) st.set_partner(v, removed);
             std::vector<char> now_region;
-            const double after = settle(OpenMesh::VertexHandle(kept_idx), now_region, before);
-            if (after > before + 1e-12 && after >= global) {
+            auto fails = [&](double t) { return !(t > before + 1e-12 && t >= global); };
+            if (!fails(settle(OpenMesh::VertexHandle(kept_idx), now_region, before, fails))) {
                 ++step.removed;
                 touched.resize(m.n_vertices(), 0);
                 for (std::size_t i = 0; i < now_region.size(); ++i) touched[i] |= now_region[i];

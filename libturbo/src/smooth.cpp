@@ -519,6 +519,58 @@ std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) 
     return reps;
 }
 
+struct NodeSmoother::Impl {
+    SmoothOptions options;
+    Plan plan;
+};
+
+NodeSmoother::NodeSmoother(const LayerStack& st, const SmoothOptions& o) : impl_(std::make_unique<Impl>()) {
+    check_options(o);
+    if (o.nodes.empty()) throw InvalidInputError("smoothing: no nodes to smooth");
+    impl_->options = o;
+    const TriMesh& m = st.mesh();
+    const auto n = m.n_vertices();
+    // The triangles around the nodes and their partners, in the mesh's face order: every
+    // triangle a move reads, in the order the whole-stack plan holds them, so the items are
+    // the same.
+    std::vector<int> faces;
+    auto take = [&](int v) {
+        if (v < 0 || static_cast<std::size_t>(v) >= n) return;
+        for (const auto f : m.vf_range(OpenMesh::VertexHandle(v))) faces.push_back(f.idx());
+    };
+    for (int v : o.nodes) {
+        take(v);
+        if (v >= 0 && static_cast<std::size_t>(v) < n) take(st.partner(OpenMesh::VertexHandle(v)));
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    std::vector<std::array<int, 3>> tri;
+    tri.reserve(faces.size());
+    for (int f : faces) {
+        std::array<int, 3> t{};
+        int i = 0;
+        for (const auto v : m.fv_range(OpenMesh::FaceHandle(f))) t[static_cast<std::size_t>(i++)] = v.idx();
+        tri.push_back(t);
+    }
+    std::vector<VertexRole> role;
+    std::vector<int> partner;
+    role.reserve(n);
+    partner.reserve(n);
+    for (const auto v : m.vertices()) {
+        role.push_back(st.role(v));
+        partner.push_back(st.partner(v));
+    }
+    impl_->plan = make_plan(std::move(tri), role, partner, o);
+}
+
+NodeSmoother::~NodeSmoother() = default;
+
+SmoothReport NodeSmoother::run(LayerStack& st, int k) const {
+    if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
+    if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+    return run_layer(st, k, impl_->plan, impl_->options);
+}
+
 void check_planar_mesh(const PlanarMesh& mesh) {
     const std::size_t n = mesh.points.size();
     for (std::size_t v = 0; v < n; ++v)

@@ -78,6 +78,8 @@ private:
     double grading_, period_;
     std::vector<std::vector<Vec2>> ring_;
     std::vector<std::vector<double>> spacing_;
+    std::vector<std::vector<int>> by_x_;  ///< per layer: the ring nodes in increasing m'
+    std::vector<double> min_spacing_;     ///< per layer
 };
 
 /// \brief The min tau of face \p f over every layer: its tube's worst.

@@ -18,6 +18,7 @@
 #include "turbo/stack.h"
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace turbo {
@@ -62,6 +63,27 @@ SmoothReport smooth_layer(LayerStack& stack, int k, const SmoothOptions& options
 /// Layers are independent, so the result is the same for any thread count.
 /// \throw InvalidInputError if a listed layer is out of range or unset.
 std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& options = {});
+
+/// \brief Smoothing of a few nodes, one layer at a time: the plan (which nodes move and how) is
+/// built once, from the triangles around `options.nodes` alone, and serves every layer, so a
+/// caller can smooth the layers in its own order and stop early (node insertion's trials).
+/// run(k) moves layer k's nodes exactly as smooth_layers with the same options does; its report
+/// scores the triangles around the nodes. `options.layers` and `options.threads` are not used.
+class NodeSmoother {
+public:
+    /// \throw InvalidInputError if options.nodes is empty or an option is out of range.
+    NodeSmoother(const LayerStack& stack, const SmoothOptions& options);
+    ~NodeSmoother();
+    NodeSmoother(const NodeSmoother&) = delete;
+    NodeSmoother& operator=(const NodeSmoother&) = delete;
+    /// \brief Smooths layer k of \p stack (the stack of the constructor, its topology unchanged).
+    /// \throw InvalidInputError if k is out of range or the layer is unset.
+    SmoothReport run(LayerStack& stack, int k) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 /// \brief A planar triangle mesh: points in the plane, counter-clockwise triangles.
 struct PlanarMesh {
