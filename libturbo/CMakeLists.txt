@@ -31,6 +31,7 @@ add_library(turbo
     src/map.cpp
     src/submesh.cpp
     src/smooth.cpp
+    src/polish.cpp
     src/swap.cpp
     src/advance.cpp
     src/refine.cpp

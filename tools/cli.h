@@ -171,6 +171,7 @@ void finish_source_options(Options& o, const SourceFlags& f) {
 /// The smoothing options every tool that smooths takes (turbo-smooth, turbo-swap, turbo mesh).
 struct SmoothFlags {
     bool no_periodic = false, no_slide = false;
+    bool no_polish = false;  // the improve options' --no-polish
 };
 
 /// The shortest text that reads back as \p v (for option defaults in --help).
@@ -221,10 +222,29 @@ po::options_description improve_options(Improve& o, SmoothFlags& f, const char* 
     return d;
 }
 
+/// The angle polishing options of the tools whose smoothing and swapping ends with it
+/// (turbo-swap --with-smoothing, turbo-refine, turbo mesh): --polish-min-angle, --polish-max-angle, --no-polish.
+template <class Improve>
+po::options_description polish_options(Improve& o, SmoothFlags& f) {
+    po::options_description d("angle polishing options (see turbo-swap)");
+    d.add_options()
+        ("polish-min-angle", po::value(&o.polish.min_angle)->default_value(o.polish.min_angle, shortest(o.polish.min_angle)),
+         "after smoothing and swapping, polish the angles: triangles with a smaller angle (degrees) ...")
+        ("polish-max-angle", po::value(&o.polish.max_angle)->default_value(o.polish.max_angle, shortest(o.polish.max_angle)),
+         "... or a larger one get their interior corners moved toward the bounds, no layer's min tau lower")
+        ("no-polish", po::bool_switch(&f.no_polish), "do not polish the angles");
+    return d;
+}
+
 template <class Improve>
 void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
     if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
+    if (!(o.polish.min_angle > 0.0 && o.polish.min_angle < 60.0))
+        throw UsageError("--polish-min-angle must lie in (0, 60) degrees");
+    if (!(o.polish.max_angle > 60.0 && o.polish.max_angle < 180.0))
+        throw UsageError("--polish-max-angle must lie in (60, 180) degrees");
+    o.angles = !f.no_polish;
     finish_smoothing_options(o.smooth, f, c);
 }
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
             ;
         opts.add(turbo::cli::refine_options(o, refine_flags, "vertices to insert"))
             .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
+            .add(turbo::cli::polish_options(o.improve, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
             ("with-smoothing", po::bool_switch(&with_smoothing),
              "alternate smoothing and swapping until a round swaps nothing");
         opts.add(turbo::cli::improve_options(o, flags, "--with-smoothing: smooth + swap rounds at most"))
+            .add(turbo::cli::polish_options(o, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);

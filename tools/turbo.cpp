@@ -196,6 +196,7 @@ int mesh(int argc, char** argv) {
         .add(stages)
         .add(turbo::cli::refine_options(ro, refine_flags, "vertices to insert in the worst tubes (0: none)"))
         .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer, per batch)"))
+        .add(turbo::cli::polish_options(io, smooth_flags))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;
     pos.add("input", 1);

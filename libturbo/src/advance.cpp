@@ -56,6 +56,7 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
             smooth_layers(st, so);
             done.push_back(c);
             ImproveOptions io = o.improve;
+            io.angles = false;
             io.swap.layers = done;
             const ImproveReport ir = smooth_and_swap(st, io);
             AdvanceStep s;

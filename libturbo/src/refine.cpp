@@ -432,6 +432,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // The stack had settled before the batch: smooth where the batch changed it (the kept
         // changes' rings and one ring more), swapping anywhere.
         ImproveOptions batch_improve = o.improve;
+        batch_improve.angles = false;  // polished once, at the end
         {
             touched.resize(m.n_vertices(), 0);
             std::vector<char> near = touched;
@@ -456,6 +457,11 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     }
     // The halfedge layout a file copy of the stack would have (refine's own changes skip it).
     if (changed) st.rebuild_topology();
+    if (changed && o.improve.angles) {
+        PolishOptions po = o.improve.polish;
+        po.threads = o.improve.smooth.threads;
+        rep.polish = polish_angles(st, po);
+    }
     const OverallQuality q = overall_quality(st);
     rep.oversize_after = static_cast<int>(oversize(o.size_tolerance).size());
     for (const auto f : m.faces()) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, size.ratio(st, f));

@@ -144,6 +144,12 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
             break;
         }
     }
+    if (o.angles) {
+        PolishOptions po = o.polish;
+        po.layers = layers;
+        po.threads = so.threads;
+        rep.polish = polish_angles(st, po);
+    }
     layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;
 }

@@ -19,7 +19,10 @@ struct AdvanceOptions {
     double step = 0.1;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
-    ImproveOptions improve;  ///< smoothing and swapping of the control layers (threads: smooth.threads)
+    /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle
+    /// polish (`improve.angles` is not used: on rotor88, polished control layers gave about the
+    /// same end in twice the time; the caller polishes the whole stack after advancing).
+    ImproveOptions improve;
     /// Called after each control layer is added, with its number (1-based) and the count of
     /// control layers after the source (progress reports); must not throw.
     std::function<void(int done, int total)> on_step;

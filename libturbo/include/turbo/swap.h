@@ -72,6 +72,11 @@ struct ImproveOptions {
     SmoothOptions smooth;
     SwapOptions swap;
     int max_rounds = 50;  ///< smooth + swap rounds at most
+    /// After the rounds, polish the angles (polish_angles on the same layers, `smooth.threads`
+    /// at a time): the triangles' angles toward [polish.min_angle, polish.max_angle], no
+    /// layer's min tau lower.
+    bool angles = true;
+    PolishOptions polish;
     /// Called after each round (progress reports); must not throw.
     std::function<void(const ImproveRound&)> on_round;
 };
@@ -82,11 +87,13 @@ struct ImproveReport {
     bool converged = false;     ///< the last round's swapping found nothing to swap
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
+    PolishReport polish;  ///< the angle polishing after the rounds (ImproveOptions::angles)
 };
 
 /// \brief The paper's coupling: rounds of smoothing every layer (to its own tolerances) then
 /// swapping, until a round's swapping finds nothing to swap (so the smoothed state is a fixed
-/// point of both) or `max_rounds`. Smoothing uses the same layers as swapping.
+/// point of both) or `max_rounds`; then (ImproveOptions::angles) the angles are polished.
+/// Smoothing and polishing use the same layers as swapping.
 ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {});
 
 }  // namespace turbo

@@ -1,0 +1,187 @@
+#include "turbo/smooth.h"
+
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include "parallel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace turbo {
+
+namespace {
+
+struct Score {
+    double g = 0.0;    // the angle score: >= 1 within the bounds, <= -1 inverted
+    double tau = 0.0;
+};
+
+class LayerPolisher {
+public:
+    LayerPolisher(const std::vector<std::array<int, 3>>& tri, const std::vector<std::vector<int>>& faces_of,
+                  const std::vector<char>& movable, std::vector<Vec2>& x, const PolishOptions& o)
+        : tri_(tri), faces_of_(faces_of), movable_(movable), x_(x), lo_(o.min_angle), hi_(180.0 - o.max_angle), o_(o) {}
+
+    Score score(int f) const {
+        const auto& t = tri_[static_cast<std::size_t>(f)];
+        const Vec2 &a = x_[static_cast<std::size_t>(t[0])], &b = x_[static_cast<std::size_t>(t[1])],
+                   &c = x_[static_cast<std::size_t>(t[2])];
+        Score s;
+        s.tau = tau(a, b, c);
+        if (!(s.tau > 0.0)) {
+            s.g = -1.0;
+            return s;
+        }
+        const auto ang = angles_deg(a, b, c);
+        const double small = std::min({ang[0], ang[1], ang[2]}), large = std::max({ang[0], ang[1], ang[2]});
+        s.g = std::min(small / lo_, (180.0 - large) / hi_);
+        return s;
+    }
+
+    // The worst score and tau of the triangles around v.
+    Score around(int v) const {
+        Score w{2.0, 2.0};
+        for (int f : faces_of_[static_cast<std::size_t>(v)]) {
+            const Score s = score(f);
+            w.g = std::min(w.g, s.g);
+            w.tau = std::min(w.tau, s.tau);
+        }
+        return w;
+    }
+
+    void count(int& outside, double& smallest, double& largest) const {
+        for (std::size_t f = 0; f < tri_.size(); ++f) {
+            const auto& t = tri_[f];
+            const auto ang = angles_deg(x_[static_cast<std::size_t>(t[0])], x_[static_cast<std::size_t>(t[1])],
+                                        x_[static_cast<std::size_t>(t[2])]);
+            const double s = std::min({ang[0], ang[1], ang[2]}), l = std::max({ang[0], ang[1], ang[2]});
+            smallest = std::min(smallest, s);
+            largest = std::max(largest, l);
+            outside += s < o_.min_angle || l > o_.max_angle;
+        }
+    }
+
+    int run() {
+        double layer_tau = 1.0;
+        for (std::size_t f = 0; f < tri_.size(); ++f) layer_tau = std::min(layer_tau, score(static_cast<int>(f)).tau);
+        int moves = 0;
+        std::vector<int> nodes;
+        for (int sweep = 0; sweep < o_.sweeps; ++sweep) {
+            nodes.clear();
+            for (std::size_t f = 0; f < tri_.size(); ++f) {
+                if (!(score(static_cast<int>(f)).g < 1.0)) continue;
+                for (int v : tri_[f]) {
+                    nodes.push_back(v);
+                    for (int g : faces_of_[static_cast<std::size_t>(v)])
+                        for (int w : tri_[static_cast<std::size_t>(g)]) nodes.push_back(w);
+                }
+            }
+            std::sort(nodes.begin(), nodes.end());
+            nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+            int moved = 0;
+            for (int v : nodes)
+                if (movable_[static_cast<std::size_t>(v)]) moved += search(v, layer_tau);
+            moves += moved;
+            if (moved == 0) break;
+        }
+        return moves;
+    }
+
+private:
+    // Compass search at v: eight directions, the step halved when none helps.
+    int search(int v, double layer_tau) {
+        Vec2& p = x_[static_cast<std::size_t>(v)];
+        Score best = around(v);
+        const double floor = std::min(best.tau, layer_tau);
+        double edge = std::numeric_limits<double>::infinity();
+        for (int f : faces_of_[static_cast<std::size_t>(v)])
+            for (int w : tri_[static_cast<std::size_t>(f)])
+                if (w != v) edge = std::min(edge, (x_[static_cast<std::size_t>(w)] - p).norm());
+        if (!(edge > 0.0) || !std::isfinite(edge)) return 0;
+        static const double r = std::sqrt(0.5);
+        static const std::array<Vec2, 8> dirs{Vec2(1, 0), Vec2(r, r),   Vec2(0, 1),  Vec2(-r, r),
+                                              Vec2(-1, 0), Vec2(-r, -r), Vec2(0, -1), Vec2(r, -r)};
+        double h = 0.05 * edge;
+        int moved = 0;
+        for (int iter = 0; iter < 60 && h > 1e-3 * edge; ++iter) {
+            const Vec2 start = p;
+            Vec2 best_at = start;
+            bool found = false;
+            for (const Vec2& d : dirs) {
+                p = start + h * d;
+                const Score s = around(v);
+                if (s.g > best.g + 1e-12 && s.tau >= floor) {
+                    best = s;
+                    best_at = p;
+                    found = true;
+                }
+            }
+            p = best_at;
+            if (found) moved = 1;
+            else h *= 0.5;
+        }
+        return moved;
+    }
+
+    const std::vector<std::array<int, 3>>& tri_;
+    const std::vector<std::vector<int>>& faces_of_;
+    const std::vector<char>& movable_;
+    std::vector<Vec2>& x_;
+    double lo_, hi_;
+    const PolishOptions& o_;
+};
+
+}  // namespace
+
+PolishReport polish_angles(LayerStack& st, const PolishOptions& o) {
+    if (!(o.min_angle > 0.0 && o.min_angle < 60.0 && o.max_angle > 60.0 && o.max_angle < 180.0))
+        throw InvalidInputError("angle polishing: the bounds must satisfy 0 < min < 60 < max < 180 degrees");
+    if (o.sweeps < 0) throw InvalidInputError("angle polishing: the sweep limit must not be negative");
+    if (o.threads < 1) throw InvalidInputError("angle polishing: at least one thread is needed");
+    const TriMesh& m = st.mesh();
+    std::vector<std::array<int, 3>> tri;
+    std::vector<std::vector<int>> faces_of(m.n_vertices());
+    for (const auto f : m.faces()) {
+        std::array<int, 3> t{};
+        int i = 0;
+        for (const auto v : m.fv_range(f)) t[static_cast<std::size_t>(i++)] = v.idx();
+        for (int v : t) faces_of[static_cast<std::size_t>(v)].push_back(static_cast<int>(tri.size()));
+        tri.push_back(t);
+    }
+    std::vector<char> movable(m.n_vertices(), 0);
+    for (const auto v : m.vertices()) movable[static_cast<std::size_t>(v.idx())] = st.role(v) == VertexRole::interior;
+    const int L = st.layer_count();
+    std::vector<char> chosen(static_cast<std::size_t>(L), o.layers.empty() ? 1 : 0);
+    for (int k : o.layers) {
+        if (k < 0 || k >= L) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
+        chosen[static_cast<std::size_t>(k)] = 1;
+    }
+    std::vector<PolishReport> per(static_cast<std::size_t>(L));
+    detail::parallel_for(L, o.threads, [&](int k) {
+        if (!chosen[static_cast<std::size_t>(k)] || !st.layer(k).interior_set) return;
+        auto& xy = st.coordinates(k);
+        std::vector<Vec2> x;
+        x.reserve(xy.size());
+        for (const auto& q : xy) x.emplace_back(q[0], q[1]);
+        LayerPolisher p(tri, faces_of, movable, x, o);
+        PolishReport& r = per[static_cast<std::size_t>(k)];
+        p.count(r.outside_before, r.min_angle_before, r.max_angle_before);
+        r.moves = p.run();
+        p.count(r.outside_after, r.min_angle_after, r.max_angle_after);
+        for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
+    });
+    PolishReport all;
+    for (const auto& r : per) {
+        all.outside_before += r.outside_before;
+        all.outside_after += r.outside_after;
+        all.moves += r.moves;
+        all.min_angle_before = std::min(all.min_angle_before, r.min_angle_before);
+        all.max_angle_before = std::max(all.max_angle_before, r.max_angle_before);
+        all.min_angle_after = std::min(all.min_angle_after, r.min_angle_after);
+        all.max_angle_after = std::max(all.max_angle_after, r.max_angle_after);
+    }
+    return all;
+}
+
+}  // namespace turbo
