@@ -241,7 +241,7 @@ int mesh(int argc, char** argv) {
                               {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
                               {"MS + ES", 0.2137, "3.5 .. 150.0"},
                               {"MS + ES + NI", 0.2512, "11.9 .. 147.3"}};
-        if (!common.quiet) {
+        if (!common.quiet && ao.step > 0.0) {
             // The first two rows of the summary, on a copy: every layer mapped from the source at
             // once, then smoothed (the stages the advancing procedure interleaves).
             progress.start("tables");
@@ -262,6 +262,14 @@ int mesh(int argc, char** argv) {
         times.emplace_back("advance", progress.done(std::to_string(ar.control_layers.size()) + " control layers, " +
                                                     std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
                                                     " mapping" + fmt(", min tau %.4f", ar.min_tau)));
+        if (ar.mapped_set) {  // step 0: the advancing is the first two rows' mapping, then smoothing
+            rows[0].have = true;
+            rows[0].tau = ar.mapped.min_tau;
+            rows[0].min_angle = ar.mapped.min_angle;
+            rows[0].max_angle = ar.mapped.max_angle;
+            rows[0].inverted = ar.mapped.inverted;
+            measure(rows[1], stack);
+        }
         progress.start("swap");
         int round = 0;
         io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };

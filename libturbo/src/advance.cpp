@@ -97,6 +97,10 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     // With step 0 this smooths every layer, the source too (turbo-map | turbo-smooth); else
     // the layers just mapped (the control layers are smoothed already).
     std::sort(rest.begin(), rest.end());
+    if (o.step == 0.0) {
+        rep.mapped = overall_quality(st);
+        rep.mapped_set = true;
+    }
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
     if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
     const OverallQuality q = overall_quality(st);

@@ -12,6 +12,8 @@ namespace turbo {
 
 namespace {
 
+constexpr double rad2deg = 57.295779513082320876798;
+
 struct Score {
     double g = 0.0;    // the angle score: >= 1 within the bounds, <= -1 inverted
     double tau = 0.0;
@@ -33,8 +35,14 @@ public:
             s.g = -1.0;
             return s;
         }
-        const auto ang = angles_deg(a, b, c);
-        const double small = std::min({ang[0], ang[1], ang[2]}), large = std::max({ang[0], ang[1], ang[2]});
+        // The smallest angle is opposite the shortest side, the largest opposite the longest
+        // (law of cosines; two arc cosines instead of three angles).
+        const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+        const double lo = std::min({ab, bc, ca}), hi = std::max({ab, bc, ca}), mid = ab + bc + ca - lo - hi;
+        auto opposite = [](double s, double p, double q) {  // the angle opposite side^2 s, the others p, q
+            return std::acos(std::clamp((p + q - s) / (2.0 * std::sqrt(p * q)), -1.0, 1.0)) * rad2deg;
+        };
+        const double small = opposite(lo, mid, hi), large = opposite(hi, lo, mid);
         s.g = std::min(small / lo_, (180.0 - large) / hi_);
         return s;
     }
@@ -67,6 +75,12 @@ public:
         for (std::size_t f = 0; f < tri_.size(); ++f) layer_tau = std::min(layer_tau, score(static_cast<int>(f)).tau);
         int moves = 0;
         std::vector<int> nodes;
+        // A node is searched again only if a corner of its triangles moved since its last search
+        // (its search is a function of those alone, so a repeat would find nothing).
+        std::vector<unsigned long> searched(x_.size(), 0), moved_at(x_.size(), 0);
+        unsigned long clock = 0;
+        int last_outside = static_cast<int>(tri_.size()) + 1;
+        double last_worst = -2.0;
         for (int sweep = 0; sweep < o_.sweeps; ++sweep) {
             nodes.clear();
             for (std::size_t f = 0; f < tri_.size(); ++f) {
@@ -80,10 +94,33 @@ public:
             std::sort(nodes.begin(), nodes.end());
             nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
             int moved = 0;
-            for (int v : nodes)
-                if (movable_[static_cast<std::size_t>(v)]) moved += search(v, layer_tau);
+            for (int v : nodes) {
+                const auto i = static_cast<std::size_t>(v);
+                if (!movable_[i]) continue;
+                bool stale = searched[i] == 0;
+                for (int f : faces_of_[i])
+                    for (int w : tri_[static_cast<std::size_t>(f)]) stale = stale || moved_at[static_cast<std::size_t>(w)] >= searched[i];
+                if (!stale) continue;
+                searched[i] = ++clock;
+                if (search(v, layer_tau)) {
+                    moved_at[i] = clock;
+                    ++moved;
+                }
+            }
             moves += moved;
             if (moved == 0) break;
+            // Settled: the sweep neither brought a triangle within the bounds nor raised the
+            // layer's worst score by 0.001.
+            int outside = 0;
+            double worst = 2.0;
+            for (std::size_t f = 0; f < tri_.size(); ++f) {
+                const double g = score(static_cast<int>(f)).g;
+                outside += g < 1.0;
+                worst = std::min(worst, g);
+            }
+            if (outside >= last_outside && worst < last_worst + 1e-3) break;
+            last_outside = outside;
+            last_worst = worst;
         }
         return moves;
     }

@@ -415,7 +415,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
         };
         const auto t_candidates = Clock::now();
-        pass(tubes, false, 4 * want);           // quality: the worst tubes
+        pass(tubes, false, want);  // quality: the worst tubes, as many as vertices are wanted
         pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
         rep.seconds_candidates += since(t_candidates);
         rep.candidates += step.inserted + step.removed + step.rejected;
@@ -442,6 +442,16 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             batch_improve.smooth.nodes.clear();
             for (std::size_t i = 0; i < near.size(); ++i)
                 if (near[i]) batch_improve.smooth.nodes.push_back(static_cast<int>(i));
+            {  // swapping spreads from the edges there (the rest had settled)
+                batch_improve.swap.seed.clear();
+                for (const auto e : m.edges()) {
+                    const auto h = m.halfedge_handle(e, 0);
+                    if (near[static_cast<std::size_t>(m.from_vertex_handle(h).idx())] || near[static_cast<std::size_t>(m.to_vertex_handle(h).idx())])
+                        batch_improve.swap.seed.push_back(e.idx());
+                }
+                batch_improve.swap.measure = false;
+                batch_improve.swap.rebuild = false;
+            }
         }
         const auto t_batch = Clock::now();
         const ImproveReport ir = smooth_and_swap(st, batch_improve);

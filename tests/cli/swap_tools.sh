@@ -22,9 +22,9 @@ cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
 cmp "$dir/driver_ni.om" "$dir/pipe_ni.om" || fail "turbo mesh --add and the pipe through turbo-refine differ"
 "$bin/turbo-quality" --json "$dir/pipe_ni.om" | grep -q '"inverted": [1-9]' && fail "inverted triangles after refine"
 # --until-size through the driver and through turbo-refine: the same bytes, tubes split.
-"$bin/turbo" mesh "$blade" --layers 4 --add 0 --until-size --size-tolerance 1.1 --step-fraction 0.5 -q -o "$dir/driver_size.om"
+"$bin/turbo" mesh "$blade" --layers 4 --add 0 --until-size --size-tolerance 1 --step-fraction 0.5 -q -o "$dir/driver_size.om"
 "$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing |
-    "$bin/turbo-refine" --until-size --size-tolerance 1.1 --step-fraction 0.5 -v -o "$dir/pipe_size.om" 2>"$dir/err"
+    "$bin/turbo-refine" --until-size --size-tolerance 1 --step-fraction 0.5 -v -o "$dir/pipe_size.om" 2>"$dir/err"
 cmp "$dir/driver_size.om" "$dir/pipe_size.om" || fail "turbo mesh --until-size and turbo-refine --until-size differ"
 grep -q "turbo-refine: [1-9][0-9]* vertices inserted" "$dir/err" || fail "--until-size inserted nothing: $(cat "$dir/err")"
 # Thread count and reruns do not change the bytes.

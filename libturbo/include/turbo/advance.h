@@ -6,6 +6,7 @@
 /// other layer is mapped from its nearest control layer and smoothed.
 
 #include "turbo/map.h"
+#include "turbo/quality.h"
 #include "turbo/swap.h"
 
 #include <functional>
@@ -15,8 +16,11 @@ namespace turbo {
 
 /// \brief Options of advance_layers.
 struct AdvanceOptions {
-    /// Span fraction between control layers; 0: every layer mapped from the source at once.
-    double step = 0.1;
+    /// Span fraction between control layers; 0 (the default): every layer mapped from the source
+    /// at once, the paper's way. Since smoothing and swapping end with the angle polish
+    /// (ImproveOptions::angles), 0 gives rotor88 the better MS + ES stack (min tau 0.3523
+    /// against 0.2891 with 0.1) and the same end after node insertion, three times faster.
+    double step = 0.0;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
     /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle
@@ -44,6 +48,10 @@ struct AdvanceReport {
     int swaps = 0;
     double min_tau = 0.0;   ///< over every layer at the end
     int inverted = 0;       ///< triangles with tau <= 0 on every layer at the end
+    /// With step 0: the stack's quality after mapping, before smoothing (the paper's "mapping
+    /// only"); with a step, unset (`mapped_set` false): mapping and smoothing interleave.
+    OverallQuality mapped;
+    bool mapped_set = false;
 };
 
 /// \brief The control layers for \p step: the source layer, then away from it (both ways) the

@@ -87,8 +87,11 @@ private:
 
 /// \brief Options of polish_angles.
 struct PolishOptions {
-    double min_angle = 15.0;   ///< degrees: triangles with a smaller angle are polished
-    double max_angle = 135.0;  ///< degrees: ... or with a larger one
+    /// Degrees: triangles with a smaller angle are polished ... (the defaults lie 1 deg inside
+    /// the 15 .. 135 deg that issue 7 asks of rotor88: measured, they end there with margin and
+    /// a better min tau than 15 .. 135 as the bounds)
+    double min_angle = 16.0;
+    double max_angle = 134.0;  ///< ... or with a larger one
     int sweeps = 30;           ///< over the nodes of such triangles, at most
     int threads = 1;           ///< layers in parallel (the result does not depend on it)
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
