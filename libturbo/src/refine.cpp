@@ -252,6 +252,12 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // they are taken worst first and the trial ends at the first layer that fails (\p fails:
         // the verdict on a value), returning that layer's min: a trial that passes did the same
         // work and gives the same stack as smoothing every such layer at once.
+        struct Moved {
+            int v, k;
+            Vec2 at;
+        };
+        std::vector<Moved> moved;  // settle: the points its smoothing may move, as they were
+        TriMesh topology;          // a split's undo: the connectivity before it
         auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double bar, auto&& fails) {
             local_swap.seed.clear();
             for (const auto ve : m.ve_range(c)) local_swap.seed.push_back(ve.idx());
@@ -261,6 +267,12 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (st.role(c) == VertexRole::interior) local_smooth.nodes.push_back(c.idx());
             for (const auto w : m.vv_range(c)) local_smooth.nodes.push_back(w.idx());
             std::sort(local_smooth.nodes.begin(), local_smooth.nodes.end());
+            // What smoothing may move (the nodes and their partners, every layer), for an undo.
+            moved.clear();
+            for (int u : local_smooth.nodes)
+                for (const int w : {u, st.partner(OpenMesh::VertexHandle(u))})
+                    if (w >= 0)
+                        for (int k = 0; k < L; ++k) moved.push_back({w, k, st.point(k, OpenMesh::VertexHandle(w))});
             mark_ring(m, c, region);
             const std::vector<OpenMesh::FaceHandle> faces = region_faces(m, region);
             std::vector<std::pair<double, int>> layers;  // (the region's min tau, layer) to smooth
@@ -301,7 +313,10 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
                     mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
             const double before = faces_min(st, &region);
-            TriMesh saved = m;  // the mesh holds everything a change touches (O-grids stay)
+            // A split changes the connectivity and appends a vertex, and smoothing moves the
+            // points saved in `moved`: the undo restores those points, then the connectivity,
+            // which cuts every vertex property back to the old count.
+            topology.assign_connectivity(m);
             std::vector<Vec2> at(static_cast<std::size_t>(L));
             for (int k = 0; k < L; ++k) {
                 if (at_edge) {
@@ -326,7 +341,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 bump(region);
                 return true;
             }
-            st.adopt_mesh(std::move(saved));
+            for (auto it = moved.rbegin(); it != moved.rend(); ++it) st.set_point(it->k, OpenMesh::VertexHandle(it->v), it->at);
+            m.assign_connectivity(topology);
             ++step.rejected;
             return false;
         };
