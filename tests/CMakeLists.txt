@@ -117,6 +117,7 @@ cli_test(advance.bad_method 1 "unknown mapping method" ${ADVANCE} --method affin
 cli_test(refine.bad_add 1 "--add must not be negative" ${REFINE} --add -3)
 cli_test(refine.bad_fraction 1 "--step-fraction must lie in" ${REFINE} --step-fraction 0)
 cli_test(refine.bad_size_tolerance 1 "--size-tolerance must lie in" ${REFINE} --until-size --size-tolerance 0.9)
+cli_test(refine.bad_size_drop 1 "--size-drop must lie in" ${REFINE} --size-drop 2)
 cli_test(mesh.bad_size_tolerance 1 "--size-tolerance must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --size-tolerance 200 -o ${TMP}/x.om)
 cli_test(mesh.bad_rib_smoothing 1 "--rib-smoothing must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --rib-smoothing -1 -o ${TMP}/x.om)
 cli_test(refine.unset_layers 1 "interior nodes are unset: map the stack first" ${REFINE} ${TMP}/stack/direct.om -o ${TMP}/x.om)

@@ -75,6 +75,10 @@ TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
         EXPECT_GE(s.min_tau, prev);  // every batch keeps or raises the min tau
         prev = s.min_tau;
     }
+    // The changes' neighbourhoods were smoothed and swapped after the last batch, then polished.
+    EXPECT_GE(r.settle_rounds, 1);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.polish.outside_after, r.polish.outside_before);
 }
 
 // With removal (the default), boundary vertices are never removed: the roles' counts other
@@ -144,6 +148,11 @@ TEST(Refine, RejectsUnsetLayersAndBadOptions) {
     o.grading = 0.0;
     EXPECT_THROW(refine(st, o), InvalidInputError);
     o.grading = 0.8;
+    o.size_drop = -0.1;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o.size_drop = 1.5;
+    EXPECT_THROW(refine(st, o), InvalidInputError);
+    o.size_drop = 0.05;
     const RefineReport r = refine(st, o);
     EXPECT_EQ(r.inserted, 0);
     EXPECT_TRUE(r.steps.empty());

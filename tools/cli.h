@@ -267,6 +267,8 @@ po::options_description refine_options(Refine& o, RefineFlags& f, const char* ad
          "O-grid ring), instead of --add vertices")
         ("size-tolerance", po::value(&o.size_tolerance)->default_value(o.size_tolerance, shortest(o.size_tolerance)),
          "a tube meets the length scale while its triangles' equilateral side is at most this many times it")
+        ("size-drop", po::value(&o.size_drop)->default_value(o.size_drop, shortest(o.size_drop)),
+         "a split for size is kept if the min tau around it falls by at most this (never below the stack's)")
         ("no-remove", po::bool_switch(&f.no_remove),
          "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
          "layer is collapsed if that helps)");
@@ -279,6 +281,7 @@ void finish_refine_options(Refine& o, const RefineFlags& f) {
     if (o.add < 0) throw UsageError("--add must not be negative");
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
     if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");
+    if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0)) throw UsageError("--size-drop must lie in [0, 1]");
 }
 
 /// A whole input, read into memory: \p input names a file, or stdin for "" or "-".

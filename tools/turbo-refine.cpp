@@ -53,9 +53,12 @@ int main(int argc, char** argv) {
             for (std::size_t n = 0; n < r.steps.size(); ++n) {
                 const auto& s = r.steps[n];
                 std::fprintf(stderr, "turbo-refine: batch %zu: %d vertices inserted (%d for size), %d removed, %d undone (worst tube %.4f, %d too large), "
-                             "%d rounds, %d swaps, min tau %.4f\n",
-                             n + 1, s.inserted, s.by_size, s.removed, s.rejected, s.worst, s.oversize, s.rounds, s.swaps, s.min_tau);
+                             "%d swaps, min tau %.4f\n",
+                             n + 1, s.inserted, s.by_size, s.removed, s.rejected, s.worst, s.oversize, s.swaps, s.min_tau);
             }
+            std::fprintf(stderr, "turbo-refine: then %d rounds of smoothing and swapping around the changes, %d swaps; "
+                         "angle polish: %d -> %d triangles out of the bounds\n",
+                         r.settle_rounds, r.settle_swaps, r.polish.outside_before, r.polish.outside_after);
         }
         return 0;
     });

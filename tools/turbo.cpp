@@ -158,8 +158,7 @@ void print_timings(const std::vector<std::pair<const char*, double>>& times, con
             line("  scoring the tubes", rr->seconds_scoring);
             const std::string c = "  " + std::to_string(rr->candidates) + " candidates tried";
             line(c.c_str(), rr->seconds_candidates);
-            const std::string b = "  " + std::to_string(rr->steps.size()) + " batches' smoothing + swapping";
-            line(b.c_str(), rr->seconds_batches);
+            line("  smoothing + swapping the changes", rr->seconds_batches);
         }
     }
 }

@@ -168,6 +168,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         throw InvalidInputError("node insertion: the step fraction must lie in (0, 1]");
     if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0))
         throw InvalidInputError("node insertion: the size tolerance must lie in [1, 100]");
+    if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0))
+        throw InvalidInputError("node insertion: the size drop must lie in [0, 1]");
     if (!(o.grading > 0.0 && o.grading <= 2.0))
         throw InvalidInputError("node insertion: the length scale's grading must lie in (0, 2]");
     const int L = st.layer_count();
@@ -206,6 +208,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     // rises whenever a kept change or the batch's smoothing reaches it.
     std::map<std::array<int, 3>, unsigned long> failed, failed_size;
     std::vector<unsigned long> version(m.n_vertices(), 0);
+    // Every vertex a kept change touched since the last settling (vertex indices as now).
+    std::vector<char> pending(m.n_vertices(), 0);
     auto bump = [&](const std::vector<char>& region) {
         version.resize(m.n_vertices(), 0);
         for (std::size_t i = 0; i < region.size() && i < version.size(); ++i) version[i] += region[i] ? 1 : 0;
@@ -331,7 +335,10 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             const auto v = st.add_vertex(VertexRole::interior, at);
             if (at_edge) m.split(e, v);
             else m.split(f, v);
-            auto fails = [&](double t) { return !((for_size ? t >= before : t > before + 1e-12) && t >= global); };
+            // A size split may cost its region a little (size_drop), never the batch's minimum.
+            auto fails = [&](double t) {
+                return !((for_size ? t >= before - o.size_drop : t > before + 1e-12) && t >= global);
+            };
             if (!fails(settle(v, region, before, fails))) {
                 ++step.inserted;
                 if (for_size) ++step.by_size;
@@ -396,6 +403,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 touched.resize(m.n_vertices(), 0);
                 for (std::size_t i = 0; i < now_region.size(); ++i) touched[i] |= now_region[i];
                 touched[static_cast<std::size_t>(std::min(removed, static_cast<int>(m.n_vertices()) - 1))] = 1;
+                pending.resize(static_cast<std::size_t>(last) + 1, 0);
+                pending[static_cast<std::size_t>(removed)] = 1;  // the last vertex's new index (or the one gone)
+                pending.resize(m.n_vertices());
                 // The last vertex took the removed one's index: its version goes with it, bumped.
                 if (removed < last) version[static_cast<std::size_t>(removed)] = version[static_cast<std::size_t>(last)] + 1;
                 version.resize(m.n_vertices());
@@ -445,41 +455,42 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         rep.inserted += step.inserted;
         rep.removed += step.removed;
         changed = true;
-        // The stack had settled before the batch: smooth where the batch changed it (the kept
-        // changes' rings and one ring more), swapping anywhere.
-        ImproveOptions batch_improve = o.improve;
-        batch_improve.angles = false;  // polished once, at the end
-        {
-            touched.resize(m.n_vertices(), 0);
-            std::vector<char> near = touched;
-            for (const auto v : m.vertices())
-                if (touched[static_cast<std::size_t>(v.idx())])
-                    for (const auto w : m.vv_range(v)) near[static_cast<std::size_t>(w.idx())] = 1;
-            batch_improve.smooth.nodes.clear();
-            for (std::size_t i = 0; i < near.size(); ++i)
-                if (near[i]) batch_improve.smooth.nodes.push_back(static_cast<int>(i));
-            {  // swapping spreads from the edges there (the rest had settled)
-                batch_improve.swap.seed.clear();
-                for (const auto e : m.edges()) {
-                    const auto h = m.halfedge_handle(e, 0);
-                    if (near[static_cast<std::size_t>(m.from_vertex_handle(h).idx())] || near[static_cast<std::size_t>(m.to_vertex_handle(h).idx())])
-                        batch_improve.swap.seed.push_back(e.idx());
-                }
-                batch_improve.swap.measure = false;
-                batch_improve.swap.rebuild = false;
-            }
-        }
-        const auto t_batch = Clock::now();
-        const ImproveReport ir = smooth_and_swap(st, batch_improve);
-        rep.seconds_batches += since(t_batch);
-        for (int v : batch_improve.smooth.nodes) ++version[static_cast<std::size_t>(v)];
-        for (const auto& r : ir.rounds) step.swaps += r.swaps;
-        step.rounds = static_cast<int>(ir.rounds.size());
-        step.min_tau = ir.min_tau_after;
-        rep.converged = ir.converged;
+        // The changes were settled locally (their rings smoothed, swaps around them); the
+        // whole neighbourhood of every change is smoothed and swapped once, after the last batch.
+        touched.resize(m.n_vertices(), 0);
+        pending.resize(m.n_vertices(), 0);
+        for (std::size_t i = 0; i < touched.size(); ++i) pending[i] |= touched[i];
+        step.min_tau = faces_min(st, nullptr);
         rep.steps.push_back(step);
         if (o.on_step) o.on_step(rep.inserted - rep.removed, o.add);
         if (last) break;
+    }
+    if (changed) {
+        // Settle: smooth the changes' rings and one ring more, swapping from the edges there (the
+        // rest had settled before refine), until a round swaps nothing.
+        ImproveOptions settle_improve = o.improve;
+        settle_improve.angles = false;  // polished below
+        pending.resize(m.n_vertices(), 0);
+        std::vector<char> near = pending;
+        for (const auto v : m.vertices())
+            if (pending[static_cast<std::size_t>(v.idx())])
+                for (const auto w : m.vv_range(v)) near[static_cast<std::size_t>(w.idx())] = 1;
+        for (std::size_t i = 0; i < near.size(); ++i)
+            if (near[i]) settle_improve.smooth.nodes.push_back(static_cast<int>(i));
+        for (const auto e : m.edges()) {
+            const auto h = m.halfedge_handle(e, 0);
+            if (near[static_cast<std::size_t>(m.from_vertex_handle(h).idx())] ||
+                near[static_cast<std::size_t>(m.to_vertex_handle(h).idx())])
+                settle_improve.swap.seed.push_back(e.idx());
+        }
+        settle_improve.swap.measure = false;
+        settle_improve.swap.rebuild = false;
+        const auto t_settle = Clock::now();
+        const ImproveReport ir = smooth_and_swap(st, settle_improve);
+        rep.seconds_batches += since(t_settle);
+        for (const auto& r : ir.rounds) rep.settle_swaps += r.swaps;
+        rep.settle_rounds = static_cast<int>(ir.rounds.size());
+        rep.converged = ir.converged;
     }
     // The halfedge layout a file copy of the stack would have (refine's own changes skip it).
     if (changed) st.rebuild_topology();

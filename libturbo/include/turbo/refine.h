@@ -20,11 +20,14 @@ struct RefineOptions {
     /// ignoring `add`; each batch is `step_fraction` of the tubes still too large.
     bool until_size = false;
     double size_tolerance = 1.5; ///< a tube meets the length scale up to this ratio
+    /// A split for size is kept if the min tau around it falls by at most this (and the whole
+    /// stack's not below the batch's start): resolution may cost a region a little quality.
+    double size_drop = 0.05;
     double grading = 0.8;        ///< the length scale's growth away from the O-grid (as the source's)
     /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
     /// the triangle's shortest edge on its worst layer).
     bool remove = true;
-    ImproveOptions improve;      ///< the smoothing and swapping after each batch
+    ImproveOptions improve;      ///< the smoothing and swapping after the last batch, and the polish
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
 };
@@ -33,8 +36,8 @@ struct RefineOptions {
 struct RefineStep {
     int inserted = 0;      ///< in this batch
     double worst = 0.0;    ///< the worst tube's min tau before the batch
-    int swaps = 0, rounds = 0;
-    double min_tau = 0.0;  ///< after the batch's smoothing and swapping
+    int swaps = 0;         ///< around the batch's changes
+    double min_tau = 0.0;  ///< after the batch
     int rejected = 0;      ///< candidates tried and undone (they did not help)
     int by_size = 0;       ///< of `inserted`, how many in tubes too large for the length scale
     int removed = 0;       ///< vertices removed (edges collapsed) in worst tubes no split helped
@@ -46,14 +49,16 @@ struct RefineReport {
     int inserted = 0;
     int removed = 0;  ///< vertices removed where no split helped (RefineOptions::remove)
     std::vector<RefineStep> steps;
-    bool converged = false;  ///< the last batch's smoothing and swapping settled
+    bool converged = false;  ///< the smoothing and swapping after the last batch settled
+    int settle_rounds = 0, settle_swaps = 0;  ///< of that smoothing and swapping
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
     int oversize_before = 0, oversize_after = 0;  ///< tubes larger than size_tolerance x the length scale
     double max_size_ratio_after = 0.0;
     /// \brief Where the time went (wall seconds; turbo mesh --timings): scoring the tubes (tau
     /// and the length scale of every tube, per batch), the candidates' changes (split or
-    /// collapse, swaps and local smoothing, kept or undone), the batches' smoothing and swapping.
+    /// collapse, swaps and local smoothing, kept or undone), the smoothing and swapping of every
+    /// change's neighbourhood after the last batch.
     double seconds_scoring = 0.0, seconds_candidates = 0.0, seconds_batches = 0.0;
     int candidates = 0;  ///< changes tried (kept or undone)
     PolishReport polish;  ///< the angle polishing at the end (ImproveOptions::angles)
@@ -93,12 +98,14 @@ double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 /// every layer. Each is split at every layer's own centroid (three positive triangles: nothing
 /// inverts), the edges around the new vertex are swapped and it and its neighbours smoothed on
 /// every layer; the insertion is kept only if the min tau of the triangles around it rose (for a
-/// size candidate: did not fall) and the overall min tau did not fall, else undone, and the
+/// size candidate: fell by at most size_drop) and the overall min tau did not fall below the
+/// batch's start, else undone (exactly), and the
 /// midpoint of the edge opposite the triangle's largest angle (on its worst layer; interior
 /// edges only) is tried the same way. Where neither split helps a worst tube (and `remove`),
 /// the triangle's shortest edge on its worst layer is collapsed (an interior vertex removed),
-/// kept on the same terms. Candidates near a kept change wait for the next batch; after each
-/// batch the whole stack is smoothed and swapped until it settles. A batch keeping fewer than
+/// kept on the same terms. Candidates near a kept change wait for the next batch; after the
+/// last batch the neighbourhood of every kept change is smoothed and swapped until it settles,
+/// then (improve.angles) the angles are polished. A batch keeping fewer than
 /// 1/20 of its vertices is the last, so insertion may stop short of `add`. refine never lowers
 /// the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
