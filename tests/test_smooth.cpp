@@ -4,6 +4,7 @@
 #include "turbo/quality.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
+#include "turbo/swap.h"
 
 #include <gtest/gtest.h>
 
@@ -226,4 +227,25 @@ TEST(Smooth, PlanarMeshChecksNameTheEntity) {
     bow.points = {{0, 0}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}};
     bow.triangles = {{0, 1, 2}, {0, 3, 4}};
     expect_error(bow, "vertex 0 is not manifold");
+}
+
+// A tangled submesh can raise its min tau by sending its node far away (tau does not see
+// scale): random blade 74's tip layer, mapped from the mid-span source at once, sent a periodic
+// pair to 1e42 over the rounds of smoothing and swapping. Nodes now stay near their rings:
+// every coordinate finite and every pair one pitch apart, tangled layers and all.
+TEST(Smooth, TangledLayersKeepTheirNodesNearTheirRings) {
+    SourceOptions so;
+    const RandomBlade rb = random_blade(74);
+    so.layers = rb.layers;
+    LayerStack st = build_source(BladeSurface(generate_blade(rb.design)), so);
+    map_layers(st, MapOptions{});
+    ImproveOptions io;
+    io.angles = false;
+    io.smooth.threads = 2;
+    smooth_layers(st, io.smooth);
+    ASSERT_GT(overall_quality(st).inverted, 0) << "the test needs tangled layers";
+    smooth_and_swap(st, io);
+    for (int k = 0; k < st.layer_count(); ++k)
+        for (const auto& p : st.coordinates(k)) ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1])) << "layer " << k;
+    for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period()) << "layer " << q.layer;
 }

@@ -24,16 +24,21 @@ int main(int argc, char** argv) {
             ("output,o", po::value(&output), "stack (.om; default stdout)")
             ("advance", po::value(&o.step)->default_value(o.step, turbo::cli::shortest(o.step)),
              "span fraction between control layers; 0: map every layer from the source at once and smooth")
+            ("fallback-advance", po::value(&o.fallback_step)->default_value(o.fallback_step, turbo::cli::shortest(o.fallback_step)),
+             "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
+             "advance this span fraction at a time instead (0: never)")
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
             ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0.1] [--method patched]",
+        if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0] [--method patched]",
                                argc, argv, opts, common, pos))
             return 0;
         if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
+        if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
+            throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
         o.method = turbo::map_method(method);
         turbo::cli::finish_improve_options(o.improve, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
@@ -43,6 +48,9 @@ int main(int argc, char** argv) {
         const turbo::AdvanceReport r = turbo::advance_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!r.fell_back.empty())
+            std::cerr << "turbo-advance: note: mapping every layer from the source failed (" << r.fell_back
+                      << "); advanced " << o.fallback_step << " of the span at a time instead\n";
         if (r.inverted > 0)
             std::cerr << "turbo-advance: note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau << "\n";
         if (common.verbose) {

@@ -190,6 +190,9 @@ int mesh(int argc, char** argv) {
         ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer")
         ("advance", po::value(&ao.step)->default_value(ao.step, turbo::cli::shortest(ao.step)),
          "span fraction between control layers; 0: map every layer from the source at once")
+        ("fallback-advance", po::value(&ao.fallback_step)->default_value(ao.fallback_step, turbo::cli::shortest(ao.fallback_step)),
+         "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
+         "advance this span fraction at a time instead (0: never)")
         ;
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
@@ -216,6 +219,8 @@ int mesh(int argc, char** argv) {
     if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh) throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
+    if (!(ao.fallback_step >= 0.0 && ao.fallback_step <= 1.0))
+        throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
     turbo::cli::finish_refine_options(ro, refine_flags);
     turbo::cli::finish_source_options(so, source_flags);
     turbo::cli::finish_improve_options(io, smooth_flags, common);
@@ -262,13 +267,19 @@ int mesh(int argc, char** argv) {
                                                     std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
                                                     " mapping" + fmt(", min tau %.4f", ar.min_tau)));
         if (ar.mapped_set) {  // step 0: the advancing is the first two rows' mapping, then smoothing
-            rows[0].have = true;
-            rows[0].tau = ar.mapped.min_tau;
-            rows[0].min_angle = ar.mapped.min_angle;
-            rows[0].max_angle = ar.mapped.max_angle;
-            rows[0].inverted = ar.mapped.inverted;
-            measure(rows[1], stack);
+            auto take = [](Row& r, const turbo::OverallQuality& q) {
+                r.have = true;
+                r.tau = q.min_tau;
+                r.min_angle = q.min_angle;
+                r.max_angle = q.max_angle;
+                r.inverted = q.inverted;
+            };
+            take(rows[0], ar.mapped);
+            take(rows[1], ar.smoothed);
         }
+        if (!ar.fell_back.empty())
+            std::cerr << "turbo mesh: note: mapping every layer from the source failed (" << ar.fell_back
+                      << "); advanced " << ao.fallback_step << " of the span at a time instead\n";
         progress.start("swap");
         int round = 0;
         io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace turbo {
 
@@ -28,7 +29,9 @@ std::vector<int> control_layers(const LayerStack& st, double step) {
     return out;
 }
 
-AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
+namespace {
+
+AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
     const std::vector<int> controls = control_layers(st, o.step);
     const int L = st.layer_count(), src = st.source_layer;
     if (!st.layer(src).interior_set) throw InvalidInputError("the source layer's interior nodes are unset");
@@ -106,6 +109,44 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     const OverallQuality q = overall_quality(st);
     rep.min_tau = q.min_tau;
     rep.inverted = q.inverted;
+    if (o.step == 0.0) rep.smoothed = q;
+    return rep;
+}
+
+// Why mapping every layer from the source did not give a usable stack ("" if it did): a
+// coordinate that is not finite, an inverted triangle after smoothing, or periodic pairs off.
+std::string unusable(const LayerStack& st, const AdvanceReport& r) {
+    for (int k = 0; k < st.layer_count(); ++k)
+        for (const auto& p : st.coordinates(k))
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
+                return "layer " + std::to_string(k) + " has a coordinate that is not finite";
+    if (r.inverted > 0) return std::to_string(r.inverted) + " triangles stayed inverted after smoothing";
+    for (const auto& q : stack_quality(st))
+        if (q.set && !(q.periodic_error <= 1e-9 * st.period()))
+            return "layer " + std::to_string(q.layer) + "'s periodic pairs are off by " + std::to_string(q.periodic_error);
+    return "";
+}
+
+}  // namespace
+
+AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
+    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
+        throw InvalidInputError("advancing: the fallback step must lie in [0, 1]");
+    if (o.step > 0.0 || o.fallback_step == 0.0) return advance_once(st, o);
+    const LayerStack source = st;
+    AdvanceReport first = advance_once(st, o);
+    const std::string why = unusable(st, first);
+    if (why.empty()) return first;
+    // Mapped at once, the stack is unusable: advance from the source instead (the first two
+    // rows of the paper's tables stay those of the mapping at once).
+    st = source;
+    AdvanceOptions again = o;
+    again.step = o.fallback_step;
+    AdvanceReport rep = advance_once(st, again);
+    rep.mapped = first.mapped;
+    rep.smoothed = first.smoothed;
+    rep.mapped_set = true;
+    rep.fell_back = why;
     return rep;
 }
 

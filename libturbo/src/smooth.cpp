@@ -418,8 +418,20 @@ private:
                 for (Vec2& gj : g.gradient) gj = d * d.dot(gj);  // the node moves along its line only
             const Vec2 G = g.gradient[static_cast<std::size_t>(g.worst)];
             double gamma = untangling_step(g, 1e-3 * breadth, 0.1 * breadth);
+            // tau does not see scale, so a tangled submesh can "improve" by sending its node far
+            // away, sweep after sweep (found at 1e42 on a random blade's tip layer): the node
+            // stays within its ring's bounding box grown by half the ring's breadth.
+            Vec2 lo = ring_.empty() ? x : ring_.front(), hi = lo;
+            for (const Vec2& p : ring_) {
+                lo = lo.cwiseMin(p);
+                hi = hi.cwiseMax(p);
+            }
+            const Vec2 margin = Vec2::Constant(0.5 * breadth);
+            lo -= margin;
+            hi += margin;
+            auto inside = [&](const Vec2& y) { return (y.array() >= lo.array()).all() && (y.array() <= hi.array()).all(); };
             for (int t = 0; t < o_.trials && gamma > 0.0; ++t, gamma *= 0.5)
-                if (consider(x + gamma * G)) break;
+                if (inside(x + gamma * G) && consider(x + gamma * G)) break;
         }
         if (!(best_tau > now)) return 0.0;
         x_[static_cast<std::size_t>(it.node)] = best;

@@ -10,6 +10,7 @@
 #include "turbo/swap.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace turbo {
@@ -21,6 +22,11 @@ struct AdvanceOptions {
     /// (ImproveOptions::angles), 0 gives rotor88 the better MS + ES stack (min tau 0.3523
     /// against 0.2891 with 0.1) and the same end after node insertion, three times faster.
     double step = 0.0;
+    /// With step 0: if mapping every layer from the source leaves a coordinate that is not
+    /// finite, an inverted triangle after smoothing or periodic pairs off (a strongly twisted
+    /// or sheared blade row), start again from the source advancing this span fraction at a
+    /// time (AdvanceReport::fell_back says why); 0: never.
+    double fallback_step = 0.1;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
     /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle
@@ -48,10 +54,12 @@ struct AdvanceReport {
     int swaps = 0;
     double min_tau = 0.0;   ///< over every layer at the end
     int inverted = 0;       ///< triangles with tau <= 0 on every layer at the end
-    /// With step 0: the stack's quality after mapping, before smoothing (the paper's "mapping
-    /// only"); with a step, unset (`mapped_set` false): mapping and smoothing interleave.
-    OverallQuality mapped;
+    /// With step 0: the stack's quality after mapping every layer from the source, before and
+    /// after smoothing (the paper's "mapping only" and "MS"), also when it fell back; with a
+    /// step, unset (`mapped_set` false): mapping and smoothing interleave.
+    OverallQuality mapped, smoothed;
     bool mapped_set = false;
+    std::string fell_back;  ///< why mapping at once was given up for advancing ("" if it was not)
 };
 
 /// \brief The control layers for \p step: the source layer, then away from it (both ways) the
