@@ -1,5 +1,6 @@
-// turbo-refine: node insertion in the worst triangle tubes, each batch followed by smoothing
-// and swapping until they settle (the paper's MS + ES + NI).
+// turbo-refine: node insertion in the worst triangle tubes, each change settled around it and
+// kept only if it helps, then smoothing and swapping around the changes until they settle and
+// the angle polish (the paper's MS + ES + NI).
 
 #include "cli.h"
 
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
             ("output,o", po::value(&output), "stack (.om; default stdout)")
             ;
         opts.add(turbo::cli::refine_options(o, refine_flags, "vertices to insert"))
-            .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per batch at most"))
+            .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds after the last batch at most"))
             .add(turbo::cli::polish_options(o.improve, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;

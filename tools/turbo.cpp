@@ -197,7 +197,7 @@ int mesh(int argc, char** argv) {
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
         .add(turbo::cli::refine_options(ro, refine_flags, "vertices to insert in the worst tubes (0: none)"))
-        .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer, per batch)"))
+        .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer; after node insertion)"))
         .add(turbo::cli::polish_options(io, smooth_flags))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;

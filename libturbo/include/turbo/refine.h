@@ -2,8 +2,9 @@
 /// \file refine.h
 /// \brief Node insertion (Kim & Cizmas 2002, "Node Insertion"): new vertices at the centroids of
 /// the worst triangle tubes (on each layer the centroid of that layer's triangle: one new vertex
-/// of the shared topology), a fraction of the requested count at a time, each batch followed by
-/// smoothing and swapping until they settle.
+/// of the shared topology), a fraction of the requested count at a time, each change settled
+/// around it (swaps, local smoothing) and kept only if it helps; after the last batch the
+/// changes' neighbourhoods are smoothed and swapped until they settle, then polished.
 
 #include "turbo/swap.h"
 
