@@ -22,20 +22,6 @@ double tube_min_tau(const LayerStack& st, OpenMesh::FaceHandle f) {
 
 namespace {
 
-double faces_min(const LayerStack& st, const std::vector<char>* region) {
-    const TriMesh& m = st.mesh();
-    double t = 1.0;
-    for (const auto f : m.faces()) {
-        if (region) {
-            bool in = false;
-            for (const auto v : m.fv_range(f)) in |= (*region)[static_cast<std::size_t>(v.idx())] != 0;
-            if (!in) continue;
-        }
-        t = std::min(t, tube_min_tau(st, f));
-    }
-    return t;
-}
-
 // The faces with a corner in \p region.
 std::vector<OpenMesh::FaceHandle> region_faces(const TriMesh& m, const std::vector<char>& region) {
     std::vector<OpenMesh::FaceHandle> faces;
@@ -45,6 +31,18 @@ std::vector<OpenMesh::FaceHandle> region_faces(const TriMesh& m, const std::vect
         if (in) faces.push_back(f);
     }
     return faces;
+}
+
+// The min tau over every layer of the faces with a corner in \p region (every face if null).
+double faces_min(const LayerStack& st, const std::vector<char>* region) {
+    const TriMesh& m = st.mesh();
+    double t = 1.0;
+    if (region) {
+        for (const auto f : region_faces(m, *region)) t = std::min(t, tube_min_tau(st, f));
+    } else {
+        for (const auto f : m.faces()) t = std::min(t, tube_min_tau(st, f));
+    }
+    return t;
 }
 
 // The min tau of \p faces on layer k.
@@ -205,7 +203,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     const std::size_t cap = 4 * m.n_vertices();  // --until-size: at most this many, whatever happens
     int batches = 0;
     // Tubes where no change helped, with the versions of their corners then; a vertex's version
-    // rises whenever a kept change or the batch's smoothing reaches it.
+    // rises whenever a kept change reaches it.
     std::map<std::array<int, 3>, unsigned long> failed, failed_size;
     std::vector<unsigned long> version(m.n_vertices(), 0);
     // Every vertex a kept change touched since the last settling (vertex indices as now).
@@ -252,7 +250,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // triangles changed are all in the region, so the overall min cannot fall below the
         // batch's if the region's does not. Smoothed are the layers where the region's min tau
         // is not yet clear of what the change must beat (bar + 0.05; the others pass already,
-        // and the batch's smoothing then polishes every layer). The layers are independent, so
+        // and the settling after the last batch smooths every layer). The layers are independent, so
         // they are taken worst first and the trial ends at the first layer that fails (\p fails:
         // the verdict on a value), returning that layer's min: a trial that passes did the same
         // work and gives the same stack as smoothing every such layer at once.
