@@ -82,14 +82,15 @@ struct Row {
     int inverted = 0;
 };
 
-void measure(Row& r, const turbo::LayerStack& st) {
-    const turbo::OverallQuality q = turbo::overall_quality(st);
+void fill(Row& r, const turbo::OverallQuality& q) {
     r.have = true;
     r.tau = q.min_tau;
     r.min_angle = q.min_angle;
     r.max_angle = q.max_angle;
     r.inverted = q.inverted;
 }
+
+void measure(Row& r, const turbo::LayerStack& st) { fill(r, turbo::overall_quality(st)); }
 
 // The one-screen summary of the result.
 void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char*, double>>& times,
@@ -267,15 +268,8 @@ int mesh(int argc, char** argv) {
                                                     std::to_string(ar.swaps) + " swaps, " + turbo::map_method_name(ao.method) +
                                                     " mapping" + fmt(", min tau %.4f", ar.min_tau)));
         if (ar.mapped_set) {  // step 0: the advancing is the first two rows' mapping, then smoothing
-            auto take = [](Row& r, const turbo::OverallQuality& q) {
-                r.have = true;
-                r.tau = q.min_tau;
-                r.min_angle = q.min_angle;
-                r.max_angle = q.max_angle;
-                r.inverted = q.inverted;
-            };
-            take(rows[0], ar.mapped);
-            take(rows[1], ar.smoothed);
+            fill(rows[0], ar.mapped);
+            fill(rows[1], ar.smoothed);
         }
         if (!ar.fell_back.empty())
             std::cerr << "turbo mesh: note: mapping every layer from the source failed (" << ar.fell_back
