@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace turbo {
 
@@ -26,25 +27,34 @@ public:
         : tri_(tri), faces_of_(faces_of), movable_(movable), x_(x), lo_(o.min_angle), hi_(180.0 - o.max_angle), o_(o) {}
 
     Score score(int f) const {
+        Score s;
+        passes(f, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), s);
+        return s;
+    }
+
+    // Triangle f's score in \p s; false as soon as it is known that its score is not above
+    // \p bar or its tau is below \p floor (\p s is then incomplete).
+    bool passes(int f, double bar, double floor, Score& s) const {
         const auto& t = tri_[static_cast<std::size_t>(f)];
         const Vec2 &a = x_[static_cast<std::size_t>(t[0])], &b = x_[static_cast<std::size_t>(t[1])],
                    &c = x_[static_cast<std::size_t>(t[2])];
-        Score s;
         s.tau = tau(a, b, c);
         if (!(s.tau > 0.0)) {
             s.g = -1.0;
-            return s;
+            return -1.0 > bar && s.tau >= floor;
         }
+        if (!(s.tau >= floor)) return false;
         // The smallest angle is opposite the shortest side, the largest opposite the longest
         // (law of cosines; two arc cosines instead of three angles).
         const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
         const double lo = std::min({ab, bc, ca}), hi = std::max({ab, bc, ca}), mid = ab + bc + ca - lo - hi;
-        auto opposite = [](double s, double p, double q) {  // the angle opposite side^2 s, the others p, q
-            return std::acos(std::clamp((p + q - s) / (2.0 * std::sqrt(p * q)), -1.0, 1.0)) * rad2deg;
+        auto opposite = [](double s2, double p, double q) {  // the angle opposite side^2 s2, the others p, q
+            return std::acos(std::clamp((p + q - s2) / (2.0 * std::sqrt(p * q)), -1.0, 1.0)) * rad2deg;
         };
-        const double small = opposite(lo, mid, hi), large = opposite(hi, lo, mid);
-        s.g = std::min(small / lo_, (180.0 - large) / hi_);
-        return s;
+        s.g = opposite(lo, mid, hi) / lo_;
+        if (!(s.g > bar)) return false;
+        s.g = std::min(s.g, (180.0 - opposite(hi, lo, mid)) / hi_);
+        return s.g > bar;
     }
 
     // The worst score and tau of the triangles around v.
@@ -56,6 +66,26 @@ public:
             w.tau = std::min(w.tau, s.tau);
         }
         return w;
+    }
+
+    // Whether around(v) scores above \p bar with tau at least \p floor, and if so its result
+    // in \p out: the same verdict, but a triangle that fails ends it (the one that failed last
+    // is tried first, so most rejected steps cost one triangle).
+    bool beats(int v, double bar, double floor, Score& out) {
+        const auto& faces = faces_of_[static_cast<std::size_t>(v)];
+        const std::size_t n = faces.size();
+        Score w{2.0, 2.0}, s;
+        for (std::size_t j = 0; j < n; ++j) {
+            const std::size_t i = (first_ + j) % n;
+            if (!passes(faces[i], bar, floor, s)) {
+                first_ = i;
+                return false;
+            }
+            w.g = std::min(w.g, s.g);
+            w.tau = std::min(w.tau, s.tau);
+        }
+        out = w;
+        return w.g > bar;  // around() caps the score at 2
     }
 
     void count(int& outside, double& smallest, double& largest) const {
@@ -141,14 +171,15 @@ private:
                                               Vec2(-1, 0), Vec2(-r, -r), Vec2(0, -1), Vec2(r, -r)};
         double h = 0.05 * edge;
         int moved = 0;
+        first_ = 0;
         for (int iter = 0; iter < 60 && h > 1e-3 * edge; ++iter) {
             const Vec2 start = p;
             Vec2 best_at = start;
             bool found = false;
             for (const Vec2& d : dirs) {
                 p = start + h * d;
-                const Score s = around(v);
-                if (s.g > best.g + 1e-12 && s.tau >= floor) {
+                Score s;
+                if (beats(v, best.g + 1e-12, floor, s)) {
                     best = s;
                     best_at = p;
                     found = true;
@@ -167,6 +198,7 @@ private:
     std::vector<Vec2>& x_;
     double lo_, hi_;
     const PolishOptions& o_;
+    std::size_t first_ = 0;  // beats(): where the last failure was
 };
 
 }  // namespace
@@ -195,17 +227,32 @@ PolishReport polish_angles(LayerStack& st, const PolishOptions& o) {
         chosen[static_cast<std::size_t>(k)] = 1;
     }
     std::vector<PolishReport> per(static_cast<std::size_t>(L));
-    detail::parallel_for(L, o.threads, [&](int k) {
-        if (!chosen[static_cast<std::size_t>(k)] || !st.layer(k).interior_set) return;
-        auto& xy = st.coordinates(k);
+    auto points = [&](int k) {
         std::vector<Vec2> x;
-        x.reserve(xy.size());
-        for (const auto& q : xy) x.emplace_back(q[0], q[1]);
+        x.reserve(st.coordinates(k).size());
+        for (const auto& q : st.coordinates(k)) x.emplace_back(q[0], q[1]);
+        return x;
+    };
+    std::vector<int> order;  // the layers to polish, most triangles out of bounds first (balance)
+    for (int k = 0; k < L; ++k)
+        if (chosen[static_cast<std::size_t>(k)] && st.layer(k).interior_set) order.push_back(k);
+    detail::parallel_for(static_cast<int>(order.size()), o.threads, [&](int j) {
+        const int k = order[static_cast<std::size_t>(j)];
+        std::vector<Vec2> x = points(k);
+        PolishReport& r = per[static_cast<std::size_t>(k)];
+        LayerPolisher(tri, faces_of, movable, x, o).count(r.outside_before, r.min_angle_before, r.max_angle_before);
+    });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return per[static_cast<std::size_t>(a)].outside_before > per[static_cast<std::size_t>(b)].outside_before;
+    });
+    detail::parallel_for(static_cast<int>(order.size()), o.threads, [&](int j) {
+        const int k = order[static_cast<std::size_t>(j)];
+        std::vector<Vec2> x = points(k);
         LayerPolisher p(tri, faces_of, movable, x, o);
         PolishReport& r = per[static_cast<std::size_t>(k)];
-        p.count(r.outside_before, r.min_angle_before, r.max_angle_before);
         r.moves = p.run();
         p.count(r.outside_after, r.min_angle_after, r.max_angle_after);
+        auto& xy = st.coordinates(k);
         for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
     });
     PolishReport all;

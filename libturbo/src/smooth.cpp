@@ -312,6 +312,33 @@ private:
         return m;
     }
 
+    // Whether value(n, y) > bar, and if so the value in \p out: the same verdict, but the first
+    // triangle not above \p bar ends it (the one that ended the last call is tried first, so
+    // most rejected trial points cost one triangle).
+    bool beats(std::size_t n, const Vec2& y, double bar, double& out) {
+        const Item& it = plan_.items[n];
+        const Vec2 yp = y + offset_[n];
+        const std::size_t count = it.faces.size();
+        double m = 1.0;
+        for (std::size_t j = 0; j < count; ++j) {
+            const std::size_t i = (first_ + j) % count;
+            const auto& t = plan_.triangles[static_cast<std::size_t>(it.faces[i])];
+            Vec2 c[3];
+            for (int q = 0; q < 3; ++q) {
+                const int v = t[static_cast<std::size_t>(q)];
+                c[q] = v == it.node ? y : v == it.partner ? yp : at(v);
+            }
+            const double q = tau(c[0], c[1], c[2]);
+            if (!(q > bar)) {
+                first_ = i;
+                return false;
+            }
+            m = std::min(m, q);
+        }
+        out = m;
+        return m > bar;  // value() caps at 1
+    }
+
     // The closed boundary of the node's (ghost or mirrored) submesh.
     void assemble(std::size_t n) {
         const Item& it = plan_.items[n];
@@ -361,9 +388,10 @@ private:
         const double breadth = submesh_breadth(ring_);
         Vec2 best = x;
         double best_tau = now;
+        first_ = 0;
         auto consider = [&](const Vec2& y) {
-            const double t = value(n, y);
-            if (t > best_tau) {
+            double t = 0.0;
+            if (beats(n, y, best_tau, t)) {
                 best_tau = t;
                 best = y;
                 return true;
@@ -455,6 +483,7 @@ private:
     std::vector<char> last_empty_;
     std::vector<std::vector<int>> watch_;  // per item: every vertex its visit reads
     unsigned long clock_ = 0;
+    std::size_t first_ = 0;  // beats(): where the last rejection was
 };
 
 void check_options(const SmoothOptions& o) {

@@ -111,8 +111,11 @@ Vec2 divergence_gradient(const std::vector<Vec2>& c, const std::vector<double>& 
 
 Vec2 dual_cell_gradient(const Vec2& node, const std::vector<Vec2>& ring) {
     const std::size_t m = ring.size();
-    std::vector<Vec2> c(m);
-    std::vector<double> t(m);
+    // Reused per thread: the smoother calls this once per node visit.
+    thread_local std::vector<Vec2> c;
+    thread_local std::vector<double> t;
+    c.resize(m);
+    t.resize(m);
     for (std::size_t j = 0; j < m; ++j) {
         const Vec2& a = ring[j];
         const Vec2& b = ring[(j + 1) % m];
