@@ -101,8 +101,15 @@ public:
     }
 
     int run() {
+        // Every triangle's score, kept up to date as nodes move (a move changes its node's
+        // triangles only).
+        score_.resize(tri_.size());
         double layer_tau = 1.0;
-        for (std::size_t f = 0; f < tri_.size(); ++f) layer_tau = std::min(layer_tau, score(static_cast<int>(f)).tau);
+        for (std::size_t f = 0; f < tri_.size(); ++f) {
+            const Score s = score(static_cast<int>(f));
+            score_[f] = s.g;
+            layer_tau = std::min(layer_tau, s.tau);
+        }
         int moves = 0;
         std::vector<int> nodes;
         // A node is searched again only if a corner of its triangles moved since its last search
@@ -114,7 +121,7 @@ public:
         for (int sweep = 0; sweep < o_.sweeps; ++sweep) {
             nodes.clear();
             for (std::size_t f = 0; f < tri_.size(); ++f) {
-                if (!(score(static_cast<int>(f)).g < 1.0)) continue;
+                if (!(score_[f] < 1.0)) continue;
                 for (int v : tri_[f]) {
                     nodes.push_back(v);
                     for (int g : faces_of_[static_cast<std::size_t>(v)])
@@ -135,6 +142,7 @@ public:
                 if (search(v, layer_tau)) {
                     moved_at[i] = clock;
                     ++moved;
+                    for (int f : faces_of_[i]) score_[static_cast<std::size_t>(f)] = score(f).g;
                 }
             }
             moves += moved;
@@ -143,8 +151,7 @@ public:
             // layer's worst score by 0.001.
             int outside = 0;
             double worst = 2.0;
-            for (std::size_t f = 0; f < tri_.size(); ++f) {
-                const double g = score(static_cast<int>(f)).g;
+            for (const double g : score_) {
                 outside += g < 1.0;
                 worst = std::min(worst, g);
             }
@@ -198,7 +205,8 @@ private:
     std::vector<Vec2>& x_;
     double lo_, hi_;
     const PolishOptions& o_;
-    std::size_t first_ = 0;  // beats(): where the last failure was
+    std::size_t first_ = 0;      // beats(): where the last failure was
+    std::vector<double> score_;  // run(): every triangle's score now
 };
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include "turbo/error.h"
 #include "turbo/quality.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,14 +24,14 @@ double tube_min_tau(const LayerStack& st, OpenMesh::FaceHandle f) {
 
 namespace {
 
-// The faces with a corner in \p region.
+// The faces with a corner in \p region, in index order.
 std::vector<OpenMesh::FaceHandle> region_faces(const TriMesh& m, const std::vector<char>& region) {
     std::vector<OpenMesh::FaceHandle> faces;
-    for (const auto f : m.faces()) {
-        bool in = false;
-        for (const auto v : m.fv_range(f)) in |= region[static_cast<std::size_t>(v.idx())] != 0;
-        if (in) faces.push_back(f);
-    }
+    for (std::size_t i = 0; i < region.size() && i < m.n_vertices(); ++i)
+        if (region[i])
+            for (const auto f : m.vf_range(OpenMesh::VertexHandle(static_cast<int>(i)))) faces.push_back(f);
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
     return faces;
 }
 
@@ -186,20 +188,41 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     SmoothOptions local_smooth = o.improve.smooth;
     local_smooth.iterations = std::min(local_smooth.iterations, 20);
     const SizeField size(st, o.grading);
-    auto oversize = [&](double tolerance) {
+    // Every tube's size against the length scale and its min tau, in face order (the faces in
+    // parallel chunks: the scoring of every batch).
+    std::vector<double> ratio, tube_tau;
+    auto measure = [&] {
+        const std::vector<OpenMesh::FaceHandle> faces(m.faces().begin(), m.faces().end());
+        ratio.assign(faces.size(), 0.0);
+        tube_tau.assign(faces.size(), 0.0);
+        constexpr int chunk = 128;
+        const int n = static_cast<int>(faces.size());
+        detail::parallel_for((n + chunk - 1) / chunk, o.improve.smooth.threads, [&](int c) {
+            for (int i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+                const auto j = static_cast<std::size_t>(i);
+                ratio[j] = size.ratio(st, faces[j]);
+                tube_tau[j] = tube_min_tau(st, faces[j]);
+            }
+        });
+        return faces;
+    };
+    auto corners = [&](OpenMesh::FaceHandle f) {
+        std::array<int, 3> c{};
+        std::size_t i = 0;
+        for (const auto v : m.fv_range(f)) c[i++] = v.idx();
+        return c;
+    };
+    // The tubes larger than \p tolerance times the length scale, largest first (as measured).
+    auto oversize = [&](const std::vector<OpenMesh::FaceHandle>& faces, double tolerance) {
         std::vector<std::pair<double, std::array<int, 3>>> big;
-        for (const auto f : m.faces()) {
-            const double r = size.ratio(st, f);
-            if (!(r > tolerance) || !(tube_min_tau(st, f) > 0.0)) continue;
-            std::array<int, 3> c{};
-            std::size_t i = 0;
-            for (const auto v : m.fv_range(f)) c[i++] = v.idx();
-            big.push_back({-r, c});  // largest ratio first
+        for (std::size_t j = 0; j < faces.size(); ++j) {
+            if (!(ratio[j] > tolerance) || !(tube_tau[j] > 0.0)) continue;
+            big.push_back({-ratio[j], corners(faces[j])});  // largest ratio first
         }
         std::sort(big.begin(), big.end());
         return big;
     };
-    rep.oversize_before = static_cast<int>(oversize(o.size_tolerance).size());
+    rep.oversize_before = static_cast<int>(oversize(measure(), o.size_tolerance).size());
     const std::size_t cap = 4 * m.n_vertices();  // --until-size: at most this many, whatever happens
     int batches = 0;
     // Tubes where no change helped, with the versions of their corners then; a vertex's version
@@ -219,20 +242,15 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // --until-size: the tubes too large; with --add, every tube, largest against the length
         // scale first, to make up the count where the quality candidates do not.
         const auto t_scoring = Clock::now();
-        const auto big = oversize(o.until_size ? o.size_tolerance : 0.0);
+        const std::vector<OpenMesh::FaceHandle> faces = measure();
+        const auto big = oversize(faces, o.until_size ? o.size_tolerance : 0.0);
         if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) break;
         const int want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
                                       : std::min(batch, o.add - (rep.inserted - rep.removed));
         // Candidates: the worst tubes first, as vertex triples (face indices move with splits).
         std::vector<std::pair<double, std::array<int, 3>>> tubes;
-        for (const auto f : m.faces()) {
-            const double t = tube_min_tau(st, f);
-            if (!(t > 0.0)) continue;  // a centroid split needs a positive triangle on every layer
-            std::array<int, 3> c{};
-            std::size_t i = 0;
-            for (const auto v : m.fv_range(f)) c[i++] = v.idx();
-            tubes.push_back({t, c});
-        }
+        for (std::size_t j = 0; j < faces.size(); ++j)
+            if (tube_tau[j] > 0.0) tubes.push_back({tube_tau[j], corners(faces[j])});  // a centroid split needs a positive triangle on every layer
         std::sort(tubes.begin(), tubes.end());
         rep.seconds_scoring += since(t_scoring);
         RefineStep step;
@@ -498,8 +516,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         rep.polish = polish_angles(st, po);
     }
     const OverallQuality q = overall_quality(st);
-    rep.oversize_after = static_cast<int>(oversize(o.size_tolerance).size());
-    for (const auto f : m.faces()) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, size.ratio(st, f));
+    rep.oversize_after = static_cast<int>(oversize(measure(), o.size_tolerance).size());
+    for (const double r : ratio) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, r);
     rep.min_tau_after = q.min_tau;
     rep.inverted_after = q.inverted;
     return rep;

@@ -90,6 +90,9 @@ struct Plan {
     std::vector<std::array<int, 3>> triangles;
     std::vector<Item> items;
     std::vector<int> scored;  // the triangles the report scores when only some nodes move; empty: all
+    // Per vertex: the items whose visit reads it (a vertex of their triangles or of their ring),
+    // so a move marks exactly the items that would decide differently now.
+    std::vector<std::vector<int>> watchers;
 };
 
 Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole>& role,
@@ -160,6 +163,17 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
         }
         plan.items.push_back(std::move(it));
     }
+    plan.watchers.assign(n, {});
+    std::vector<int> w;
+    for (std::size_t i = 0; i < plan.items.size(); ++i) {
+        w.clear();
+        for (int f : plan.items[i].faces)
+            for (int v : plan.triangles[static_cast<std::size_t>(f)]) w.push_back(v);
+        for (int v : plan.items[i].ring) w.push_back(v);
+        std::sort(w.begin(), w.end());
+        w.erase(std::unique(w.begin(), w.end()), w.end());
+        for (int v : w) plan.watchers[static_cast<std::size_t>(v)].push_back(static_cast<int>(i));
+    }
     if (!o.nodes.empty()) {
         for (const Item& it : plan.items) plan.scored.insert(plan.scored.end(), it.faces.begin(), it.faces.end());
         std::sort(plan.scored.begin(), plan.scored.end());
@@ -207,23 +221,23 @@ public:
                 // A node whose last visit left it in place, with nothing it looks at moved since,
                 // would stay again: skipped, its empty-kernel verdict repeated. Exact: visits are
                 // a function of the node's submesh alone.
-                bool changed = last_visit_[n] == 0;
-                for (int u : watch_[n]) changed = changed || last_move_[static_cast<std::size_t>(u)] >= last_visit_[n];
-                if (!changed) {
+                if (!dirty_[n]) {
                     if (last_empty_[n]) {
                         ++rep.empty_kernels;
                         rep.empty_kernel_nodes.push_back(plan_.items[n].node);
                     }
                     continue;
                 }
-                last_visit_[n] = ++clock_;
+                dirty_[n] = 0;
                 const int empty_before = rep.empty_kernels;
                 const double moved = visit(n, rep);
                 last_empty_[n] = rep.empty_kernels > empty_before;
                 if (moved > 0.0) {
                     const Item& it = plan_.items[n];
-                    last_move_[static_cast<std::size_t>(it.node)] = clock_;
-                    if (it.kind == Kind::periodic) last_move_[static_cast<std::size_t>(it.partner)] = clock_;
+                    for (int w : plan_.watchers[static_cast<std::size_t>(it.node)]) dirty_[static_cast<std::size_t>(w)] = 1;
+                    if (it.kind == Kind::periodic)
+                        for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)]) dirty_[static_cast<std::size_t>(w)] = 1;
+                    for (int f : it.faces) tau_[static_cast<std::size_t>(f)] = triangle_tau(f);
                 }
                 largest = std::max(largest, moved);
             }
@@ -247,19 +261,10 @@ private:
         offset_.assign(n, Vec2::Zero());
         dir_.assign(n, Vec2::Zero());
         usable_.assign(n, 1);
-        last_visit_.assign(n, 0);
+        dirty_.assign(n, 1);
         last_empty_.assign(n, 0);
-        last_move_.assign(x_.size(), 0);
-        clock_ = 0;
-        watch_.assign(n, {});
-        for (std::size_t i = 0; i < n; ++i) {
-            auto& w = watch_[i];
-            for (int f : plan_.items[i].faces)
-                for (int v : plan_.triangles[static_cast<std::size_t>(f)]) w.push_back(v);
-            for (int v : plan_.items[i].ring) w.push_back(v);
-            std::sort(w.begin(), w.end());
-            w.erase(std::unique(w.begin(), w.end()), w.end());
-        }
+        tau_.resize(plan_.triangles.size());
+        for (std::size_t f = 0; f < tau_.size(); ++f) tau_[f] = triangle_tau(static_cast<int>(f));
         for (std::size_t i = 0; i < n; ++i) {
             const Item& it = plan_.items[i];
             if (it.kind == Kind::periodic) {
@@ -279,18 +284,23 @@ private:
 
     const Vec2& at(int v) const { return x_[static_cast<std::size_t>(v)]; }
 
+    double triangle_tau(int f) const {
+        const auto& t = plan_.triangles[static_cast<std::size_t>(f)];
+        return tau(at(t[0]), at(t[1]), at(t[2]));
+    }
+
+    // From the triangles' tau as of now (kept up to date by the moves).
     void layer_quality(double& min_tau, int& inverted) const {
         min_tau = 1.0;
         inverted = 0;
-        auto score = [&](const std::array<int, 3>& t) {
-            const double q = tau(at(t[0]), at(t[1]), at(t[2]));
+        auto score = [&](double q) {
             min_tau = std::min(min_tau, q);
             inverted += q <= 0.0;
         };
         if (plan_.scored.empty()) {
-            for (const auto& t : plan_.triangles) score(t);
+            for (const double q : tau_) score(q);
         } else {
-            for (int f : plan_.scored) score(plan_.triangles[static_cast<std::size_t>(f)]);
+            for (int f : plan_.scored) score(tau_[static_cast<std::size_t>(f)]);
         }
     }
 
@@ -478,11 +488,9 @@ private:
     std::vector<Vec2> offset_, dir_;
     std::vector<char> usable_;
     std::vector<Vec2> ring_, kernel_, kernel_scratch_;
-    // Which items need a visit: the clock at each item's last visit and at each vertex's last move.
-    std::vector<unsigned long> last_visit_, last_move_;
-    std::vector<char> last_empty_;
-    std::vector<std::vector<int>> watch_;  // per item: every vertex its visit reads
-    unsigned long clock_ = 0;
+    std::vector<char> dirty_;       // per item: something it reads moved since its last visit
+    std::vector<char> last_empty_;  // per item: its last visit found an empty kernel
+    std::vector<double> tau_;       // per triangle of the plan: its tau now
     std::size_t first_ = 0;  // beats(): where the last rejection was
 };
 
