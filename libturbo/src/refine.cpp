@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 namespace turbo {
 
@@ -156,7 +157,7 @@ double SizeField::ratio(const LayerStack& st, OpenMesh::FaceHandle f) const {
     for (int k = 0; k < st.layer_count(); ++k) {
         const auto c = face_corners(st, k, f);
         const double area = 0.5 * std::abs(cross(c[1] - c[0], c[2] - c[0]));
-        const double side = std::sqrt(4.0 * area / std::sqrt(3.0));
+        const double side = std::sqrt(4.0 * area / std::numbers::sqrt3);
         worst = std::max(worst, side / at(k, (c[0] + c[1] + c[2]) / 3.0));
     }
     return worst;
@@ -401,17 +402,32 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             mark_ring(m, gone, region);
             mark_ring(m, kept, region);
             const double before = faces_min(st, &region);
-            TriMesh saved = m;
+            // The undo, as for a split: the connectivity before, and the vertex data the
+            // compaction below overwrites (the removed vertex's, the kept one's points).
+            topology.assign_connectivity(m);
+            const TriMesh::Point gone_point = m.point(gone);
+            const VertexRole gone_role = st.role(gone);
+            const int gone_partner = st.partner(gone);
+            std::vector<Vec2> gone_at(static_cast<std::size_t>(L)), kept_at(static_cast<std::size_t>(L));
+            for (int k = 0; k < L; ++k) {
+                gone_at[static_cast<std::size_t>(k)] = st.point(k, gone);
+                kept_at[static_cast<std::size_t>(k)] = st.point(k, kept);
+            }
             if (st.role(kept) == VertexRole::interior)
                 for (int k = 0; k < L; ++k) st.set_point(k, kept, 0.5 * (st.point(k, gone) + st.point(k, kept)));
             m.collapse(h);
-            // Compact: the last vertex takes the removed one's index; partners follow.
+            // Compact: the last vertex takes the removed one's index (OpenMesh swaps the two
+            // vertices' properties and drops the last slot); partners follow.
             const int removed = gone.idx(), last = static_cast<int>(m.n_vertices()) - 1;
             m.garbage_collection();
             const int kept_idx = kept.idx() == last ? removed : kept.idx();
+            std::vector<OpenMesh::VertexHandle> renamed;
             if (last != removed)
                 for (const auto v : m.vertices())
-                    if (st.partner(v) == last) st.set_partner(v, removed);
+                    if (st.partner(v) == last) {
+                        st.set_partner(v, removed);
+                        renamed.push_back(v);
+                    }
             std::vector<char> now_region;
             auto fails = [&](double t) { return !(t > before + 1e-12 && t >= global); };
             if (!fails(settle(OpenMesh::VertexHandle(kept_idx), now_region, before, fails))) {
@@ -428,7 +444,23 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 bump(now_region);
                 return true;
             }
-            st.adopt_mesh(std::move(saved));
+            // Undo in reverse: the points smoothing moved, the partners, the kept vertex's points
+            // (all in the compacted numbering), then the connectivity (which brings the vertex
+            // count back), the last vertex's data back to its slot and the removed one's to its.
+            for (auto it = moved.rbegin(); it != moved.rend(); ++it) st.set_point(it->k, OpenMesh::VertexHandle(it->v), it->at);
+            for (const auto v : renamed) st.set_partner(v, last);
+            for (int k = 0; k < L; ++k) st.set_point(k, OpenMesh::VertexHandle(kept_idx), kept_at[static_cast<std::size_t>(k)]);
+            m.assign_connectivity(topology);
+            if (removed != last) {
+                for (auto it = m.vprops_begin(); it != m.vprops_end(); ++it)
+                    if (*it) (*it)->swap(static_cast<std::size_t>(removed), static_cast<std::size_t>(last));
+                for (const int v : {removed, last})  // the status came back with the connectivity
+                    m.status(OpenMesh::VertexHandle(v)) = topology.status(OpenMesh::VertexHandle(v));
+            }
+            m.set_point(gone, gone_point);
+            st.set_role(gone, gone_role);
+            st.set_partner(gone, gone_partner);
+            for (int k = 0; k < L; ++k) st.set_point(k, gone, gone_at[static_cast<std::size_t>(k)]);
             ++step.rejected;
             return false;
         };

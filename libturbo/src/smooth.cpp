@@ -570,13 +570,13 @@ std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) 
 
 struct NodeSmoother::Impl {
     SmoothOptions options;
-    Plan plan;
+    Plan plan;                // in local vertex numbers
+    std::vector<int> global;  // local vertex number -> the stack's (ascending)
 };
 
 NodeSmoother::NodeSmoother(const LayerStack& st, const SmoothOptions& o) : impl_(std::make_unique<Impl>()) {
     check_options(o);
     if (o.nodes.empty()) throw InvalidInputError("smoothing: no nodes to smooth");
-    impl_->options = o;
     const TriMesh& m = st.mesh();
     const auto n = m.n_vertices();
     // The triangles around the nodes and their partners, in the mesh's face order: every
@@ -593,23 +593,46 @@ NodeSmoother::NodeSmoother(const LayerStack& st, const SmoothOptions& o) : impl_
     }
     std::sort(faces.begin(), faces.end());
     faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    // Their vertices, numbered locally in the stack's order (so the items come in the same
+    // order as in a whole-stack plan, and a run copies these points only).
     std::vector<std::array<int, 3>> tri;
     tri.reserve(faces.size());
+    auto& global = impl_->global;
     for (int f : faces) {
         std::array<int, 3> t{};
         int i = 0;
-        for (const auto v : m.fv_range(OpenMesh::FaceHandle(f))) t[static_cast<std::size_t>(i++)] = v.idx();
+        for (const auto v : m.fv_range(OpenMesh::FaceHandle(f))) {
+            t[static_cast<std::size_t>(i++)] = v.idx();
+            global.push_back(v.idx());
+        }
         tri.push_back(t);
     }
+    std::sort(global.begin(), global.end());
+    global.erase(std::unique(global.begin(), global.end()), global.end());
+    auto local = [&](int v) {
+        const auto at = std::lower_bound(global.begin(), global.end(), v);
+        return at != global.end() && *at == v ? static_cast<int>(at - global.begin()) : -1;
+    };
+    for (auto& t : tri)
+        for (int& v : t) v = local(v);
+    // A partner outside the triangles is never one a move needs (-1 decides alike).
     std::vector<VertexRole> role;
     std::vector<int> partner;
-    role.reserve(n);
-    partner.reserve(n);
-    for (const auto v : m.vertices()) {
-        role.push_back(st.role(v));
-        partner.push_back(st.partner(v));
+    role.reserve(global.size());
+    partner.reserve(global.size());
+    for (int v : global) {
+        role.push_back(st.role(OpenMesh::VertexHandle(v)));
+        const int p = st.partner(OpenMesh::VertexHandle(v));
+        partner.push_back(p < 0 ? -1 : local(p));
     }
-    impl_->plan = make_plan(std::move(tri), role, partner, o);
+    impl_->options = o;
+    impl_->options.nodes.clear();
+    for (int v : o.nodes) {
+        const int l = v >= 0 && static_cast<std::size_t>(v) < n ? local(v) : -1;
+        if (l >= 0) impl_->options.nodes.push_back(l);
+    }
+    if (impl_->options.nodes.empty()) impl_->options.nodes.push_back(-1);  // nothing to move, and not "every node"
+    impl_->plan = make_plan(std::move(tri), role, partner, impl_->options);
 }
 
 NodeSmoother::~NodeSmoother() = default;
@@ -617,7 +640,18 @@ NodeSmoother::~NodeSmoother() = default;
 SmoothReport NodeSmoother::run(LayerStack& st, int k) const {
     if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
     if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
-    return run_layer(st, k, impl_->plan, impl_->options);
+    const auto& global = impl_->global;
+    auto& xy = st.coordinates(k);
+    std::vector<Vec2> x;
+    x.reserve(global.size());
+    for (int v : global) x.emplace_back(xy[static_cast<std::size_t>(v)][0], xy[static_cast<std::size_t>(v)][1]);
+    SmoothReport rep = LayerSmoother(impl_->plan, x, impl_->options).run();
+    for (std::size_t i = 0; i < x.size(); ++i)
+        xy[static_cast<std::size_t>(global[i])] = OpenMesh::Vec2d(x[i].x(), x[i].y());
+    for (int& v : rep.empty_kernel_nodes) v = global[static_cast<std::size_t>(v)];
+    rep.layer = k;
+    rep.smoothed = true;
+    return rep;
 }
 
 void check_planar_mesh(const PlanarMesh& mesh) {

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace turbo {
@@ -16,12 +17,15 @@ namespace turbo {
 /// \brief tau = C (E12 x E13) / (|E12|^2 + |E13|^2 + |E23|^2) with C = 2 sqrt(3): 1 for an
 /// equilateral counter-clockwise triangle, 0 degenerate, negative inverted. \cite Kim & Cizmas
 /// 2002, Eq. 1.
-/// (Inline: the smoother evaluates it hundreds of millions of times.)
+/// (Inline: the smoother evaluates it hundreds of millions of times. C is a constant
+/// expression: the library is built with -frounding-math for CGAL, under which std::sqrt(3.0)
+/// would be evaluated at run time on every call; std::numbers::sqrt3 is the same double.)
 inline double tau(const Vec2& a, const Vec2& b, const Vec2& c) {
+    constexpr double C = 2.0 * std::numbers::sqrt3;
     const Vec2 e12 = b - a, e13 = c - a, e23 = c - b;
     const double den = e12.squaredNorm() + e13.squaredNorm() + e23.squaredNorm();
     if (den == 0.0) return 0.0;
-    return 2.0 * std::sqrt(3.0) * cross(e12, e13) / den;
+    return C * cross(e12, e13) / den;
 }
 
 /// \brief The three interior angles in degrees (of the unsigned triangle).
