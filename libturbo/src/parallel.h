@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -40,5 +42,93 @@ void parallel_for(int n, int threads, const Job& job) {
     for (auto& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
 }
+
+// Helper threads that stay for many short parallel loops (node insertion's trials: thousands
+// of loops of a fraction of a millisecond each, where starting threads per loop would cost more
+// than the loop). A helper spins briefly for the next loop, then sleeps.
+class Workers {
+public:
+    explicit Workers(int threads) {
+        for (int t = 1; t < threads; ++t) pool_.emplace_back([this] { serve(); });
+    }
+    ~Workers() {
+        {
+            std::lock_guard<std::mutex> g(lock_);
+            stop_ = true;
+            ++generation_;
+        }
+        wake_.notify_all();
+        for (auto& t : pool_) t.join();
+    }
+    Workers(const Workers&) = delete;
+    Workers& operator=(const Workers&) = delete;
+
+    int threads() const { return static_cast<int>(pool_.size()) + 1; }
+
+    // Runs job(i) for i in [0, n) on every thread, the caller's included; rethrows the first
+    // failure (lowest i) once all are done.
+    void run(int n, const std::function<void(int)>& job) {
+        if (pool_.empty() || n <= 1) {
+            for (int i = 0; i < n; ++i) job(i);
+            return;
+        }
+        {
+            std::lock_guard<std::mutex> g(lock_);
+            job_ = &job;
+            n_ = n;
+            next_.store(0);
+            failed_at_ = n;
+            failure_ = nullptr;
+            busy_.store(static_cast<int>(pool_.size()));
+            ++generation_;
+        }
+        wake_.notify_all();
+        work();
+        while (busy_.load() > 0) std::this_thread::yield();
+        job_ = nullptr;
+        if (failure_) std::rethrow_exception(failure_);
+    }
+
+private:
+    void work() {
+        for (int i; (i = next_.fetch_add(1)) < n_;) {
+            try {
+                (*job_)(i);
+            } catch (...) {
+                std::lock_guard<std::mutex> g(lock_);
+                if (i < failed_at_) {
+                    failed_at_ = i;
+                    failure_ = std::current_exception();
+                }
+            }
+        }
+    }
+    void serve() {
+        unsigned long seen = 0;
+        for (;;) {
+            // Spin a little for the next loop (they come a fraction of a millisecond apart), then sleep.
+            for (int spin = 0; spin < 20000 && generation_.load() == seen; ++spin) std::this_thread::yield();
+            {
+                std::unique_lock<std::mutex> g(lock_);
+                wake_.wait(g, [&] { return generation_.load() != seen; });
+                seen = generation_.load();
+                if (stop_) return;
+            }
+            work();
+            busy_.fetch_sub(1);
+        }
+    }
+
+    std::vector<std::thread> pool_;
+    std::mutex lock_;
+    std::condition_variable wake_;
+    std::atomic<unsigned long> generation_{0};
+    bool stop_ = false;
+    const std::function<void(int)>* job_ = nullptr;
+    int n_ = 0;
+    std::atomic<int> next_{0}, busy_{0};
+    int failed_at_ = 0;
+    std::exception_ptr failure_;
+};
 
 }  // namespace turbo::detail

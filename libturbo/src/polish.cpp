@@ -48,13 +48,25 @@ public:
         // (law of cosines; two arc cosines instead of three angles).
         const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
         const double lo = std::min({ab, bc, ca}), hi = std::max({ab, bc, ca}), mid = ab + bc + ca - lo - hi;
-        auto opposite = [](double s2, double p, double q) {  // the angle opposite side^2 s2, the others p, q
-            return std::acos(std::clamp((p + q - s2) / (2.0 * std::sqrt(p * q)), -1.0, 1.0)) * rad2deg;
+        auto cosine = [](double s2, double p, double q) {  // of the angle opposite side^2 s2, the others p, q
+            return std::clamp((p + q - s2) / (2.0 * std::sqrt(p * q)), -1.0, 1.0);
         };
-        s.g = opposite(lo, mid, hi) / lo_;
+        const double c_small = cosine(lo, mid, hi), c_large = cosine(hi, lo, mid);
+        // A clear failure is told from the cosines (the bar's angles as cosines, see set_bar):
+        // the margin is far above the arc cosine's rounding, so the verdict is the same.
+        if (bar == bar_ && (c_small > cos_small_ + 1e-12 || c_large < cos_large_ - 1e-12)) return false;
+        s.g = std::acos(c_small) * rad2deg / lo_;
         if (!(s.g > bar)) return false;
-        s.g = std::min(s.g, (180.0 - opposite(hi, lo, mid)) / hi_);
+        s.g = std::min(s.g, (180.0 - std::acos(c_large) * rad2deg) / hi_);
         return s.g > bar;
+    }
+
+    // The bar of the next passes() calls: a triangle fails if its smallest angle is below
+    // bar x min_angle, or its largest above 180 - bar x (180 - max_angle).
+    void set_bar(double bar) {
+        bar_ = bar;
+        cos_small_ = std::cos(std::clamp(bar * lo_, 0.0, 180.0) / rad2deg);
+        cos_large_ = std::cos(std::clamp(180.0 - bar * hi_, 0.0, 180.0) / rad2deg);
     }
 
     // The worst score and tau of the triangles around v.
@@ -74,6 +86,7 @@ public:
     bool beats(int v, double bar, double floor, Score& out) {
         const auto& faces = faces_of_[static_cast<std::size_t>(v)];
         const std::size_t n = faces.size();
+        if (!(bar == bar_)) set_bar(bar);
         Score w{2.0, 2.0}, s;
         for (std::size_t j = 0; j < n; ++j) {
             const std::size_t i = (first_ + j) % n;
@@ -206,6 +219,7 @@ private:
     double lo_, hi_;
     const PolishOptions& o_;
     std::size_t first_ = 0;      // beats(): where the last failure was
+    double bar_ = std::numeric_limits<double>::quiet_NaN(), cos_small_ = 0.0, cos_large_ = 0.0;  // set_bar()
     std::vector<double> score_;  // run(): every triangle's score now
 };
 

@@ -6,6 +6,7 @@
 #include "parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -277,6 +278,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             int v, k;
             Vec2 at;
         };
+        detail::Workers workers(o.improve.smooth.threads);  // the trials' layers in parallel
         std::vector<Moved> moved;  // settle: the points its smoothing may move, as they were
         TriMesh topology;          // a split's undo: the connectivity before it
         auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double bar, auto&& fails) {
@@ -306,12 +308,19 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (fails(result)) return result;
             std::sort(layers.begin(), layers.end());
             if (!layers.empty()) {
+                // Worst first on every worker; once a layer fails, the others still to start
+                // are skipped (a failed trial is undone whatever was smoothed).
                 const NodeSmoother smoother(st, local_smooth);
-                for (const auto& [t, k] : layers) {
+                std::vector<double> after(layers.size(), 1.0);
+                std::atomic<bool> failed{false};
+                workers.run(static_cast<int>(layers.size()), [&](int j) {
+                    if (failed.load()) return;
+                    const int k = layers[static_cast<std::size_t>(j)].second;
                     smoother.run(st, k);
-                    result = std::min(result, faces_min_on(st, k, faces));
-                    if (fails(result)) return result;
-                }
+                    after[static_cast<std::size_t>(j)] = faces_min_on(st, k, faces);
+                    if (fails(std::min(result, after[static_cast<std::size_t>(j)]))) failed.store(true);
+                });
+                for (const double t : after) result = std::min(result, t);
             }
             return result;
         };

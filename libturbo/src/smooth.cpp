@@ -185,6 +185,18 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
 // ---------------------------------------------------------------------------------------------
 // Smoothing one layer's positions.
 
+// For a ring whose triangles with x are all positive: whether it goes around x once. Each edge
+// then turns less than half a turn counter-clockwise about x, so it crosses the ray from x
+// toward +m' at most once, upward; the crossings count the turns.
+bool winds_once(const std::vector<Vec2>& ring, const Vec2& x) {
+    int crossings = 0;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+        const double ya = ring[i].y(), yb = ring[(i + 1) % ring.size()].y();
+        crossings += ya < x.y() && yb >= x.y();
+    }
+    return crossings == 1;
+}
+
 // Distance from x along the unit direction d to the boundary of the convex polygon k (x inside).
 double distance_to_exit(const std::vector<Vec2>& k, const Vec2& x, const Vec2& d) {
     double t = 1e300;
@@ -410,7 +422,10 @@ private:
         };
         const bool slides = it.kind == Kind::slide;
         const Vec2 d = dir_[n];
-        const BoundaryType type = classify_boundary(ring_);
+        // A node whose triangles are all positive (interior or periodic: its submesh, ghost
+        // included, is those triangles) and whose ring winds around it once has a simple,
+        // star-shaped ring: convex or star, the same branch, without the pairwise tests.
+        const BoundaryType type = !slides && now > 0.0 && winds_once(ring_, x) ? BoundaryType::star : classify_boundary(ring_);
         if (type == BoundaryType::convex || type == BoundaryType::star) {
             if (slides) {
                 const auto [lo, hi] = line_kernel(n, x);

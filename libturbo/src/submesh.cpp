@@ -63,15 +63,23 @@ void kernel(const std::vector<Vec2>& ring, std::vector<Vec2>& poly, std::vector<
     poly.push_back(Vec2(hi.x(), lo.y()));
     poly.push_back(hi);
     poly.push_back(Vec2(lo.x(), hi.y()));
+    thread_local std::vector<double> side;  // per polygon vertex: which side of the edge
     for (std::size_t e = 0; e < n && !poly.empty(); ++e) {
         const Vec2 a = ring[e], d = ring[(e + 1) % n] - a;
         if (d.squaredNorm() == 0.0) continue;
-        next.clear();
         const std::size_t m = poly.size();
+        side.resize(m);
+        bool all_in = true;
+        for (std::size_t i = 0; i < m; ++i) {
+            side[i] = cross(d, poly[i] - a);
+            all_in = all_in && side[i] >= 0.0;
+        }
+        if (all_in) continue;  // nothing to cut: the clip would give the same polygon
+        next.clear();
         for (std::size_t i = 0; i < m; ++i) {
             const Vec2& p = poly[i];
             const Vec2& q = poly[(i + 1) % m];
-            const double dp = cross(d, p - a), dq = cross(d, q - a);
+            const double dp = side[i], dq = side[(i + 1) % m];
             if (dp >= 0.0) next.push_back(p);
             if ((dp > 0.0 && dq < 0.0) || (dp < 0.0 && dq > 0.0)) next.push_back(p + (q - p) * (dp / (dp - dq)));
         }
