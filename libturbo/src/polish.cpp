@@ -131,18 +131,24 @@ public:
         unsigned long clock = 0;
         int last_outside = static_cast<int>(tri_.size()) + 1;
         double last_worst = -2.0;
+        std::vector<char> near(x_.size(), 0);
         for (int sweep = 0; sweep < o_.sweeps; ++sweep) {
+            // The corners of the triangles out of bounds and their neighbours, in index order.
             nodes.clear();
             for (std::size_t f = 0; f < tri_.size(); ++f) {
                 if (!(score_[f] < 1.0)) continue;
                 for (int v : tri_[f]) {
-                    nodes.push_back(v);
+                    if (near[static_cast<std::size_t>(v)] == 2) continue;  // its neighbours are in
+                    near[static_cast<std::size_t>(v)] = 2;
                     for (int g : faces_of_[static_cast<std::size_t>(v)])
-                        for (int w : tri_[static_cast<std::size_t>(g)]) nodes.push_back(w);
+                        for (int w : tri_[static_cast<std::size_t>(g)]) near[static_cast<std::size_t>(w)] |= 1;
                 }
             }
-            std::sort(nodes.begin(), nodes.end());
-            nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+            for (std::size_t v = 0; v < near.size(); ++v)
+                if (near[v]) {
+                    nodes.push_back(static_cast<int>(v));
+                    near[v] = 0;
+                }
             int moved = 0;
             for (int v : nodes) {
                 const auto i = static_cast<std::size_t>(v);
