@@ -1,11 +1,67 @@
-// turbo-plot: pictures of a stack's layers (PNG, SVG or PDF) and tau histograms.
+// turbo-plot: pictures of a stack's layers (PNG, SVG or PDF), tau histograms, min tau
+// profiles, and curves from a table (the scaling benchmark).
 
 #include "cli.h"
 
 #include "turbo/plot.h"
 #include "turbo/stack_io.h"
 
+#include "turbo/error.h"
+
+#include <cmath>
+#include <fstream>
 #include <sstream>
+
+namespace {
+
+// A whitespace-separated table: '#' comment lines, a header naming the columns, then rows of
+// numbers; the first column is x, every other one a curve named by its header.
+std::vector<turbo::Curve> read_curves(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw turbo::IOError("cannot open " + path);
+    std::vector<turbo::Curve> curves;
+    std::string line;
+    int number = 0;
+    bool header = false;
+    while (std::getline(in, line)) {
+        ++number;
+        std::istringstream ss(line);
+        std::vector<std::string> words;
+        for (std::string w; ss >> w;) words.push_back(w);
+        if (words.empty() || words.front().front() == '#') continue;
+        const std::string at = path + ":" + std::to_string(number) + ": ";
+        if (!header) {
+            if (words.size() < 2) throw turbo::InvalidInputError(at + "the header needs an x column and at least one curve");
+            for (std::size_t i = 1; i < words.size(); ++i) curves.push_back({words[i], {}, {}});
+            header = true;
+            continue;
+        }
+        if (words.size() != curves.size() + 1)
+            throw turbo::InvalidInputError(at + "expected " + std::to_string(curves.size() + 1) + " values, found " +
+                                           std::to_string(words.size()));
+        std::vector<double> v;
+        for (const std::string& w : words) {
+            std::size_t used = 0;
+            double d = 0.0;
+            try {
+                d = std::stod(w, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != w.size() || !std::isfinite(d)) throw turbo::InvalidInputError(at + "'" + w + "' is not a number");
+            v.push_back(d);
+        }
+        for (std::size_t i = 0; i < curves.size(); ++i) {
+            curves[i].x.push_back(v[0]);
+            curves[i].y.push_back(v[i + 1]);
+        }
+    }
+    if (!header) throw turbo::InvalidInputError(path + ": no header line");
+    if (curves.front().x.empty()) throw turbo::InvalidInputError(path + ": no rows");
+    return curves;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     return turbo::cli::run("turbo-plot", [&] {
@@ -14,6 +70,8 @@ int main(int argc, char** argv) {
         std::vector<std::string> inputs, labels, references;
         std::string output, layers = "0";
         bool profile = false;
+        std::string table;
+        turbo::CurveAxes axes;
         turbo::PlotOptions o;
         po::options_description opts("turbo-plot options");
         opts.add_options()
@@ -31,14 +89,27 @@ int main(int argc, char** argv) {
             ("title", po::value(&o.title), "a title line")
             ("profile", po::bool_switch(&profile), "min tau against span, one line per input stack")
             ("label", po::value(&labels), "--profile: the legend of each input in turn (default its file name)")
-            ("reference", po::value(&references), "--profile: a dashed reference line VALUE:LABEL (repeatable)");
+            ("reference", po::value(&references), "--profile: a dashed reference line VALUE:LABEL (repeatable)")
+            ("curves", po::value(&table),
+             "curves from a table instead: whitespace-separated columns, '#' comments, a header of names, "
+             "the first column x, one curve per other column")
+            ("x-label", po::value(&axes.x_label), "--curves: the x axis' label")
+            ("y-label", po::value(&axes.y_label), "--curves: the y axis' label")
+            ("log-x", po::bool_switch(&axes.log_x), "--curves: x in decades")
+            ("log-y", po::bool_switch(&axes.log_y), "--curves: y in decades");
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", -1);
-        if (!turbo::cli::parse("turbo-plot", "[-i stack.om] -o picture.png [--layers 0,25,50] | --profile A.om B.om ... -o p.png",
+        if (!turbo::cli::parse("turbo-plot", "[-i stack.om] -o picture.png [--layers 0,25,50] | --profile A.om B.om ... -o p.png | --curves T.tsv -o p.png",
                                argc, argv, opts, common, pos))
             return 0;
         if (output.empty()) throw turbo::cli::UsageError("-o PICTURE is required");
+        if (!table.empty()) {
+            if (!inputs.empty() || profile) throw turbo::cli::UsageError("--curves takes no stack");
+            const std::vector<turbo::Curve> curves = read_curves(table);
+            turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_curves(curves, axes, tmp, o); });
+            return 0;
+        }
         if (profile) {
             if (inputs.empty()) throw turbo::cli::UsageError("--profile: give the stacks to compare");
             if (labels.size() > inputs.size()) throw turbo::cli::UsageError("--label: more labels than inputs");

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 
@@ -401,6 +403,108 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
         for (double t : profiles[n].min_tau) m = std::min(m, t);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
         cv.text(left + w + 42, ly, profiles[n].label + " (min " + fixed(m, 4) + ")", 11);
+        ly += 18;
+    }
+    cv.finish();
+}
+
+namespace {
+
+// Tick values over [lo, hi]: decades on a log axis, 1-2-5 steps on a linear one.
+std::vector<double> ticks(double lo, double hi, bool log) {
+    std::vector<double> t;
+    if (log) {
+        for (double e = std::floor(std::log10(lo)); e <= std::ceil(std::log10(hi)) + 1e-9; e += 1.0) {
+            const double v = std::pow(10.0, e);
+            if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) t.push_back(v);
+        }
+        return t;
+    }
+    const double raw = (hi - lo) / 6.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+    return t;
+}
+
+std::string tick_label(double v, bool log) {
+    std::ostringstream os;
+    if (log) {
+        const int e = static_cast<int>(std::lround(std::log10(v)));
+        if (e >= 0 && e <= 3) os << static_cast<long>(std::lround(v));
+        else os << "1e" << e;
+    } else {
+        os << v;
+    }
+    return os.str();
+}
+
+}  // namespace
+
+void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const std::string& path,
+                 const PlotOptions& o) {
+    if (curves.empty()) throw InvalidInputError("no curves to plot");
+    double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
+    for (const Curve& c : curves) {
+        if (c.x.empty() || c.x.size() != c.y.size())
+            throw InvalidInputError("curve '" + c.label + "': needs as many y values as x values, at least one");
+        for (std::size_t i = 0; i < c.x.size(); ++i) {
+            const double x = c.x[i], y = c.y[i];
+            if (!std::isfinite(x) || !std::isfinite(y) || (axes.log_x && !(x > 0.0)) || (axes.log_y && !(y > 0.0)))
+                throw InvalidInputError("curve '" + c.label + "', point " + std::to_string(i + 1) +
+                                        ": not a finite value (positive on a log axis)");
+            xlo = std::min(xlo, x);
+            xhi = std::max(xhi, x);
+            ylo = std::min(ylo, y);
+            yhi = std::max(yhi, y);
+        }
+    }
+    // Axis ranges: whole decades on log axes; a linear y axis starts at zero for positive data.
+    auto range = [](double& lo, double& hi, bool log) {
+        if (log) {
+            lo = std::pow(10.0, std::floor(std::log10(lo) + 1e-9));
+            hi = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9));
+            if (!(hi > lo)) hi = lo * 10.0;
+        } else {
+            if (lo > 0.0) lo = 0.0;
+            if (!(hi > lo)) hi = lo + 1.0;
+            hi += 0.05 * (hi - lo);
+        }
+    };
+    range(xlo, xhi, axes.log_x);
+    range(ylo, yhi, axes.log_y);
+    auto unit = [](double v, double lo, double hi, bool log) {
+        return log ? (std::log10(v) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) : (v - lo) / (hi - lo);
+    };
+    Canvas cv(path, o.width, o.height);
+    const double top = o.title.empty() ? 10.0 : 40.0;
+    if (!o.title.empty()) cv.text(10, 24, o.title, 16);
+    const double left = 80, legend = 330, w = o.width - left - legend, h = o.height - top - 60;
+    cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
+    auto X = [&](double x) { return unit(x, xlo, xhi, axes.log_x) * w; };
+    auto Y = [&](double y) { return unit(y, ylo, yhi, axes.log_y) * h; };
+    cv.rect(left, top, w, h, {0.97, 0.97, 0.97});
+    const Colour grid{0.8, 0.8, 0.8};
+    for (const double t : ticks(xlo, xhi, axes.log_x)) {
+        cv.polyline({Vec2(X(t), 0), Vec2(X(t), h)}, grid, 0.5);
+        cv.text(left + X(t) - 12, top + h + 18, tick_label(t, axes.log_x), 11);
+    }
+    for (const double t : ticks(ylo, yhi, axes.log_y)) {
+        cv.polyline({Vec2(0, Y(t)), Vec2(w, Y(t))}, grid, 0.5);
+        cv.text(left - 50, top + h - Y(t) + 4, tick_label(t, axes.log_y), 11);
+    }
+    cv.text(left + 0.5 * w - 40, top + h + 40, axes.x_label, 13);
+    cv.text(8, top - 2 + (o.title.empty() ? 12 : 0), axes.y_label, 13);
+    static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
+                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
+    double ly = top + 20;
+    for (std::size_t n = 0; n < curves.size(); ++n) {
+        const Colour c = palette[n % (sizeof palette / sizeof palette[0])];
+        std::vector<Vec2> pts;
+        for (std::size_t i = 0; i < curves[n].x.size(); ++i) pts.emplace_back(X(curves[n].x[i]), Y(curves[n].y[i]));
+        if (pts.size() > 1) cv.polyline(pts, c, 2.0);
+        for (const Vec2& p : pts) cv.dot(p, 3.0, c);
+        cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
+        cv.text(left + w + 42, ly, curves[n].label, 11);
         ly += 18;
     }
     cv.finish();

@@ -32,4 +32,15 @@ if "$bin/turbo-source" "$meshes/rotor88.blade" --first-cell 0.05 -o "$dir/fold.o
 [ -s "$dir/p.png" ] || fail "no picture"
 "$bin/turbo-plot" -i "$dir/direct.om" -o "$dir/p.svg" --layers 0 --two-pitches --width 300 --height 300
 grep -q "<svg" "$dir/p.svg" || fail "no SVG"
+# Curves from a table (the scaling benchmark's picture), and a bad table refused by line.
+printf '# a comment\nnodes total stage\n1e5 5.5 2\n1e6 9.25 4\n1e7 20 8\n' >"$dir/t.tsv"
+"$bin/turbo-plot" --curves "$dir/t.tsv" --log-x --x-label nodes --y-label us -o "$dir/c.svg" --width 500 --height 300
+grep -q "<svg" "$dir/c.svg" || fail "no curves picture"
+printf 'nodes total\n1e5 5.5\n1e6 x\n' >"$dir/bad.tsv"
+if "$bin/turbo-plot" --curves "$dir/bad.tsv" -o "$dir/bad.svg" 2>"$dir/err"; then fail "accepted a bad table"; fi
+grep -q "bad.tsv:3: 'x' is not a number" "$dir/err" || fail "bad table: $(cat "$dir/err")"
+[ ! -e "$dir/bad.svg" ] || fail "picture left behind for a bad table"
+printf 'nodes total\n0 5.5\n' >"$dir/zero.tsv"
+if "$bin/turbo-plot" --curves "$dir/zero.tsv" --log-x -o "$dir/zero.svg" 2>"$dir/err"; then fail "accepted 0 on a log axis"; fi
+grep -q "positive on a log axis" "$dir/err" || fail "log axis: $(cat "$dir/err")"
 echo ok

@@ -87,4 +87,24 @@ struct ReferenceLine {
 void plot_profiles(const std::vector<Profile>& profiles, const std::vector<ReferenceLine>& references,
                    const std::string& path, const PlotOptions& options = {});
 
+/// \brief A named series of (x, y) points for plot_curves.
+struct Curve {
+    std::string label;
+    std::vector<double> x, y;
+};
+
+/// \brief Axes of plot_curves.
+struct CurveAxes {
+    std::string x_label, y_label;
+    bool log_x = false, log_y = false;  ///< decades instead of a linear scale (positive values)
+};
+
+/// \brief Draws each curve as a coloured line with dots and a legend on common axes (e.g. time
+/// per node against node count: tests/bench/scaling.sh).
+/// \throw InvalidInputError for no curves, a curve without points or with x and y of different
+/// lengths, a non-finite value or a non-positive one on a log axis, or a bad extension; IOError
+/// on write failure.
+void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const std::string& path,
+                 const PlotOptions& options = {});
+
 }  // namespace turbo
