@@ -411,8 +411,49 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             mark_ring(m, gone, region);
             mark_ring(m, kept, region);
             const double before = faces_min(st, &region);
-            // The undo, as for a split: the connectivity before, and the vertex data the
-            // compaction below overwrites (the removed vertex's, the kept one's points).
+            // Compaction (OpenMesh's garbage collection, O(mesh) each time) gives the last vertex
+            // the removed one's index and moves the last faces into the removed faces' slots.
+            // Smoothing orders its nodes and triangles by index, so compacting after the trial
+            // instead of before gives the same result unless one of those is near: within four
+            // rings of the edge's ends (the trial smooths the ring of the kept end after swaps
+            // around it, with the triangles of those nodes and of their periodic partners).
+            const int removed = gone.idx(), last = static_cast<int>(m.n_vertices()) - 1;
+            bool defer = true;
+            {
+                std::vector<int> near{gone.idx(), kept.idx()}, next;
+                std::vector<char> seen(m.n_vertices(), 0);
+                for (int v : near) seen[static_cast<std::size_t>(v)] = 1;
+                for (int ring = 0; ring < 4; ++ring) {
+                    next.clear();
+                    for (int v : near) {
+                        const OpenMesh::VertexHandle vh(v);
+                        auto visit = [&](int w) {
+                            if (w >= 0 && !seen[static_cast<std::size_t>(w)]) {
+                                seen[static_cast<std::size_t>(w)] = 1;
+                                next.push_back(w);
+                            }
+                        };
+                        for (const auto w : m.vv_range(vh)) visit(w.idx());
+                        visit(st.partner(vh));
+                    }
+                    near.insert(near.end(), next.begin(), next.end());
+                }
+                if (removed != last && seen[static_cast<std::size_t>(last)]) defer = false;
+                // The faces compaction moves: the last ones not removed, into removed slots below them.
+                std::vector<int> gone_faces;
+                for (const auto g : {m.face_handle(h), m.face_handle(m.opposite_halfedge_handle(h))})
+                    if (g.is_valid()) gone_faces.push_back(g.idx());
+                std::sort(gone_faces.begin(), gone_faces.end());
+                int tail = static_cast<int>(m.n_faces()) - 1;
+                for (int hole : gone_faces) {
+                    while (tail > hole && std::binary_search(gone_faces.begin(), gone_faces.end(), tail)) --tail;
+                    if (tail <= hole) break;
+                    for (const auto w : m.fv_range(OpenMesh::FaceHandle(tail))) defer = defer && !seen[static_cast<std::size_t>(w.idx())];
+                    --tail;
+                }
+            }
+            // The undo, as for a split: the connectivity before, the points that move, and (if
+            // compacted at once) the removed vertex's data, which compaction overwrites.
             topology.assign_connectivity(m);
             const TriMesh::Point gone_point = m.point(gone);
             const VertexRole gone_role = st.role(gone);
@@ -427,19 +468,27 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             m.collapse(h);
             // Compact: the last vertex takes the removed one's index (OpenMesh swaps the two
             // vertices' properties and drops the last slot); partners follow.
-            const int removed = gone.idx(), last = static_cast<int>(m.n_vertices()) - 1;
-            m.garbage_collection();
-            const int kept_idx = kept.idx() == last ? removed : kept.idx();
             std::vector<OpenMesh::VertexHandle> renamed;
-            if (last != removed)
-                for (const auto v : m.vertices())
-                    if (st.partner(v) == last) {
-                        st.set_partner(v, removed);
-                        renamed.push_back(v);
-                    }
+            auto compact = [&] {
+                m.garbage_collection();
+                if (last != removed)
+                    for (const auto v : m.vertices())
+                        if (st.partner(v) == last) {
+                            st.set_partner(v, removed);
+                            renamed.push_back(v);
+                        }
+            };
+            if (!defer) compact();
+            const OpenMesh::VertexHandle at(defer || kept.idx() != last ? kept.idx() : removed);
             std::vector<char> now_region;
             auto fails = [&](double t) { return !(t > before + 1e-12 && t >= global); };
-            if (!fails(settle(OpenMesh::VertexHandle(kept_idx), now_region, before, fails))) {
+            if (!fails(settle(at, now_region, before, fails))) {
+                if (defer) {
+                    compact();
+                    now_region.resize(static_cast<std::size_t>(last) + 1, 0);
+                    if (last != removed) now_region[static_cast<std::size_t>(removed)] = now_region[static_cast<std::size_t>(last)];
+                    now_region.resize(m.n_vertices());
+                }
                 ++step.removed;
                 touched.resize(m.n_vertices(), 0);
                 for (std::size_t i = 0; i < now_region.size(); ++i) touched[i] |= now_region[i];
@@ -454,22 +503,27 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 return true;
             }
             // Undo in reverse: the points smoothing moved, the partners, the kept vertex's points
-            // (all in the compacted numbering), then the connectivity (which brings the vertex
-            // count back), the last vertex's data back to its slot and the removed one's to its.
+            // (in the trial's numbering), then the connectivity and with it the vertex count;
+            // OpenMesh's assign_connectivity keeps this mesh's deleted marks, so they are copied.
+            // If compacted, the last vertex's data goes back to its slot and the removed one's to its.
             for (auto it = moved.rbegin(); it != moved.rend(); ++it) st.set_point(it->k, OpenMesh::VertexHandle(it->v), it->at);
             for (const auto v : renamed) st.set_partner(v, last);
-            for (int k = 0; k < L; ++k) st.set_point(k, OpenMesh::VertexHandle(kept_idx), kept_at[static_cast<std::size_t>(k)]);
+            for (int k = 0; k < L; ++k) st.set_point(k, at, kept_at[static_cast<std::size_t>(k)]);
             m.assign_connectivity(topology);
-            if (removed != last) {
-                for (auto it = m.vprops_begin(); it != m.vprops_end(); ++it)
-                    if (*it) (*it)->swap(static_cast<std::size_t>(removed), static_cast<std::size_t>(last));
-                for (const int v : {removed, last})  // the status came back with the connectivity
+            for (const auto v : topology.all_vertices()) m.status(v) = topology.status(v);
+            for (const auto e : topology.all_edges()) m.status(e) = topology.status(e);
+            for (const auto g : topology.all_faces()) m.status(g) = topology.status(g);
+            if (!defer) {
+                if (removed != last)
+                    for (auto it = m.vprops_begin(); it != m.vprops_end(); ++it)
+                        if (*it) (*it)->swap(static_cast<std::size_t>(removed), static_cast<std::size_t>(last));
+                for (const int v : {removed, last})  // the status came back above
                     m.status(OpenMesh::VertexHandle(v)) = topology.status(OpenMesh::VertexHandle(v));
+                m.set_point(gone, gone_point);
+                st.set_role(gone, gone_role);
+                st.set_partner(gone, gone_partner);
+                for (int k = 0; k < L; ++k) st.set_point(k, gone, gone_at[static_cast<std::size_t>(k)]);
             }
-            m.set_point(gone, gone_point);
-            st.set_role(gone, gone_role);
-            st.set_partner(gone, gone_partner);
-            for (int k = 0; k < L; ++k) st.set_point(k, gone, gone_at[static_cast<std::size_t>(k)]);
             ++step.rejected;
             return false;
         };
