@@ -127,6 +127,13 @@ TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
         }
     }
     for (const auto& q : stack_quality(st)) EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
+    // Undone removals leave nothing marked deleted (OpenMesh's assign_connectivity keeps marks).
+    int deleted = 0;
+    for (const auto v : m.all_vertices()) deleted += m.status(v).deleted();
+    for (const auto e : m.all_edges()) deleted += m.status(e).deleted();
+    for (const auto f : m.all_faces()) deleted += m.status(f).deleted();
+    EXPECT_EQ(deleted, 0);
+    EXPECT_GT(r.steps.front().rejected, 0);
 }
 
 TEST(Refine, RejectsUnsetLayersAndBadOptions) {
