@@ -134,6 +134,13 @@ TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
     for (const auto f : m.all_faces()) deleted += m.status(f).deleted();
     EXPECT_EQ(deleted, 0);
     EXPECT_GT(r.steps.front().rejected, 0);
+    // No kept change lowers the stack's min tau, not even across the passage (a periodic node
+    // moves with its partner).
+    double prev = r.min_tau_before;
+    for (const auto& s : r.steps) {
+        EXPECT_GE(s.min_tau, prev);
+        prev = s.min_tau;
+    }
 }
 
 TEST(Refine, RejectsUnsetLayersAndBadOptions) {
@@ -213,5 +220,24 @@ TEST(Refine, UntilSizeSplitsTheTubesTooLarge) {
     for (const auto& q : stack_quality(st)) {
         EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
         EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+    }
+}
+
+// At the paper's resolution the first batches' removals and splits move periodic pairs: their
+// partners' triangles across the passage must hold the batch's minimum too, so every batch
+// keeps or raises the stack's min tau (it fell from 0.3349 to 0.2773 in the third batch when
+// only the triangles on the change's side were checked).
+TEST(Refine, BatchesNeverLowerTheMinTauAcrossThePassage) {
+    LayerStack st = improved_rotor(51);
+    RefineOptions o;
+    o.add = 200;
+    o.improve.smooth.threads = 2;
+    o.improve.angles = false;  // the batches are the point, not the final polish
+    const RefineReport r = refine(st, o);
+    ASSERT_GE(r.steps.size(), 2u);
+    double prev = r.min_tau_before;
+    for (std::size_t i = 0; i < r.steps.size(); ++i) {
+        EXPECT_GE(r.steps[i].min_tau, prev) << "batch " << i + 1;
+        prev = r.steps[i].min_tau;
     }
 }

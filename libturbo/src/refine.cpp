@@ -298,6 +298,20 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                         for (int k = 0; k < L; ++k) moved.push_back({w, k, st.point(k, OpenMesh::VertexHandle(w))});
             mark_ring(m, c, region);
             const std::vector<OpenMesh::FaceHandle> faces = region_faces(m, region);
+            // A periodic node moves with its partner, whose triangles lie across the passage:
+            // they must not fall below the batch's minimum either (they join the region).
+            std::vector<char> across(m.n_vertices(), 0);
+            bool any_across = false;
+            for (int u : local_smooth.nodes) {
+                const int p = st.partner(OpenMesh::VertexHandle(u));
+                if (p >= 0 && !region[static_cast<std::size_t>(p)]) across[static_cast<std::size_t>(p)] = any_across = true;
+            }
+            std::vector<OpenMesh::FaceHandle> partner_faces;
+            if (any_across) {
+                for (const auto g : region_faces(m, across))
+                    if (!std::binary_search(faces.begin(), faces.end(), g)) partner_faces.push_back(g);
+                for (std::size_t i = 0; i < across.size(); ++i) region[i] |= across[i];
+            }
             std::vector<std::pair<double, int>> layers;  // (the region's min tau, layer) to smooth
             double result = 1.0;
             for (int k = 0; k < L; ++k) {
@@ -318,6 +332,10 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                     const int k = layers[static_cast<std::size_t>(j)].second;
                     smoother.run(st, k);
                     after[static_cast<std::size_t>(j)] = faces_min_on(st, k, faces);
+                    if (!partner_faces.empty()) {
+                        const double t = faces_min_on(st, k, partner_faces);
+                        if (t < global) after[static_cast<std::size_t>(j)] = std::min(after[static_cast<std::size_t>(j)], t);
+                    }
                     if (fails(std::min(result, after[static_cast<std::size_t>(j)]))) failed.store(true);
                 });
                 for (const double t : after) result = std::min(result, t);
