@@ -90,12 +90,12 @@ void fill(Row& r, const turbo::OverallQuality& q) {
     r.inverted = q.inverted;
 }
 
-void measure(Row& r, const turbo::LayerStack& st) { fill(r, turbo::overall_quality(st)); }
+void measure(Row& r, const turbo::LayerStack& st, int threads) { fill(r, turbo::overall_quality(st, threads)); }
 
 // The one-screen summary of the result.
 void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char*, double>>& times,
-             const std::vector<Row>& rows) {
-    const auto q = turbo::stack_quality(st);
+             const std::vector<Row>& rows, int threads) {
+    const auto q = turbo::stack_quality(st, threads);
     double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
     for (const auto& l : q) {
@@ -256,9 +256,9 @@ int mesh(int argc, char** argv) {
             mo.steps = ao.map_steps;
             mo.threads = io.smooth.threads;
             turbo::map_layers(copy, mo);
-            measure(rows[0], copy);
+            measure(rows[0], copy, common.threads);
             turbo::smooth_layers(copy, io.smooth);
-            measure(rows[1], copy);
+            measure(rows[1], copy, common.threads);
             times.emplace_back("tables", progress.done(fmt("mapping only %.4f, MS %.4f (for the summary)", rows[0].tau, rows[1].tau)));
         }
         progress.start("advance");
@@ -282,7 +282,7 @@ int mesh(int argc, char** argv) {
         for (const auto& r : ir.rounds) swaps += r.swaps;
         times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
                                                  std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
-        measure(rows[2], stack);
+        measure(rows[2], stack, common.threads);
         double final_tau = ir.min_tau_after;
         int final_inverted = ir.inverted_after;
         bool settled = ir.converged;
@@ -306,7 +306,7 @@ int mesh(int argc, char** argv) {
             else if (!ro.until_size && rr.inserted - rr.removed < ro.add)
                 std::cerr << "turbo mesh: note: " << rr.inserted - rr.removed << " of " << ro.add
                           << " vertices added: no further candidate kept the quality around it\n";
-            measure(rows[3], stack);
+            measure(rows[3], stack, common.threads);
             refined = rr;
             final_tau = rr.min_tau_after;
             final_inverted = rr.inverted_after;
@@ -330,7 +330,7 @@ int mesh(int argc, char** argv) {
             std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
         if (!settled)
             std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
-        if (!common.quiet) summary(stack, times, rows);
+        if (!common.quiet) summary(stack, times, rows, common.threads);
         if (timings) print_timings(times, refined ? &*refined : nullptr);
     } catch (const turbo::MeshingError& e) {
         progress.clear();

@@ -101,12 +101,12 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
     // the layers just mapped (the control layers are smoothed already).
     std::sort(rest.begin(), rest.end());
     if (o.step == 0.0) {
-        rep.mapped = overall_quality(st);
+        rep.mapped = overall_quality(st, o.improve.smooth.threads);
         rep.mapped_set = true;
     }
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
     if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
-    const OverallQuality q = overall_quality(st);
+    const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     rep.min_tau = q.min_tau;
     rep.inverted = q.inverted;
     if (o.step == 0.0) rep.smoothed = q;
@@ -115,13 +115,13 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
 
 // Why mapping every layer from the source did not give a usable stack ("" if it did): a
 // coordinate that is not finite, an inverted triangle after smoothing, or periodic pairs off.
-std::string unusable(const LayerStack& st, const AdvanceReport& r) {
+std::string unusable(const LayerStack& st, const AdvanceReport& r, int threads) {
     for (int k = 0; k < st.layer_count(); ++k)
         for (const auto& p : st.coordinates(k))
             if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
                 return "layer " + std::to_string(k) + " has a coordinate that is not finite";
     if (r.inverted > 0) return std::to_string(r.inverted) + " triangles stayed inverted after smoothing";
-    for (const auto& q : stack_quality(st))
+    for (const auto& q : stack_quality(st, threads))
         if (q.set && !(q.periodic_error <= 1e-9 * st.period()))
             return "layer " + std::to_string(q.layer) + "'s periodic pairs are off by " + std::to_string(q.periodic_error);
     return "";
@@ -135,7 +135,7 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     if (o.step > 0.0 || o.fallback_step == 0.0) return advance_once(st, o);
     const LayerStack source = st;
     AdvanceReport first = advance_once(st, o);
-    const std::string why = unusable(st, first);
+    const std::string why = unusable(st, first, o.improve.smooth.threads);
     if (why.empty()) return first;
     // Mapped at once, the stack is unusable: advance from the source instead (the first two
     // rows of the paper's tables stay those of the mapping at once).

@@ -1,5 +1,7 @@
 #include "turbo/quality.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,11 +31,11 @@ std::array<Vec2, 3> face_corners(const LayerStack& stack, int k, OpenMesh::FaceH
     return p;
 }
 
-std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
+std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
     const TriMesh& mesh = stack.mesh();
-    std::vector<LayerQuality> out;
-    for (int k = 0; k < stack.layer_count(); ++k) {
-        LayerQuality q;
+    std::vector<LayerQuality> out(static_cast<std::size_t>(stack.layer_count()));
+    detail::parallel_for(stack.layer_count(), threads, [&](int k) {
+        LayerQuality& q = out[static_cast<std::size_t>(k)];
         q.layer = k;
         q.span = stack.layer(k).span;
         q.set = stack.layer(k).interior_set;
@@ -74,14 +76,13 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack) {
                 q.p1_tau = taus[static_cast<std::size_t>(0.01 * static_cast<double>(taus.size() - 1))];
             }
         }
-        out.push_back(q);
-    }
+    });
     return out;
 }
 
-OverallQuality overall_quality(const LayerStack& stack) {
+OverallQuality overall_quality(const LayerStack& stack, int threads) {
     OverallQuality o;
-    for (const LayerQuality& q : stack_quality(stack)) {
+    for (const LayerQuality& q : stack_quality(stack, threads)) {
         if (!q.set) continue;
         o.min_tau = std::min(o.min_tau, q.min_tau);
         o.inverted += q.inverted;

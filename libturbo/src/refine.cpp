@@ -628,7 +628,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         po.threads = o.improve.smooth.threads;
         rep.polish = polish_angles(st, po);
     }
-    const OverallQuality q = overall_quality(st);
+    const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     rep.oversize_after = static_cast<int>(oversize(measure(), o.size_tolerance).size());
     for (const double r : ratio) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, r);
     rep.min_tau_after = q.min_tau;

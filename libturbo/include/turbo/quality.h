@@ -47,8 +47,8 @@ struct LayerQuality {
     double periodic_error = 0.0;  ///< max |upper - lower - (0, period)| over pairs
 };
 
-/// \brief Statistics of every layer.
-std::vector<LayerQuality> stack_quality(const LayerStack& stack);
+/// \brief Statistics of every layer, \p threads layers at a time (the same result for any count).
+std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads = 1);
 
 /// \brief The worst over the set layers of a stack: min tau, inverted triangles (summed),
 /// smallest and largest angle.
@@ -57,6 +57,6 @@ struct OverallQuality {
     int inverted = 0;
     double min_angle = 180.0, max_angle = 0.0;
 };
-OverallQuality overall_quality(const LayerStack& stack);
+OverallQuality overall_quality(const LayerStack& stack, int threads = 1);
 
 }  // namespace turbo
