@@ -32,6 +32,17 @@ std::vector<turbo::Curve> read_curves(const std::string& path) {
         const std::string at = path + ":" + std::to_string(number) + ": ";
         if (!header) {
             if (words.size() < 2) throw turbo::InvalidInputError(at + "the header needs an x column and at least one curve");
+            bool numbers = true;
+            for (const std::string& w : words) {
+                std::size_t used = 0;
+                try {
+                    std::stod(w, &used);
+                } catch (const std::exception&) {
+                    used = 0;
+                }
+                numbers = numbers && used == w.size();
+            }
+            if (numbers) throw turbo::InvalidInputError(at + "expected a header naming the columns, found numbers");
             for (std::size_t i = 1; i < words.size(); ++i) curves.push_back({words[i], {}, {}});
             header = true;
             continue;

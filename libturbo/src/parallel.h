@@ -49,17 +49,14 @@ void parallel_for(int n, int threads, const Job& job) {
 class Workers {
 public:
     explicit Workers(int threads) {
-        for (int t = 1; t < threads; ++t) pool_.emplace_back([this] { serve(); });
-    }
-    ~Workers() {
-        {
-            std::lock_guard<std::mutex> g(lock_);
-            stop_ = true;
-            ++generation_;
+        try {
+            for (int t = 1; t < threads; ++t) pool_.emplace_back([this] { serve(); });
+        } catch (...) {  // a thread that could not start: stop the others, then fail
+            shut_down();
+            throw;
         }
-        wake_.notify_all();
-        for (auto& t : pool_) t.join();
     }
+    ~Workers() { shut_down(); }
     Workers(const Workers&) = delete;
     Workers& operator=(const Workers&) = delete;
 
@@ -90,6 +87,16 @@ public:
     }
 
 private:
+    void shut_down() {
+        {
+            std::lock_guard<std::mutex> g(lock_);
+            stop_ = true;
+            ++generation_;
+        }
+        wake_.notify_all();
+        for (auto& t : pool_) t.join();
+        pool_.clear();
+    }
     void work() {
         for (int i; (i = next_.fetch_add(1)) < n_;) {
             try {

@@ -410,19 +410,26 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
 
 namespace {
 
-// Tick values over [lo, hi]: decades on a log axis, 1-2-5 steps on a linear one.
+// Tick values over [lo, hi] (finite, lo < hi): decades on a log axis, 1-2-5 steps on a linear
+// one; counted by index, at most a few dozen.
 std::vector<double> ticks(double lo, double hi, bool log) {
     std::vector<double> t;
     if (log) {
-        for (double e = std::floor(std::log10(lo)); e <= std::ceil(std::log10(hi)) + 1e-9; e += 1.0) {
-            const double v = std::pow(10.0, e);
+        const double e0 = std::floor(std::log10(lo)), e1 = std::ceil(std::log10(hi));
+        for (int i = 0; i <= 40 && e0 + i <= e1 + 1e-9; ++i) {
+            const double v = std::pow(10.0, e0 + i);
             if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) t.push_back(v);
         }
         return t;
     }
     const double raw = (hi - lo) / 6.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
     const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
-    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+    const double first = std::ceil(lo / step - 1e-9);
+    for (int i = 0; i <= 40; ++i) {
+        const double v = (first + i) * step;
+        if (v > hi + 1e-9 * step) break;
+        t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+    }
     return t;
 }
 
@@ -459,19 +466,22 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
         }
     }
     // Axis ranges: whole decades on log axes; a linear y axis starts at zero for positive data.
-    auto range = [](double& lo, double& hi, bool log) {
+    auto range = [](double& lo, double& hi, bool log, const char* axis) {
         if (log) {
             lo = std::pow(10.0, std::floor(std::log10(lo) + 1e-9));
             hi = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9));
             if (!(hi > lo)) hi = lo * 10.0;
         } else {
             if (lo > 0.0) lo = 0.0;
-            if (!(hi > lo)) hi = lo + 1.0;
+            if (!(hi > lo)) hi = lo + std::max(1.0, std::abs(lo));
             hi += 0.05 * (hi - lo);
         }
+        // Values so large or so close together that the axis cannot be divided.
+        if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo && std::isfinite(hi - lo) && (log ? lo > 0.0 : lo + (hi - lo) / 1e6 > lo)))
+            throw InvalidInputError(std::string("curves: the ") + axis + " values span no drawable range");
     };
-    range(xlo, xhi, axes.log_x);
-    range(ylo, yhi, axes.log_y);
+    range(xlo, xhi, axes.log_x, "x");
+    range(ylo, yhi, axes.log_y, "y");
     auto unit = [](double v, double lo, double hi, bool log) {
         return log ? (std::log10(v) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) : (v - lo) / (hi - lo);
     };

@@ -138,8 +138,8 @@ public:
             for (std::size_t f = 0; f < tri_.size(); ++f) {
                 if (!(score_[f] < 1.0)) continue;
                 for (int v : tri_[f]) {
-                    if (near[static_cast<std::size_t>(v)] == 2) continue;  // its neighbours are in
-                    near[static_cast<std::size_t>(v)] = 2;
+                    if (near[static_cast<std::size_t>(v)] & 2) continue;  // its neighbours are in
+                    near[static_cast<std::size_t>(v)] |= 2;
                     for (int g : faces_of_[static_cast<std::size_t>(v)])
                         for (int w : tri_[static_cast<std::size_t>(g)]) near[static_cast<std::size_t>(w)] |= 1;
                 }

@@ -430,18 +430,18 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             mark_ring(m, kept, region);
             const double before = faces_min(st, &region);
             // Compaction (OpenMesh's garbage collection, O(mesh) each time) gives the last vertex
-            // the removed one's index and moves the last faces into the removed faces' slots.
-            // Smoothing orders its nodes and triangles by index, so compacting after the trial
-            // instead of before gives the same result unless one of those is near: within four
-            // rings of the edge's ends (the trial smooths the ring of the kept end after swaps
-            // around it, with the triangles of those nodes and of their periodic partners).
+            // the removed one's index and moves the last edges and faces into the removed ones'
+            // slots. Smoothing orders its nodes and triangles by index (and swapping breaks ties
+            // by edge index), so compacting after the trial instead of before gives the same
+            // result unless one of those is near: within six rings of the edge's ends, periodic
+            // partners included (the trial swaps around the kept end and smooths its ring with
+            // the triangles of those nodes and of their partners).
             const int removed = gone.idx(), last = static_cast<int>(m.n_vertices()) - 1;
-            bool defer = true;
+            std::vector<char> seen(m.n_vertices(), 0);
             {
                 std::vector<int> near{gone.idx(), kept.idx()}, next;
-                std::vector<char> seen(m.n_vertices(), 0);
                 for (int v : near) seen[static_cast<std::size_t>(v)] = 1;
-                for (int ring = 0; ring < 4; ++ring) {
+                for (int ring = 0; ring < 6; ++ring) {
                     next.clear();
                     for (int v : near) {
                         const OpenMesh::VertexHandle vh(v);
@@ -455,19 +455,6 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                         visit(st.partner(vh));
                     }
                     near.insert(near.end(), next.begin(), next.end());
-                }
-                if (removed != last && seen[static_cast<std::size_t>(last)]) defer = false;
-                // The faces compaction moves: the last ones not removed, into removed slots below them.
-                std::vector<int> gone_faces;
-                for (const auto g : {m.face_handle(h), m.face_handle(m.opposite_halfedge_handle(h))})
-                    if (g.is_valid()) gone_faces.push_back(g.idx());
-                std::sort(gone_faces.begin(), gone_faces.end());
-                int tail = static_cast<int>(m.n_faces()) - 1;
-                for (int hole : gone_faces) {
-                    while (tail > hole && std::binary_search(gone_faces.begin(), gone_faces.end(), tail)) --tail;
-                    if (tail <= hole) break;
-                    for (const auto w : m.fv_range(OpenMesh::FaceHandle(tail))) defer = defer && !seen[static_cast<std::size_t>(w.idx())];
-                    --tail;
                 }
             }
             // The undo, as for a split: the connectivity before, the points that move, and (if
@@ -483,7 +470,49 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
             if (st.role(kept) == VertexRole::interior)
                 for (int k = 0; k < L; ++k) st.set_point(k, kept, 0.5 * (st.point(k, gone) + st.point(k, kept)));
+            // The collapse removes the vertex, the edge, its (one or two) faces and one more edge
+            // of each: all among these.
+            std::vector<OpenMesh::EdgeHandle> doomed_edges;
+            std::vector<OpenMesh::FaceHandle> doomed_faces;
+            for (const auto hh : {h, m.opposite_halfedge_handle(h)}) {
+                const auto g = m.face_handle(hh);
+                if (!g.is_valid()) continue;
+                doomed_faces.push_back(g);
+                for (const auto fe : m.fe_range(g)) doomed_edges.push_back(fe);
+            }
             m.collapse(h);
+            std::erase_if(doomed_edges, [&](OpenMesh::EdgeHandle e) { return !m.status(e).deleted(); });
+            std::erase_if(doomed_faces, [&](OpenMesh::FaceHandle g) { return !m.status(g).deleted(); });
+            // What compaction would move: OpenMesh fills each removed slot, lowest first, with
+            // the last element not removed.
+            bool defer = removed == last || !seen[static_cast<std::size_t>(last)];
+            auto moves_near = [&](int count, std::vector<int> holes, auto&& corners_seen) {
+                std::sort(holes.begin(), holes.end());
+                holes.erase(std::unique(holes.begin(), holes.end()), holes.end());
+                int tail = count - 1;
+                for (int hole : holes) {
+                    while (tail > hole && std::binary_search(holes.begin(), holes.end(), tail)) --tail;
+                    if (tail <= hole) break;
+                    if (corners_seen(tail)) return true;
+                    --tail;
+                }
+                return false;
+            };
+            std::vector<int> edge_holes, face_holes;
+            for (const auto e : doomed_edges) edge_holes.push_back(e.idx());
+            for (const auto g : doomed_faces) face_holes.push_back(g.idx());
+            if (defer)
+                defer = !moves_near(static_cast<int>(m.n_edges()), edge_holes, [&](int i) {
+                    const auto hh = m.halfedge_handle(OpenMesh::EdgeHandle(i), 0);
+                    return seen[static_cast<std::size_t>(m.from_vertex_handle(hh).idx())] ||
+                           seen[static_cast<std::size_t>(m.to_vertex_handle(hh).idx())];
+                });
+            if (defer)
+                defer = !moves_near(static_cast<int>(m.n_faces()), face_holes, [&](int i) {
+                    bool any = false;
+                    for (const auto w : m.fv_range(OpenMesh::FaceHandle(i))) any = any || seen[static_cast<std::size_t>(w.idx())];
+                    return any;
+                });
             // Compact: the last vertex takes the removed one's index (OpenMesh swaps the two
             // vertices' properties and drops the last slot); partners follow.
             std::vector<OpenMesh::VertexHandle> renamed;
@@ -522,21 +551,21 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
             // Undo in reverse: the points smoothing moved, the partners, the kept vertex's points
             // (in the trial's numbering), then the connectivity and with it the vertex count;
-            // OpenMesh's assign_connectivity keeps this mesh's deleted marks, so they are copied.
-            // If compacted, the last vertex's data goes back to its slot and the removed one's to its.
+            // OpenMesh's assign_connectivity keeps this mesh's status bits, so the collapse's
+            // deleted marks are cleared (compaction took them off already). If compacted, the
+            // last vertex's data goes back to its slot and the removed one's to its.
             for (auto it = moved.rbegin(); it != moved.rend(); ++it) st.set_point(it->k, OpenMesh::VertexHandle(it->v), it->at);
             for (const auto v : renamed) st.set_partner(v, last);
             for (int k = 0; k < L; ++k) st.set_point(k, at, kept_at[static_cast<std::size_t>(k)]);
             m.assign_connectivity(topology);
-            for (const auto v : topology.all_vertices()) m.status(v) = topology.status(v);
-            for (const auto e : topology.all_edges()) m.status(e) = topology.status(e);
-            for (const auto g : topology.all_faces()) m.status(g) = topology.status(g);
-            if (!defer) {
-                if (removed != last)
-                    for (auto it = m.vprops_begin(); it != m.vprops_end(); ++it)
-                        if (*it) (*it)->swap(static_cast<std::size_t>(removed), static_cast<std::size_t>(last));
-                for (const int v : {removed, last})  // the status came back above
-                    m.status(OpenMesh::VertexHandle(v)) = topology.status(OpenMesh::VertexHandle(v));
+            if (!defer && removed != last)
+                for (auto it = m.vprops_begin(); it != m.vprops_end(); ++it)
+                    if (*it) (*it)->swap(static_cast<std::size_t>(removed), static_cast<std::size_t>(last));
+            if (defer) {
+                m.status(gone).set_deleted(false);
+                for (const auto e : doomed_edges) m.status(e).set_deleted(false);
+                for (const auto g : doomed_faces) m.status(g).set_deleted(false);
+            } else {
                 m.set_point(gone, gone_point);
                 st.set_role(gone, gone_role);
                 st.set_partner(gone, gone_partner);

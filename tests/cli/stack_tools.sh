@@ -43,4 +43,12 @@ grep -q "bad.tsv:3: 'x' is not a number" "$dir/err" || fail "bad table: $(cat "$
 printf 'nodes total\n0 5.5\n' >"$dir/zero.tsv"
 if "$bin/turbo-plot" --curves "$dir/zero.tsv" --log-x -o "$dir/zero.svg" 2>"$dir/err"; then fail "accepted 0 on a log axis"; fi
 grep -q "positive on a log axis" "$dir/err" || fail "log axis: $(cat "$dir/err")"
+printf 'x y\n1 -1e16\n2 -9999999999999998\n' >"$dir/flat.tsv"  # no drawable range: an error, not a hang
+if timeout 20 "$bin/turbo-plot" --curves "$dir/flat.tsv" -o "$dir/flat.svg" 2>"$dir/err"; then fail "accepted an undrawable range"; fi
+grep -q "span no drawable range" "$dir/err" || fail "undrawable range: $(cat "$dir/err")"
+printf '1 2\n3 4\n' >"$dir/nohead.tsv"
+if "$bin/turbo-plot" --curves "$dir/nohead.tsv" -o "$dir/nohead.svg" 2>"$dir/err"; then fail "accepted a table without a header"; fi
+grep -q "nohead.tsv:1: expected a header" "$dir/err" || fail "no header: $(cat "$dir/err")"
+printf 'x y\n1 5\n' >"$dir/one.tsv"  # one point, all values equal: drawn
+"$bin/turbo-plot" --curves "$dir/one.tsv" --log-x -o "$dir/one.svg" || fail "one point"
 echo ok
