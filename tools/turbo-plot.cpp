@@ -14,6 +14,17 @@
 
 namespace {
 
+// Whether the whole of \p w is a finite number (in \p d).
+bool parse_number(const std::string& w, double& d) {
+    std::size_t used = 0;
+    try {
+        d = std::stod(w, &used);
+    } catch (const std::exception&) {
+        return false;
+    }
+    return used == w.size() && std::isfinite(d);
+}
+
 // A whitespace-separated table: '#' comment lines, a header naming the columns, then rows of
 // numbers; the first column is x, every other one a curve named by its header.
 std::vector<turbo::Curve> read_curves(const std::string& path) {
@@ -33,15 +44,8 @@ std::vector<turbo::Curve> read_curves(const std::string& path) {
         if (!header) {
             if (words.size() < 2) throw turbo::InvalidInputError(at + "the header needs an x column and at least one curve");
             bool numbers = true;
-            for (const std::string& w : words) {
-                std::size_t used = 0;
-                try {
-                    std::stod(w, &used);
-                } catch (const std::exception&) {
-                    used = 0;
-                }
-                numbers = numbers && used == w.size();
-            }
+            double d = 0.0;
+            for (const std::string& w : words) numbers = numbers && parse_number(w, d);
             if (numbers) throw turbo::InvalidInputError(at + "expected a header naming the columns, found numbers");
             for (std::size_t i = 1; i < words.size(); ++i) curves.push_back({words[i], {}, {}});
             header = true;
@@ -52,14 +56,8 @@ std::vector<turbo::Curve> read_curves(const std::string& path) {
                                            std::to_string(words.size()));
         std::vector<double> v;
         for (const std::string& w : words) {
-            std::size_t used = 0;
             double d = 0.0;
-            try {
-                d = std::stod(w, &used);
-            } catch (const std::exception&) {
-                used = 0;
-            }
-            if (used != w.size() || !std::isfinite(d)) throw turbo::InvalidInputError(at + "'" + w + "' is not a number");
+            if (!parse_number(w, d)) throw turbo::InvalidInputError(at + "'" + w + "' is not a number");
             v.push_back(d);
         }
         for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -131,14 +129,10 @@ int main(int argc, char** argv) {
             std::vector<turbo::ReferenceLine> refs;
             for (const std::string& r : references) {
                 const auto colon = r.find(':');
-                try {
-                    std::size_t used = 0;
-                    const double v = std::stod(r.substr(0, colon), &used);
-                    if (used != r.substr(0, colon).size() || !std::isfinite(v)) throw std::invalid_argument(r);
-                    refs.push_back({v, colon == std::string::npos ? "" : r.substr(colon + 1)});
-                } catch (const std::exception&) {
+                double v = 0.0;
+                if (!parse_number(r.substr(0, colon), v))
                     throw turbo::cli::UsageError("--reference: expected VALUE:LABEL, got '" + r + "'");
-                }
+                refs.push_back({v, colon == std::string::npos ? "" : r.substr(colon + 1)});
             }
             turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_profiles(profiles, refs, tmp, o); });
             return 0;

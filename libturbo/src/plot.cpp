@@ -161,6 +161,13 @@ Colour role_colour(VertexRole r) {
     }
 }
 
+// The colour of the n-th line of a profile or curve plot.
+Colour series_colour(std::size_t n) {
+    static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
+                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
+    return palette[n % (sizeof palette / sizeof palette[0])];
+}
+
 std::string fixed(double v, int digits) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -383,8 +390,6 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
     }
     cv.text(left + 0.5 * w - 30, top + h + 40, "span %", 13);
     cv.text(8, top + 0.5 * h, "min tau", 13);
-    static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
-                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
     double ly = top + 20;
     for (std::size_t n = 0; n < refs.size(); ++n) {
         // Dashed: short segments.
@@ -394,7 +399,7 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
         ly += 18;
     }
     for (std::size_t n = 0; n < profiles.size(); ++n) {
-        const Colour c = palette[n % (sizeof palette / sizeof palette[0])];
+        const Colour c = series_colour(n);
         std::vector<Vec2> pts;
         for (std::size_t i = 0; i < profiles[n].span.size(); ++i) pts.emplace_back(X(profiles[n].span[i]), Y(profiles[n].min_tau[i]));
         cv.polyline(pts, c, 2.0);
@@ -504,11 +509,9 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
     }
     cv.text(left + 0.5 * w - 40, top + h + 40, axes.x_label, 13);
     cv.text(8, top - 2 + (o.title.empty() ? 12 : 0), axes.y_label, 13);
-    static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
-                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
     double ly = top + 20;
     for (std::size_t n = 0; n < curves.size(); ++n) {
-        const Colour c = palette[n % (sizeof palette / sizeof palette[0])];
+        const Colour c = series_colour(n);
         std::vector<Vec2> pts;
         for (std::size_t i = 0; i < curves[n].x.size(); ++i) pts.emplace_back(X(curves[n].x[i]), Y(curves[n].y[i]));
         if (pts.size() > 1) cv.polyline(pts, c, 2.0);

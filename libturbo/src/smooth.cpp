@@ -322,16 +322,19 @@ private:
         const Item& it = plan_.items[n];
         const Vec2 yp = y + offset_[n];
         double m = 1.0;
-        for (int f : it.faces) {
-            const auto& t = plan_.triangles[static_cast<std::size_t>(f)];
-            Vec2 c[3];
-            for (int i = 0; i < 3; ++i) {
-                const int v = t[static_cast<std::size_t>(i)];
-                c[i] = v == it.node ? y : v == it.partner ? yp : at(v);
-            }
-            m = std::min(m, tau(c[0], c[1], c[2]));
-        }
+        for (int f : it.faces) m = std::min(m, moved_tau(it, f, y, yp));
         return m;
+    }
+
+    // Triangle f's tau with item it's node at y (and its partner at yp), in its own corner order.
+    double moved_tau(const Item& it, int f, const Vec2& y, const Vec2& yp) const {
+        const auto& t = plan_.triangles[static_cast<std::size_t>(f)];
+        Vec2 c[3];
+        for (int i = 0; i < 3; ++i) {
+            const int v = t[static_cast<std::size_t>(i)];
+            c[i] = v == it.node ? y : v == it.partner ? yp : at(v);
+        }
+        return tau(c[0], c[1], c[2]);
     }
 
     // Whether value(n, y) > bar, and if so the value in \p out: the same verdict, but the first
@@ -344,13 +347,7 @@ private:
         double m = 1.0;
         for (std::size_t j = 0; j < count; ++j) {
             const std::size_t i = (first_ + j) % count;
-            const auto& t = plan_.triangles[static_cast<std::size_t>(it.faces[i])];
-            Vec2 c[3];
-            for (int q = 0; q < 3; ++q) {
-                const int v = t[static_cast<std::size_t>(q)];
-                c[q] = v == it.node ? y : v == it.partner ? yp : at(v);
-            }
-            const double q = tau(c[0], c[1], c[2]);
+            const double q = moved_tau(it, it.faces[i], y, yp);
             if (!(q > bar)) {
                 first_ = i;
                 return false;
