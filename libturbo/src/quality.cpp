@@ -31,9 +31,19 @@ std::array<Vec2, 3> face_corners(const LayerStack& stack, int k, OpenMesh::FaceH
     return p;
 }
 
+std::array<int, 3> face_vertices(const TriMesh& mesh, OpenMesh::FaceHandle f) {
+    std::array<int, 3> t{};
+    std::size_t i = 0;
+    for (const auto v : mesh.fv_range(f)) t[i++] = v.idx();
+    return t;
+}
+
 std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
     const TriMesh& mesh = stack.mesh();
     std::vector<LayerQuality> out(static_cast<std::size_t>(stack.layer_count()));
+    std::vector<std::array<int, 3>> tri;
+    tri.reserve(mesh.n_faces());
+    for (const auto f : mesh.faces()) tri.push_back(face_vertices(mesh, f));
     detail::parallel_for(stack.layer_count(), threads, [&](int k) {
         LayerQuality& q = out[static_cast<std::size_t>(k)];
         q.layer = k;
@@ -57,8 +67,10 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
             taus.reserve(mesh.n_faces());
             q.min_angle = 180.0;
             q.max_angle = 0.0;
-            for (const auto f : mesh.faces()) {
-                const std::array<Vec2, 3> p = face_corners(stack, k, f);
+            for (const auto& f : tri) {
+                std::array<Vec2, 3> p;
+                for (std::size_t i = 0; i < 3; ++i)
+                    p[i] = Vec2(xy[static_cast<std::size_t>(f[i])][0], xy[static_cast<std::size_t>(f[i])][1]);
                 const double t = tau(p[0], p[1], p[2]);
                 taus.push_back(t);
                 if (t <= 0.0) ++q.inverted;

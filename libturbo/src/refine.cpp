@@ -16,11 +16,9 @@
 namespace turbo {
 
 double tube_min_tau(const LayerStack& st, OpenMesh::FaceHandle f) {
+    const std::array<int, 3> v = face_vertices(st.mesh(), f);
     double t = 1.0;
-    for (int k = 0; k < st.layer_count(); ++k) {
-        const auto c = face_corners(st, k, f);
-        t = std::min(t, tau(c[0], c[1], c[2]));
-    }
+    for (int k = 0; k < st.layer_count(); ++k) t = std::min(t, tau(st.coordinates(k), v));
     return t;
 }
 
@@ -49,23 +47,29 @@ double faces_min(const LayerStack& st, const std::vector<char>* region) {
     return t;
 }
 
-// The min tau of \p faces on layer k.
-double faces_min_on(const LayerStack& st, int k, const std::vector<OpenMesh::FaceHandle>& faces) {
+// The triangles of \p faces as vertex indices (face_vertices).
+std::vector<std::array<int, 3>> triangles_of(const TriMesh& m, const std::vector<OpenMesh::FaceHandle>& faces) {
+    std::vector<std::array<int, 3>> t;
+    t.reserve(faces.size());
+    for (const auto f : faces) t.push_back(face_vertices(m, f));
+    return t;
+}
+
+// The min tau of the triangles \p tri on layer k.
+double faces_min_on(const LayerStack& st, int k, const std::vector<std::array<int, 3>>& tri) {
+    const auto& xy = st.coordinates(k);
     double t = 1.0;
-    for (const auto f : faces) {
-        const auto c = face_corners(st, k, f);
-        t = std::min(t, tau(c[0], c[1], c[2]));
-    }
+    for (const auto& f : tri) t = std::min(t, tau(xy, f));
     return t;
 }
 
 // The layer where face \p f's tau is lowest (the first of equals).
 int worst_layer(const LayerStack& st, OpenMesh::FaceHandle f) {
+    const std::array<int, 3> v = face_vertices(st.mesh(), f);
     int worst = 0;
     double t = 2.0;
     for (int k = 0; k < st.layer_count(); ++k) {
-        const auto c = face_corners(st, k, f);
-        const double q = tau(c[0], c[1], c[2]);
+        const double q = tau(st.coordinates(k), v);
         if (q < t) {
             t = q;
             worst = k;
@@ -154,9 +158,12 @@ double SizeField::at(int k, const Vec2& x) const {
 }
 
 double SizeField::ratio(const LayerStack& st, OpenMesh::FaceHandle f) const {
+    const std::array<int, 3> v = face_vertices(st.mesh(), f);
     double worst = 0.0;
     for (int k = 0; k < st.layer_count(); ++k) {
-        const auto c = face_corners(st, k, f);
+        const auto& xy = st.coordinates(k);
+        std::array<Vec2, 3> c;
+        for (std::size_t i = 0; i < 3; ++i) c[i] = Vec2(xy[static_cast<std::size_t>(v[i])][0], xy[static_cast<std::size_t>(v[i])][1]);
         const double area = 0.5 * std::abs(cross(c[1] - c[0], c[2] - c[0]));
         const double side = std::sqrt(4.0 * area / std::numbers::sqrt3);
         worst = std::max(worst, side / at(k, (c[0] + c[1] + c[2]) / 3.0));
@@ -298,6 +305,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                         for (int k = 0; k < L; ++k) moved.push_back({w, k, st.point(k, OpenMesh::VertexHandle(w))});
             mark_ring(m, c, region);
             const std::vector<OpenMesh::FaceHandle> faces = region_faces(m, region);
+            const std::vector<std::array<int, 3>> tri = triangles_of(m, faces);
             // A periodic node moves with its partner, whose triangles lie across the passage:
             // they must not fall below the batch's minimum either (they join the region).
             std::vector<char> across(m.n_vertices(), 0);
@@ -312,10 +320,11 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                     if (!std::binary_search(faces.begin(), faces.end(), g)) partner_faces.push_back(g);
                 for (std::size_t i = 0; i < across.size(); ++i) region[i] |= across[i];
             }
+            const std::vector<std::array<int, 3>> partner_tri = triangles_of(m, partner_faces);
             std::vector<std::pair<double, int>> layers;  // (the region's min tau, layer) to smooth
             double result = 1.0;
             for (int k = 0; k < L; ++k) {
-                const double t = faces_min_on(st, k, faces);
+                const double t = faces_min_on(st, k, tri);
                 if (t < bar + 0.05) layers.push_back({t, k});
                 else result = std::min(result, t);
             }
@@ -331,9 +340,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                     if (failed.load()) return;
                     const int k = layers[static_cast<std::size_t>(j)].second;
                     smoother.run(st, k);
-                    after[static_cast<std::size_t>(j)] = faces_min_on(st, k, faces);
-                    if (!partner_faces.empty()) {
-                        const double t = faces_min_on(st, k, partner_faces);
+                    after[static_cast<std::size_t>(j)] = faces_min_on(st, k, tri);
+                    if (!partner_tri.empty()) {
+                        const double t = faces_min_on(st, k, partner_tri);
                         if (t < global) after[static_cast<std::size_t>(j)] = std::min(after[static_cast<std::size_t>(j)], t);
                     }
                     if (fails(std::min(result, after[static_cast<std::size_t>(j)]))) failed.store(true);

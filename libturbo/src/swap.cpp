@@ -31,13 +31,17 @@ std::vector<int> tube_layers(const LayerStack& st, const std::vector<int>& wante
 void layers_quality(const LayerStack& st, const std::vector<int>& layers, double& min_tau, int& inverted) {
     min_tau = 1.0;
     inverted = 0;
-    for (int k : layers)
-        for (const auto f : st.mesh().faces()) {
-            const auto c = face_corners(st, k, f);
-            const double t = tau(c[0], c[1], c[2]);
+    std::vector<std::array<int, 3>> tri;
+    tri.reserve(st.mesh().n_faces());
+    for (const auto f : st.mesh().faces()) tri.push_back(face_vertices(st.mesh(), f));
+    for (int k : layers) {
+        const auto& xy = st.coordinates(k);
+        for (const auto& f : tri) {
+            const double t = tau(xy, f);
             min_tau = std::min(min_tau, t);
             inverted += t <= 0.0;
         }
+    }
 }
 
 }  // namespace
@@ -55,10 +59,15 @@ TubeQuality tube_quality(const LayerStack& st, OpenMesh::EdgeHandle e, const std
     const auto d = m.to_vertex_handle(m.next_halfedge_handle(h1));
     const auto f0 = m.face_handle(h0), f1 = m.face_handle(h1);
     q.before = q.after = 1.0;
+    const std::array<int, 3> t0 = face_vertices(m, f0), t1 = face_vertices(m, f1);
     for (int k : layers) {
-        const auto c0 = face_corners(st, k, f0), c1 = face_corners(st, k, f1);
-        const double before = std::min(tau(c0[0], c0[1], c0[2]), tau(c1[0], c1[1], c1[2]));
-        const Vec2 A = st.point(k, a), B = st.point(k, b), C = st.point(k, c), D = st.point(k, d);
+        const auto& xy = st.coordinates(k);
+        const double before = std::min(tau(xy, t0), tau(xy, t1));
+        auto at = [&](OpenMesh::VertexHandle v) {
+            const auto& p = xy[static_cast<std::size_t>(v.idx())];
+            return Vec2(p[0], p[1]);
+        };
+        const Vec2 A = at(a), B = at(b), C = at(c), D = at(d);
         const double after = std::min(tau(A, D, C), tau(D, B, C));
         if (after <= 0.0 && before > 0.0) q.creates_inverted = true;
         q.before = std::min(q.before, before);

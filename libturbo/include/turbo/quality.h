@@ -34,6 +34,20 @@ std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c);
 /// \brief The corners of face \p f on layer \p k, in the face's (counter-clockwise) order.
 std::array<Vec2, 3> face_corners(const LayerStack& stack, int k, OpenMesh::FaceHandle f);
 
+/// \brief The vertex indices of face \p f in the order face_corners gives its corners: found
+/// once, they serve every layer (a tube's triangles are the same vertices on each).
+std::array<int, 3> face_vertices(const TriMesh& mesh, OpenMesh::FaceHandle f);
+
+/// \brief tau of the triangle \p t (vertex indices, as face_vertices gives them) on the layer
+/// whose coordinates are \p xy (LayerStack::coordinates): the same value as tau of its
+/// face_corners.
+inline double tau(const std::vector<OpenMesh::Vec2d>& xy, const std::array<int, 3>& t) {
+    const auto& a = xy[static_cast<std::size_t>(t[0])];
+    const auto& b = xy[static_cast<std::size_t>(t[1])];
+    const auto& c = xy[static_cast<std::size_t>(t[2])];
+    return tau(Vec2(a[0], a[1]), Vec2(b[0], b[1]), Vec2(c[0], c[1]));
+}
+
 /// \brief Statistics of one layer.
 struct LayerQuality {
     int layer = 0;
