@@ -164,6 +164,40 @@ TEST(Swap, SmoothingAndSwappingSettle) {
     for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
 }
 
+// Smoothing with a memory of the nodes that would stay, forgotten at the swapped quads'
+// corners, gives bit for bit the positions of smoothing every node again.
+TEST(Swap, SmoothingMemoryGivesTheSamePositionsAcrossSwaps) {
+    LayerStack with = smoothed_rotor(11);
+    SwapOptions wo;
+    wo.rebuild = false;
+    // Swaps first, so the smoothing has changed triangles to start from.
+    ASSERT_GT(swap_edges(with, wo).swaps, 0);
+    LayerStack without = with;
+    SmoothOptions so;
+    so.threads = 2;
+    SmoothMemory memory;
+    int rounds_with_swaps = 0;
+    for (int round = 0; round < 4; ++round) {
+        const auto a = smooth_layers(with, so, &memory);
+        const auto b = smooth_layers(without, so);
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            EXPECT_EQ(a[k].moves, b[k].moves) << "round " << round << ", layer " << k;
+            EXPECT_EQ(a[k].min_tau_after, b[k].min_tau_after);
+        }
+        for (int k = 0; k < with.layer_count(); ++k) ASSERT_EQ(with.coordinates(k), without.coordinates(k)) << "layer " << k;
+        const SwapReport sa = swap_edges(with, wo), sb = swap_edges(without, wo);
+        ASSERT_EQ(sa.swaps, sb.swaps);
+        ASSERT_EQ(faces(with), faces(without));
+        rounds_with_swaps += sa.swaps > 0;
+        for (int v : sa.corners) {
+            EXPECT_GE(v, 0);
+            memory.forget(v);
+            memory.forget(with.partner(OpenMesh::VertexHandle(v)));
+        }
+    }
+    EXPECT_GT(rounds_with_swaps, 0);
+}
+
 TEST(Advance, ControlLayersOneStepApartBothWays) {
     const LayerStack st = source_rotor(51);
     EXPECT_EQ(control_layers(st, 0.1), (std::vector<int>{0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50}));

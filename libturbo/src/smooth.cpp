@@ -218,10 +218,30 @@ class LayerSmoother {
 public:
     LayerSmoother(const Plan& plan, std::vector<Vec2>& x, const SmoothOptions& o) : plan_(plan), x_(x), o_(o) {}
 
-    SmoothReport run() {
+    // With \p idle and \p empty (per vertex, SmoothMemory's): the nodes marked idle start
+    // skipped, with their empty-kernel verdicts; both are updated at the end.
+    SmoothReport run(std::vector<char>* idle = nullptr, std::vector<char>* empty = nullptr) {
         SmoothReport rep;
         rep.movable = static_cast<int>(plan_.items.size());
         prepare();
+        if (idle)
+            for (std::size_t n = 0; n < plan_.items.size(); ++n) {
+                const auto v = static_cast<std::size_t>(plan_.items[n].node);
+                dirty_[n] = !(*idle)[v];
+                last_empty_[n] = (*empty)[v];
+            }
+        rep = sweeps(rep);
+        if (idle)
+            for (std::size_t n = 0; n < plan_.items.size(); ++n) {
+                const auto v = static_cast<std::size_t>(plan_.items[n].node);
+                (*idle)[v] = usable_[n] && !dirty_[n];
+                (*empty)[v] = last_empty_[n];
+            }
+        return rep;
+    }
+
+private:
+    SmoothReport sweeps(SmoothReport rep) {
         layer_quality(rep.min_tau_before, rep.inverted_before);
         double last = rep.min_tau_before;
         for (int sweep = 0; sweep < o_.iterations; ++sweep) {
@@ -266,7 +286,6 @@ public:
         return rep;
     }
 
-private:
     // Per layer: the periodic offsets and the sliding lines.
     void prepare() {
         const std::size_t n = plan_.items.size();
@@ -533,12 +552,13 @@ Plan stack_plan(const LayerStack& st, const SmoothOptions& o) {
     return make_plan(std::move(tri), role, partner, o);
 }
 
-SmoothReport run_layer(LayerStack& st, int k, const Plan& plan, const SmoothOptions& o) {
+SmoothReport run_layer(LayerStack& st, int k, const Plan& plan, const SmoothOptions& o,
+                       std::vector<char>* idle = nullptr, std::vector<char>* empty = nullptr) {
     auto& xy = st.coordinates(k);
     std::vector<Vec2> x;
     x.reserve(xy.size());
     for (const auto& p : xy) x.emplace_back(p[0], p[1]);
-    SmoothReport rep = LayerSmoother(plan, x, o).run();
+    SmoothReport rep = LayerSmoother(plan, x, o).run(idle, empty);
     for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
     rep.layer = k;
     rep.smoothed = true;
@@ -554,7 +574,12 @@ SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
     return run_layer(st, k, stack_plan(st, o), o);
 }
 
-std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) {
+void SmoothMemory::forget(int v) {
+    for (std::size_t k = 0; k < idle_.size(); ++k)
+        if (v >= 0 && static_cast<std::size_t>(v) < idle_[k].size()) idle_[k][static_cast<std::size_t>(v)] = 0;
+}
+
+std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o, SmoothMemory* memory) {
     check_options(o);
     const int L = st.layer_count();
     std::vector<char> chosen(static_cast<std::size_t>(L), 0);
@@ -569,10 +594,21 @@ std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o) 
         }
     }
     const Plan plan = stack_plan(st, o);
+    if (memory) {
+        // Sized to the stack's vertices (unknown ones are not idle).
+        const std::size_t n = st.mesh().n_vertices();
+        memory->idle_.resize(static_cast<std::size_t>(L));
+        memory->empty_.resize(static_cast<std::size_t>(L));
+        for (int k = 0; k < L; ++k) {
+            memory->idle_[static_cast<std::size_t>(k)].resize(n, 0);
+            memory->empty_[static_cast<std::size_t>(k)].resize(n, 0);
+        }
+    }
     std::vector<SmoothReport> reps(static_cast<std::size_t>(L));
     detail::parallel_for(L, o.threads, [&](int k) {
         if (chosen[static_cast<std::size_t>(k)]) {
-            reps[static_cast<std::size_t>(k)] = run_layer(st, k, plan, o);
+            const auto j = static_cast<std::size_t>(k);
+            reps[j] = memory ? run_layer(st, k, plan, o, &memory->idle_[j], &memory->empty_[j]) : run_layer(st, k, plan, o);
         } else {
             reps[static_cast<std::size_t>(k)].layer = k;
         }

@@ -114,6 +114,9 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
             const OpenMesh::EdgeHandle outer[4] = {
                 m.edge_handle(m.next_halfedge_handle(h0)), m.edge_handle(m.prev_halfedge_handle(h0)),
                 m.edge_handle(m.next_halfedge_handle(h1)), m.edge_handle(m.prev_halfedge_handle(h1))};
+            for (const auto h : {h0, h1})
+                for (const auto v : {m.from_vertex_handle(h), m.to_vertex_handle(m.next_halfedge_handle(h))})
+                    rep.corners.push_back(v.idx());
             m.flip(e);
             ++swaps;
             push(e);
@@ -123,6 +126,8 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
         rep.swaps += swaps;
         if (swaps == 0) break;
     }
+    std::sort(rep.corners.begin(), rep.corners.end());
+    rep.corners.erase(std::unique(rep.corners.begin(), rep.corners.end()), rep.corners.end());
     if (rep.swaps > 0 && o.rebuild) st.rebuild_topology();  // the layout a file copy of the stack would have
     if (o.measure) layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;
@@ -137,13 +142,20 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
     ImproveReport rep;
     int inverted = 0;
     layers_quality(st, layers, rep.min_tau_before, inverted);
+    // From round to round, smoothing skips the nodes its last round left settled, but for the
+    // corners of the swapped quads (and their periodic partners), whose triangles changed.
+    SmoothMemory memory;
     for (int r = 0; r < o.max_rounds; ++r) {
         ImproveRound round;
-        for (const SmoothReport& s : smooth_layers(st, so)) {
+        for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
             round.sweeps += s.sweeps;
             round.moves += s.moves;
         }
         const SwapReport w = swap_edges(st, wo);
+        for (int v : w.corners) {
+            memory.forget(v);
+            memory.forget(st.partner(OpenMesh::VertexHandle(v)));
+        }
         round.swaps = w.swaps;
         round.min_tau = w.min_tau_after;
         rep.rounds.push_back(round);

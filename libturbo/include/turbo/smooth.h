@@ -58,11 +58,32 @@ struct SmoothReport {
 /// \throw InvalidInputError if k is out of range or the layer's interior is unset.
 SmoothReport smooth_layer(LayerStack& stack, int k, const SmoothOptions& options = {});
 
+/// \brief What smoothing runs learned about each layer's nodes, for the next run on the same
+/// stack with the same options: the nodes whose last visit left them where they were with
+/// nothing they read (their triangles' corners) moved since. A visit is a function of those
+/// alone, so such a node would stay again: the next run starts with them skipped (and repeats
+/// their empty-kernel verdicts) instead of visiting every node once more, and gives the same
+/// positions as a run without the memory. A change to a node's triangles other than by
+/// smoothing (a swap) must be forgotten first.
+class SmoothMemory {
+public:
+    /// \brief Forgets what is known of vertex \p v on every layer (and of the node whose
+    /// periodic pair it belongs to: call it for both ends of a pair or for either, as known).
+    void forget(int v);
+
+private:
+    friend std::vector<SmoothReport> smooth_layers(LayerStack&, const SmoothOptions&, SmoothMemory*);
+    std::vector<std::vector<char>> idle_;   // per layer, per vertex: 1 = would stay
+    std::vector<std::vector<char>> empty_;  // per layer, per vertex: its last visit found an empty kernel
+};
+
 /// \brief Smooths every layer whose interior is set (or the layers listed in the options),
 /// `options.threads` layers at a time.
-/// Layers are independent, so the result is the same for any thread count.
+/// Layers are independent, so the result is the same for any thread count. With \p memory,
+/// nodes known to stay are not visited again, and the memory is updated (see SmoothMemory).
 /// \throw InvalidInputError if a listed layer is out of range or unset.
-std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& options = {});
+std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& options = {},
+                                        SmoothMemory* memory = nullptr);
 
 /// \brief Smoothing of a few nodes, one layer at a time: the plan (which nodes move and how) is
 /// built once, from the triangles around `options.nodes` alone, and serves every layer, so a

@@ -50,6 +50,7 @@ struct SwapReport {
     int swaps = 0;
     double min_tau_before = 0.0, min_tau_after = 0.0;  ///< over the tube's layers
     int inverted_before = 0, inverted_after = 0;       ///< triangles with tau <= 0, same layers
+    std::vector<int> corners;  ///< the vertices of every flipped quad (ascending, once each)
 };
 
 /// \brief Swaps edges until no swap improves its tube. Each pass queues every interior edge,
