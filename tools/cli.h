@@ -269,6 +269,10 @@ po::options_description refine_options(Refine& o, RefineFlags& f, const char* ad
          "a tube meets the length scale while its triangles' equilateral side is at most this many times it")
         ("size-drop", po::value(&o.size_drop)->default_value(o.size_drop, shortest(o.size_drop)),
          "a split for size is kept if the min tau around it falls by at most this (never below the stack's)")
+        ("trial-sweeps", po::value(&o.trial_sweeps)->default_value(o.trial_sweeps),
+         "smoothing sweeps per layer when a candidate change is tried (its ring): enough to decide whether it helps")
+        ("settle-sweeps", po::value(&o.settle_sweeps)->default_value(o.settle_sweeps),
+         "smoothing sweeps per layer in each round of smoothing and swapping after the last batch")
         ("no-remove", po::bool_switch(&f.no_remove),
          "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
          "layer is collapsed if that helps)");
@@ -282,6 +286,8 @@ void finish_refine_options(Refine& o, const RefineFlags& f) {
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
     if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");
     if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0)) throw UsageError("--size-drop must lie in [0, 1]");
+    if (o.trial_sweeps < 1) throw UsageError("--trial-sweeps must be at least 1");
+    if (o.settle_sweeps < 0) throw UsageError("--settle-sweeps must not be negative");
 }
 
 /// A whole input, read into memory: \p input names a file, or stdin for "" or "-".

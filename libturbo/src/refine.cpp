@@ -181,6 +181,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         throw InvalidInputError("node insertion: the size drop must lie in [0, 1]");
     if (!(o.grading > 0.0 && o.grading <= 2.0))
         throw InvalidInputError("node insertion: the length scale's grading must lie in (0, 2]");
+    if (o.trial_sweeps < 1) throw InvalidInputError("node insertion: a trial needs at least one smoothing sweep");
+    if (o.settle_sweeps < 0) throw InvalidInputError("node insertion: the settling's sweeps must not be negative");
     const int L = st.layer_count();
     for (int k = 0; k < L; ++k)
         if (!st.layer(k).interior_set)
@@ -195,7 +197,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     local_swap.rebuild = false;  // refine rebuilds once at its end
     bool changed = false;
     SmoothOptions local_smooth = o.improve.smooth;
-    local_smooth.iterations = std::min(local_smooth.iterations, 20);
+    local_smooth.iterations = std::min(local_smooth.iterations, o.trial_sweeps);
     const SizeField size(st, o.grading);
     // Every tube's size against the length scale and its min tau, in face order (the faces in
     // parallel chunks: the scoring of every batch).
@@ -331,12 +333,13 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (fails(result)) return result;
             std::sort(layers.begin(), layers.end());
             if (!layers.empty()) {
-                // Worst first on every worker; once a layer fails, the others still to start
-                // are skipped (a failed trial is undone whatever was smoothed).
+                // The worst layer first, alone (most failing trials fail there), then the
+                // others on every worker, worst first; once a layer fails, the others still to
+                // start are skipped (a failed trial is undone whatever was smoothed).
                 const NodeSmoother smoother(st, local_smooth);
                 std::vector<double> after(layers.size(), 1.0);
                 std::atomic<bool> failed{false};
-                workers.run(static_cast<int>(layers.size()), [&](int j) {
+                auto layer = [&](int j) {
                     if (failed.load()) return;
                     const int k = layers[static_cast<std::size_t>(j)].second;
                     smoother.run(st, k);
@@ -346,7 +349,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                         if (t < global) after[static_cast<std::size_t>(j)] = std::min(after[static_cast<std::size_t>(j)], t);
                     }
                     if (fails(std::min(result, after[static_cast<std::size_t>(j)]))) failed.store(true);
-                });
+                };
+                layer(0);
+                if (!failed.load()) workers.run(static_cast<int>(layers.size()) - 1, [&](int j) { layer(j + 1); });
                 for (const double t : after) result = std::min(result, t);
             }
             return result;
@@ -637,6 +642,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // rest had settled before refine), until a round swaps nothing.
         ImproveOptions settle_improve = o.improve;
         settle_improve.angles = false;  // polished below
+        settle_improve.smooth.iterations = std::min(settle_improve.smooth.iterations, o.settle_sweeps);
         pending.resize(m.n_vertices(), 0);
         std::vector<char> near = pending;
         for (const auto v : m.vertices())

@@ -28,6 +28,12 @@ struct RefineOptions {
     /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
     /// the triangle's shortest edge on its worst layer).
     bool remove = true;
+    /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must
+    /// clear): enough to decide whether the change helps; the settling smooths on.
+    int trial_sweeps = 2;
+    /// Smoothing sweeps per layer in each round of the settling after the last batch (at most
+    /// improve.smooth.iterations): the changes' neighbourhoods settle within a few.
+    int settle_sweeps = 5;
     ImproveOptions improve;      ///< the smoothing and swapping after the last batch, and the polish
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
