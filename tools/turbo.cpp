@@ -310,7 +310,7 @@ int mesh(int argc, char** argv) {
             refined = rr;
             final_tau = rr.min_tau_after;
             final_inverted = rr.inverted_after;
-            settled = rr.converged;
+            if (rr.inserted + rr.removed > 0) settled = rr.converged;  // else the swapping's state stands
         }
         if (volume) {
             progress.start("extrude");

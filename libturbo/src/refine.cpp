@@ -202,6 +202,32 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     // Every tube's size against the length scale and its min tau, in face order (the faces in
     // parallel chunks: the scoring of every batch).
     std::vector<double> ratio, tube_tau;
+    // Every face's tube min tau as of now, where known (NaN: not known): the scoring fills it, a
+    // kept change forgets the faces it may have changed, and an undone one changes nothing.
+    std::vector<double> known;
+    auto forget_all = [&] { known.assign(m.n_faces(), std::numeric_limits<double>::quiet_NaN()); };
+    auto tube_of = [&](OpenMesh::FaceHandle f) {
+        const auto i = static_cast<std::size_t>(f.idx());
+        if (i >= known.size()) known.resize(m.n_faces(), std::numeric_limits<double>::quiet_NaN());
+        if (std::isnan(known[i])) known[i] = tube_min_tau(st, f);
+        return known[i];
+    };
+    // The faces a kept change may have changed: those with a corner in \p region or among the
+    // corners of the quads it swapped (a cascade of swaps can leave the region).
+    auto forget = [&](const std::vector<char>& region, const std::vector<int>& flipped) {
+        std::vector<char> marks = region;
+        marks.resize(m.n_vertices(), 0);
+        for (int v : flipped)
+            if (v >= 0 && static_cast<std::size_t>(v) < marks.size()) marks[static_cast<std::size_t>(v)] = 1;
+        known.resize(m.n_faces(), std::numeric_limits<double>::quiet_NaN());
+        for (const auto f : region_faces(m, marks)) known[static_cast<std::size_t>(f.idx())] = std::numeric_limits<double>::quiet_NaN();
+    };
+    // The min tau over every layer of the faces with a corner in \p region.
+    auto region_min = [&](const std::vector<char>& region) {
+        double t = 1.0;
+        for (const auto f : region_faces(m, region)) t = std::min(t, tube_of(f));
+        return t;
+    };
     auto measure = [&] {
         const std::vector<OpenMesh::FaceHandle> faces(m.faces().begin(), m.faces().end());
         ratio.assign(faces.size(), 0.0);
@@ -215,6 +241,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 tube_tau[j] = tube_min_tau(st, faces[j]);
             }
         });
+        forget_all();
+        for (std::size_t j = 0; j < faces.size(); ++j) known[static_cast<std::size_t>(faces[j].idx())] = tube_tau[j];
         return faces;
     };
     auto corners = [&](OpenMesh::FaceHandle f) {
@@ -268,7 +296,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         step.worst = tubes.empty() ? 0.0 : tubes.front().first;
         step.oversize = static_cast<int>(std::count_if(big.begin(), big.end(), [&](const auto& b) { return -b.first > o.size_tolerance; }));
         std::vector<char> touched(m.n_vertices(), 0);
-        const double global = faces_min(st, nullptr);  // the overall min tau at the batch's start: kept changes never go below it
+        // The overall min tau at the batch's start: kept changes never go below it.
+        const double global = tube_tau.empty() ? 1.0 : std::min(1.0, *std::min_element(tube_tau.begin(), tube_tau.end()));
         // Insert, swap and smooth around the new vertex; keep it only if the triangles around it
         // get better (for size: no worse) and nothing else gets worse than the current minimum.
         // First at the triangle's centroid; if that does not help, at the midpoint of the edge
@@ -289,12 +318,15 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         };
         detail::Workers workers(o.improve.smooth.threads);  // the trials' layers in parallel
         std::vector<Moved> moved;  // settle: the points its smoothing may move, as they were
+        std::vector<int> flipped;  // settle: the corners of the quads its swapping flipped
         TriMesh topology;          // a split's undo: the connectivity before it
         auto settle = [&](OpenMesh::VertexHandle c, std::vector<char>& region, double bar, auto&& fails) {
             local_swap.seed.clear();
             for (const auto ve : m.ve_range(c)) local_swap.seed.push_back(ve.idx());
             for (const auto h : m.voh_range(c)) local_swap.seed.push_back(m.edge_handle(m.next_halfedge_handle(h)).idx());
-            step.swaps += swap_edges(st, local_swap).swaps;
+            const SwapReport swapped = swap_edges(st, local_swap);
+            step.swaps += swapped.swaps;
+            flipped = swapped.corners;
             local_smooth.nodes.clear();
             if (st.role(c) == VertexRole::interior) local_smooth.nodes.push_back(c.idx());
             for (const auto w : m.vv_range(c)) local_smooth.nodes.push_back(w.idx());
@@ -374,7 +406,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             if (at_edge)
                 for (const auto h : {m.halfedge_handle(e, 0), m.halfedge_handle(e, 1)})
                     mark_ring(m, m.to_vertex_handle(m.next_halfedge_handle(h)), region);
-            const double before = faces_min(st, &region);
+            const double before = region_min(region);
             // A split changes the connectivity and appends a vertex, and smoothing moves the
             // points saved in `moved`: the undo restores those points, then the connectivity,
             // which cuts every vertex property back to the old count.
@@ -404,6 +436,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 touched.resize(m.n_vertices(), 0);
                 for (std::size_t i = 0; i < region.size(); ++i) touched[i] |= region[i];
                 bump(region);
+                forget(region, flipped);
                 return true;
             }
             for (auto it = moved.rbegin(); it != moved.rend(); ++it) st.set_point(it->k, OpenMesh::VertexHandle(it->v), it->at);
@@ -442,7 +475,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             std::vector<char> region;
             mark_ring(m, gone, region);
             mark_ring(m, kept, region);
-            const double before = faces_min(st, &region);
+            const double before = region_min(region);
             // Compaction (OpenMesh's garbage collection, O(mesh) each time) gives the last vertex
             // the removed one's index and moves the last edges and faces into the removed ones'
             // slots. Smoothing orders its nodes and triangles by index (and swapping breaks ties
@@ -561,6 +594,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 if (removed < last) version[static_cast<std::size_t>(removed)] = version[static_cast<std::size_t>(last)] + 1;
                 version.resize(m.n_vertices());
                 bump(now_region);
+                forget_all();  // compaction moved faces
                 return true;
             }
             // Undo in reverse: the points smoothing moved, the partners, the kept vertex's points
@@ -632,7 +666,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         touched.resize(m.n_vertices(), 0);
         pending.resize(m.n_vertices(), 0);
         for (std::size_t i = 0; i < touched.size(); ++i) pending[i] |= touched[i];
-        step.min_tau = faces_min(st, nullptr);
+        step.min_tau = 1.0;
+        for (const auto f : m.faces()) step.min_tau = std::min(step.min_tau, tube_of(f));
         rep.steps.push_back(step);
         if (o.on_step) o.on_step(rep.inserted - rep.removed, o.add);
         if (last) break;
@@ -665,6 +700,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         rep.settle_rounds = static_cast<int>(ir.rounds.size());
         rep.converged = ir.converged;
     }
+    if (!changed) rep.converged = true;  // nothing changed: nothing to settle
     // The halfedge layout a file copy of the stack would have (refine's own changes skip it).
     if (changed) st.rebuild_topology();
     if (changed && o.improve.angles) {

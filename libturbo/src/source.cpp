@@ -6,6 +6,7 @@
 #include "turbo/section_metrics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -154,16 +155,20 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
     };
     // Sampled uniformly in m' on each of the three pieces (about 400 points in all), the
     // pieces meeting abreast of the leading and trailing edges as before.
-    const int taps = 60;
+    constexpr int taps = 60;
+    std::array<double, 2 * taps + 1> offset, weight;  // per tap: in widths, and its weight
+    for (int j = -taps; j <= taps; ++j) {
+        const double u = 3.0 * j / taps;
+        offset[static_cast<std::size_t>(j + taps)] = u;
+        weight[static_cast<std::size_t>(j + taps)] = std::exp(-0.5 * u * u);
+    }
     auto smoothed = [&](double m) {
-        double sum = 0.0, weight = 0.0;
-        for (int j = -taps; j <= taps; ++j) {
-            const double u = 3.0 * j / taps;  // in widths
-            const double w = std::exp(-0.5 * u * u);
-            sum += w * theta_at(m + u * sigma);
-            weight += w;
+        double sum = 0.0, total = 0.0;
+        for (std::size_t j = 0; j < offset.size(); ++j) {
+            sum += weight[j] * theta_at(m + offset[j] * sigma);
+            total += weight[j];
         }
-        return Vec2(m, sum / weight);
+        return Vec2(m, sum / total);
     };
     Rib rib;
     const double ends[4] = {m_in, le.x(), te.x(), m_out};
