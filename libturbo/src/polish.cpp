@@ -32,32 +32,44 @@ public:
         return s;
     }
 
-    // Triangle f's score in \p s; false as soon as it is known that its score is not above
-    // \p bar or its tau is below \p floor (\p s is then incomplete).
-    bool passes(int f, double bar, double floor, Score& s) const {
+    // Triangle f's tau, and (if positive) the cosines of its smallest and largest angles: the
+    // smallest angle is opposite the shortest side, the largest opposite the longest (law of
+    // cosines).
+    struct Cosines {
+        double tau, small, large;
+    };
+    Cosines cosines(int f) const {
         const auto& t = tri_[static_cast<std::size_t>(f)];
         const Vec2 &a = x_[static_cast<std::size_t>(t[0])], &b = x_[static_cast<std::size_t>(t[1])],
                    &c = x_[static_cast<std::size_t>(t[2])];
-        s.tau = tau(a, b, c);
-        if (!(s.tau > 0.0)) {
-            s.g = -1.0;
-            return -1.0 > bar && s.tau >= floor;
-        }
-        if (!(s.tau >= floor)) return false;
-        // The smallest angle is opposite the shortest side, the largest opposite the longest
-        // (law of cosines; two arc cosines instead of three angles).
+        Cosines r{tau(a, b, c), 1.0, -1.0};
+        if (!(r.tau > 0.0)) return r;
         const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
         const double lo = std::min({ab, bc, ca}), hi = std::max({ab, bc, ca}), mid = ab + bc + ca - lo - hi;
         auto cosine = [](double s2, double p, double q) {  // of the angle opposite side^2 s2, the others p, q
             return std::clamp((p + q - s2) / (2.0 * std::sqrt(p * q)), -1.0, 1.0);
         };
-        const double c_small = cosine(lo, mid, hi), c_large = cosine(hi, lo, mid);
-        // A clear failure is told from the cosines (the bar's angles as cosines, see set_bar):
-        // the margin is far above the arc cosine's rounding, so the verdict is the same.
-        if (bar == bar_ && (c_small > cos_small_ + 1e-12 || c_large < cos_large_ - 1e-12)) return false;
-        s.g = std::acos(c_small) * rad2deg / lo_;
-        if (!(s.g > bar)) return false;
-        s.g = std::min(s.g, (180.0 - std::acos(c_large) * rad2deg) / hi_);
+        r.small = cosine(lo, mid, hi);
+        r.large = cosine(hi, lo, mid);
+        return r;
+    }
+
+    // The score of a positive triangle from its angles' cosines.
+    double score_of(double c_small, double c_large) const {
+        return std::min(std::acos(c_small) * rad2deg / lo_, (180.0 - std::acos(c_large) * rad2deg) / hi_);
+    }
+
+    // Triangle f's score in \p s; false as soon as it is known that its score is not above
+    // \p bar or its tau is below \p floor (\p s is then incomplete).
+    bool passes(int f, double bar, double floor, Score& s) const {
+        const Cosines c = cosines(f);
+        s.tau = c.tau;
+        if (!(s.tau > 0.0)) {
+            s.g = -1.0;
+            return -1.0 > bar && s.tau >= floor;
+        }
+        if (!(s.tau >= floor)) return false;
+        s.g = score_of(c.small, c.large);
         return s.g > bar;
     }
 
@@ -82,21 +94,38 @@ public:
 
     // Whether around(v) scores above \p bar with tau at least \p floor, and if so its result
     // in \p out: the same verdict, but a triangle that fails ends it (the one that failed last
-    // is tried first, so most rejected steps cost one triangle).
+    // is tried first, so most rejected steps cost one triangle). A clear failure is told from
+    // the cosines (the bar's angles as cosines, see set_bar; the margin is far above the arc
+    // cosine's rounding); the score, the smallest of the triangles' angle terms, is that of the
+    // largest smallest-angle cosine and the smallest largest-angle cosine (the arc cosine is
+    // correctly rounded, so monotone): two arc cosines, not two per triangle.
     bool beats(int v, double bar, double floor, Score& out) {
         const auto& faces = faces_of_[static_cast<std::size_t>(v)];
         const std::size_t n = faces.size();
         if (!(bar == bar_)) set_bar(bar);
-        Score w{2.0, 2.0}, s;
+        Score w{2.0, 2.0};
+        double c_small = -1.0, c_large = 1.0;
+        bool any = false;
         for (std::size_t j = 0; j < n; ++j) {
             const std::size_t i = (first_ + j) % n;
-            if (!passes(faces[i], bar, floor, s)) {
+            const Cosines c = cosines(faces[i]);
+            bool fails = !(c.tau >= floor);
+            if (!(c.tau > 0.0)) {
+                fails = fails || !(-1.0 > bar);
+                w.g = -1.0;
+            } else {
+                fails = fails || c.small > cos_small_ + 1e-12 || c.large < cos_large_ - 1e-12;
+                c_small = std::max(c_small, c.small);
+                c_large = std::min(c_large, c.large);
+                any = true;
+            }
+            if (fails) {
                 first_ = i;
                 return false;
             }
-            w.g = std::min(w.g, s.g);
-            w.tau = std::min(w.tau, s.tau);
+            w.tau = std::min(w.tau, c.tau);
         }
+        if (any) w.g = std::min(w.g, score_of(c_small, c_large));
         out = w;
         return w.g > bar;  // around() caps the score at 2
     }
