@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const turbo::BladeSurface blade(turbo::read_blade(input));
         turbo::SourceReport report;
+        o.threads = common.threads;
         const turbo::LayerStack stack = turbo::build_source(blade, o, &report);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         const double seconds =

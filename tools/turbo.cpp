@@ -238,6 +238,7 @@ int mesh(int argc, char** argv) {
         progress.start("source");
         const turbo::BladeSurface blade(turbo::read_blade(input));
         turbo::SourceReport sr;
+        so.threads = common.threads;
         turbo::LayerStack stack = turbo::build_source(blade, so, &sr);
         times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
                                                    " triangles on layer " + std::to_string(sr.source_layer) +

@@ -1,6 +1,7 @@
 #include "turbo/source.h"
 
 #include "source_mesh.h"
+#include "parallel.h"
 #include "turbo/error.h"
 #include "turbo/quality.h"
 #include "turbo/section_metrics.h"
@@ -217,6 +218,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         throw InvalidInputError("--grading must lie in (0, 2]");
     if (!(o.min_angle > 0.0 && o.min_angle <= 30.0))
         throw InvalidInputError("--min-angle must lie in (0, 30] degrees");
+    if (o.threads < 1) throw InvalidInputError("the source mesh needs at least one thread");
 
     const std::vector<double> spans = layer_spans(o.layers, o.cluster);
     const int L = o.layers;
@@ -287,7 +289,9 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     rep.outlet = z_out;
 
     const double limit = o.periodic_angle_limit * pi / 180.0;
-    for (int k = 0; k < L; ++k) {
+    // Layer by layer, in parallel (a failure is reported for the lowest layer that fails, as in
+    // order).
+    detail::parallel_for(L, o.threads, [&](int k) {
         LayerPlan& p = plan[static_cast<std::size_t>(k)];
         const LayerSurface& surf = p.section.surface;
         p.m_in = surf.m_at_axial(z_in);
@@ -318,7 +322,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                ": the O-grid does not fit in the blade passage (it reaches a "
                                "periodic boundary): reduce --first-cell, --growth or nj");
         p.lower_s = arc_lengths(p.lower);
-    }
+    });
 
     // The source mesh.
     LayerPlan& sp = plan[static_cast<std::size_t>(src)];

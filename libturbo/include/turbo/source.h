@@ -34,6 +34,7 @@ struct SourceOptions {
     double rib_smoothing = 0.4;
     double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid
     double min_angle = 25.0;      ///< refinement bound on the source triangles' angles (degrees)
+    int threads = 1;              ///< layers prepared in parallel (the result does not depend on it)
 };
 
 /// \brief What build_source decided and measured, for the tool to report.
