@@ -125,7 +125,11 @@ double SizeField::at(int k, const Vec2& x) const {
     auto visit = [&](std::size_t i) {
         for (const double shift : {0.0, period_, -period_}) {
             const Vec2 y(x.x(), x.y() - shift);
-            best = std::min(best, h[i] + grading_ * (y - r[i]).norm());
+            const Vec2 d = y - r[i];
+            // Not below h_min + grading |d.y| (margin as for `beyond` below): skipped if that
+            // cannot beat the best (mostly the periodic images, a pitch away).
+            if (h_min + grading_ * std::abs(d.y()) * (1.0 - 1e-12) > best) continue;
+            best = std::min(best, h[i] + grading_ * d.norm());
         }
     };
     // Outward in m' from x: a node at |dm'| cannot give less than h_min + grading |dm'| (kept

@@ -33,7 +33,7 @@ struct RefineOptions {
     int trial_sweeps = 2;
     /// Smoothing sweeps per layer in each round of the settling after the last batch (at most
     /// improve.smooth.iterations): the changes' neighbourhoods settle within a few.
-    int settle_sweeps = 5;
+    int settle_sweeps = 3;
     ImproveOptions improve;      ///< the smoothing and swapping after the last batch, and the polish
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
