@@ -35,12 +35,13 @@ struct Item {
 using FarEdges = std::vector<std::vector<std::pair<int, int>>>;
 
 FarEdges far_edges(std::size_t n, const std::vector<std::array<int, 3>>& tri,
-                   std::vector<std::vector<int>>* faces_of = nullptr) {
+                   std::vector<std::vector<int>>* faces_of = nullptr, const std::vector<char>* only = nullptr) {
     FarEdges far(n);
     if (faces_of) faces_of->assign(n, {});
     for (std::size_t f = 0; f < tri.size(); ++f)
         for (int i = 0; i < 3; ++i) {
             const auto v = static_cast<std::size_t>(tri[f][static_cast<std::size_t>(i)]);
+            if (only && !(*only)[v]) continue;
             far[v].push_back({tri[f][static_cast<std::size_t>((i + 1) % 3)], tri[f][static_cast<std::size_t>((i + 2) % 3)]});
             if (faces_of) (*faces_of)[v].push_back(static_cast<int>(f));
         }
@@ -100,8 +101,6 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
     Plan plan;
     plan.triangles = std::move(tri);
     const std::size_t n = role.size();
-    std::vector<std::vector<int>> faces_of;
-    const FarEdges far = far_edges(n, plan.triangles, &faces_of);
     std::vector<int> chain, other;
     auto contains = [](const std::vector<int>& c, int v) { return std::find(c.begin(), c.end(), v) != c.end(); };
     std::vector<char> wanted(n, o.nodes.empty() ? 1 : 0);
@@ -111,6 +110,14 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
             const int p = partner[static_cast<std::size_t>(v)];
             if (p >= 0 && static_cast<std::size_t>(p) < n) wanted[static_cast<std::size_t>(p)] = 1;
         }
+    // The fans and faces of the wanted vertices and their partners only (all that the items
+    // below read).
+    std::vector<char> needed = wanted;
+    if (!o.nodes.empty())
+        for (std::size_t v = 0; v < n; ++v)
+            if (wanted[v] && partner[v] >= 0 && static_cast<std::size_t>(partner[v]) < n) needed[static_cast<std::size_t>(partner[v])] = 1;
+    std::vector<std::vector<int>> faces_of;
+    const FarEdges far = far_edges(n, plan.triangles, &faces_of, o.nodes.empty() ? nullptr : &needed);
     for (std::size_t v = 0; v < n; ++v) {
         if (!wanted[v]) continue;
         bool closed = false;
