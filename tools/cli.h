@@ -269,6 +269,9 @@ po::options_description refine_options(Refine& o, RefineFlags& f, const char* ad
          "a tube meets the length scale while its triangles' equilateral side is at most this many times it")
         ("size-drop", po::value(&o.size_drop)->default_value(o.size_drop, shortest(o.size_drop)),
          "a split for size is kept if the min tau around it falls by at most this (never below the stack's)")
+        ("quality-band", po::value(&o.quality_band)->default_value(o.quality_band, shortest(o.quality_band)),
+         "quality candidates: the worst tubes whose min tau is within this of the worst one's (those that bound the "
+         "minimum; 2: any)")
         ("trial-sweeps", po::value(&o.trial_sweeps)->default_value(o.trial_sweeps),
          "smoothing sweeps per layer when a candidate change is tried (its ring): enough to decide whether it helps")
         ("settle-sweeps", po::value(&o.settle_sweeps)->default_value(o.settle_sweeps),
@@ -286,6 +289,7 @@ void finish_refine_options(Refine& o, const RefineFlags& f) {
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
     if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");
     if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0)) throw UsageError("--size-drop must lie in [0, 1]");
+    if (!(o.quality_band >= 0.0 && o.quality_band <= 2.0)) throw UsageError("--quality-band must lie in [0, 2]");
     if (o.trial_sweeps < 1) throw UsageError("--trial-sweeps must be at least 1");
     if (o.settle_sweeps < 0) throw UsageError("--settle-sweeps must not be negative");
 }

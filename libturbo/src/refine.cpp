@@ -185,6 +185,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         throw InvalidInputError("node insertion: the size drop must lie in [0, 1]");
     if (!(o.grading > 0.0 && o.grading <= 2.0))
         throw InvalidInputError("node insertion: the length scale's grading must lie in (0, 2]");
+    if (!(o.quality_band >= 0.0 && o.quality_band <= 2.0))
+        throw InvalidInputError("node insertion: the quality band must lie in [0, 2]");
     if (o.trial_sweeps < 1) throw InvalidInputError("node insertion: a trial needs at least one smoothing sweep");
     if (o.settle_sweeps < 0) throw InvalidInputError("node insertion: the settling's sweeps must not be negative");
     const int L = st.layer_count();
@@ -651,7 +653,11 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             }
         };
         const auto t_candidates = Clock::now();
-        pass(tubes, false, want);  // quality: the worst tubes, as many as vertices are wanted
+        // Quality: the worst tubes within the band, as many as vertices are wanted.
+        std::vector<std::pair<double, std::array<int, 3>>> worst_tubes;
+        for (const auto& t : tubes)
+            if (t.first <= step.worst + o.quality_band) worst_tubes.push_back(t);
+        pass(worst_tubes, false, want);
         pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
         rep.seconds_candidates += since(t_candidates);
         rep.candidates += step.inserted + step.removed + step.rejected;

@@ -28,6 +28,11 @@ struct RefineOptions {
     /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
     /// the triangle's shortest edge on its worst layer).
     bool remove = true;
+    /// The quality candidates: the tubes whose min tau lies within this of the worst tube's
+    /// (those that bound the stack's minimum; the worst `add` x `step_fraction` of them per
+    /// batch). Lifting a tube far above the worst does not lift the minimum, and most such
+    /// trials fail; the size candidates make up the count.
+    double quality_band = 0.05;
     /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must
     /// clear): enough to decide whether the change helps; the settling smooths on.
     int trial_sweeps = 2;
