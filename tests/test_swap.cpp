@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -210,6 +211,48 @@ TEST(Advance, ControlLayersOneStepApartBothWays) {
     so.source_span = 0.5;
     const LayerStack mid = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     EXPECT_EQ(control_layers(mid, 0.25), (std::vector<int>{10, 15, 20, 5, 0}));
+}
+
+// Random blade 74 (strongly twisted: stagger -47 deg at the hub, +41 at the tip) at 51 layers:
+// mapping every layer from the mid-span source leaves some layers with inverted triangles.
+// Those are mapped again from their neighbours and smoothed; the others stay as mapping at
+// once left them, bit for bit; without the repair the whole stack is advanced instead.
+TEST(Advance, UnusableLayersAreMappedAgainFromTheirNeighbours) {
+    SourceOptions so;
+    so.layers = 51;
+    so.threads = 2;
+    const LayerStack source = build_source(BladeSurface(generate_blade(random_blade(74).design)), so);
+    AdvanceOptions o;
+    o.improve.smooth.threads = 2;
+    LayerStack at_once = source;
+    AdvanceOptions never = o;
+    never.fallback_step = 0.0;  // mapping at once, kept whatever it gives
+    const AdvanceReport a = advance_layers(at_once, never);
+    ASSERT_GT(a.inverted, 0);
+    LayerStack repaired = source;
+    const AdvanceReport r = advance_layers(repaired, o);
+    EXPECT_TRUE(r.fell_back.empty());
+    ASSERT_FALSE(r.repaired.empty());
+    EXPECT_FALSE(r.repaired_why.empty());
+    EXPECT_EQ(r.inverted, 0);
+    EXPECT_GT(r.min_tau, 0.0);
+    for (const auto& q : stack_quality(repaired)) {
+        EXPECT_TRUE(q.set);
+        EXPECT_EQ(q.inverted, 0) << "layer " << q.layer;
+        EXPECT_LE(q.periodic_error, 1e-12 * repaired.period());
+    }
+    for (int k = 0; k < repaired.layer_count(); ++k) {
+        if (!std::binary_search(r.repaired.begin(), r.repaired.end(), k)) {
+            EXPECT_EQ(repaired.coordinates(k), at_once.coordinates(k)) << "layer " << k;
+        }
+    }
+    LayerStack advanced = source;
+    AdvanceOptions no_repair = o;
+    no_repair.repair = false;
+    const AdvanceReport f = advance_layers(advanced, no_repair);
+    EXPECT_FALSE(f.fell_back.empty());
+    EXPECT_TRUE(f.repaired.empty());
+    EXPECT_EQ(f.inverted, 0);
 }
 
 TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {

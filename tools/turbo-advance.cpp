@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
         turbo::cli::Common common;
         turbo::cli::SmoothFlags flags;
         std::string input, output, method = "patched";
+        bool no_repair = false;
         turbo::AdvanceOptions o;
         po::options_description opts("turbo-advance options");
         opts.add_options()
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
             ("fallback-advance", po::value(&o.fallback_step)->default_value(o.fallback_step, turbo::cli::shortest(o.fallback_step)),
              "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
              "advance this span fraction at a time instead (0: never)")
+            ("no-repair", po::bool_switch(&no_repair),
+             "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
             ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
@@ -37,7 +40,8 @@ int main(int argc, char** argv) {
                                argc, argv, opts, common, pos))
             return 0;
         if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-        if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
+        o.repair = !no_repair;
+    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
             throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
         o.method = turbo::map_method(method);
         turbo::cli::finish_improve_options(o.improve, flags, common);
@@ -48,6 +52,9 @@ int main(int argc, char** argv) {
         const turbo::AdvanceReport r = turbo::advance_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!r.repaired.empty())
+            std::cerr << "turbo-advance: note: mapping every layer from the source left " << r.repaired.size()
+                      << " layers unusable (" << r.repaired_why << "); mapped them again from their neighbours\n";
         if (!r.fell_back.empty())
             std::cerr << "turbo-advance: note: mapping every layer from the source failed (" << r.fell_back
                       << "); advanced " << o.fallback_step << " of the span at a time instead\n";

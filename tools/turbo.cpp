@@ -175,7 +175,7 @@ int mesh(int argc, char** argv) {
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     turbo::ExtrudeOptions extrude_options;
-    bool msh22 = false, timings = false;
+    bool msh22 = false, timings = false, no_repair = false;
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
@@ -194,6 +194,8 @@ int mesh(int argc, char** argv) {
         ("fallback-advance", po::value(&ao.fallback_step)->default_value(ao.fallback_step, turbo::cli::shortest(ao.fallback_step)),
          "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
          "advance this span fraction at a time instead (0: never)")
+        ("no-repair", po::bool_switch(&no_repair),
+         "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
         ;
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
@@ -220,6 +222,7 @@ int mesh(int argc, char** argv) {
     if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh) throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
+    ao.repair = !no_repair;
     if (!(ao.fallback_step >= 0.0 && ao.fallback_step <= 1.0))
         throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
     turbo::cli::finish_refine_options(ro, refine_flags);
@@ -272,6 +275,9 @@ int mesh(int argc, char** argv) {
             fill(rows[0], ar.mapped);
             fill(rows[1], ar.smoothed);
         }
+        if (!ar.repaired.empty())
+            std::cerr << "turbo mesh: note: mapping every layer from the source left " << ar.repaired.size()
+                      << " layers unusable (" << ar.repaired_why << "); mapped them again from their neighbours\n";
         if (!ar.fell_back.empty())
             std::cerr << "turbo mesh: note: mapping every layer from the source failed (" << ar.fell_back
                       << "); advanced " << ao.fallback_step << " of the span at a time instead\n";

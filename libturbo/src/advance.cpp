@@ -3,6 +3,8 @@
 #include "turbo/error.h"
 #include "turbo/quality.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -45,6 +47,9 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
     for (int k = 0; k < L; ++k)
         if (k != src) st.layer(k).interior_set = false;
     if (o.step > 0.0) {
+        // What smoothing learned carries from step to step: the layers done before are not
+        // visited again but around the swaps (the same result; see SmoothMemory).
+        SmoothMemory memory;
         std::vector<int> done{src};
         for (std::size_t i = 1; i < controls.size(); ++i) {
             const int c = controls[i];
@@ -55,13 +60,14 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
             mo.from_layer = from;
             mo.layers = {c};
             map_layers(st, mo);
+            memory.forget_layer(c);
             so.layers = {c};
-            smooth_layers(st, so);
+            smooth_layers(st, so, &memory);
             done.push_back(c);
             ImproveOptions io = o.improve;
             io.angles = false;
             io.swap.layers = done;
-            const ImproveReport ir = smooth_and_swap(st, io);
+            const ImproveReport ir = smooth_and_swap(st, io, &memory);
             AdvanceStep s;
             s.layer = c;
             s.from = from;
@@ -127,6 +133,64 @@ std::string unusable(const LayerStack& st, const AdvanceReport& r, int threads) 
     return "";
 }
 
+// Why layer k is unusable ("" if it is not): a coordinate that is not finite, an inverted
+// triangle, or periodic pairs off.
+std::string layer_unusable(const LayerStack& st, int k) {
+    for (const auto& p : st.coordinates(k))
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1])) return "a coordinate that is not finite";
+    const TriMesh& m = st.mesh();
+    const auto& xy = st.coordinates(k);
+    int inverted = 0;
+    for (const auto f : m.faces()) inverted += !(tau(xy, face_vertices(m, f)) > 0.0);
+    if (inverted > 0) return std::to_string(inverted) + " inverted triangles";
+    double error = 0.0;
+    for (const auto v : m.vertices()) {
+        const int p = st.partner(v);
+        if (p < 0) continue;
+        const auto& up = xy[static_cast<std::size_t>(v.idx())];
+        const auto& lo = xy[static_cast<std::size_t>(p)];
+        if (up[1] < lo[1]) continue;
+        error = std::max({error, std::abs(up[0] - lo[0]), std::abs(up[1] - lo[1] - st.period())});
+    }
+    if (!(error <= 1e-9 * st.period())) return "periodic pairs off by " + std::to_string(error);
+    return "";
+}
+
+// AdvanceOptions::repair: maps every unusable layer again from its neighbour toward the source,
+// outward from the source, and smooths it; true if every layer is usable then (the repaired
+// layers and what was wrong in \p r).
+bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
+    const int L = st.layer_count(), src = st.source_layer;
+    std::vector<std::string> why(static_cast<std::size_t>(L));
+    detail::parallel_for(L, o.improve.smooth.threads, [&](int k) { why[static_cast<std::size_t>(k)] = layer_unusable(st, k); });
+    if (!why[static_cast<std::size_t>(src)].empty()) return false;
+    MapOptions mo;
+    mo.method = o.method;
+    mo.steps = o.map_steps;
+    SmoothOptions so = o.improve.smooth;
+    for (const int dir : {1, -1})
+        for (int k = src + dir; k >= 0 && k < L; k += dir) {
+            if (why[static_cast<std::size_t>(k)].empty()) continue;
+            if (r.repaired_why.empty()) r.repaired_why = "layer " + std::to_string(k) + ": " + why[static_cast<std::size_t>(k)];
+            mo.from_layer = k - dir;
+            mo.layers = {k};
+            try {
+                map_layers(st, mo);
+            } catch (const MeshingError&) {
+                return false;  // this mapping cannot map the layer from there: fall back
+            }
+            so.layers = {k};
+            smooth_layers(st, so);
+            if (!layer_unusable(st, k).empty()) return false;
+            r.repaired.push_back(k);
+        }
+    std::sort(r.repaired.begin(), r.repaired.end());
+    const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
+    r.min_tau = q.min_tau;
+    r.inverted = q.inverted;
+    return true;
+}
+
 }  // namespace
 
 AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
@@ -137,6 +201,9 @@ AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     AdvanceReport first = advance_once(st, o);
     const std::string why = unusable(st, first, o.improve.smooth.threads);
     if (why.empty()) return first;
+    if (o.repair && repair_layers(st, o, first)) return first;
+    first.repaired.clear();
+    first.repaired_why.clear();
     // Mapped at once, the stack is unusable: advance from the source instead (the first two
     // rows of the paper's tables stay those of the mapping at once).
     st = source;

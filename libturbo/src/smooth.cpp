@@ -581,6 +581,11 @@ SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
     return run_layer(st, k, stack_plan(st, o), o);
 }
 
+void SmoothMemory::forget_layer(int k) {
+    if (k >= 0 && static_cast<std::size_t>(k) < idle_.size())
+        std::fill(idle_[static_cast<std::size_t>(k)].begin(), idle_[static_cast<std::size_t>(k)].end(), 0);
+}
+
 void SmoothMemory::forget(int v) {
     for (std::size_t k = 0; k < idle_.size(); ++k)
         if (v >= 0 && static_cast<std::size_t>(v) < idle_[k].size()) idle_[k][static_cast<std::size_t>(v)] = 0;

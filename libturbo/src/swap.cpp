@@ -133,7 +133,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
     return rep;
 }
 
-ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
+ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMemory* carried) {
     if (o.max_rounds < 1) throw InvalidInputError("smoothing and swapping: at least one round is needed");
     const std::vector<int> layers = tube_layers(st, o.swap.layers);
     SmoothOptions so = o.smooth;
@@ -144,7 +144,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o) {
     layers_quality(st, layers, rep.min_tau_before, inverted);
     // From round to round, smoothing skips the nodes its last round left settled, but for the
     // corners of the swapped quads (and their periodic partners), whose triangles changed.
-    SmoothMemory memory;
+    SmoothMemory local;
+    SmoothMemory& memory = carried ? *carried : local;
     for (int r = 0; r < o.max_rounds; ++r) {
         ImproveRound round;
         for (const SmoothReport& s : smooth_layers(st, so, &memory)) {

@@ -27,6 +27,11 @@ struct AdvanceOptions {
     /// or sheared blade row), start again from the source advancing this span fraction at a
     /// time (AdvanceReport::fell_back says why); 0: never.
     double fallback_step = 0.1;
+    /// With step 0: before falling back, map each unusable layer again from its neighbour toward
+    /// the source (usable by then: outward from the source, one layer at a time) and smooth it;
+    /// fall back only if one stays unusable. The neighbours share the topology and nearly the
+    /// shape, so this fixes the few layers a strong twist spoils without redoing the others.
+    bool repair = true;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
     /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle
@@ -60,6 +65,11 @@ struct AdvanceReport {
     OverallQuality mapped, smoothed;
     bool mapped_set = false;
     std::string fell_back;  ///< why mapping at once was given up for advancing ("" if it was not)
+    /// With step 0: the layers that mapping at once left unusable and that were mapped again
+    /// from their neighbour toward the source, then smoothed (AdvanceOptions::repair); `why`
+    /// says what was wrong. Empty if none (or if it fell back).
+    std::vector<int> repaired;
+    std::string repaired_why;
 };
 
 /// \brief The control layers for \p step: the source layer, then away from it (both ways) the

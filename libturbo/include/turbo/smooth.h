@@ -70,6 +70,8 @@ public:
     /// \brief Forgets what is known of vertex \p v on every layer (and of the node whose
     /// periodic pair it belongs to: call it for both ends of a pair or for either, as known).
     void forget(int v);
+    /// \brief Forgets everything known of layer \p k (its points were set anew).
+    void forget_layer(int k);
 
 private:
     friend std::vector<SmoothReport> smooth_layers(LayerStack&, const SmoothOptions&, SmoothMemory*);

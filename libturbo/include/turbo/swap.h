@@ -94,7 +94,9 @@ struct ImproveReport {
 /// \brief The paper's coupling: rounds of smoothing every layer (to its own tolerances) then
 /// swapping, until a round's swapping finds nothing to swap (so the smoothed state is a fixed
 /// point of both) or `max_rounds`; then (ImproveOptions::angles) the angles are polished.
-/// Smoothing and polishing use the same layers as swapping.
-ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {});
+/// Smoothing and polishing use the same layers as swapping. With \p memory (see SmoothMemory),
+/// smoothing starts from what earlier calls with the same smoothing options learned, and
+/// leaves what this one learned (the swapped quads' corners forgotten): the same result.
+ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {}, SmoothMemory* memory = nullptr);
 
 }  // namespace turbo
