@@ -234,8 +234,10 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         for (const auto f : region_faces(m, region)) t = std::min(t, tube_of(f));
         return t;
     };
+    // (The tube min tau of a face still known is read, not rescored: the same value.)
     auto measure = [&] {
         const std::vector<OpenMesh::FaceHandle> faces(m.faces().begin(), m.faces().end());
+        known.resize(m.n_faces(), std::numeric_limits<double>::quiet_NaN());
         ratio.assign(faces.size(), 0.0);
         tube_tau.assign(faces.size(), 0.0);
         constexpr int chunk = 128;
@@ -244,7 +246,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             for (int i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
                 const auto j = static_cast<std::size_t>(i);
                 ratio[j] = size.ratio(st, faces[j]);
-                tube_tau[j] = tube_min_tau(st, faces[j]);
+                const double t = known[static_cast<std::size_t>(faces[j].idx())];
+                tube_tau[j] = std::isnan(t) ? tube_min_tau(st, faces[j]) : t;
             }
         });
         forget_all();
@@ -267,9 +270,12 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         std::sort(big.begin(), big.end());
         return big;
     };
-    rep.oversize_before = static_cast<int>(oversize(measure(), o.size_tolerance).size());
+    forget_all();
+    std::vector<OpenMesh::FaceHandle> scored = measure();  // the first batch's scoring too
+    rep.oversize_before = static_cast<int>(oversize(scored, o.size_tolerance).size());
     const std::size_t cap = 4 * m.n_vertices();  // --until-size: at most this many, whatever happens
     int batches = 0;
+    bool first_batch = true;
     // Tubes where no change helped, with the versions of their corners then; a vertex's version
     // rises whenever a kept change reaches it.
     std::map<std::array<int, 3>, unsigned long> failed, failed_size;
@@ -287,7 +293,8 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         // --until-size: the tubes too large; with --add, every tube, largest against the length
         // scale first, to make up the count where the quality candidates do not.
         const auto t_scoring = Clock::now();
-        const std::vector<OpenMesh::FaceHandle> faces = measure();
+        const std::vector<OpenMesh::FaceHandle> faces = first_batch ? std::move(scored) : measure();
+        first_batch = false;
         const auto big = oversize(faces, o.until_size ? o.size_tolerance : 0.0);
         if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) break;
         const int want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
@@ -719,6 +726,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         rep.polish = polish_angles(st, po);
     }
     const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
+    forget_all();  // the settling and the polish moved the points
     rep.oversize_after = static_cast<int>(oversize(measure(), o.size_tolerance).size());
     for (const double r : ratio) rep.max_size_ratio_after = std::max(rep.max_size_ratio_after, r);
     rep.min_tau_after = q.min_tau;
