@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
             return 0;
         if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
         o.repair = !no_repair;
-    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
+        if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
             throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
         o.method = turbo::map_method(method);
         turbo::cli::finish_improve_options(o.improve, flags, common);
@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (!r.repaired.empty())
             std::cerr << "turbo-advance: note: mapping every layer from the source left " << r.repaired.size()
-                      << " layers unusable (" << r.repaired_why << "); mapped them again from their neighbours\n";
+                      << (r.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << r.repaired_why
+                      << "); mapped them again from their neighbours\n";
         if (!r.fell_back.empty())
             std::cerr << "turbo-advance: note: mapping every layer from the source failed (" << r.fell_back
                       << "); advanced " << o.fallback_step << " of the span at a time instead\n";

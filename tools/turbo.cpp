@@ -277,7 +277,8 @@ int mesh(int argc, char** argv) {
         }
         if (!ar.repaired.empty())
             std::cerr << "turbo mesh: note: mapping every layer from the source left " << ar.repaired.size()
-                      << " layers unusable (" << ar.repaired_why << "); mapped them again from their neighbours\n";
+                      << (ar.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << ar.repaired_why
+                      << "); mapped them again from their neighbours\n";
         if (!ar.fell_back.empty())
             std::cerr << "turbo mesh: note: mapping every layer from the source failed (" << ar.fell_back
                       << "); advanced " << ao.fallback_step << " of the span at a time instead\n";

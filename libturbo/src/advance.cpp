@@ -167,6 +167,7 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
     MapOptions mo;
     mo.method = o.method;
     mo.steps = o.map_steps;
+    mo.threads = o.improve.smooth.threads;
     SmoothOptions so = o.improve.smooth;
     for (const int dir : {1, -1})
         for (int k = src + dir; k >= 0 && k < L; k += dir) {
@@ -176,8 +177,8 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
             mo.layers = {k};
             try {
                 map_layers(st, mo);
-            } catch (const MeshingError&) {
-                return false;  // this mapping cannot map the layer from there: fall back
+            } catch (const Error&) {
+                return false;  // the layer cannot be mapped from there (or the stack not at all): fall back
             }
             so.layers = {k};
             smooth_layers(st, so);

@@ -98,7 +98,7 @@ public:
     // the cosines (the bar's angles as cosines, see set_bar; the margin is far above the arc
     // cosine's rounding); the score, the smallest of the triangles' angle terms, is that of the
     // largest smallest-angle cosine and the smallest largest-angle cosine (the arc cosine is
-    // correctly rounded, so monotone): two arc cosines, not two per triangle.
+    // monotone, so the minimum is the same): two arc cosines, not two per triangle.
     bool beats(int v, double bar, double floor, Score& out) {
         const auto& faces = faces_of_[static_cast<std::size_t>(v)];
         const std::size_t n = faces.size();

@@ -241,7 +241,14 @@ public:
         if (idle)
             for (std::size_t n = 0; n < plan_.items.size(); ++n) {
                 const auto v = static_cast<std::size_t>(plan_.items[n].node);
-                (*idle)[v] = usable_[n] && !dirty_[n];
+                // A visit also reads the periodic offset or the sliding line, which a run sets
+                // once at its start: the next run, setting them from the points as they are
+                // now, must find them the same (a pair's offset can change by rounding when
+                // the node moves, a line when its neighbours move).
+                Vec2 offset, dir;
+                char usable = 1;
+                setup(n, offset, dir, usable);
+                (*idle)[v] = usable_[n] && !dirty_[n] && usable == usable_[n] && offset == offset_[n] && dir == dir_[n];
                 (*empty)[v] = last_empty_[n];
             }
         return rep;
@@ -303,20 +310,25 @@ private:
         last_empty_.assign(n, 0);
         tau_.resize(plan_.triangles.size());
         for (std::size_t f = 0; f < tau_.size(); ++f) tau_[f] = triangle_tau(static_cast<int>(f));
-        for (std::size_t i = 0; i < n; ++i) {
-            const Item& it = plan_.items[i];
-            if (it.kind == Kind::periodic) {
-                offset_[i] = at(it.partner) - at(it.node);
-            } else if (it.kind == Kind::slide) {
-                const Vec2 a = at(it.ring.front()), b = at(it.ring.back());
-                const double len = (b - a).norm();
-                // The node must lie on the line through its two line neighbours.
-                if (!(len > 0.0) || std::abs(cross(b - a, at(it.node) - a)) > 1e-12 * len * len) {
-                    usable_[i] = 0;
-                    continue;
-                }
-                dir_[i] = (b - a) / len;
+        for (std::size_t i = 0; i < n; ++i) setup(i, offset_[i], dir_[i], usable_[i]);
+    }
+
+    // Item i's periodic offset or sliding line from the points as they are.
+    void setup(std::size_t i, Vec2& offset, Vec2& dir, char& usable) const {
+        const Item& it = plan_.items[i];
+        offset = dir = Vec2::Zero();
+        usable = 1;
+        if (it.kind == Kind::periodic) {
+            offset = at(it.partner) - at(it.node);
+        } else if (it.kind == Kind::slide) {
+            const Vec2 a = at(it.ring.front()), b = at(it.ring.back());
+            const double len = (b - a).norm();
+            // The node must lie on the line through its two line neighbours.
+            if (!(len > 0.0) || std::abs(cross(b - a, at(it.node) - a)) > 1e-12 * len * len) {
+                usable = 0;
+                return;
             }
+            dir = (b - a) / len;
         }
     }
 

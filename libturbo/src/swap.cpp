@@ -171,6 +171,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         po.layers = layers;
         po.threads = so.threads;
         rep.polish = polish_angles(st, po);
+        if (carried)
+            for (int k : layers) memory.forget_layer(k);  // the polish moved the points
     }
     layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;

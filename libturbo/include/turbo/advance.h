@@ -31,6 +31,7 @@ struct AdvanceOptions {
     /// the source (usable by then: outward from the source, one layer at a time) and smooth it;
     /// fall back only if one stays unusable. The neighbours share the topology and nearly the
     /// shape, so this fixes the few layers a strong twist spoils without redoing the others.
+    /// Only where falling back is allowed (fallback_step > 0).
     bool repair = true;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
@@ -60,7 +61,8 @@ struct AdvanceReport {
     double min_tau = 0.0;   ///< over every layer at the end
     int inverted = 0;       ///< triangles with tau <= 0 on every layer at the end
     /// With step 0: the stack's quality after mapping every layer from the source, before and
-    /// after smoothing (the paper's "mapping only" and "MS"), also when it fell back; with a
+    /// after smoothing (the paper's "mapping only" and "MS"), also when it fell back or was
+    /// repaired (before the repair); with a
     /// step, unset (`mapped_set` false): mapping and smoothing interleave.
     OverallQuality mapped, smoothed;
     bool mapped_set = false;
