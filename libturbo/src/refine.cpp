@@ -35,15 +35,10 @@ std::vector<OpenMesh::FaceHandle> region_faces(const TriMesh& m, const std::vect
     return faces;
 }
 
-// The min tau over every layer of the faces with a corner in \p region (every face if null).
-double faces_min(const LayerStack& st, const std::vector<char>* region) {
-    const TriMesh& m = st.mesh();
+// The min tau over every layer of every face.
+double faces_min(const LayerStack& st) {
     double t = 1.0;
-    if (region) {
-        for (const auto f : region_faces(m, *region)) t = std::min(t, tube_min_tau(st, f));
-    } else {
-        for (const auto f : m.faces()) t = std::min(t, tube_min_tau(st, f));
-    }
+    for (const auto f : st.mesh().faces()) t = std::min(t, tube_min_tau(st, f));
     return t;
 }
 
@@ -195,7 +190,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
             throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset: map the stack first");
     RefineReport rep;
     rep.converged = o.add == 0 && !o.until_size;
-    rep.min_tau_before = faces_min(st, nullptr);
+    rep.min_tau_before = faces_min(st);
     const int batch = std::max(1, static_cast<int>(std::ceil(o.step_fraction * o.add)));
     TriMesh& m = st.mesh();  // the mesh of st: assignments to st below keep this reference valid
     SwapOptions local_swap = o.improve.swap;
