@@ -32,6 +32,7 @@ add_library(turbo
     src/submesh.cpp
     src/smooth.cpp
     src/polish.cpp
+    src/relax.cpp
     src/swap.cpp
     src/advance.cpp
     src/refine.cpp

@@ -4,10 +4,12 @@
 
 #include "turbo/atomic_file.h"
 #include "turbo/error.h"
+#include "turbo/relax.h"
 #include "turbo/version.h"
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -172,6 +174,7 @@ void finish_source_options(Options& o, const SourceFlags& f) {
 struct SmoothFlags {
     bool no_periodic = false, no_slide = false;
     bool no_polish = false;  // the improve options' --no-polish
+    bool no_relax = false;   // the improve options' --no-relax
 };
 
 /// The shortest text that reads back as \p v (for option defaults in --help).
@@ -236,8 +239,43 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
     return d;
 }
 
+/// The relaxation options of the same tools: --no-relax, --relax-iterations, --relax-power.
+template <class Improve>
+po::options_description relax_options(Improve& o, SmoothFlags& f) {
+    po::options_description d("relaxation options (see turbo-swap)");
+    d.add_options()
+        ("relax-iterations", po::value(&o.relaxation.iterations)->default_value(o.relaxation.iterations),
+         "after smoothing and swapping, relax every layer: move all its nodes at once (L-BFGS, this many "
+         "iterations per layer at most) to lower the sum of (min tau / tau)^p, then smooth and swap again")
+        ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
+         "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
+        ("no-relax", po::bool_switch(&f.no_relax), "do not relax");
+    return d;
+}
+
+/// ", K of N layers relaxed (their min tau A -> B)" for a relaxation's reports (the layers it
+/// ran on); empty if it did not run.
+inline std::string relaxed_note(const std::vector<turbo::RelaxReport>& reports) {
+    int ran = 0, kept = 0;
+    double before = 1.0, after = 1.0;
+    for (const auto& r : reports) {
+        if (!r.relaxed) continue;
+        ++ran;
+        kept += r.kept;
+        before = std::min(before, r.min_tau_before);
+        after = std::min(after, r.min_tau_after);
+    }
+    if (ran == 0) return "";
+    char buf[120];
+    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed (min tau %.4f -> %.4f)", kept, ran, before, after);
+    return buf;
+}
+
 template <class Improve>
 void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
+    if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
+    if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
+    o.relax = !f.no_relax;
     if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
     if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
     if (!(o.polish.min_angle > 0.0 && o.polish.min_angle < 60.0))

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
         opts.add(turbo::cli::refine_options(o, refine_flags, "vertices to insert"))
             .add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds after the last batch at most"))
             .add(turbo::cli::polish_options(o.improve, flags))
+            .add(turbo::cli::relax_options(o.improve, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
@@ -57,9 +58,10 @@ int main(int argc, char** argv) {
                              "%d swaps, min tau %.4f\n",
                              n + 1, s.inserted, s.by_size, s.removed, s.rejected, s.worst, s.oversize, s.swaps, s.min_tau);
             }
-            std::fprintf(stderr, "turbo-refine: then %d rounds of smoothing and swapping around the changes, %d swaps; "
+            std::fprintf(stderr, "turbo-refine: then %d rounds of smoothing and swapping around the changes, %d swaps%s; "
                          "angle polish: %d -> %d triangles out of the bounds\n",
-                         r.settle_rounds, r.settle_swaps, r.polish.outside_before, r.polish.outside_after);
+                         r.settle_rounds, r.settle_swaps, turbo::cli::relaxed_note(r.relaxation).c_str(),
+                         r.polish.outside_before, r.polish.outside_after);
         }
         return 0;
     });

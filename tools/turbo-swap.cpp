@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
              "alternate smoothing and swapping until a round swaps nothing");
         opts.add(turbo::cli::improve_options(o, flags, "--with-smoothing: smooth + swap rounds at most"))
             .add(turbo::cli::polish_options(o, flags))
+            .add(turbo::cli::relax_options(o, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
@@ -61,8 +62,8 @@ int main(int argc, char** argv) {
         if (with_smoothing && !improve.converged)
             std::cerr << "turbo-swap: note: smoothing and swapping did not settle in " << o.max_rounds << " rounds\n";
         if (common.verbose) {
-            std::fprintf(stderr, "turbo-swap: %d swaps, min tau %.4f -> %.4f over the set layers; %.3f s\n", swaps,
-                         before, after, seconds);
+            std::fprintf(stderr, "turbo-swap: %d swaps, min tau %.4f -> %.4f over the set layers%s; %.3f s\n", swaps,
+                         before, after, turbo::cli::relaxed_note(improve.relaxation).c_str(), seconds);
             for (std::size_t p = 0; p < per_pass.size(); ++p)
                 std::fprintf(stderr, "turbo-swap: pass %zu: %d swaps\n", p + 1, per_pass[p]);
             for (std::size_t r = 0; r < improve.rounds.size(); ++r) {

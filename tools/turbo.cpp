@@ -202,6 +202,7 @@ int mesh(int argc, char** argv) {
         .add(turbo::cli::refine_options(ro, refine_flags, "vertices to insert in the worst tubes (0: none)"))
         .add(turbo::cli::improve_options(io, smooth_flags, "smooth + swap rounds at most (per control layer; after node insertion)"))
         .add(turbo::cli::polish_options(io, smooth_flags))
+        .add(turbo::cli::relax_options(io, smooth_flags))
         .add(turbo::cli::common_options(common));
     po::positional_options_description pos;
     pos.add("input", 1);
@@ -284,18 +285,25 @@ int mesh(int argc, char** argv) {
                       << "); advanced " << ao.fallback_step << " of the span at a time instead\n";
         progress.start("swap");
         int round = 0;
-        io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };
-        const turbo::ImproveReport ir = turbo::smooth_and_swap(stack, io);
+        // The relaxation runs once, in the last smoothing and swapping: node insertion's if it
+        // follows (its trials judge the node-by-node state, and the relaxation then moves the
+        // inserted nodes too), else this one.
+        const bool inserting = ro.add > 0 || ro.until_size;
+        turbo::ImproveOptions swap_io = io;
+        swap_io.relax = io.relax && !inserting;
+        swap_io.on_round = [&](const turbo::ImproveRound&) { progress.bar(++round, io.max_rounds, "rounds"); };
+        const turbo::ImproveReport ir = turbo::smooth_and_swap(stack, swap_io);
         int swaps = 0;
         for (const auto& r : ir.rounds) swaps += r.swaps;
         times.emplace_back("swap", progress.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " +
-                                                 std::to_string(swaps) + " swaps" + fmt(", min tau %.4f", ir.min_tau_after)));
+                                                 std::to_string(swaps) + " swaps" + turbo::cli::relaxed_note(ir.relaxation) +
+                                                 fmt(", min tau %.4f", ir.min_tau_after)));
         measure(rows[2], stack, common.threads);
         double final_tau = ir.min_tau_after;
         int final_inverted = ir.inverted_after;
         bool settled = ir.converged;
         std::optional<turbo::RefineReport> refined;
-        if (ro.add > 0 || ro.until_size) {
+        if (inserting) {
             progress.start("refine");
             ro.improve = io;
             ro.improve.on_round = nullptr;
@@ -307,7 +315,7 @@ int mesh(int argc, char** argv) {
                                                        std::to_string(rr.removed) + " removed in " +
                                                        std::to_string(rr.steps.size()) + " batches (" +
                                                        std::to_string(rejected) + " candidates undone)" +
-                                                       fmt(", min tau %.4f", rr.min_tau_after)));
+                                                       turbo::cli::relaxed_note(rr.relaxation) + fmt(", min tau %.4f", rr.min_tau_after)));
             if (ro.until_size && rr.oversize_after > 0)
                 std::cerr << "turbo mesh: note: " << rr.oversize_after
                           << " triangle tubes remain larger than the length scale: no insertion in them kept the quality\n";

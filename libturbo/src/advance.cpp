@@ -66,6 +66,7 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
             done.push_back(c);
             ImproveOptions io = o.improve;
             io.angles = false;
+            io.relax = false;  // once, by the caller's smoothing and swapping of the whole stack
             io.swap.layers = done;
             const ImproveReport ir = smooth_and_swap(st, io, &memory);
             AdvanceStep s;

@@ -684,9 +684,11 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         if (o.on_step) o.on_step(rep.inserted - rep.removed, o.add);
         if (last) break;
     }
-    if (changed) {
-        // Settle: smooth the changes' rings and one ring more, swapping from the edges there (the
-        // rest had settled before refine), until a round swaps nothing.
+    // Settle: smooth the changes' rings and one ring more, swapping from the edges there (the
+    // rest had settled before refine), until a round swaps nothing; then (improve.relax) relax
+    // every layer and settle again. With no change, only the relaxation has work to do.
+    const bool settle = changed || o.improve.relax;
+    if (settle) {
         ImproveOptions settle_improve = o.improve;
         settle_improve.angles = false;  // polished below
         settle_improve.smooth.iterations = std::min(settle_improve.smooth.iterations, o.settle_sweeps);
@@ -703,6 +705,10 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
                 near[static_cast<std::size_t>(m.to_vertex_handle(h).idx())])
                 settle_improve.swap.seed.push_back(e.idx());
         }
+        if (settle_improve.smooth.nodes.empty()) {  // nothing changed: rounds that move nothing
+            settle_improve.smooth.nodes.push_back(-1);
+            settle_improve.swap.seed.push_back(-1);
+        }
         settle_improve.swap.measure = false;
         settle_improve.swap.rebuild = false;
         const auto t_settle = Clock::now();
@@ -711,11 +717,12 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         for (const auto& r : ir.rounds) rep.settle_swaps += r.swaps;
         rep.settle_rounds = static_cast<int>(ir.rounds.size());
         rep.converged = ir.converged;
+        rep.relaxation = ir.relaxation;
     }
     if (!changed) rep.converged = true;  // nothing changed: nothing to settle
     // The halfedge layout a file copy of the stack would have (refine's own changes skip it).
-    if (changed) st.rebuild_topology();
-    if (changed && o.improve.angles) {
+    if (settle) st.rebuild_topology();
+    if (settle && o.improve.angles) {
         PolishOptions po = o.improve.polish;
         po.threads = o.improve.smooth.threads;
         rep.polish = polish_angles(st, po);

@@ -4,6 +4,7 @@
 #include "turbo/quality.h"
 #include "turbo/submesh.h"
 
+#include "chosen_layers.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -606,17 +607,7 @@ void SmoothMemory::forget(int v) {
 std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o, SmoothMemory* memory) {
     check_options(o);
     const int L = st.layer_count();
-    std::vector<char> chosen(static_cast<std::size_t>(L), 0);
-    if (o.layers.empty()) {
-        for (int k = 0; k < L; ++k) chosen[static_cast<std::size_t>(k)] = st.layer(k).interior_set;
-    } else {
-        for (int k : o.layers) {
-            if (k < 0 || k >= L) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-            if (!st.layer(k).interior_set)
-                throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
-            chosen[static_cast<std::size_t>(k)] = 1;
-        }
-    }
+    const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = stack_plan(st, o);
     if (memory) {
         // Sized to the stack's vertices (unknown ones are not idle).

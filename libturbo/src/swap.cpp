@@ -146,24 +146,44 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
     // corners of the swapped quads (and their periodic partners), whose triangles changed.
     SmoothMemory local;
     SmoothMemory& memory = carried ? *carried : local;
-    for (int r = 0; r < o.max_rounds; ++r) {
-        ImproveRound round;
-        for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
-            round.sweeps += s.sweeps;
-            round.moves += s.moves;
+    auto rounds = [&](int limit) {
+        for (int r = 0; r < limit; ++r) {
+            ImproveRound round;
+            for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
+                round.sweeps += s.sweeps;
+                round.moves += s.moves;
+            }
+            const SwapReport w = swap_edges(st, wo);
+            for (int v : w.corners) {
+                memory.forget(v);
+                memory.forget(st.partner(OpenMesh::VertexHandle(v)));
+            }
+            round.swaps = w.swaps;
+            round.min_tau = w.min_tau_after;
+            rep.rounds.push_back(round);
+            if (o.on_round) o.on_round(round);
+            if (w.swaps == 0) return true;
         }
-        const SwapReport w = swap_edges(st, wo);
-        for (int v : w.corners) {
-            memory.forget(v);
-            memory.forget(st.partner(OpenMesh::VertexHandle(v)));
-        }
-        round.swaps = w.swaps;
-        round.min_tau = w.min_tau_after;
-        rep.rounds.push_back(round);
-        if (o.on_round) o.on_round(round);
-        if (w.swaps == 0) {
-            rep.converged = true;
-            break;
+        return false;
+    };
+    rep.converged = rounds(o.max_rounds);
+    if (o.relax) {
+        RelaxOptions ro = o.relaxation;
+        ro.layers = layers;
+        ro.threads = so.threads;
+        ro.periodic = so.periodic;
+        ro.slide = so.slide;
+        rep.relaxation = relax_layers(st, ro);
+        bool moved = false;
+        for (const RelaxReport& r : rep.relaxation)
+            if (r.kept) {
+                memory.forget_layer(r.layer);
+                moved = true;
+            }
+        if (moved) {
+            const std::size_t before = rep.rounds.size();
+            rep.converged = rounds(o.max_rounds);
+            rep.relaxed_rounds = static_cast<int>(rep.rounds.size() - before);
         }
     }
     if (o.angles) {

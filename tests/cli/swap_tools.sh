@@ -15,18 +15,25 @@ cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
     "$bin/turbo-swap" --with-smoothing >"$dir/pipe0.om"
 cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth | swap differ"
 cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
-# With node insertion: the driver and the pipe ending in turbo-refine agree too.
+# With node insertion: the driver and the pipe ending in turbo-refine agree too (the driver
+# relaxes once, in node insertion's settling: turbo-swap then must not).
 "$bin/turbo" mesh "$blade" --layers 4 --add 8 --step-fraction 0.5 -q -o "$dir/driver_ni.om"
-"$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing |
+"$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing --no-relax |
     "$bin/turbo-refine" --add 8 --step-fraction 0.5 >"$dir/pipe_ni.om"
 cmp "$dir/driver_ni.om" "$dir/pipe_ni.om" || fail "turbo mesh --add and the pipe through turbo-refine differ"
 "$bin/turbo-quality" --json "$dir/pipe_ni.om" | grep -q '"inverted": [1-9]' && fail "inverted triangles after refine"
 # --until-size through the driver and through turbo-refine: the same bytes, tubes split.
 "$bin/turbo" mesh "$blade" --layers 4 --add 0 --until-size --size-tolerance 1 --step-fraction 0.5 -q -o "$dir/driver_size.om"
-"$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing |
+"$bin/turbo-source" "$blade" --layers 4 | "$bin/turbo-advance" | "$bin/turbo-swap" --with-smoothing --no-relax |
     "$bin/turbo-refine" --until-size --size-tolerance 1 --step-fraction 0.5 -v -o "$dir/pipe_size.om" 2>"$dir/err"
 cmp "$dir/driver_size.om" "$dir/pipe_size.om" || fail "turbo mesh --until-size and turbo-refine --until-size differ"
 grep -q "turbo-refine: [1-9][0-9]* vertices inserted" "$dir/err" || fail "--until-size inserted nothing: $(cat "$dir/err")"
+# The relaxation: on by default, --no-relax turns it off, and it raises the min tau here.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 --no-relax -q -o "$dir/norelax.om"
+cmp -s "$dir/driver0.om" "$dir/norelax.om" && fail "--no-relax changed nothing"
+tau_of() { "$bin/turbo-quality" --json "$1" | grep '"overall"' | sed -n 's/.*"min_tau": \([-0-9.e]*\),.*/\1/p'; }
+awk -v a="$(tau_of "$dir/driver0.om")" -v b="$(tau_of "$dir/norelax.om")" 'BEGIN { exit !(a > b) }' ||
+    fail "the relaxation did not raise the min tau: $(tau_of "$dir/driver0.om") against $(tau_of "$dir/norelax.om")"
 # Thread count and reruns do not change the bytes.
 "$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --add 0 --threads 2 -q -o "$dir/threads.om"
 cmp "$dir/driver.om" "$dir/threads.om" || fail "thread count changes turbo mesh's output"

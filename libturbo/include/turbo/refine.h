@@ -74,6 +74,7 @@ struct RefineReport {
     double seconds_scoring = 0.0, seconds_candidates = 0.0, seconds_batches = 0.0;
     int candidates = 0;  ///< changes tried (kept or undone)
     PolishReport polish;  ///< the angle polishing at the end (ImproveOptions::angles)
+    std::vector<RelaxReport> relaxation;  ///< the settling's relaxation (ImproveOptions::relax)
 };
 
 /// \brief The target length scale of every layer: the source mesh's size field, each layer

@@ -5,6 +5,7 @@
 /// (one OpenMesh flip, so every layer changes at once) only if the smallest tau over the tube's
 /// triangles rises. Lawson's rule with tau in place of the minimum angle, on all layers at once.
 
+#include "turbo/relax.h"
 #include "turbo/smooth.h"
 #include "turbo/stack.h"
 
@@ -78,6 +79,12 @@ struct ImproveOptions {
     /// layer's min tau lower.
     bool angles = true;
     PolishOptions polish;
+    /// Once the rounds have converged, relax the layers (relax_layers, `smooth.threads`, the
+    /// same periodic and sliding switches) and, if a layer was kept relaxed, run the rounds
+    /// again (they usually settle in one or two), before the polish: node-by-node smoothing and
+    /// swapping leave stretched regions that only a move of all their nodes at once improves.
+    bool relax = true;
+    RelaxOptions relaxation;
     /// Called after each round (progress reports); must not throw.
     std::function<void(const ImproveRound&)> on_round;
 };
@@ -89,6 +96,9 @@ struct ImproveReport {
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
     PolishReport polish;  ///< the angle polishing after the rounds (ImproveOptions::angles)
+    /// The relaxation (ImproveOptions::relax), per layer; empty if it did not run.
+    std::vector<RelaxReport> relaxation;
+    int relaxed_rounds = 0;  ///< of `rounds`, those after the relaxation
 };
 
 /// \brief The paper's coupling: rounds of smoothing every layer (to its own tolerances) then

@@ -1,0 +1,60 @@
+#pragma once
+/// \file relax.h
+/// \brief Global relaxation of a layer: every movable node at once, by minimising
+/// E = sum over triangles of (m0 / tau)^p, m0 the layer's min tau at the start.
+///
+/// Why, beside the paper's node-by-node smoothing (smooth.h): that smoothing raises the smallest
+/// tau of one node's submesh at a time. Where mapping has stretched a whole region of a layer
+/// (the hub of a strongly turning blade, at a fine resolution: hundreds of triangles, each a
+/// few times longer one way than the other), every node is already at the best place for its
+/// own submesh, and the region's min tau can rise only if many nodes move together. A large
+/// power p makes E dominated by the worst triangles while staying smooth, so a gradient method
+/// (L-BFGS) moves the whole region at once. E is infinite for an inverted triangle, so the
+/// line search never inverts one; a layer is kept relaxed only if its min tau rose.
+///
+/// Node roles as for smoothing: interior nodes move freely; a periodic pair moves by one
+/// displacement (its partner stays one offset away); an inlet or outlet node slides along the
+/// line through its two neighbours on the line; O-grid interface nodes and corners stay.
+
+#include "turbo/stack.h"
+
+#include <vector>
+
+namespace turbo {
+
+/// \brief Options of relax_layers.
+struct RelaxOptions {
+    int power = 16;            ///< p of E (1 .. 64): the larger, the more E is the worst triangles
+    /// L-BFGS iterations per layer at most. Measured on rotor88 (min tau of the final mesh):
+    /// 100 reaches 0.47 at the paper's 106,080 nodes and 0.45 at 770,000 (400: 0.51 there, 19 %
+    /// more time in all); the relaxation costs about a tenth of a second at the paper's size.
+    int iterations = 100;
+    /// Stop when E fell by less than this fraction over the last 10 iterations.
+    double tolerance = 1e-4;
+    int history = 8;           ///< L-BFGS correction pairs kept
+    bool periodic = true;      ///< move periodic pairs (else they stay)
+    bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
+    int threads = 1;           ///< layers in parallel (the result does not depend on it)
+    std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
+};
+
+/// \brief What relaxation did on one layer.
+struct RelaxReport {
+    int layer = 0;
+    bool relaxed = false;      ///< false if left alone: unset, an inverted triangle, or nothing moves
+    bool kept = false;         ///< the relaxed positions were kept (the min tau rose)
+    int iterations = 0;
+    /// The part of the previous layer's displacement it started from (1, 1/2, 1/4 or 1/8; 0:
+    /// from its own points, the first layer of a chain or where every part inverted a triangle)
+    double inherited = 0.0;
+    int variables = 0;         ///< degrees of freedom
+    double min_tau_before = 0.0, min_tau_after = 0.0;
+};
+
+/// \brief Relaxes the layers (see the file's description), `options.threads` at a time.
+/// A layer with an inverted triangle is left alone (smoothing untangles; relaxation needs a
+/// valid start). \throw InvalidInputError if an option is out of range or a listed layer does
+/// not exist or is unset.
+std::vector<RelaxReport> relax_layers(LayerStack& stack, const RelaxOptions& options = {});
+
+}  // namespace turbo

@@ -1,0 +1,396 @@
+#include "turbo/relax.h"
+
+#include "turbo/error.h"
+#include "turbo/quality.h"
+
+#include "chosen_layers.h"
+#include "parallel.h"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+namespace turbo {
+
+namespace {
+
+// How a vertex moves: not at all, freely (two variables), with its periodic partner (the lower
+// one of the pair carries the variables), or along its line (one variable).
+enum class Move { fixed, free, follows, slides };
+
+struct Plan {
+    std::vector<std::array<int, 3>> tri;
+    std::vector<Move> move;
+    std::vector<int> var;                    // free / slides: its first variable; follows: the lower partner
+    std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
+    int variables = 0;
+    std::vector<int> movers;                 // the vertices that are not fixed, ascending
+};
+
+Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
+    const TriMesh& m = st.mesh();
+    Plan p;
+    const std::size_t n = m.n_vertices();
+    p.tri.reserve(m.n_faces());
+    for (const auto f : m.faces()) p.tri.push_back(face_vertices(m, f));
+    p.move.assign(n, Move::fixed);
+    p.var.assign(n, -1);
+    p.line.assign(n, {-1, -1});
+    for (const auto v : m.vertices()) {
+        const auto i = static_cast<std::size_t>(v.idx());
+        if (m.is_isolated(v)) continue;
+        switch (st.role(v)) {
+            case VertexRole::interior:
+                if (!m.is_boundary(v)) p.move[i] = Move::free;
+                break;
+            case VertexRole::periodic_lower: {
+                const int w = st.partner(v);
+                if (!o.periodic || w < 0 || static_cast<std::size_t>(w) >= n) break;
+                const OpenMesh::VertexHandle wh(w);
+                if (st.role(wh) != VertexRole::periodic_upper || st.partner(wh) != v.idx() || m.is_isolated(wh)) break;
+                p.move[i] = Move::free;
+                p.move[static_cast<std::size_t>(w)] = Move::follows;
+                p.var[static_cast<std::size_t>(w)] = v.idx();
+                break;
+            }
+            case VertexRole::inlet:
+            case VertexRole::outlet: {
+                if (!o.slide) break;
+                // Its neighbours along the boundary on the same line (or the line's corners).
+                std::array<int, 2> ends{-1, -1};
+                int found = 0;
+                for (const auto h : m.voh_range(v)) {
+                    if (!m.is_boundary(m.edge_handle(h))) continue;
+                    const auto w = m.to_vertex_handle(h);
+                    if (st.role(w) != st.role(v) && st.role(w) != VertexRole::corner) continue;
+                    if (found < 2) ends[static_cast<std::size_t>(found)] = w.idx();
+                    ++found;
+                }
+                if (found != 2) break;
+                p.move[i] = Move::slides;
+                p.line[i] = ends;
+                break;
+            }
+            default:
+                break;
+        }
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+        if (p.move[v] == Move::free) {
+            p.var[v] = p.variables;
+            p.variables += 2;
+        } else if (p.move[v] == Move::slides) {
+            p.var[v] = p.variables;
+            p.variables += 1;
+        }
+        if (p.move[v] != Move::fixed) p.movers.push_back(static_cast<int>(v));
+    }
+    return p;
+}
+
+// (m0 / tau)^p and its gradient for one layer, over the variables of the plan.
+class LayerRelaxer {
+public:
+    LayerRelaxer(const Plan& plan, std::vector<Vec2>& x, const RelaxOptions& o) : plan_(plan), x0_(x), x_(x), o_(o) {}
+
+    // \p shift: per vertex, a displacement to start from (a neighbouring layer's result), used
+    // if it inverts no triangle; on return, this layer's displacement (zero if not kept).
+    RelaxReport run(std::vector<Vec2>& shift) {
+        RelaxReport rep;
+        const std::size_t n = x0_.size();
+        rep.min_tau_before = rep.min_tau_after = min_tau(x0_);
+        rep.variables = plan_.variables;
+        if (!(rep.min_tau_before > 0.0) || plan_.variables == 0) return rep;
+        // Per layer: the periodic offsets and the sliding lines from the points as they are.
+        offset_.assign(n, Vec2::Zero());
+        dir_.assign(n, Vec2::Zero());
+        active_.assign(n, 1);
+        for (int v : plan_.movers) {
+            const auto i = static_cast<std::size_t>(v);
+            if (plan_.move[i] == Move::follows) {
+                offset_[i] = x0_[i] - x0_[static_cast<std::size_t>(plan_.var[i])];
+            } else if (plan_.move[i] == Move::slides) {
+                const Vec2 a = x0_[static_cast<std::size_t>(plan_.line[i][0])], b = x0_[static_cast<std::size_t>(plan_.line[i][1])];
+                const double len = (b - a).norm();
+                // The node must lie on the line through its two line neighbours.
+                if (!(len > 0.0) || std::abs(cross(b - a, x0_[i] - a)) > 1e-12 * len * len) active_[i] = 0;
+                else dir_[i] = (b - a) / len;
+            }
+        }
+        // Each node's variables are in units of its mean edge length (a diagonal preconditioner:
+        // E's curvature at a node goes as 1 / length^2, and the layer's triangles are graded).
+        scale_.assign(n, 0.0);
+        std::vector<int> count(n, 0);
+        for (const auto& t : plan_.tri)
+            for (int j = 0; j < 3; ++j) {
+                const auto a = static_cast<std::size_t>(t[static_cast<std::size_t>(j)]);
+                const auto b = static_cast<std::size_t>(t[static_cast<std::size_t>((j + 1) % 3)]);
+                const double len = (x0_[b] - x0_[a]).norm();
+                scale_[a] += len;
+                scale_[b] += len;
+                count[a] += 2;
+                count[b] += 2;
+            }
+        for (std::size_t i = 0; i < n; ++i) scale_[i] = count[i] > 0 ? scale_[i] / count[i] : 0.0;
+        m0_ = rep.min_tau_before;
+        rep.relaxed = true;
+        y_ = x0_;
+        gv_.assign(n, Vec2::Zero());
+        Eigen::VectorXd z = Eigen::VectorXd::Zero(plan_.variables), g(plan_.variables);
+        double e = energy(z, &g);
+        if (!std::isfinite(e)) return rep;
+        if (!shift.empty()) {
+            // The whole shift, else half of it, ... : the first that inverts nothing and lowers E.
+            const Eigen::VectorXd zs = start(shift);
+            Eigen::VectorXd zt, gs(plan_.variables);
+            for (double part = 1.0; part > 0.1; part *= 0.5) {
+                zt = part * zs;
+                const double es = energy(zt, &gs);
+                if (std::isfinite(es) && es < e) {
+                    z.swap(zt);
+                    g.swap(gs);
+                    e = es;
+                    rep.inherited = part;
+                    break;
+                }
+            }
+        }
+        shift.assign(n, Vec2::Zero());
+        // A first step of at most a tenth of an edge along -g.
+        const double edge = 1.0;
+        std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+        std::vector<double> alpha;
+        std::deque<double> recent{e};
+        Eigen::VectorXd d, zn, gn;
+        for (int it = 0; it < o_.iterations; ++it) {
+            // L-BFGS two-loop recursion.
+            d = -g;
+            alpha.assign(pairs.size(), 0.0);
+            for (std::size_t j = pairs.size(); j-- > 0;) {
+                const auto& [s, y] = pairs[j];
+                alpha[j] = s.dot(d) / y.dot(s);
+                d -= alpha[j] * y;
+            }
+            if (pairs.empty()) {
+                const double gmax = g.cwiseAbs().maxCoeff();
+                if (!(gmax > 0.0)) break;
+                d *= 0.1 * edge / gmax;
+            } else {
+                const auto& [s, y] = pairs.back();
+                d *= s.dot(y) / y.dot(y);
+            }
+            for (std::size_t j = 0; j < pairs.size(); ++j) {
+                const auto& [s, y] = pairs[j];
+                d += s * (alpha[j] - y.dot(d) / y.dot(s));
+            }
+            double slope = d.dot(g);
+            if (!(slope < 0.0)) {  // not a descent direction: start the memory again
+                pairs.clear();
+                const double gmax = g.cwiseAbs().maxCoeff();
+                if (!(gmax > 0.0)) break;
+                d = -g * (0.1 * edge / gmax);
+                slope = d.dot(g);
+            }
+            // Backtracking (Armijo); an inverted triangle makes E infinite.
+            double step = 1.0, en = std::numeric_limits<double>::infinity();
+            for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
+                zn = z + step * d;
+                en = energy(zn, &gn);
+                if (std::isfinite(en) && en <= e + 1e-4 * step * slope) break;
+                en = std::numeric_limits<double>::infinity();
+            }
+            if (!std::isfinite(en)) break;
+            Eigen::VectorXd s = zn - z, y = gn - g;
+            if (s.dot(y) > 0.0) {
+                pairs.emplace_back(std::move(s), std::move(y));
+                if (static_cast<int>(pairs.size()) > o_.history) pairs.pop_front();
+            }
+            z.swap(zn);
+            g.swap(gn);
+            e = en;
+            ++rep.iterations;
+            recent.push_back(e);
+            if (recent.size() > 11) recent.pop_front();
+            if (recent.size() == 11 && recent.front() - e <= o_.tolerance * recent.front()) break;
+        }
+        std::vector<Vec2> y = x0_;
+        place(z, y);
+        const double after = min_tau(y);
+        if (after > rep.min_tau_before) {
+            for (int v : plan_.movers) shift[static_cast<std::size_t>(v)] = y[static_cast<std::size_t>(v)] - x0_[static_cast<std::size_t>(v)];
+            x_ = std::move(y);
+            rep.kept = true;
+            rep.min_tau_after = after;
+        }
+        return rep;
+    }
+
+private:
+    double min_tau(const std::vector<Vec2>& x) const {
+        double t = 1.0;
+        for (const auto& f : plan_.tri)
+            t = std::min(t, tau(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])], x[static_cast<std::size_t>(f[2])]));
+        return t;
+    }
+
+    // The variables that move each node by \p shift (a sliding node by its part along the line).
+    Eigen::VectorXd start(const std::vector<Vec2>& shift) const {
+        Eigen::VectorXd z = Eigen::VectorXd::Zero(plan_.variables);
+        for (int v : plan_.movers) {
+            const auto i = static_cast<std::size_t>(v);
+            const int j = plan_.var[i];
+            if (!(scale_[i] > 0.0)) continue;
+            if (plan_.move[i] == Move::free) {
+                z[j] = shift[i].x() / scale_[i];
+                z[j + 1] = shift[i].y() / scale_[i];
+            } else if (plan_.move[i] == Move::slides && active_[i]) {
+                z[j] = dir_[i].dot(shift[i]) / scale_[i];
+            }
+        }
+        return z;
+    }
+
+    // The movers' positions for variables z (the others are as in x0).
+    void place(const Eigen::VectorXd& z, std::vector<Vec2>& y) const {
+        for (int v : plan_.movers) {
+            const auto i = static_cast<std::size_t>(v);
+            const int j = plan_.var[i];
+            switch (plan_.move[i]) {
+                case Move::free:
+                    y[i] = x0_[i] + scale_[i] * Vec2(z[j], z[j + 1]);
+                    break;
+                case Move::slides:
+                    if (active_[i]) y[i] = x0_[i] + scale_[i] * z[j] * dir_[i];
+                    break;
+                default:
+                    break;
+            }
+        }
+        for (int v : plan_.movers) {  // after their lower partners
+            const auto i = static_cast<std::size_t>(v);
+            if (plan_.move[i] == Move::follows) y[i] = y[static_cast<std::size_t>(plan_.var[i])] + offset_[i];
+        }
+    }
+
+    // E(z) and its gradient; infinite (gradient unset) if a triangle is not positive.
+    double energy(const Eigen::VectorXd& z, Eigen::VectorXd* grad) {
+        place(z, y_);  // the fixed nodes' entries stay as run() copied them
+        std::fill(gv_.begin(), gv_.end(), Vec2::Zero());
+        const double k = m0_ / (2.0 * std::numbers::sqrt3);  // r = m0 / tau = k S / cross
+        const int p = o_.power;
+        double e = 0.0;
+        for (const auto& t : plan_.tri) {
+            const auto i0 = static_cast<std::size_t>(t[0]), i1 = static_cast<std::size_t>(t[1]), i2 = static_cast<std::size_t>(t[2]);
+            const double ax = y_[i0].x(), ay = y_[i0].y(), bx = y_[i1].x(), by = y_[i1].y(), cx = y_[i2].x(), cy = y_[i2].y();
+            const double e12x = bx - ax, e12y = by - ay, e13x = cx - ax, e13y = cy - ay, e23x = cx - bx, e23y = cy - by;
+            const double cr = e12x * e13y - e12y * e13x;
+            if (!(cr > 0.0)) return std::numeric_limits<double>::infinity();
+            const double S = e12x * e12x + e12y * e12y + e13x * e13x + e13y * e13y + e23x * e23x + e23y * e23y;
+            const double inv = 1.0 / (cr * S), inv_cr = S * inv, inv_s = cr * inv;
+            const double r = k * S * inv_cr;
+            double rp;
+            if (p == 16) {
+                const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+                rp = r8 * r8;
+            } else {
+                rp = 1.0;
+                double base = r;
+                for (int q = p; q > 0; q >>= 1) {
+                    if (q & 1) rp *= base;
+                    base *= base;
+                }
+            }
+            e += rp;
+            // d(r^p) = p r^p (dS / S - dcross / cross).
+            const double f = p * rp, fs = 2.0 * f * inv_s, fc = f * inv_cr;
+            gv_[i0] += Vec2(-fs * (e12x + e13x) - fc * (by - cy), -fs * (e12y + e13y) - fc * (cx - bx));
+            gv_[i1] += Vec2(fs * (e12x - e23x) - fc * e13y, fs * (e12y - e23y) + fc * e13x);
+            gv_[i2] += Vec2(fs * (e13x + e23x) + fc * e12y, fs * (e13y + e23y) - fc * e12x);
+        }
+        if (grad) {
+            grad->setZero(plan_.variables);
+            for (int v : plan_.movers) {
+                const auto i = static_cast<std::size_t>(v);
+                const int j = plan_.var[i];
+                switch (plan_.move[i]) {
+                    case Move::free:
+                        (*grad)[j] += scale_[i] * gv_[i].x();
+                        (*grad)[j + 1] += scale_[i] * gv_[i].y();
+                        break;
+                    case Move::follows: {
+                        const auto lower = static_cast<std::size_t>(j);
+                        (*grad)[plan_.var[lower]] += scale_[lower] * gv_[i].x();
+                        (*grad)[plan_.var[lower] + 1] += scale_[lower] * gv_[i].y();
+                        break;
+                    }
+                    case Move::slides:
+                        if (active_[i]) (*grad)[j] += scale_[i] * dir_[i].dot(gv_[i]);
+                        break;
+                    default:
+                        break;
+                }
+            }
+        }
+        return e;
+    }
+
+    const Plan& plan_;
+    const std::vector<Vec2> x0_;
+    std::vector<Vec2>& x_;
+    const RelaxOptions& o_;
+    double m0_ = 1.0;
+    std::vector<Vec2> offset_, dir_, y_, gv_;
+    std::vector<double> scale_;  // per vertex: its variables' unit
+    std::vector<char> active_;
+};
+
+}  // namespace
+
+std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
+    if (o.power < 1 || o.power > 64) throw InvalidInputError("relaxation: the power must lie in 1 .. 64");
+    if (o.iterations < 0) throw InvalidInputError("relaxation: the iteration limit must not be negative");
+    if (!(o.tolerance >= 0.0)) throw InvalidInputError("relaxation: the tolerance must be a non-negative number");
+    if (o.history < 1) throw InvalidInputError("relaxation: at least one correction pair must be kept");
+    if (o.threads < 1) throw InvalidInputError("relaxation: at least one thread is needed");
+    const int L = st.layer_count();
+    const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
+    const Plan plan = make_plan(st, o);
+    std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
+    for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
+    // Two chains outward from the source layer (the source layer starts the upper one): each
+    // layer starts from its own points moved by the last relaxed layer's displacement, which
+    // varies little from layer to layer, so the far layers inherit the work of the near ones.
+    const int src = std::clamp(st.source_layer, 0, L - 1);
+    std::vector<std::vector<int>> chains(2);
+    for (int k = src; k < L; ++k)
+        if (chosen[static_cast<std::size_t>(k)]) chains[0].push_back(k);
+    for (int k = src - 1; k >= 0; --k)
+        if (chosen[static_cast<std::size_t>(k)]) chains[1].push_back(k);
+    auto relax = [&](int k, std::vector<Vec2>& shift) {
+        auto& xy = st.coordinates(k);
+        std::vector<Vec2> x;
+        x.reserve(xy.size());
+        for (const auto& q : xy) x.emplace_back(q[0], q[1]);
+        RelaxReport& r = reps[static_cast<std::size_t>(k)];
+        r = LayerRelaxer(plan, x, o).run(shift);
+        r.layer = k;
+        if (r.kept)
+            for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
+    };
+    // The lower chain starts from the source layer's displacement: it waits for that one layer.
+    std::vector<Vec2> from_source;
+    if (!chains[0].empty() && chains[0].front() == src && !chains[1].empty()) {
+        relax(src, from_source);
+        chains[0].erase(chains[0].begin());
+    }
+    detail::parallel_for(2, o.threads, [&](int c) {
+        std::vector<Vec2> shift = from_source;
+        for (int k : chains[static_cast<std::size_t>(c)]) relax(k, shift);
+    });
+    return reps;
+}
+
+}  // namespace turbo

@@ -1,0 +1,205 @@
+// Global relaxation (relax_layers) and its place in smooth_and_swap.
+#include "turbo/error.h"
+#include "turbo/map.h"
+#include "turbo/preset.h"
+#include "turbo/quality.h"
+#include "turbo/relax.h"
+#include "turbo/smooth.h"
+#include "turbo/source.h"
+#include "turbo/swap.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using namespace turbo;
+
+namespace {
+
+// rotor88 mapped, then smoothed and swapped node by node until that settles (no relaxation, no
+// polish): the hub and tip layers keep stretched regions there.
+LayerStack rotor_settled(int layers) {
+    SourceOptions so;
+    so.layers = layers;
+    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    map_layers(st, MapOptions{});
+    ImproveOptions io;
+    io.smooth.threads = 2;
+    io.angles = false;
+    io.relax = false;
+    smooth_and_swap(st, io);
+    return st;
+}
+
+double layer_min_tau(const LayerStack& st, int k) {
+    double t = 1.0;
+    for (const auto f : st.mesh().faces()) t = std::min(t, tau(st.coordinates(k), face_vertices(st.mesh(), f)));
+    return t;
+}
+
+}  // namespace
+
+// Where node-by-node smoothing has settled (another run moves nothing), relaxation raises the
+// stack's min tau clearly; no layer's min tau falls, nothing inverts, the report's figures are
+// the measured ones. O-grid and corner nodes stay bit for bit, periodic pairs stay one pitch
+// apart to 1e-12, inlet and outlet nodes keep their m' exactly.
+TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
+    LayerStack st = rotor_settled(11);
+    {
+        LayerStack again = st;
+        SmoothOptions so;
+        so.threads = 2;
+        smooth_layers(again, so);
+        for (int k = 0; k < st.layer_count(); ++k)
+            ASSERT_NEAR(layer_min_tau(again, k), layer_min_tau(st, k), 1e-6) << "node-by-node smoothing had not settled";
+    }
+    const LayerStack before = st;
+    RelaxOptions o;
+    o.threads = 2;
+    const std::vector<RelaxReport> reps = relax_layers(st, o);
+    ASSERT_EQ(reps.size(), 11u);
+    double min_before = 1.0, min_after = 1.0;
+    for (const RelaxReport& r : reps) {
+        ASSERT_TRUE(r.relaxed) << "layer " << r.layer;
+        EXPECT_GT(r.variables, 0);
+        EXPECT_GT(r.iterations, 0);
+        EXPECT_DOUBLE_EQ(r.min_tau_before, layer_min_tau(before, r.layer));
+        EXPECT_DOUBLE_EQ(r.min_tau_after, layer_min_tau(st, r.layer));
+        EXPECT_GE(r.min_tau_after, r.min_tau_before) << "layer " << r.layer;
+        if (!r.kept) {
+            EXPECT_EQ(st.coordinates(r.layer), before.coordinates(r.layer));
+        }
+        min_before = std::min(min_before, r.min_tau_before);
+        min_after = std::min(min_after, r.min_tau_after);
+    }
+    EXPECT_GT(min_after, min_before + 0.05) << min_before << " -> " << min_after;
+    const double P = st.period();
+    const TriMesh& m = st.mesh();
+    int moved = 0, slid = 0, pairs_moved = 0;
+    for (int k = 0; k < st.layer_count(); ++k) {
+        for (const auto v : m.vertices()) {
+            const Vec2 p = st.point(k, v), p0 = before.point(k, v);
+            moved += p != p0;
+            switch (st.role(v)) {
+                case VertexRole::interface:
+                case VertexRole::corner:
+                    EXPECT_EQ(p, p0) << "layer " << k << " vertex " << v.idx();
+                    break;
+                case VertexRole::periodic_lower: {
+                    const Vec2 q = st.point(k, OpenMesh::VertexHandle(st.partner(v)));
+                    EXPECT_NEAR(q.x() - p.x(), 0.0, 1e-12 * P) << "layer " << k << " vertex " << v.idx();
+                    EXPECT_NEAR(q.y() - p.y(), P, 1e-12 * P) << "layer " << k << " vertex " << v.idx();
+                    pairs_moved += p != p0;
+                    break;
+                }
+                case VertexRole::inlet:
+                case VertexRole::outlet:
+                    EXPECT_EQ(p.x(), p0.x()) << "layer " << k << " vertex " << v.idx();  // on the line m' = const
+                    slid += p != p0;
+                    break;
+                default:
+                    break;
+            }
+        }
+    }
+    EXPECT_GT(moved, 0);
+    EXPECT_GT(pairs_moved, 0);
+    EXPECT_GT(slid, 0);
+    for (const auto& lq : stack_quality(st)) {
+        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
+        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
+    }
+}
+
+// The same positions for any thread count; the chosen layers only; --no-periodic and
+// --no-slide keep those nodes.
+TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
+    const LayerStack start = rotor_settled(7);
+    LayerStack a = start, b = start, c = start, d = start;
+    RelaxOptions o;
+    o.iterations = 30;
+    relax_layers(a, o);
+    o.threads = 3;
+    relax_layers(b, o);
+    for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(a.coordinates(k), b.coordinates(k)) << "layer " << k;
+    o.layers = {0, 6};
+    relax_layers(c, o);
+    for (int k = 0; k < c.layer_count(); ++k) {
+        if (k == 0 || k == 6) {
+            EXPECT_NE(c.coordinates(k), start.coordinates(k)) << "layer " << k;
+        } else {
+            EXPECT_EQ(c.coordinates(k), start.coordinates(k)) << "layer " << k;
+        }
+    }
+    o.layers.clear();
+    o.periodic = o.slide = false;
+    relax_layers(d, o);
+    for (int k = 0; k < d.layer_count(); ++k)
+        for (const auto v : d.mesh().vertices())
+            if (d.role(v) != VertexRole::interior) {
+                EXPECT_EQ(d.point(k, v), start.point(k, v));
+            }
+}
+
+// A layer with an inverted triangle is left alone (smoothing untangles; relaxation needs a
+// valid start), the others are relaxed.
+TEST(Relax, LeavesAnInvertedLayerAlone) {
+    LayerStack st = rotor_settled(5);
+    // Move an interior node far across its neighbours on layer 2.
+    OpenMesh::VertexHandle v;
+    for (const auto u : st.mesh().vertices())
+        if (st.role(u) == VertexRole::interior) {
+            v = u;
+            break;
+        }
+    ASSERT_TRUE(v.is_valid());
+    const Vec2 far = st.point(2, OpenMesh::VertexHandle(0)) + Vec2(0.0, 0.5 * st.period());
+    st.set_point(2, v, far);
+    ASSERT_LE(layer_min_tau(st, 2), 0.0);
+    const LayerStack before = st;
+    const std::vector<RelaxReport> reps = relax_layers(st, RelaxOptions{});
+    EXPECT_FALSE(reps[2].relaxed);
+    EXPECT_FALSE(reps[2].kept);
+    EXPECT_EQ(st.coordinates(2), before.coordinates(2));
+    EXPECT_TRUE(reps[0].relaxed);
+}
+
+TEST(Relax, RejectsBadOptions) {
+    LayerStack st = rotor_settled(3);
+    auto bad = [&](auto change) {
+        RelaxOptions o;
+        change(o);
+        EXPECT_THROW(relax_layers(st, o), InvalidInputError);
+    };
+    bad([](RelaxOptions& o) { o.power = 0; });
+    bad([](RelaxOptions& o) { o.power = 65; });
+    bad([](RelaxOptions& o) { o.iterations = -1; });
+    bad([](RelaxOptions& o) { o.tolerance = std::numeric_limits<double>::quiet_NaN(); });
+    bad([](RelaxOptions& o) { o.history = 0; });
+    bad([](RelaxOptions& o) { o.threads = 0; });
+    bad([](RelaxOptions& o) { o.layers = {3}; });
+}
+
+// smooth_and_swap with the relaxation (the default): rounds, the relaxation, rounds again; a
+// higher min tau than without it, reported per layer.
+TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
+    SourceOptions so;
+    so.layers = 7;
+    LayerStack a = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    map_layers(a, MapOptions{});
+    LayerStack b = a;
+    ImproveOptions io;
+    io.smooth.threads = 2;
+    io.angles = false;
+    const ImproveReport with = smooth_and_swap(a, io);
+    io.relax = false;
+    const ImproveReport without = smooth_and_swap(b, io);
+    ASSERT_EQ(with.relaxation.size(), 7u);
+    EXPECT_TRUE(without.relaxation.empty());
+    EXPECT_GT(with.relaxed_rounds, 0);
+    EXPECT_EQ(without.relaxed_rounds, 0);
+    EXPECT_GT(with.min_tau_after, without.min_tau_after + 0.02);
+    EXPECT_EQ(with.inverted_after, 0);
+}
