@@ -684,13 +684,14 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         if (o.on_step) o.on_step(rep.inserted - rep.removed, o.add);
         if (last) break;
     }
-    // Settle: smooth the changes' rings and one ring more, swapping from the edges there (the
-    // rest had settled before refine), until a round swaps nothing; then (improve.relax) relax
-    // every layer and settle again. With no change, only the relaxation has work to do.
+    // Settle: (improve.relax) relax every layer, then smooth the changes' rings and one ring
+    // more, swapping from the edges there (the rest had settled before refine), until a round
+    // swaps nothing. With no change, only the relaxation has work to do.
     const bool settle = changed || o.improve.relax;
     if (settle) {
         ImproveOptions settle_improve = o.improve;
         settle_improve.angles = false;  // polished below
+        settle_improve.relax_first = true;
         settle_improve.smooth.iterations = std::min(settle_improve.smooth.iterations, o.settle_sweeps);
         pending.resize(m.n_vertices(), 0);
         std::vector<char> near = pending;

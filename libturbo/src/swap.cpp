@@ -166,7 +166,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         }
         return false;
     };
-    rep.converged = rounds(o.max_rounds);
+    if (!(o.relax && o.relax_first)) rep.converged = rounds(o.max_rounds);
     if (o.relax) {
         RelaxOptions ro = o.relaxation;
         ro.layers = layers;

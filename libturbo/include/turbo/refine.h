@@ -117,8 +117,9 @@ double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 /// edges only) is tried the same way. Where neither split helps a worst tube (and `remove`),
 /// the triangle's shortest edge on its worst layer is collapsed (an interior vertex removed),
 /// kept on the same terms. Candidates near a kept change wait for the next batch; after the
-/// last batch the neighbourhood of every kept change is smoothed and swapped until it settles,
-/// then (improve.angles) the angles are polished. A batch keeping fewer than
+/// last batch (improve.relax) every layer is relaxed (relax.h: all nodes at once; also when no
+/// change was kept) and the neighbourhood of every kept change is smoothed and swapped until it
+/// settles, then (improve.angles) the angles are polished. A batch keeping fewer than
 /// 1/20 of its vertices is the last, so insertion may stop short of `add`. refine never lowers
 /// the min tau.
 /// \throw InvalidInputError if a layer is unset or the options are out of range.

@@ -84,6 +84,10 @@ struct ImproveOptions {
     /// again (they usually settle in one or two), before the polish: node-by-node smoothing and
     /// swapping leave stretched regions that only a move of all their nodes at once improves.
     bool relax = true;
+    /// With `relax`: relax first, then run the rounds once (no rounds before). For a stack
+    /// whose changes are local and already valid (node insertion's settling): as good there,
+    /// and one set of rounds less.
+    bool relax_first = false;
     RelaxOptions relaxation;
     /// Called after each round (progress reports); must not throw.
     std::function<void(const ImproveRound&)> on_round;
@@ -103,7 +107,9 @@ struct ImproveReport {
 
 /// \brief The paper's coupling: rounds of smoothing every layer (to its own tolerances) then
 /// swapping, until a round's swapping finds nothing to swap (so the smoothed state is a fixed
-/// point of both) or `max_rounds`; then (ImproveOptions::angles) the angles are polished.
+/// point of both) or `max_rounds`; then (ImproveOptions::relax) every layer is relaxed
+/// (relax.h; all its nodes, whatever `smooth.nodes` lists) and, where that moved a layer, the
+/// rounds run again; then (ImproveOptions::angles) the angles are polished.
 /// Smoothing and polishing use the same layers as swapping. With \p memory (see SmoothMemory),
 /// smoothing starts from what earlier calls with the same smoothing options learned, and
 /// leaves what this one learned (the swapped quads' corners forgotten): the same result.
