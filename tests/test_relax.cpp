@@ -182,8 +182,9 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.layers = {3}; });
 }
 
-// smooth_and_swap with the relaxation (the default): rounds, the relaxation, rounds again; a
-// higher min tau than without it, reported per layer.
+// smooth_and_swap with the relaxation (the default): the same rounds, then the relaxation; a
+// higher min tau than without it, reported per layer. relax_first relaxes the mapped and
+// smoothed layers before its rounds.
 TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
     SourceOptions so;
     so.layers = 7;
@@ -198,8 +199,16 @@ TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
     const ImproveReport without = smooth_and_swap(b, io);
     ASSERT_EQ(with.relaxation.size(), 7u);
     EXPECT_TRUE(without.relaxation.empty());
-    EXPECT_GT(with.relaxed_rounds, 0);
-    EXPECT_EQ(without.relaxed_rounds, 0);
+    ASSERT_EQ(with.rounds.size(), without.rounds.size());
+    for (std::size_t r = 0; r < with.rounds.size(); ++r) EXPECT_EQ(with.rounds[r].swaps, without.rounds[r].swaps);
     EXPECT_GT(with.min_tau_after, without.min_tau_after + 0.02);
     EXPECT_EQ(with.inverted_after, 0);
+    LayerStack c = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
+    map_layers(c, MapOptions{});
+    smooth_layers(c, io.smooth);  // relaxation needs untangled layers
+    io.relax = io.relax_first = true;
+    const ImproveReport first = smooth_and_swap(c, io);
+    EXPECT_EQ(first.relaxation.size(), 7u);
+    EXPECT_GT(first.min_tau_after, without.min_tau_after);
+    EXPECT_EQ(first.inverted_after, 0);
 }

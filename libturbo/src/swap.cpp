@@ -146,8 +146,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
     // corners of the swapped quads (and their periodic partners), whose triangles changed.
     SmoothMemory local;
     SmoothMemory& memory = carried ? *carried : local;
-    auto rounds = [&](int limit) {
-        for (int r = 0; r < limit; ++r) {
+    auto rounds = [&] {
+        for (int r = 0; r < o.max_rounds; ++r) {
             ImproveRound round;
             for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
                 round.sweeps += s.sweeps;
@@ -166,26 +166,19 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         }
         return false;
     };
-    if (!(o.relax && o.relax_first)) rep.converged = rounds(o.max_rounds);
-    if (o.relax) {
+    auto relax = [&] {
         RelaxOptions ro = o.relaxation;
         ro.layers = layers;
         ro.threads = so.threads;
         ro.periodic = so.periodic;
         ro.slide = so.slide;
         rep.relaxation = relax_layers(st, ro);
-        bool moved = false;
         for (const RelaxReport& r : rep.relaxation)
-            if (r.kept) {
-                memory.forget_layer(r.layer);
-                moved = true;
-            }
-        if (moved) {
-            const std::size_t before = rep.rounds.size();
-            rep.converged = rounds(o.max_rounds);
-            rep.relaxed_rounds = static_cast<int>(rep.rounds.size() - before);
-        }
-    }
+            if (r.kept) memory.forget_layer(r.layer);
+    };
+    if (o.relax && o.relax_first) relax();
+    rep.converged = rounds();
+    if (o.relax && !o.relax_first) relax();
     if (o.angles) {
         PolishOptions po = o.polish;
         po.layers = layers;

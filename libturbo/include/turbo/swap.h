@@ -79,14 +79,15 @@ struct ImproveOptions {
     /// layer's min tau lower.
     bool angles = true;
     PolishOptions polish;
-    /// Once the rounds have converged, relax the layers (relax_layers, `smooth.threads`, the
-    /// same periodic and sliding switches) and, if a layer was kept relaxed, run the rounds
-    /// again (they usually settle in one or two), before the polish: node-by-node smoothing and
-    /// swapping leave stretched regions that only a move of all their nodes at once improves.
+    /// After the rounds, relax every layer (relax_layers with `smooth.threads` and the same
+    /// periodic and sliding switches; all the layers' nodes, whatever `smooth.nodes` lists):
+    /// node-by-node smoothing and swapping leave stretched regions that only a move of all
+    /// their nodes at once improves. The polish follows. (Rounds again after it were measured
+    /// on rotor88 at 730,836 nodes: 0.4147 against 0.4087, for 1.3 s more, and at 10 million
+    /// nodes twice the stage's time: not done.)
     bool relax = true;
-    /// With `relax`: relax first, then run the rounds once (no rounds before). For a stack
-    /// whose changes are local and already valid (node insertion's settling): as good there,
-    /// and one set of rounds less.
+    /// With `relax`: relax before the rounds instead (node insertion's settling, whose rounds
+    /// then settle its changes and the relaxed positions together: as good there, and cheaper).
     bool relax_first = false;
     RelaxOptions relaxation;
     /// Called after each round (progress reports); must not throw.
@@ -102,17 +103,16 @@ struct ImproveReport {
     PolishReport polish;  ///< the angle polishing after the rounds (ImproveOptions::angles)
     /// The relaxation (ImproveOptions::relax), per layer; empty if it did not run.
     std::vector<RelaxReport> relaxation;
-    int relaxed_rounds = 0;  ///< of `rounds`, those after the relaxation
 };
 
 /// \brief The paper's coupling: rounds of smoothing every layer (to its own tolerances) then
 /// swapping, until a round's swapping finds nothing to swap (so the smoothed state is a fixed
 /// point of both) or `max_rounds`; then (ImproveOptions::relax) every layer is relaxed
-/// (relax.h; all its nodes, whatever `smooth.nodes` lists) and, where that moved a layer, the
-/// rounds run again; then (ImproveOptions::angles) the angles are polished.
-/// Smoothing and polishing use the same layers as swapping. With \p memory (see SmoothMemory),
-/// smoothing starts from what earlier calls with the same smoothing options learned, and
-/// leaves what this one learned (the swapped quads' corners forgotten): the same result.
+/// (relax.h; before the rounds with `relax_first`); then (ImproveOptions::angles) the angles
+/// are polished. Smoothing, relaxation and polishing use the same layers as swapping. With
+/// \p memory (see SmoothMemory), smoothing starts from what earlier calls with the same
+/// smoothing options learned, and leaves what this one learned (the swapped quads' corners
+/// and the relaxed layers forgotten): the same result.
 ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {}, SmoothMemory* memory = nullptr);
 
 }  // namespace turbo
