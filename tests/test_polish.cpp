@@ -148,6 +148,7 @@ TEST(Polish, SmoothAndSwapPolishesByDefault) {
     LayerStack polished = plain;
     ImproveOptions io;
     io.angles = false;
+    io.relax = false;  // the polish on the node-by-node state (the relaxation has its own tests)
     const ImproveReport rp = smooth_and_swap(plain, io);
     io.angles = true;
     const ImproveReport rq = smooth_and_swap(polished, io);

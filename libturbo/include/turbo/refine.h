@@ -32,7 +32,10 @@ struct RefineOptions {
     /// (those that bound the stack's minimum; the worst `add` x `step_fraction` of them per
     /// batch). Lifting a tube far above the worst does not lift the minimum, and most such
     /// trials fail; the size candidates make up the count.
-    double quality_band = 0.05;
+    /// (0.02 since the settling relaxes: 0.05 before, which the BladeGen import's max angle
+    /// needed then; with the relaxation 0.02 gives it 132.90 deg and rotor88 0.4544, in a
+    /// tenth of a second less than 0.05.)
+    double quality_band = 0.02;
     /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must
     /// clear): enough to decide whether the change helps; the settling smooths on.
     int trial_sweeps = 2;
