@@ -11,9 +11,9 @@ set -eu
 bin=$1; meshes=$2; dir=$3; count=${4:-4}
 mkdir -p "$dir"
 sizes=("51 120x10 480" "101 200x16 4000" "141 300x20 12000" "201 400x24 40000")
-printf '# microseconds per node, blade file to .cgns (turbo mesh --add 0 --threads 2)\nnodes total source mapping+smoothing swapping+polish extrusion+writing\n' >"$dir/scaling.tsv"
+printf '# microseconds per node, blade file to .cgns (turbo mesh --add 0 --threads 2)\nnodes total source mapping+smoothing swapping+relaxation+polish extrusion+writing\n' >"$dir/scaling.tsv"
 printf '# peak memory, MB\nnodes peak_MB\n' >"$dir/memory.tsv"
-printf '| layers, O-grid, source nodes | nodes | wall | per node | peak memory | source / mapping + smoothing / swapping + polish / extrusion + writing |\n| --- | --- | --- | --- | --- | --- |\n'
+printf '| layers, O-grid, source nodes | nodes | wall | per node | peak memory | source / mapping + smoothing / swapping + relaxation + polish / extrusion + writing |\n| --- | --- | --- | --- | --- | --- |\n'
 for size in "${sizes[@]:0:$count}"; do
     read -r layers ogrid source <<<"$size"
     start=$(date +%s.%N)
