@@ -161,7 +161,13 @@ public:
         shift.assign(n, Vec2::Zero());
         // A first step of at most a tenth of an edge along -g.
         const double edge = 1.0;
-        std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+        // The correction pairs with their products s.y and y.y (computed once, at the push).
+        struct Pair {
+            Eigen::VectorXd s, y;
+            double sy = 0.0, yy = 0.0;
+        };
+        std::deque<Pair> pairs;
+        Pair spare;
         std::vector<double> alpha;
         std::deque<double> recent{e};
         Eigen::VectorXd d, zn, gn;
@@ -170,21 +176,20 @@ public:
             d = -g;
             alpha.assign(pairs.size(), 0.0);
             for (std::size_t j = pairs.size(); j-- > 0;) {
-                const auto& [s, y] = pairs[j];
-                alpha[j] = s.dot(d) / y.dot(s);
-                d -= alpha[j] * y;
+                const Pair& q = pairs[j];
+                alpha[j] = q.s.dot(d) / q.sy;
+                d -= alpha[j] * q.y;
             }
             if (pairs.empty()) {
                 const double gmax = g.cwiseAbs().maxCoeff();
                 if (!(gmax > 0.0)) break;
                 d *= 0.1 * edge / gmax;
             } else {
-                const auto& [s, y] = pairs.back();
-                d *= s.dot(y) / y.dot(y);
+                d *= pairs.back().sy / pairs.back().yy;
             }
             for (std::size_t j = 0; j < pairs.size(); ++j) {
-                const auto& [s, y] = pairs[j];
-                d += s * (alpha[j] - y.dot(d) / y.dot(s));
+                const Pair& q = pairs[j];
+                d += q.s * (alpha[j] - q.y.dot(d) / q.sy);
             }
             double slope = d.dot(g);
             if (!(slope < 0.0)) {  // not a descent direction: start the memory again
@@ -203,10 +208,17 @@ public:
                 en = std::numeric_limits<double>::infinity();
             }
             if (!std::isfinite(en)) break;
-            Eigen::VectorXd s = zn - z, y = gn - g;
-            if (s.dot(y) > 0.0) {
-                pairs.emplace_back(std::move(s), std::move(y));
-                if (static_cast<int>(pairs.size()) > o_.history) pairs.pop_front();
+            spare.s = zn - z;  // reuses the storage of a dropped pair
+            spare.y = gn - g;
+            spare.sy = spare.s.dot(spare.y);
+            if (spare.sy > 0.0) {
+                spare.yy = spare.y.dot(spare.y);
+                pairs.push_back(std::move(spare));
+                spare = Pair{};
+                if (static_cast<int>(pairs.size()) > o_.history) {
+                    spare = std::move(pairs.front());
+                    pairs.pop_front();
+                }
             }
             z.swap(zn);
             g.swap(gn);
