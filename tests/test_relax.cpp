@@ -212,3 +212,10 @@ TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
     EXPECT_GT(first.min_tau_after, without.min_tau_after);
     EXPECT_EQ(first.inverted_after, 0);
 }
+
+// A stack without layers: nothing to relax, no report.
+TEST(Relax, AStackWithoutLayersIsNothingToDo) {
+    const LayerStack st = rotor_settled(3);
+    LayerStack empty(st.endwalls(), {}, st.ni(), st.nj());
+    EXPECT_TRUE(relax_layers(empty, RelaxOptions{}).empty());
+}

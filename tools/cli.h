@@ -239,14 +239,16 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
     return d;
 }
 
-/// The relaxation options of the same tools: --no-relax, --relax-iterations, --relax-power.
+/// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
+/// --no-relax, --relax-iterations, --relax-power.
 template <class Improve>
 po::options_description relax_options(Improve& o, SmoothFlags& f) {
-    po::options_description d("relaxation options (see turbo-swap)");
+    po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
     d.add_options()
         ("relax-iterations", po::value(&o.relaxation.iterations)->default_value(o.relaxation.iterations),
-         "after smoothing and swapping, relax every layer: move all its nodes at once (L-BFGS, this many "
-         "iterations per layer at most) to lower the sum of (min tau / tau)^p, then smooth and swap again")
+         "relax every layer: move all its nodes at once (L-BFGS, this many iterations per layer at most) to "
+         "lower the sum of (min tau / tau)^p; after the smoothing and swapping rounds (turbo-swap "
+         "--with-smoothing, turbo mesh --add 0), before node insertion's settling (turbo-refine, turbo mesh)")
         ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
         ("no-relax", po::bool_switch(&f.no_relax), "do not relax");

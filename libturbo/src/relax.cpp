@@ -120,7 +120,8 @@ public:
                 else dir_[i] = (b - a) / len;
             }
         }
-        // Each node's variables are in units of its mean edge length (a diagonal preconditioner:
+        // Each node's variables are in units of half its mean edge length (every edge of a
+        // triangle adds its length once and counts twice at each end; a diagonal preconditioner:
         // E's curvature at a node goes as 1 / length^2, and the layer's triangles are graded).
         scale_.assign(n, 0.0);
         std::vector<int> count(n, 0);
@@ -159,7 +160,7 @@ public:
             }
         }
         shift.assign(n, Vec2::Zero());
-        // A first step of at most a tenth of an edge along -g.
+        // A first step of at most a tenth of the unit (a twentieth of an edge) along -g.
         const double edge = 1.0;
         // The correction pairs with their products s.y and y.y (computed once, at the push).
         struct Pair {
@@ -368,6 +369,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     if (o.history < 1) throw InvalidInputError("relaxation: at least one correction pair must be kept");
     if (o.threads < 1) throw InvalidInputError("relaxation: at least one thread is needed");
     const int L = st.layer_count();
+    if (L == 0) return {};
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));

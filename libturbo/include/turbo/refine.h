@@ -34,7 +34,8 @@ struct RefineOptions {
     /// trials fail; the size candidates make up the count.
     /// (0.02 since the settling relaxes: 0.05 before, which the BladeGen import's max angle
     /// needed then; with the relaxation 0.02 gives it 132.90 deg and rotor88 0.4544, in a
-    /// tenth of a second less than 0.05.)
+    /// tenth of a second less than 0.05. Without the relaxation (improve.relax off, --no-relax)
+    /// 0.05 is still the measured choice.)
     double quality_band = 0.02;
     /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must
     /// clear): enough to decide whether the change helps; the settling smooths on.

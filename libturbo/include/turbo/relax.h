@@ -34,7 +34,9 @@ struct RelaxOptions {
     int history = 8;           ///< L-BFGS correction pairs kept
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
-    int threads = 1;           ///< layers in parallel (the result does not depend on it)
+    /// Threads: the layers run in two chains outward from the source layer (after the source
+    /// layer itself), so at most two work at once; the result does not depend on it.
+    int threads = 1;
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
 };
 
@@ -45,13 +47,16 @@ struct RelaxReport {
     bool kept = false;         ///< the relaxed positions were kept (the min tau rose)
     int iterations = 0;
     /// The part of the previous layer's displacement it started from (1, 1/2, 1/4 or 1/8; 0:
-    /// from its own points, the first layer of a chain or where every part inverted a triangle)
+    /// from its own points: the first layer of a chain, where no part lowered E, or after a
+    /// layer that was relaxed but not kept; a layer left alone passes the displacement before
+    /// it on)
     double inherited = 0.0;
     int variables = 0;         ///< degrees of freedom
     double min_tau_before = 0.0, min_tau_after = 0.0;
 };
 
-/// \brief Relaxes the layers (see the file's description), `options.threads` at a time.
+/// \brief Relaxes the layers (see the file's description), in two chains outward from the
+/// source layer (at most two threads at once).
 /// A layer with an inverted triangle is left alone (smoothing untangles; relaxation needs a
 /// valid start). \throw InvalidInputError if an option is out of range or a listed layer does
 /// not exist or is unset.
