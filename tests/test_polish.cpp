@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rotor_stack.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,15 +23,9 @@ namespace {
 
 // rotor88, mapped and smoothed and swapped without the polish: angles well out of 15 .. 135.
 LayerStack rotor_ms_es(int layers) {
-    SourceOptions so;
-    so.layers = layers;
-    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
-    map_layers(st, MapOptions{});
     ImproveOptions io;
-    io.smooth.threads = 2;
     io.angles = false;
-    smooth_and_swap(st, io);
-    return st;
+    return test::improved_rotor(layers, io);
 }
 
 struct Angles {

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rotor_stack.h"
+
 #include <array>
 #include <cmath>
 
@@ -15,16 +17,7 @@ using namespace turbo;
 
 namespace {
 
-LayerStack improved_rotor(int layers) {
-    SourceOptions so;
-    so.layers = layers;
-    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
-    map_layers(st, MapOptions{});
-    ImproveOptions io;
-    io.smooth.threads = 2;
-    smooth_and_swap(st, io);
-    return st;
-}
+using test::improved_rotor;
 
 }  // namespace
 

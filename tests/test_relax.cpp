@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rotor_stack.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,16 +23,10 @@ namespace {
 // rotor88 mapped, then smoothed and swapped node by node until that settles (no relaxation, no
 // polish): the hub and tip layers keep stretched regions there.
 LayerStack rotor_settled(int layers) {
-    SourceOptions so;
-    so.layers = layers;
-    LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
-    map_layers(st, MapOptions{});
     ImproveOptions io;
-    io.smooth.threads = 2;
     io.angles = false;
     io.relax = false;
-    smooth_and_swap(st, io);
-    return st;
+    return test::improved_rotor(layers, io);
 }
 
 double layer_min_tau(const LayerStack& st, int k) {
