@@ -25,6 +25,7 @@ namespace {
 LayerStack rotor_ms_es(int layers) {
     ImproveOptions io;
     io.angles = false;
+    io.relax = false;  // the relaxation leaves too few triangles out of the bounds to test on
     return test::improved_rotor(layers, io);
 }
 

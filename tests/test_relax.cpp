@@ -109,6 +109,38 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
     }
 }
 
+// The Laplacian preconditioner against plain L-BFGS from the same settled stack, at the same
+// few iterations: it moves the stretched regions as a whole, so every layer ends at least as
+// high and the stack's min tau clearly higher; the node rules hold as above (ring and corners
+// stay, pairs exact, nothing inverted).
+TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
+    const LayerStack settled = rotor_settled(11);
+    LayerStack pc = settled, plain = settled;
+    RelaxOptions o;
+    o.threads = 2;
+    o.iterations = 20;
+    const std::vector<RelaxReport> rp = relax_layers(pc, o);
+    o.precondition = false;
+    const std::vector<RelaxReport> rq = relax_layers(plain, o);
+    double min_pc = 1.0, min_plain = 1.0;
+    for (int k = 0; k < settled.layer_count(); ++k) {
+        const auto j = static_cast<std::size_t>(k);
+        min_pc = std::min(min_pc, rp[j].min_tau_after);
+        min_plain = std::min(min_plain, rq[j].min_tau_after);
+        EXPECT_TRUE(rp[j].kept) << "layer " << k;
+    }
+    EXPECT_GT(min_pc, min_plain + 0.02) << min_plain << " -> " << min_pc;
+    const double P = pc.period();
+    for (const auto& lq : stack_quality(pc)) {
+        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
+        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
+    }
+    for (const auto v : pc.mesh().vertices()) {
+        if (pc.role(v) != VertexRole::interface && pc.role(v) != VertexRole::corner) continue;
+        for (int k = 0; k < pc.layer_count(); ++k) EXPECT_EQ(pc.point(k, v), settled.point(k, v));
+    }
+}
+
 // The same positions for any thread count; the chosen layers only; --no-periodic and
 // --no-slide keep those nodes.
 TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {

@@ -224,6 +224,7 @@ TEST(Advance, UnusableLayersAreMappedAgainFromTheirNeighbours) {
     const LayerStack source = build_source(BladeSurface(generate_blade(random_blade(74).design)), so);
     AdvanceOptions o;
     o.improve.smooth.threads = 2;
+    o.warm_start = false;  // smoothing from the neighbour's displacement leaves no layer unusable here
     LayerStack at_once = source;
     AdvanceOptions never = o;
     never.fallback_step = 0.0;  // mapping at once, kept whatever it gives
@@ -270,15 +271,61 @@ TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
         EXPECT_EQ(q.inverted, 0);
         EXPECT_LE(q.periodic_error, 1e-12 * st.period());
     }
-    // --advance 0 is turbo-map | turbo-smooth, bit for bit.
-    LayerStack zero = source, piped = source;
-    o.step = 0.0;
-    const AdvanceReport z = advance_layers(zero, o);
-    EXPECT_EQ(z.swaps, 0);
-    MapOptions mo;
-    mo.method = o.method;
-    map_layers(piped, mo);
-    smooth_layers(piped, o.improve.smooth);
-    EXPECT_EQ(faces(zero), faces(piped));
-    for (int k = 0; k < zero.layer_count(); ++k) EXPECT_EQ(zero.coordinates(k), piped.coordinates(k)) << k;
+    // --advance 0 is turbo-map | turbo-smooth --warm-start, bit for bit; with --no-warm-start
+    // turbo-map | turbo-smooth.
+    for (const bool warm : {true, false}) {
+        LayerStack zero = source, piped = source;
+        o.step = 0.0;
+        o.warm_start = warm;
+        const AdvanceReport z = advance_layers(zero, o);
+        EXPECT_EQ(z.swaps, 0);
+        MapOptions mo;
+        mo.method = o.method;
+        map_layers(piped, mo);
+        if (warm) smooth_layers_outward(piped, o.improve.smooth);
+        else smooth_layers(piped, o.improve.smooth);
+        EXPECT_EQ(faces(zero), faces(piped));
+        for (int k = 0; k < zero.layer_count(); ++k) EXPECT_EQ(zero.coordinates(k), piped.coordinates(k)) << k;
+    }
+}
+
+// Smoothing outward from the source: valid layers with exact pairs, sliding and fixed nodes
+// where mapping put them, the same for 1 and 2 threads, and fewer moves than smoothing every
+// layer from its mapping.
+TEST(Smooth, OutwardFromTheSourceStartsFromTheNeighbour) {
+    LayerStack mapped = source_rotor(11);
+    map_layers(mapped, MapOptions{});
+    SmoothOptions so;
+    so.threads = 1;
+    LayerStack one = mapped, two = mapped, plain = mapped;
+    const auto r1 = smooth_layers_outward(one, so);
+    so.threads = 2;
+    const auto r2 = smooth_layers_outward(two, so);
+    const auto rp = smooth_layers(plain, so);
+    long moves_out = 0, moves_plain = 0;
+    for (int k = 0; k < one.layer_count(); ++k) {
+        EXPECT_EQ(one.coordinates(k), two.coordinates(k)) << k;
+        EXPECT_TRUE(r1[static_cast<std::size_t>(k)].smoothed) << k;
+        moves_out += r1[static_cast<std::size_t>(k)].moves;
+        moves_plain += rp[static_cast<std::size_t>(k)].moves;
+    }
+    EXPECT_LT(moves_out, moves_plain);
+    const OverallQuality qo = overall_quality(one, 1), qp = overall_quality(plain, 1);
+    EXPECT_EQ(qo.inverted, 0);
+    EXPECT_GT(qo.min_tau, 0.0);
+    EXPECT_EQ(qp.inverted, 0);
+    for (const auto& q : stack_quality(one)) {
+        EXPECT_EQ(q.inverted, 0) << q.layer;
+        EXPECT_LE(q.periodic_error, 1e-12 * one.period()) << q.layer;
+    }
+    // The O-grid interface and the corners stay where mapping put them.
+    for (const auto v : one.mesh().vertices()) {
+        const VertexRole r = one.role(v);
+        if (r != VertexRole::interface && r != VertexRole::corner) continue;
+        for (int k = 0; k < one.layer_count(); ++k)
+            EXPECT_EQ(one.coordinates(k)[static_cast<std::size_t>(v.idx())], mapped.coordinates(k)[static_cast<std::size_t>(v.idx())]);
+    }
+    SmoothOptions bad;
+    bad.iterations = -1;
+    EXPECT_THROW(smooth_layers_outward(one, bad), InvalidInputError);
 }

@@ -175,6 +175,7 @@ struct SmoothFlags {
     bool no_periodic = false, no_slide = false;
     bool no_polish = false;  // the improve options' --no-polish
     bool no_relax = false;   // the improve options' --no-relax
+    bool plain_relax = false;  // --relax-plain
 };
 
 /// The shortest text that reads back as \p v (for option defaults in --help).
@@ -240,7 +241,7 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
 }
 
 /// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
-/// --no-relax, --relax-iterations, --relax-power.
+/// --no-relax, --relax-iterations, --relax-power, --relax-plain.
 template <class Improve>
 po::options_description relax_options(Improve& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
@@ -251,6 +252,8 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
          "--with-smoothing, turbo mesh --add 0), before node insertion's settling (turbo-refine, turbo mesh)")
         ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
+        ("relax-plain", po::bool_switch(&f.plain_relax),
+         "relax without the Laplacian preconditioner (plain L-BFGS: slower to move a large region at fine resolutions)")
         ("no-relax", po::bool_switch(&f.no_relax), "do not relax");
     return d;
 }
@@ -278,6 +281,7 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
     if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
     o.relax = !f.no_relax;
+    o.relaxation.precondition = !f.plain_relax;
     if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
     if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
     if (!(o.polish.min_angle > 0.0 && o.polish.min_angle < 60.0))

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
         turbo::cli::Common common;
         turbo::cli::SmoothFlags flags;
         std::string input, output, method = "patched";
-        bool no_repair = false;
+        bool no_repair = false, no_warm = false;
         turbo::AdvanceOptions o;
         po::options_description opts("turbo-advance options");
         opts.add_options()
@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
              "advance this span fraction at a time instead (0: never)")
             ("no-repair", po::bool_switch(&no_repair),
              "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
+            ("no-warm-start", po::bool_switch(&no_warm),
+             "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
+             "starting from its neighbour's smoothing displacement)")
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
             ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
             return 0;
         if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
         o.repair = !no_repair;
+        o.warm_start = !no_warm;
         if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
             throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
         o.method = turbo::map_method(method);

@@ -62,12 +62,16 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         std::string input, output;
+        bool warm = false;
         turbo::cli::SmoothFlags flags;
         turbo::SmoothOptions o;
         po::options_description opts("turbo-smooth options");
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om) or planar OFF triangle mesh; default stdin; also the first argument")
-            ("output,o", po::value(&output), "output in the input's format (default stdout)");
+            ("output,o", po::value(&output), "output in the input's format (default stdout)")
+            ("warm-start", po::bool_switch(&warm),
+             "a stack just mapped: smooth outward from the source layer, each layer starting from its points moved "
+             "by its neighbour's smoothing displacement (what turbo-advance --advance 0 does)");
         opts.add(turbo::cli::smoothing_options(o, flags, "smoothing options"));
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
         std::istringstream in(data.bytes);
         auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         if (data.is_off()) {
+            if (warm) throw turbo::cli::UsageError("--warm-start needs a stack (.om), not an OFF mesh");
             turbo::PolyMesh poly = turbo::read_off(in, data.name);
             turbo::PlanarMesh mesh = planar(poly, data.name);
             const turbo::SmoothReport r = turbo::smooth_planar(mesh, o);
@@ -106,7 +111,7 @@ int main(int argc, char** argv) {
             throw turbo::InvalidInputError(data.name + ": neither a libturbo stack (.om) nor an OFF mesh");
         turbo::cli::check_binary_stdout(output, "a stack");
         turbo::LayerStack stack = turbo::read_stack(in, data.name);
-        const std::vector<turbo::SmoothReport> reps = turbo::smooth_layers(stack, o);
+        const std::vector<turbo::SmoothReport> reps = warm ? turbo::smooth_layers_outward(stack, o) : turbo::smooth_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         int inverted = 0, inverted_layers = 0, unset = 0, sweeps = 0, moves = 0;
         double before = 1.0, after = 1.0;

@@ -175,7 +175,7 @@ int mesh(int argc, char** argv) {
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     turbo::ExtrudeOptions extrude_options;
-    bool msh22 = false, timings = false, no_repair = false;
+    bool msh22 = false, timings = false, no_repair = false, no_warm = false;
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
@@ -196,6 +196,9 @@ int mesh(int argc, char** argv) {
          "advance this span fraction at a time instead (0: never)")
         ("no-repair", po::bool_switch(&no_repair),
          "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
+        ("no-warm-start", po::bool_switch(&no_warm),
+         "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
+         "starting from its neighbour's smoothing displacement)")
         ;
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
@@ -224,6 +227,7 @@ int mesh(int argc, char** argv) {
     turbo::cli::check_output_folder(output);
     if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
     ao.repair = !no_repair;
+    ao.warm_start = !no_warm;
     if (!(ao.fallback_step >= 0.0 && ao.fallback_step <= 1.0))
         throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
     turbo::cli::finish_refine_options(ro, refine_flags);

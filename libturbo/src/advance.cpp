@@ -112,7 +112,8 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
         rep.mapped_set = true;
     }
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
-    if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
+    if (o.step == 0.0 && o.warm_start) smooth_layers_outward(st, so);
+    else if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
     const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     rep.min_tau = q.min_tau;
     rep.inverted = q.inverted;

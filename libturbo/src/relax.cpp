@@ -7,11 +7,13 @@
 #include "parallel.h"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 
 namespace turbo {
 
@@ -28,6 +30,8 @@ struct Plan {
     std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
     int variables = 0;
     std::vector<int> movers;                 // the vertices that are not fixed, ascending
+    // The vertices' neighbours (each edge once), for the preconditioner.
+    std::vector<std::array<int, 2>> edges;
 };
 
 Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
@@ -88,13 +92,132 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
         }
         if (p.move[v] != Move::fixed) p.movers.push_back(static_cast<int>(v));
     }
+    p.edges.reserve(m.n_edges());
+    for (const auto e : m.edges()) {
+        const auto h = m.halfedge_handle(e, 0);
+        p.edges.push_back({m.from_vertex_handle(h).idx(), m.to_vertex_handle(h).idx()});
+    }
     return p;
 }
+
+// The preconditioner P of the relaxation's L-BFGS (its first inverse Hessian is gamma P^-1):
+// the graph Laplacian of the layer's free nodes in the scaled variables, the same for x and y.
+// A periodic pair is one node; sliding and fixed nodes bound it (Dirichlet), and a sliding
+// variable gets its own diagonal. P^-1 spreads a node's gradient over the whole region around
+// it (the Laplacian's Green's function), so a step moves a stretched region as a whole instead
+// of one ring of nodes per iteration: without it, the iterations needed grow with the layer's
+// node count. It depends on the topology and the node roles only, so one factorisation (sparse
+// LDL^T, AMD order) serves every layer.
+class Preconditioner {
+public:
+    explicit Preconditioner(const Plan& p) {
+        const std::size_t n = p.move.size();
+        std::vector<int> row(n, -1);
+        std::vector<int> free_var;
+        for (std::size_t v = 0; v < n; ++v)
+            if (p.move[v] == Move::free) {
+                row[v] = static_cast<int>(free_var.size());
+                free_var.push_back(p.var[v]);
+            }
+        auto of = [&](int v) {
+            const auto i = static_cast<std::size_t>(v);
+            return p.move[i] == Move::follows ? row[static_cast<std::size_t>(p.var[i])] : row[i];
+        };
+        const auto nf = free_var.size();
+        // A small multiple of the degree on the diagonal keeps P definite whatever bounds it.
+        constexpr double shift = 1e-3;
+        std::vector<double> degree(n, 0.0), diag(nf, 0.0);
+        std::vector<Eigen::Triplet<double>> entries;
+        for (const auto& [a, b] : p.edges) {
+            degree[static_cast<std::size_t>(a)] += 1.0;
+            degree[static_cast<std::size_t>(b)] += 1.0;
+            const int ra = of(a), rb = of(b);
+            if (ra == rb) continue;  // a pair's own edge, or two bounding nodes
+            if (ra >= 0) diag[static_cast<std::size_t>(ra)] += 1.0 + shift;
+            if (rb >= 0) diag[static_cast<std::size_t>(rb)] += 1.0 + shift;
+            if (ra >= 0 && rb >= 0) {
+                entries.emplace_back(ra, rb, -1.0);
+                entries.emplace_back(rb, ra, -1.0);
+            }
+        }
+        for (std::size_t r = 0; r < nf; ++r) entries.emplace_back(static_cast<int>(r), static_cast<int>(r), diag[r]);
+        for (std::size_t v = 0; v < n; ++v)
+            if (p.move[v] == Move::slides) slides_.emplace_back(p.var[v], 1.0 / ((1.0 + shift) * std::max(degree[v], 1.0)));
+        if (nf == 0) return;
+        Eigen::SparseMatrix<double> k(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nf));
+        k.setFromTriplets(entries.begin(), entries.end());
+        const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(k);
+        if (f.info() != Eigen::Success) throw MeshingError("relaxation: the preconditioner could not be factorised");
+        // The factor in plain arrays, rows in elimination order: row q is free node perm[q].
+        const auto& l = f.matrixL().nestedExpression();
+        const auto& perm = f.permutationP().indices();
+        var_.assign(nf, 0);
+        for (std::size_t r = 0; r < nf; ++r) var_[static_cast<std::size_t>(perm[static_cast<Eigen::Index>(r)])] = free_var[r];
+        inv_d_.resize(nf);
+        for (std::size_t q = 0; q < nf; ++q) inv_d_[q] = 1.0 / f.vectorD()[static_cast<Eigen::Index>(q)];
+        start_.assign(nf + 1, 0);
+        for (Eigen::Index c = 0; c < l.outerSize(); ++c) {
+            for (Eigen::SparseMatrix<double>::InnerIterator it(l, c); it; ++it)
+                if (it.row() > c) {
+                    below_.push_back(static_cast<int>(it.row()));
+                    value_.push_back(it.value());
+                }
+            start_[static_cast<std::size_t>(c) + 1] = below_.size();
+        }
+    }
+
+    // d = P^-1 d; \p work is scratch space.
+    void apply(Eigen::VectorXd& d, std::vector<double>& work) const {
+        const std::size_t nf = var_.size();
+        work.resize(2 * nf);
+        double* y = work.data();
+        for (std::size_t q = 0; q < nf; ++q) {
+            y[2 * q] = d[var_[q]];
+            y[2 * q + 1] = d[var_[q] + 1];
+        }
+        for (std::size_t c = 0; c < nf; ++c) {  // L y' = y (unit lower, by columns)
+            const double yx = y[2 * c], yy = y[2 * c + 1];
+            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
+                const auto r = static_cast<std::size_t>(below_[t]);
+                y[2 * r] -= value_[t] * yx;
+                y[2 * r + 1] -= value_[t] * yy;
+            }
+        }
+        for (std::size_t q = 0; q < nf; ++q) {
+            y[2 * q] *= inv_d_[q];
+            y[2 * q + 1] *= inv_d_[q];
+        }
+        for (std::size_t c = nf; c-- > 0;) {  // L^T y' = y
+            double yx = y[2 * c], yy = y[2 * c + 1];
+            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
+                const auto r = static_cast<std::size_t>(below_[t]);
+                yx -= value_[t] * y[2 * r];
+                yy -= value_[t] * y[2 * r + 1];
+            }
+            y[2 * c] = yx;
+            y[2 * c + 1] = yy;
+        }
+        for (std::size_t q = 0; q < nf; ++q) {
+            d[var_[q]] = y[2 * q];
+            d[var_[q] + 1] = y[2 * q + 1];
+        }
+        for (const auto& [j, w] : slides_) d[j] *= w;
+    }
+
+private:
+    std::vector<int> var_;                          // per row: the node's x variable (y follows)
+    std::vector<double> inv_d_;                     // 1 / D
+    std::vector<std::size_t> start_;                // per column of L: its first entry below the diagonal
+    std::vector<int> below_;                        // the entries' rows
+    std::vector<double> value_;
+    std::vector<std::pair<int, double>> slides_;    // sliding variables and 1 / their diagonal
+};
 
 // (m0 / tau)^p and its gradient for one layer, over the variables of the plan.
 class LayerRelaxer {
 public:
-    LayerRelaxer(const Plan& plan, std::vector<Vec2>& x, const RelaxOptions& o) : plan_(plan), x0_(x), x_(x), o_(o) {}
+    LayerRelaxer(const Plan& plan, const Preconditioner* pc, std::vector<Vec2>& x, const RelaxOptions& o)
+        : plan_(plan), pc_(pc), x0_(x), x_(x), o_(o) {}
 
     // \p shift: per vertex, a displacement to start from (a neighbouring layer's result), used
     // if it inverts no triangle; on return, this layer's displacement (zero if not kept).
@@ -162,27 +285,37 @@ public:
         shift.assign(n, Vec2::Zero());
         // A first step of at most a tenth of the unit (a twentieth of an edge) along -g.
         const double edge = 1.0;
-        // The correction pairs with their products s.y and y.y (computed once, at the push).
+        // The correction pairs with their products s.y and y.y (computed once, at the push);
+        // with the preconditioner P, also P^-1 y, and y.P^-1 y instead of y.y.
         struct Pair {
-            Eigen::VectorXd s, y;
+            Eigen::VectorXd s, y, py;
             double sy = 0.0, yy = 0.0;
         };
+        const bool pc = pc_ != nullptr;
+        Eigen::VectorXd h, hn;  // P^-1 g
+        if (pc) {
+            h = g;
+            pc_->apply(h, work_);
+        }
         std::deque<Pair> pairs;
         Pair spare;
         std::vector<double> alpha;
         std::deque<double> recent{e};
-        Eigen::VectorXd d, zn, gn;
+        Eigen::VectorXd d, hq, zn, gn;
         for (int it = 0; it < o_.iterations; ++it) {
-            // L-BFGS two-loop recursion.
+            // L-BFGS two-loop recursion (H0 = gamma P^-1).
             d = -g;
+            if (pc) hq = -h;
             alpha.assign(pairs.size(), 0.0);
             for (std::size_t j = pairs.size(); j-- > 0;) {
                 const Pair& q = pairs[j];
                 alpha[j] = q.s.dot(d) / q.sy;
                 d -= alpha[j] * q.y;
+                if (pc) hq -= alpha[j] * q.py;
             }
+            if (pc) d.swap(hq);
             if (pairs.empty()) {
-                const double gmax = g.cwiseAbs().maxCoeff();
+                const double gmax = d.cwiseAbs().maxCoeff();
                 if (!(gmax > 0.0)) break;
                 d *= 0.1 * edge / gmax;
             } else {
@@ -195,9 +328,10 @@ public:
             double slope = d.dot(g);
             if (!(slope < 0.0)) {  // not a descent direction: start the memory again
                 pairs.clear();
-                const double gmax = g.cwiseAbs().maxCoeff();
+                d = pc ? Eigen::VectorXd(-h) : Eigen::VectorXd(-g);
+                const double gmax = d.cwiseAbs().maxCoeff();
                 if (!(gmax > 0.0)) break;
-                d = -g * (0.1 * edge / gmax);
+                d *= 0.1 * edge / gmax;
                 slope = d.dot(g);
             }
             // Backtracking (Armijo); an inverted triangle makes E infinite.
@@ -209,11 +343,16 @@ public:
                 en = std::numeric_limits<double>::infinity();
             }
             if (!std::isfinite(en)) break;
+            if (pc) {
+                hn = gn;
+                pc_->apply(hn, work_);
+            }
             spare.s = zn - z;  // reuses the storage of a dropped pair
             spare.y = gn - g;
             spare.sy = spare.s.dot(spare.y);
+            if (pc) spare.py = hn - h;
             if (spare.sy > 0.0) {
-                spare.yy = spare.y.dot(spare.y);
+                spare.yy = pc ? spare.y.dot(spare.py) : spare.y.dot(spare.y);
                 pairs.push_back(std::move(spare));
                 spare = Pair{};
                 if (static_cast<int>(pairs.size()) > o_.history) {
@@ -223,6 +362,7 @@ public:
             }
             z.swap(zn);
             g.swap(gn);
+            if (pc) h.swap(hn);
             e = en;
             ++rep.iterations;
             recent.push_back(e);
@@ -351,6 +491,8 @@ private:
     }
 
     const Plan& plan_;
+    const Preconditioner* pc_;
+    std::vector<double> work_;
     const std::vector<Vec2> x0_;
     std::vector<Vec2>& x_;
     const RelaxOptions& o_;
@@ -372,6 +514,8 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     if (L == 0) return {};
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
+    std::optional<Preconditioner> pc;
+    if (o.precondition) pc.emplace(plan);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each
@@ -389,7 +533,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
         x.reserve(xy.size());
         for (const auto& q : xy) x.emplace_back(q[0], q[1]);
         RelaxReport& r = reps[static_cast<std::size_t>(k)];
-        r = LayerRelaxer(plan, x, o).run(shift);
+        r = LayerRelaxer(plan, pc ? &*pc : nullptr, x, o).run(shift);
         r.layer = k;
         if (r.kept)
             for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());

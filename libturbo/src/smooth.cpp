@@ -9,7 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <map>
+#include <mutex>
 
 namespace turbo {
 
@@ -628,6 +631,157 @@ std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o, 
             reps[static_cast<std::size_t>(k)].layer = k;
         }
     });
+    return reps;
+}
+
+std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOptions& o) {
+    check_options(o);
+    const int L = st.layer_count();
+    const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
+    const Plan plan = stack_plan(st, o);
+    const TriMesh& m = st.mesh();
+    const std::size_t n = m.n_vertices();
+    // The vertices that take the displacement: interior ones and the lower end of a periodic
+    // pair (the upper end follows at its own mapped offset); sliding and fixed ones stay.
+    std::vector<char> moves(n, 0);
+    std::vector<int> upper(n, -1);
+    for (const auto v : m.vertices()) {
+        if (m.is_isolated(v)) continue;
+        const auto i = static_cast<std::size_t>(v.idx());
+        if (st.role(v) == VertexRole::interior && !m.is_boundary(v)) moves[i] = 1;
+        if (o.periodic && st.role(v) == VertexRole::periodic_lower) {
+            const int w = st.partner(v);
+            if (w >= 0 && static_cast<std::size_t>(w) < n && st.role(OpenMesh::VertexHandle(w)) == VertexRole::periodic_upper &&
+                st.partner(OpenMesh::VertexHandle(w)) == v.idx()) {
+                moves[i] = 1;
+                upper[i] = w;
+            }
+        }
+    }
+    std::vector<std::array<int, 3>> tri;
+    tri.reserve(m.n_faces());
+    for (const auto f : m.faces()) tri.push_back(face_vertices(m, f));
+    auto min_tau = [&](const std::vector<OpenMesh::Vec2d>& x) {
+        double t = 1.0;
+        for (const auto& f : tri) {
+            const auto& a = x[static_cast<std::size_t>(f[0])];
+            const auto& b = x[static_cast<std::size_t>(f[1])];
+            const auto& c = x[static_cast<std::size_t>(f[2])];
+            t = std::min(t, tau(Vec2(a[0], a[1]), Vec2(b[0], b[1]), Vec2(c[0], c[1])));
+        }
+        return t;
+    };
+    std::vector<SmoothReport> reps(static_cast<std::size_t>(L));
+    for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
+    using Shift = std::vector<OpenMesh::Vec2d>;
+    // Smooths layer k from its points moved by all, half or none of the mean of \p from (the
+    // largest min tau wins; none on a tie); returns what that start and smoothing moved its
+    // nodes by.
+    auto smooth = [&](int k, const std::vector<std::pair<const Shift*, double>>& from) {
+        auto& x = st.coordinates(k);
+        const Shift mapped = x;
+        if (!from.empty()) {
+            Shift d(n, OpenMesh::Vec2d(0.0, 0.0));
+            for (const auto& [f, w] : from)
+                for (std::size_t i = 0; i < n; ++i) d[i] += w * (*f)[i];
+            double best = min_tau(mapped);
+            Shift y;
+            for (double part : {1.0, 0.5}) {
+                y = mapped;
+                for (std::size_t i = 0; i < n; ++i) {
+                    if (!moves[i]) continue;
+                    y[i] = mapped[i] + part * d[i];
+                    if (upper[i] >= 0) {
+                        const auto w = static_cast<std::size_t>(upper[i]);
+                        y[w] = y[i] + (mapped[w] - mapped[i]);
+                    }
+                }
+                const double t = min_tau(y);
+                if (t > best) {
+                    best = t;
+                    x = y;
+                }
+            }
+        }
+        reps[static_cast<std::size_t>(k)] = run_layer(st, k, plan, o);
+        Shift out(n, OpenMesh::Vec2d(0.0, 0.0));
+        for (std::size_t i = 0; i < n; ++i)
+            if (moves[i]) out[i] = x[i] - mapped[i];
+        return out;
+    };
+    // The layers an even number of layers from the source ("anchors") go in two chains
+    // outward, each from the anchor two layers nearer the source (the source layer from its own
+    // points); every other layer goes from the mean of its two neighbours' displacements (or
+    // the one it has) once they are done. Each layer's start depends on those layers only, so
+    // the result does not depend on the order; two threads take whatever layer is ready
+    // (anchors first), so neither waits long for the other's chain.
+    if (L == 0) return reps;
+    const int src = std::clamp(st.source_layer, 0, L - 1);
+    auto is_chosen = [&](int k) { return k >= 0 && k < L && chosen[static_cast<std::size_t>(k)]; };
+    auto anchor = [&](int k) { return (k - src) % 2 == 0; };
+    // What each layer's start waits for: the layers whose displacement it takes.
+    std::vector<std::vector<int>> needs(static_cast<std::size_t>(L));
+    for (int k = 0; k < L; ++k) {
+        if (!is_chosen(k) || k == src) continue;
+        auto& w = needs[static_cast<std::size_t>(k)];
+        if (anchor(k)) {
+            // The nearest chosen anchor toward the source.
+            const int step = k > src ? -2 : 2;
+            for (int j = k + step; j >= 0 && j < L && (k > src ? j >= src : j <= src); j += step)
+                if (is_chosen(j)) {
+                    w.push_back(j);
+                    break;
+                }
+        } else {
+            for (int j : {k - 1, k + 1})
+                if (is_chosen(j)) w.push_back(j);
+        }
+    }
+    std::vector<Shift> shift(static_cast<std::size_t>(L));
+    std::vector<char> done(static_cast<std::size_t>(L), 0), taken(static_cast<std::size_t>(L), 0);
+    int left = 0;
+    for (int k = 0; k < L; ++k) left += is_chosen(k);
+    std::mutex lock;
+    std::condition_variable ready;
+    std::exception_ptr failure;
+    auto next = [&]() {  // under the lock: a chosen layer not taken whose inputs are done, anchors first; -1: none
+        int best = -1;
+        for (int k = 0; k < L; ++k) {
+            const auto j = static_cast<std::size_t>(k);
+            if (!is_chosen(k) || taken[j]) continue;
+            bool ok = true;
+            for (int w : needs[j]) ok = ok && done[static_cast<std::size_t>(w)];
+            if (!ok) continue;
+            if (best < 0 || (anchor(k) && !anchor(best))) best = k;
+        }
+        return best;
+    };
+    detail::parallel_for(std::max(1, std::min(o.threads, 2)), o.threads, [&](int) {
+        for (;;) {
+            int k = -1;
+            {
+                std::unique_lock<std::mutex> g(lock);
+                ready.wait(g, [&] { return left == 0 || failure || (k = next()) >= 0; });
+                if (left == 0 || failure) return;
+                taken[static_cast<std::size_t>(k)] = 1;
+            }
+            std::vector<std::pair<const Shift*, double>> from;
+            const auto& w = needs[static_cast<std::size_t>(k)];
+            for (int j : w) from.emplace_back(&shift[static_cast<std::size_t>(j)], 1.0 / static_cast<double>(w.size()));
+            try {
+                Shift out = smooth(k, from);
+                std::lock_guard<std::mutex> g(lock);
+                if (anchor(k)) shift[static_cast<std::size_t>(k)] = std::move(out);
+                done[static_cast<std::size_t>(k)] = 1;
+                --left;
+            } catch (...) {
+                std::lock_guard<std::mutex> g(lock);
+                if (!failure) failure = std::current_exception();
+            }
+            ready.notify_all();
+        }
+    });
+    if (failure) std::rethrow_exception(failure);
     return reps;
 }
 

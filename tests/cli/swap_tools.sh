@@ -11,9 +11,18 @@ blade=$meshes/rotor88.blade
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-advance" --advance 0.4 | "$bin/turbo-swap" --with-smoothing >"$dir/pipe.om"
 cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
 "$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 -q -o "$dir/driver0.om"
-"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" --method patched -q 2>/dev/null | "$bin/turbo-smooth" |
+"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" --method patched -q 2>/dev/null | "$bin/turbo-smooth" --warm-start |
     "$bin/turbo-swap" --with-smoothing >"$dir/pipe0.om"
-cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth | swap differ"
+cmp "$dir/driver0.om" "$dir/pipe0.om" || fail "turbo mesh --advance 0 and map | smooth --warm-start | swap differ"
+# Without the warm start: every layer smoothed from its mapping, turbo-smooth's default.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 --no-warm-start -q -o "$dir/cold0.om"
+"$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-map" --method patched -q 2>/dev/null | "$bin/turbo-smooth" |
+    "$bin/turbo-swap" --with-smoothing >"$dir/cold_pipe0.om"
+cmp "$dir/cold0.om" "$dir/cold_pipe0.om" || fail "turbo mesh --advance 0 --no-warm-start and map | smooth | swap differ"
+cmp -s "$dir/driver0.om" "$dir/cold0.om" && fail "--no-warm-start changed nothing"
+# The preconditioner changes the relaxation.
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 --relax-plain -q -o "$dir/plain0.om"
+cmp -s "$dir/driver0.om" "$dir/plain0.om" && fail "--relax-plain changed nothing"
 cmp -s "$dir/driver.om" "$dir/driver0.om" && fail "--advance changed nothing"
 # With node insertion: the driver and the pipe ending in turbo-refine agree too (the driver
 # relaxes once, in node insertion's settling: turbo-swap then must not).

@@ -33,6 +33,12 @@ struct AdvanceOptions {
     /// shape, so this fixes the few layers a strong twist spoils without redoing the others.
     /// Only where falling back is allowed (fallback_step > 0).
     bool repair = true;
+    /// With step 0: smooth the layers as smooth_layers_outward does (turbo-smooth --warm-start):
+    /// each layer starting from its mapped points moved by the smoothing displacement of its
+    /// neighbours toward the source or of its two neighbours. On rotor88 at 730,000 nodes this
+    /// stage takes 1.43 s against 3.07 s and leaves no layer to repair (3 otherwise). false:
+    /// every layer smoothed from its mapped points, the paper's way (turbo-map | turbo-smooth).
+    bool warm_start = true;
     MapMethod method = MapMethod::patched;
     int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
     /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle

@@ -9,7 +9,11 @@
 /// few times longer one way than the other), every node is already at the best place for its
 /// own submesh, and the region's min tau can rise only if many nodes move together. A large
 /// power p makes E dominated by the worst triangles while staying smooth, so a gradient method
-/// (L-BFGS) moves the whole region at once. E is infinite for an inverted triangle, so the
+/// (L-BFGS) moves the whole region at once. Its first inverse Hessian is the inverse of the
+/// layer's graph Laplacian (RelaxOptions::precondition), so one step spreads a node's pull over
+/// the region around it: plain L-BFGS moves a region by about one ring of nodes per iteration,
+/// so its iterations needed grow with the resolution (rotor88 at 730,000 nodes, 100 iterations:
+/// 0.52 min tau after swapping against 0.41 plain). E is infinite for an inverted triangle, so the
 /// line search never inverts one; a layer is kept relaxed only if its min tau rose.
 ///
 /// Node roles as for smoothing: interior nodes move freely; a periodic pair moves by one
@@ -32,6 +36,9 @@ struct RelaxOptions {
     /// Stop when E fell by less than this fraction over the last 10 iterations.
     double tolerance = 1e-4;
     int history = 8;           ///< L-BFGS correction pairs kept
+    /// Precondition L-BFGS with the layer's graph Laplacian (see relax.cpp), so that a step
+    /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
+    bool precondition = true;
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
     /// Threads: the layers run in two chains outward from the source layer (after the source
