@@ -110,9 +110,9 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
 }
 
 // The Laplacian preconditioner against plain L-BFGS from the same settled stack, at the same
-// few iterations: it moves the stretched regions as a whole, so every layer ends at least as
-// high and the stack's min tau clearly higher; the node rules hold as above (ring and corners
-// stay, pairs exact, nothing inverted).
+// few iterations: it moves the stretched regions as a whole, so the stack's min tau ends
+// clearly higher and every layer is kept; the node rules hold as above (ring and corners stay,
+// pairs exact, nothing inverted).
 TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
     const LayerStack settled = rotor_settled(11);
     LayerStack pc = settled, plain = settled;

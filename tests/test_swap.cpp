@@ -289,9 +289,10 @@ TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
     }
 }
 
-// Smoothing outward from the source: valid layers with exact pairs, sliding and fixed nodes
-// where mapping put them, the same for 1 and 2 threads, and fewer moves than smoothing every
-// layer from its mapping.
+// Smoothing outward from the source: valid layers with exact pairs, the O-grid ring and the
+// corners where mapping put them, the same for 1 and 2 threads, fewer moves than smoothing every
+// layer from its mapping; the source layer (which starts from its own points) exactly as
+// smooth_layers leaves it; a subset of layers leaves the others alone.
 TEST(Smooth, OutwardFromTheSourceStartsFromTheNeighbour) {
     LayerStack mapped = source_rotor(11);
     map_layers(mapped, MapOptions{});
@@ -324,6 +325,22 @@ TEST(Smooth, OutwardFromTheSourceStartsFromTheNeighbour) {
         if (r != VertexRole::interface && r != VertexRole::corner) continue;
         for (int k = 0; k < one.layer_count(); ++k)
             EXPECT_EQ(one.coordinates(k)[static_cast<std::size_t>(v.idx())], mapped.coordinates(k)[static_cast<std::size_t>(v.idx())]);
+    }
+    const int src = mapped.source_layer;
+    EXPECT_EQ(one.coordinates(src), plain.coordinates(src));
+    LayerStack some = mapped;
+    SmoothOptions subset = so;
+    subset.layers = {0, 1, 2, 7};
+    const auto rs = smooth_layers_outward(some, subset);
+    const auto qs = stack_quality(some);
+    for (int k = 0; k < some.layer_count(); ++k) {
+        const bool listed = k == 0 || k == 1 || k == 2 || k == 7;
+        EXPECT_EQ(rs[static_cast<std::size_t>(k)].smoothed, listed) << k;
+        if (listed) {
+            EXPECT_EQ(qs[static_cast<std::size_t>(k)].inverted, 0) << k;
+        } else {
+            EXPECT_EQ(some.coordinates(k), mapped.coordinates(k)) << k;
+        }
     }
     SmoothOptions bad;
     bad.iterations = -1;

@@ -148,7 +148,7 @@ public:
         k.setFromTriplets(entries.begin(), entries.end());
         const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(k);
         if (f.info() != Eigen::Success) throw MeshingError("relaxation: the preconditioner could not be factorised");
-        // The factor in plain arrays, rows in elimination order: row q is free node perm[q].
+        // The factor in plain arrays, rows in elimination order: free node r is row perm[r].
         const auto& l = f.matrixL().nestedExpression();
         const auto& perm = f.permutationP().indices();
         var_.assign(nf, 0);
@@ -515,7 +515,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::optional<Preconditioner> pc;
-    if (o.precondition) pc.emplace(plan);
+    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each

@@ -641,26 +641,17 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
     const Plan plan = stack_plan(st, o);
     const TriMesh& m = st.mesh();
     const std::size_t n = m.n_vertices();
-    // The vertices that take the displacement: interior ones and the lower end of a periodic
-    // pair (the upper end follows at its own mapped offset); sliding and fixed ones stay.
+    // The vertices that take the displacement: those smoothing may move freely (the plan's
+    // interior items, within options.nodes) and the lower end of a periodic pair (its upper end
+    // placed at the pair's own mapped offset); sliding and fixed ones stay.
     std::vector<char> moves(n, 0);
     std::vector<int> upper(n, -1);
-    for (const auto v : m.vertices()) {
-        if (m.is_isolated(v)) continue;
-        const auto i = static_cast<std::size_t>(v.idx());
-        if (st.role(v) == VertexRole::interior && !m.is_boundary(v)) moves[i] = 1;
-        if (o.periodic && st.role(v) == VertexRole::periodic_lower) {
-            const int w = st.partner(v);
-            if (w >= 0 && static_cast<std::size_t>(w) < n && st.role(OpenMesh::VertexHandle(w)) == VertexRole::periodic_upper &&
-                st.partner(OpenMesh::VertexHandle(w)) == v.idx()) {
-                moves[i] = 1;
-                upper[i] = w;
-            }
-        }
+    for (const Item& it : plan.items) {
+        if (it.kind == Kind::slide) continue;
+        moves[static_cast<std::size_t>(it.node)] = 1;
+        if (it.kind == Kind::periodic) upper[static_cast<std::size_t>(it.node)] = it.partner;
     }
-    std::vector<std::array<int, 3>> tri;
-    tri.reserve(m.n_faces());
-    for (const auto f : m.faces()) tri.push_back(face_vertices(m, f));
+    const auto& tri = plan.triangles;
     auto min_tau = [&](const std::vector<OpenMesh::Vec2d>& x) {
         double t = 1.0;
         for (const auto& f : tri) {
@@ -765,10 +756,10 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
                 if (left == 0 || failure) return;
                 taken[static_cast<std::size_t>(k)] = 1;
             }
-            std::vector<std::pair<const Shift*, double>> from;
-            const auto& w = needs[static_cast<std::size_t>(k)];
-            for (int j : w) from.emplace_back(&shift[static_cast<std::size_t>(j)], 1.0 / static_cast<double>(w.size()));
-            try {
+            try {  // whatever throws ends every worker (none waits for this layer then)
+                std::vector<std::pair<const Shift*, double>> from;
+                const auto& w = needs[static_cast<std::size_t>(k)];
+                for (int j : w) from.emplace_back(&shift[static_cast<std::size_t>(j)], 1.0 / static_cast<double>(w.size()));
                 Shift out = smooth(k, from);
                 std::lock_guard<std::mutex> g(lock);
                 if (anchor(k)) shift[static_cast<std::size_t>(k)] = std::move(out);

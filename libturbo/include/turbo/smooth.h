@@ -96,6 +96,7 @@ std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& 
 /// nearly alike, so the start is close: on rotor88 at 730,000 nodes mapping and smoothing take
 /// 1.43 s against 3.07 s, and no layer is left inverted (34 triangles on 3 layers otherwise). Up to two threads take whatever layer is ready; the
 /// result does not depend on the thread count or the order.
+/// A report's "before" figures are those of the layer's start (its warm-started points).
 /// \throw InvalidInputError as smooth_layers.
 std::vector<SmoothReport> smooth_layers_outward(LayerStack& stack, const SmoothOptions& options = {});
 
