@@ -3,6 +3,7 @@
 // the one place where library exceptions become messages and exit codes.
 
 #include "turbo/atomic_file.h"
+#include "turbo/advance.h"
 #include "turbo/error.h"
 #include "turbo/relax.h"
 #include "turbo/version.h"
@@ -256,6 +257,44 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
          "relax without the Laplacian preconditioner (plain L-BFGS: slower to move a large region at fine resolutions)")
         ("no-relax", po::bool_switch(&f.no_relax), "do not relax");
     return d;
+}
+
+/// The advancing options of turbo-advance and turbo mesh, added to \p d: --advance,
+/// --fallback-advance, --no-repair, --no-warm-start; finish_advance_options checks them.
+struct AdvanceFlags {
+    bool no_repair = false, no_warm = false;
+};
+
+inline void add_advance_options(po::options_description& d, turbo::AdvanceOptions& o, AdvanceFlags& f) {
+    d.add_options()
+        ("advance", po::value(&o.step)->default_value(o.step, shortest(o.step)),
+         "span fraction between control layers; 0: map every layer from the source at once and smooth")
+        ("fallback-advance", po::value(&o.fallback_step)->default_value(o.fallback_step, shortest(o.fallback_step)),
+         "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
+         "advance this span fraction at a time instead (0: never)")
+        ("no-repair", po::bool_switch(&f.no_repair),
+         "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
+        ("no-warm-start", po::bool_switch(&f.no_warm),
+         "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
+         "starting from its neighbour's smoothing displacement)");
+}
+
+inline void finish_advance_options(turbo::AdvanceOptions& o, const AdvanceFlags& f) {
+    if (!(o.step >= 0.0 && o.step <= 1.0)) throw UsageError("--advance must lie in [0, 1]");
+    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0)) throw UsageError("--fallback-advance must lie in [0, 1]");
+    o.repair = !f.no_repair;
+    o.warm_start = !f.no_warm;
+}
+
+/// The notes on stderr when mapping every layer at once needed the repair or the fallback.
+inline void advance_notes(const char* tool, const turbo::AdvanceReport& r, const turbo::AdvanceOptions& o) {
+    if (!r.repaired.empty())
+        std::cerr << tool << ": note: mapping every layer from the source left " << r.repaired.size()
+                  << (r.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << r.repaired_why
+                  << "); mapped them again from their neighbours\n";
+    if (!r.fell_back.empty())
+        std::cerr << tool << ": note: mapping every layer from the source failed (" << r.fell_back << "); advanced "
+                  << o.fallback_step << " of the span at a time instead\n";
 }
 
 /// ", K of N layers relaxed (their min tau A -> B)" for a relaxation's reports (the layers it

@@ -17,22 +17,14 @@ int main(int argc, char** argv) {
         turbo::cli::Common common;
         turbo::cli::SmoothFlags flags;
         std::string input, output, method = "patched";
-        bool no_repair = false, no_warm = false;
+        turbo::cli::AdvanceFlags advance_flags;
         turbo::AdvanceOptions o;
         po::options_description opts("turbo-advance options");
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
-            ("output,o", po::value(&output), "stack (.om; default stdout)")
-            ("advance", po::value(&o.step)->default_value(o.step, turbo::cli::shortest(o.step)),
-             "span fraction between control layers; 0: map every layer from the source at once and smooth")
-            ("fallback-advance", po::value(&o.fallback_step)->default_value(o.fallback_step, turbo::cli::shortest(o.fallback_step)),
-             "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
-             "advance this span fraction at a time instead (0: never)")
-            ("no-repair", po::bool_switch(&no_repair),
-             "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
-            ("no-warm-start", po::bool_switch(&no_warm),
-             "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
-             "starting from its neighbour's smoothing displacement)")
+            ("output,o", po::value(&output), "stack (.om; default stdout)");
+        turbo::cli::add_advance_options(opts, o, advance_flags);
+        opts.add_options()
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
             ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
@@ -42,11 +34,7 @@ int main(int argc, char** argv) {
         if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0] [--method patched]",
                                argc, argv, opts, common, pos))
             return 0;
-        if (!(o.step >= 0.0 && o.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-        o.repair = !no_repair;
-        o.warm_start = !no_warm;
-        if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
-            throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
+        turbo::cli::finish_advance_options(o, advance_flags);
         o.method = turbo::map_method(method);
         turbo::cli::finish_improve_options(o.improve, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");
@@ -56,13 +44,7 @@ int main(int argc, char** argv) {
         const turbo::AdvanceReport r = turbo::advance_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (!r.repaired.empty())
-            std::cerr << "turbo-advance: note: mapping every layer from the source left " << r.repaired.size()
-                      << (r.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << r.repaired_why
-                      << "); mapped them again from their neighbours\n";
-        if (!r.fell_back.empty())
-            std::cerr << "turbo-advance: note: mapping every layer from the source failed (" << r.fell_back
-                      << "); advanced " << o.fallback_step << " of the span at a time instead\n";
+        turbo::cli::advance_notes("turbo-advance", r, o);
         if (r.inverted > 0)
             std::cerr << "turbo-advance: note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau << "\n";
         if (common.verbose) {

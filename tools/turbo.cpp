@@ -175,7 +175,8 @@ int mesh(int argc, char** argv) {
     turbo::RefineOptions ro;  // the paper's 400 inserted vertices by default
     std::string input, output, method = "patched";
     turbo::ExtrudeOptions extrude_options;
-    bool msh22 = false, timings = false, no_repair = false, no_warm = false;
+    bool msh22 = false, timings = false;
+    turbo::cli::AdvanceFlags advance_flags;
     po::options_description opts("turbo mesh options");
     opts.add_options()
         ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
@@ -188,18 +189,8 @@ int mesh(int argc, char** argv) {
     po::options_description stages("mapping, advancing and node insertion options (see turbo-map, turbo-advance, turbo-refine)");
     stages.add_options()
         ("method", po::value(&method)->default_value(method), "mapping method: background, patched or harmonic")
-        ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer")
-        ("advance", po::value(&ao.step)->default_value(ao.step, turbo::cli::shortest(ao.step)),
-         "span fraction between control layers; 0: map every layer from the source at once")
-        ("fallback-advance", po::value(&ao.fallback_step)->default_value(ao.fallback_step, turbo::cli::shortest(ao.fallback_step)),
-         "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
-         "advance this span fraction at a time instead (0: never)")
-        ("no-repair", po::bool_switch(&no_repair),
-         "before falling back, do not map the unusable layers again from their neighbours (outward from the source)")
-        ("no-warm-start", po::bool_switch(&no_warm),
-         "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
-         "starting from its neighbour's smoothing displacement)")
-        ;
+        ("steps", po::value(&ao.map_steps)->default_value(ao.map_steps), "harmonic mapping: sub-steps per layer");
+    turbo::cli::add_advance_options(stages, ao, advance_flags);
     opts.add(turbo::cli::source_options(so, source_flags, "source options (see turbo-source)"))
         .add(stages)
         .add(turbo::cli::refine_options(ro, refine_flags, "vertices to insert in the worst tubes (0: none)"))
@@ -225,11 +216,7 @@ int mesh(int argc, char** argv) {
     if ((extrude_options.tets || msh22) && !volume) throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
     if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh) throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
-    if (!(ao.step >= 0.0 && ao.step <= 1.0)) throw turbo::cli::UsageError("--advance must lie in [0, 1]");
-    ao.repair = !no_repair;
-    ao.warm_start = !no_warm;
-    if (!(ao.fallback_step >= 0.0 && ao.fallback_step <= 1.0))
-        throw turbo::cli::UsageError("--fallback-advance must lie in [0, 1]");
+    turbo::cli::finish_advance_options(ao, advance_flags);
     turbo::cli::finish_refine_options(ro, refine_flags);
     turbo::cli::finish_source_options(so, source_flags);
     turbo::cli::finish_improve_options(io, smooth_flags, common);
@@ -280,13 +267,7 @@ int mesh(int argc, char** argv) {
             fill(rows[0], ar.mapped);
             fill(rows[1], ar.smoothed);
         }
-        if (!ar.repaired.empty())
-            std::cerr << "turbo mesh: note: mapping every layer from the source left " << ar.repaired.size()
-                      << (ar.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << ar.repaired_why
-                      << "); mapped them again from their neighbours\n";
-        if (!ar.fell_back.empty())
-            std::cerr << "turbo mesh: note: mapping every layer from the source failed (" << ar.fell_back
-                      << "); advanced " << ao.fallback_step << " of the span at a time instead\n";
+        turbo::cli::advance_notes("turbo mesh", ar, ao);
         progress.start("swap");
         int round = 0;
         // The relaxation runs once, in the last smoothing and swapping: node insertion's if it

@@ -30,8 +30,6 @@ struct Plan {
     std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
     int variables = 0;
     std::vector<int> movers;                 // the vertices that are not fixed, ascending
-    // The vertices' neighbours (each edge once), for the preconditioner.
-    std::vector<std::array<int, 2>> edges;
 };
 
 Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
@@ -92,11 +90,6 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
         }
         if (p.move[v] != Move::fixed) p.movers.push_back(static_cast<int>(v));
     }
-    p.edges.reserve(m.n_edges());
-    for (const auto e : m.edges()) {
-        const auto h = m.halfedge_handle(e, 0);
-        p.edges.push_back({m.from_vertex_handle(h).idx(), m.to_vertex_handle(h).idx()});
-    }
     return p;
 }
 
@@ -110,7 +103,7 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
 // LDL^T, AMD order) serves every layer.
 class Preconditioner {
 public:
-    explicit Preconditioner(const Plan& p) {
+    Preconditioner(const Plan& p, const TriMesh& m) {
         const std::size_t n = p.move.size();
         std::vector<int> row(n, -1);
         std::vector<int> free_var;
@@ -128,7 +121,9 @@ public:
         constexpr double shift = 1e-3;
         std::vector<double> degree(n, 0.0), diag(nf, 0.0);
         std::vector<Eigen::Triplet<double>> entries;
-        for (const auto& [a, b] : p.edges) {
+        for (const auto e : m.edges()) {
+            const auto h = m.halfedge_handle(e, 0);
+            const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
             degree[static_cast<std::size_t>(a)] += 1.0;
             degree[static_cast<std::size_t>(b)] += 1.0;
             const int ra = of(a), rb = of(b);
@@ -515,7 +510,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::optional<Preconditioner> pc;
-    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan);
+    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh());
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each

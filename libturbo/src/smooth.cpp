@@ -651,15 +651,9 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
         moves[static_cast<std::size_t>(it.node)] = 1;
         if (it.kind == Kind::periodic) upper[static_cast<std::size_t>(it.node)] = it.partner;
     }
-    const auto& tri = plan.triangles;
     auto min_tau = [&](const std::vector<OpenMesh::Vec2d>& x) {
         double t = 1.0;
-        for (const auto& f : tri) {
-            const auto& a = x[static_cast<std::size_t>(f[0])];
-            const auto& b = x[static_cast<std::size_t>(f[1])];
-            const auto& c = x[static_cast<std::size_t>(f[2])];
-            t = std::min(t, tau(Vec2(a[0], a[1]), Vec2(b[0], b[1]), Vec2(c[0], c[1])));
-        }
+        for (const auto& f : plan.triangles) t = std::min(t, tau(x, f));
         return t;
     };
     std::vector<SmoothReport> reps(static_cast<std::size_t>(L));
@@ -668,12 +662,13 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
     // Smooths layer k from its points moved by all, half or none of the mean of \p from (the
     // largest min tau wins; none on a tie); returns what that start and smoothing moved its
     // nodes by.
-    auto smooth = [&](int k, const std::vector<std::pair<const Shift*, double>>& from) {
+    auto smooth = [&](int k, const std::vector<const Shift*>& from) {
         auto& x = st.coordinates(k);
         const Shift mapped = x;
         if (!from.empty()) {
+            const double w = 1.0 / static_cast<double>(from.size());
             Shift d(n, OpenMesh::Vec2d(0.0, 0.0));
-            for (const auto& [f, w] : from)
+            for (const Shift* f : from)
                 for (std::size_t i = 0; i < n; ++i) d[i] += w * (*f)[i];
             double best = min_tau(mapped);
             Shift y;
@@ -747,7 +742,7 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
         }
         return best;
     };
-    detail::parallel_for(std::max(1, std::min(o.threads, 2)), o.threads, [&](int) {
+    detail::parallel_for(2, o.threads, [&](int) {  // two workers at most
         for (;;) {
             int k = -1;
             {
@@ -757,9 +752,8 @@ std::vector<SmoothReport> smooth_layers_outward(LayerStack& st, const SmoothOpti
                 taken[static_cast<std::size_t>(k)] = 1;
             }
             try {  // whatever throws ends every worker (none waits for this layer then)
-                std::vector<std::pair<const Shift*, double>> from;
-                const auto& w = needs[static_cast<std::size_t>(k)];
-                for (int j : w) from.emplace_back(&shift[static_cast<std::size_t>(j)], 1.0 / static_cast<double>(w.size()));
+                std::vector<const Shift*> from;
+                for (int j : needs[static_cast<std::size_t>(k)]) from.push_back(&shift[static_cast<std::size_t>(j)]);
                 Shift out = smooth(k, from);
                 std::lock_guard<std::mutex> g(lock);
                 if (anchor(k)) shift[static_cast<std::size_t>(k)] = std::move(out);
