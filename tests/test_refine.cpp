@@ -196,7 +196,9 @@ TEST(Refine, SizeFieldFollowsEveryLayersRing) {
 // --until-size: tubes too large for a tight length scale get vertices; fewer remain too large;
 // the min tau does not fall and nothing inverts.
 TEST(Refine, UntilSizeSplitsTheTubesTooLarge) {
-    LayerStack st = improved_rotor(3);
+    ImproveOptions io;
+    io.relax = false;  // as turbo mesh's swapping before node insertion (relaxed, no tube is too large)
+    LayerStack st = improved_rotor(3, io);
     RefineOptions o;
     o.until_size = true;
     o.size_tolerance = 1.0;

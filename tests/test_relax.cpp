@@ -210,27 +210,38 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.layers = {3}; });
 }
 
-// smooth_and_swap with the relaxation (the default): the same rounds, then the relaxation; a
+// smooth_and_swap with the relaxation (the default): the first round as without it, then the
+// relaxation and a round of swapping alone (rounds_before_relax: more rounds before it); a
 // higher min tau than without it, reported per layer. relax_first relaxes the mapped and
 // smoothed layers before its rounds.
-TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
+TEST(Relax, SmoothingAndSwappingRelaxAfterTheFirstRound) {
     SourceOptions so;
     so.layers = 7;
     LayerStack a = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     map_layers(a, MapOptions{});
-    LayerStack b = a;
+    LayerStack b = a, d = a;
     ImproveOptions io;
     io.smooth.threads = 2;
     io.angles = false;
     const ImproveReport with = smooth_and_swap(a, io);
+    io.rounds_before_relax = 50;
+    const ImproveReport settled = smooth_and_swap(d, io);
     io.relax = false;
     const ImproveReport without = smooth_and_swap(b, io);
     ASSERT_EQ(with.relaxation.size(), 7u);
     EXPECT_TRUE(without.relaxation.empty());
-    ASSERT_EQ(with.rounds.size(), without.rounds.size());
-    for (std::size_t r = 0; r < with.rounds.size(); ++r) EXPECT_EQ(with.rounds[r].swaps, without.rounds[r].swaps);
+    ASSERT_GT(without.rounds.size(), 1u);
+    ASSERT_EQ(with.rounds.size(), 2u);
+    EXPECT_EQ(with.rounds[0].swaps, without.rounds[0].swaps);
+    EXPECT_EQ(with.rounds[0].moves, without.rounds[0].moves);
+    EXPECT_EQ(with.rounds[1].sweeps, 0);
+    ASSERT_EQ(settled.rounds.size(), without.rounds.size() + 1);  // every round, then the swapping alone
+    for (std::size_t r = 0; r < without.rounds.size(); ++r) EXPECT_EQ(settled.rounds[r].swaps, without.rounds[r].swaps);
+    EXPECT_EQ(settled.rounds.back().sweeps, 0);
     EXPECT_GT(with.min_tau_after, without.min_tau_after + 0.02);
+    EXPECT_GT(settled.min_tau_after, without.min_tau_after + 0.02);
     EXPECT_EQ(with.inverted_after, 0);
+    EXPECT_EQ(settled.inverted_after, 0);
     LayerStack c = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     map_layers(c, MapOptions{});
     smooth_layers(c, io.smooth);  // relaxation needs untangled layers
@@ -239,6 +250,9 @@ TEST(Relax, SmoothingAndSwappingRelaxOnceTheRoundsSettle) {
     EXPECT_EQ(first.relaxation.size(), 7u);
     EXPECT_GT(first.min_tau_after, without.min_tau_after);
     EXPECT_EQ(first.inverted_after, 0);
+    io.relax_first = false;
+    io.rounds_before_relax = 0;
+    EXPECT_THROW(smooth_and_swap(c, io), InvalidInputError);
 }
 
 // A stack without layers: nothing to relax, no report.

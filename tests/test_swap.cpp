@@ -152,17 +152,34 @@ TEST(Swap, OneLayerSwapsByTheLayersOwnTau) {
     EXPECT_THROW(swap_edges(unset, o), InvalidInputError);
 }
 
+// Without the relaxation, the rounds run until one swaps nothing. With it (the default), one
+// round, the relaxation, then a round of swapping alone, run until no edge's swap improves its
+// tube at the relaxed points.
 TEST(Swap, SmoothingAndSwappingSettle) {
-    LayerStack st = smoothed_rotor(11);
-    ImproveOptions o;
-    o.smooth.threads = 2;
-    const ImproveReport r = smooth_and_swap(st, o);
-    EXPECT_TRUE(r.converged);
-    ASSERT_FALSE(r.rounds.empty());
-    EXPECT_EQ(r.rounds.back().swaps, 0);
-    EXPECT_GT(r.min_tau_after, r.min_tau_before);
-    EXPECT_EQ(r.inverted_after, 0);
-    for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+    for (const bool relax : {false, true}) {
+        SCOPED_TRACE(relax ? "relaxed" : "rounds only");
+        LayerStack st = smoothed_rotor(11);
+        ImproveOptions o;
+        o.smooth.threads = 2;
+        o.relax = relax;
+        o.angles = false;  // the polish would move the points after the last swapping
+        const ImproveReport r = smooth_and_swap(st, o);
+        EXPECT_TRUE(r.converged);
+        ASSERT_FALSE(r.rounds.empty());
+        if (relax) {
+            ASSERT_EQ(r.rounds.size(), 2u);
+            EXPECT_EQ(r.rounds[1].sweeps, 0);
+            EXPECT_EQ(r.rounds[1].moves, 0);
+        } else {
+            EXPECT_GT(r.rounds.size(), 1u);
+            EXPECT_EQ(r.rounds.back().swaps, 0);
+        }
+        for (const auto e : st.mesh().edges())
+            ASSERT_FALSE(tube_quality(st, e, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).improves(o.swap.margin)) << "edge " << e.idx();
+        EXPECT_GT(r.min_tau_after, r.min_tau_before);
+        EXPECT_EQ(r.inverted_after, 0);
+        for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
+    }
 }
 
 // Smoothing with a memory of the nodes that would stay, forgotten at the swapped quads'

@@ -242,7 +242,7 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
 }
 
 /// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
-/// --no-relax, --relax-iterations, --relax-power, --relax-plain.
+/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-power, --relax-plain.
 template <class Improve>
 po::options_description relax_options(Improve& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
@@ -251,6 +251,11 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
          "relax every layer: move all its nodes at once (L-BFGS, this many iterations per layer at most) to "
          "lower the sum of (min tau / tau)^p; after the smoothing and swapping rounds (turbo-swap "
          "--with-smoothing, turbo mesh --add 0), before node insertion's settling (turbo-refine, turbo mesh)")
+        ("relax-tolerance", po::value(&o.relaxation.tolerance)->default_value(o.relaxation.tolerance, shortest(o.relaxation.tolerance)),
+         "stop a layer's relaxation when the sum fell by less than this fraction over 10 iterations")
+        ("rounds-before-relax", po::value(&o.rounds_before_relax)->default_value(o.rounds_before_relax),
+         "when the relaxation follows the smoothing and swapping rounds: this many rounds at most before it "
+         "(then one round of swapping alone on the relaxed points)")
         ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
         ("relax-plain", po::bool_switch(&f.plain_relax),
@@ -319,6 +324,8 @@ template <class Improve>
 void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
     if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
+    if (!(o.relaxation.tolerance >= 0.0)) throw UsageError("--relax-tolerance must be a non-negative number");
+    if (o.rounds_before_relax < 1) throw UsageError("--rounds-before-relax must be at least 1");
     o.relax = !f.no_relax;
     o.relaxation.precondition = !f.plain_relax;
     if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");

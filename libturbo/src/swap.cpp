@@ -135,6 +135,8 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
 
 ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMemory* carried) {
     if (o.max_rounds < 1) throw InvalidInputError("smoothing and swapping: at least one round is needed");
+    if (o.relax && !o.relax_first && o.rounds_before_relax < 1)
+        throw InvalidInputError("smoothing and swapping: at least one round is needed before the relaxation");
     const std::vector<int> layers = tube_layers(st, o.swap.layers);
     SmoothOptions so = o.smooth;
     SwapOptions wo = o.swap;
@@ -146,8 +148,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
     // corners of the swapped quads (and their periodic partners), whose triangles changed.
     SmoothMemory local;
     SmoothMemory& memory = carried ? *carried : local;
-    auto rounds = [&] {
-        for (int r = 0; r < o.max_rounds; ++r) {
+    auto rounds = [&](int count) {
+        for (int r = 0; r < count; ++r) {
             ImproveRound round;
             for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
                 round.sweeps += s.sweeps;
@@ -176,9 +178,27 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         for (const RelaxReport& r : rep.relaxation)
             if (r.kept) memory.forget_layer(r.layer);
     };
-    if (o.relax && o.relax_first) relax();
-    rep.converged = rounds();
-    if (o.relax && !o.relax_first) relax();
+    if (o.relax && !o.relax_first) {
+        rounds(std::min(o.max_rounds, o.rounds_before_relax));
+        relax();
+        // The relaxed points: swapping alone (a round of no sweeps).
+        const SwapReport w = swap_edges(st, wo);
+        if (carried)
+            for (int v : w.corners) {
+                memory.forget(v);
+                memory.forget(st.partner(OpenMesh::VertexHandle(v)));
+            }
+        ImproveRound round;
+        round.swaps = w.swaps;
+        round.min_tau = w.min_tau_after;
+        rep.rounds.push_back(round);
+        if (o.on_round) o.on_round(round);
+        // A seeded swapping runs one queue, to its end.
+        rep.converged = !wo.seed.empty() || w.swaps_per_pass.empty() || w.swaps_per_pass.back() == 0;
+    } else {
+        if (o.relax) relax();  // relax_first
+        rep.converged = rounds(o.max_rounds);
+    }
     if (o.angles) {
         PolishOptions po = o.polish;
         po.layers = layers;

@@ -33,8 +33,12 @@ struct RelaxOptions {
     /// 100 reaches 0.47 at the paper's 106,080 nodes and 0.45 at 770,000 (400: 0.51 there, 19 %
     /// more time in all); the relaxation costs about a tenth of a second at the paper's size.
     int iterations = 100;
-    /// Stop when E fell by less than this fraction over the last 10 iterations.
-    double tolerance = 1e-4;
+    /// Stop when E fell by less than this fraction over the last 10 iterations. Measured on
+    /// rotor88 with `--add 0` (iterations in all, final min tau), 1e-4 / 3e-3 / 1e-2: 730,836
+    /// nodes 7,840 / 4,294 / 3,441 iterations, 0.5289 / 0.5301 / 0.5310; 2.5 million nodes
+    /// 0.4949 / 0.4867 / 0.4783; 10 million 0.4199 / 0.4283 / 0.4178. At the paper's resolution
+    /// with node insertion, 0.4836 / 0.4845 / 0.4853.
+    double tolerance = 3e-3;
     int history = 8;           ///< L-BFGS correction pairs kept
     /// Precondition L-BFGS with the layer's graph Laplacian (see relax.cpp), so that a step
     /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
