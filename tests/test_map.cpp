@@ -314,3 +314,36 @@ TEST(Map, BladeGenImportKeepsEveryNodeInsideItsLayer) {
             EXPECT_EQ(rep.outside[static_cast<std::size_t>(k)], 0) << map_method_name(m) << " layer " << k;
     }
 }
+
+// stack_quality's statistics are those of every triangle taken one by one (its angles skip the
+// atan2 of angles that cannot be extremes; its percentile is a selection, not a sort): exactly,
+// on layers mapped from the paper's hub source, tangled ones included.
+TEST(Quality, StackStatisticsAreThoseOfEveryTriangle) {
+    LayerStack st = rotor_stack();
+    MapOptions o;
+    o.method = MapMethod::background;
+    map_layers(st, o);
+    int inverted = 0;
+    for (const LayerQuality& q : stack_quality(st, 2)) {
+        ASSERT_TRUE(q.set);
+        double min_angle = 180.0, max_angle = 0.0, sum = 0.0;
+        std::vector<double> taus;
+        for (const auto f : st.mesh().faces()) {
+            const auto c = face_corners(st, q.layer, f);
+            for (double a : angles_deg(c[0], c[1], c[2])) {
+                min_angle = std::min(min_angle, a);
+                max_angle = std::max(max_angle, a);
+            }
+            taus.push_back(tau(c[0], c[1], c[2]));
+            sum += taus.back();
+        }
+        std::sort(taus.begin(), taus.end());
+        EXPECT_EQ(q.min_angle, min_angle) << "layer " << q.layer;
+        EXPECT_EQ(q.max_angle, max_angle) << "layer " << q.layer;
+        EXPECT_EQ(q.min_tau, taus.front());
+        EXPECT_EQ(q.p1_tau, taus[static_cast<std::size_t>(0.01 * static_cast<double>(taus.size() - 1))]);
+        EXPECT_NEAR(q.mean_tau, sum / static_cast<double>(taus.size()), 1e-15);
+        inverted += q.inverted;
+    }
+    EXPECT_GT(inverted, 0);  // the tangled layers were in it
+}
