@@ -143,7 +143,8 @@ void summary(const turbo::LayerStack& st, const std::vector<std::pair<const char
 }
 
 // turbo mesh --timings: every stage's wall time and share, node insertion's parts, peak memory.
-void print_timings(const std::vector<std::pair<const char*, double>>& times, const turbo::RefineReport* rr) {
+void print_timings(const std::vector<std::pair<const char*, double>>& times, const turbo::ImproveReport& ir,
+                   const turbo::RefineReport* rr) {
     double total = 0.0;
     for (const auto& [stage, s] : times) total += s;
     rusage ru{};
@@ -155,6 +156,12 @@ void print_timings(const std::vector<std::pair<const char*, double>>& times, con
     };
     for (const auto& [stage, s] : times) {
         line(stage, s);
+        if (std::string(stage) == "swap") {
+            line("  smoothing (node by node)", ir.seconds_smoothing);
+            line("  swapping", ir.seconds_swapping);
+            if (!ir.relaxation.empty()) line("  relaxation", ir.seconds_relaxation);
+            line("  angle polish", ir.seconds_polish);
+        }
         if (rr != nullptr && std::string(stage) == "refine") {
             line("  scoring the tubes", rr->seconds_scoring);
             const std::string c = "  " + std::to_string(rr->candidates) + " candidates tried";
@@ -332,7 +339,7 @@ int mesh(int argc, char** argv) {
         if (!settled)
             std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
         if (!common.quiet) summary(stack, times, rows, common.threads);
-        if (timings) print_timings(times, refined ? &*refined : nullptr);
+        if (timings) print_timings(times, ir, refined ? &*refined : nullptr);
     } catch (const turbo::MeshingError& e) {
         progress.clear();
         throw turbo::MeshingError(std::string(progress.stage()) + " stage: " + e.what());

@@ -4,6 +4,8 @@
 #include "turbo/quality.h"
 
 #include <algorithm>
+#include <cmath>
+#include <chrono>
 #include <queue>
 #include <tuple>
 
@@ -43,6 +45,74 @@ void layers_quality(const LayerStack& st, const std::vector<int>& layers, double
         }
     }
 }
+
+// Whether swapping an edge improves its tube, as tube_quality(...).improves(margin) says,
+// faster: the tube values of the faces (their min tau over the layers) are kept, computed when
+// first needed and again after a flip; the flipped triangles are scored layer by layer only
+// until one shows the swap cannot improve (the tube's min after the flip can only fall).
+class SwapJudge {
+public:
+    SwapJudge(const LayerStack& st, const std::vector<int>& layers, double margin)
+        : st_(st), layers_(layers), margin_(margin), value_(st.mesh().n_faces(), 1.0), known_(st.mesh().n_faces(), 0),
+          blocked_(st.mesh().n_edges(), 0) {}
+
+    // \p before: the tube's min tau now (set if the edge is swappable).
+    bool improves(OpenMesh::EdgeHandle e, double& before) {
+        const TriMesh& m = st_.mesh();
+        const auto i = static_cast<std::size_t>(e.idx());
+        blocked_[i] = 0;
+        if (m.is_boundary(e)) return false;
+        if (!m.is_flip_ok(e)) {  // its flipped edge exists: that can change with a flip elsewhere
+            blocked_[i] = 1;
+            return false;
+        }
+        const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+        const int a = m.from_vertex_handle(h0).idx(), b = m.to_vertex_handle(h0).idx();
+        const int c = m.to_vertex_handle(m.next_halfedge_handle(h0)).idx();
+        const int d = m.to_vertex_handle(m.next_halfedge_handle(h1)).idx();
+        const auto f0 = m.face_handle(h0), f1 = m.face_handle(h1);
+        before = std::min(face(f0), face(f1));
+        // tube_quality's "after" starts at 1 and takes the min over the layers (NaN skipped).
+        if (!(1.0 > before + margin_)) return false;
+        for (int k : layers_) {
+            const auto& xy = st_.coordinates(k);
+            const double after = std::min(tau(xy, {a, d, c}), tau(xy, {d, b, c}));
+            if (std::isnan(after)) continue;
+            if (!(after > before + margin_)) return false;
+            if (after <= 0.0 && std::min(tau(xy, face_vertices(m, f0)), tau(xy, face_vertices(m, f1))) > 0.0)
+                return false;  // it would invert a triangle on a layer where none was
+        }
+        return true;
+    }
+
+    // The two faces of a flipped edge changed.
+    void flipped(OpenMesh::EdgeHandle e) {
+        const TriMesh& m = st_.mesh();
+        for (int j = 0; j < 2; ++j) known_[static_cast<std::size_t>(m.face_handle(m.halfedge_handle(e, j)).idx())] = 0;
+    }
+
+    // The edges whose flip OpenMesh refused when they were last judged.
+    bool blocked(OpenMesh::EdgeHandle e) const { return blocked_[static_cast<std::size_t>(e.idx())] != 0; }
+
+private:
+    double face(OpenMesh::FaceHandle f) {
+        const auto i = static_cast<std::size_t>(f.idx());
+        if (!known_[i]) {
+            const std::array<int, 3> t = face_vertices(st_.mesh(), f);
+            double v = 1.0;
+            for (int k : layers_) v = std::min(v, tau(st_.coordinates(k), t));
+            value_[i] = v;
+            known_[i] = 1;
+        }
+        return value_[i];
+    }
+
+    const LayerStack& st_;
+    const std::vector<int>& layers_;
+    const double margin_;
+    std::vector<double> value_;
+    std::vector<char> known_, blocked_;
+};
 
 }  // namespace
 
@@ -88,15 +158,20 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
     using Entry = std::tuple<double, int, unsigned>;  // tube min tau, edge, stamp
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
     std::vector<unsigned> stamp(ne, 0);
+    SwapJudge judge(st, layers, o.margin);
+    double before = 0.0;
     auto push = [&](OpenMesh::EdgeHandle e) {
         const auto i = static_cast<std::size_t>(e.idx());
         ++stamp[i];
-        const TubeQuality q = tube_quality(st, e, layers);
-        if (q.improves(o.margin)) queue.emplace(q.before, e.idx(), stamp[i]);
+        if (judge.improves(e, before)) queue.emplace(before, e.idx(), stamp[i]);
     };
     for (int pass = 0; pass < o.max_passes; ++pass) {
         if (o.seed.empty()) {
-            for (const auto e : m.edges()) push(e);
+            // After the first pass only the edges OpenMesh would not flip when last judged can
+            // have become swaps: every other edge whose triangles changed since was queued again.
+            // So a later pass judges those alone: the same queue as judging every edge.
+            for (const auto e : m.edges())
+                if (pass == 0 || judge.blocked(e)) push(e);
         } else if (pass == 0) {
             for (int e : o.seed)
                 if (e >= 0 && static_cast<std::size_t>(e) < ne) push(OpenMesh::EdgeHandle(e));
@@ -109,7 +184,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
             queue.pop();
             const OpenMesh::EdgeHandle e(idx);
             if (s != stamp[static_cast<std::size_t>(idx)]) continue;  // changed since queued
-            if (!tube_quality(st, e, layers).improves(o.margin)) continue;
+            if (!judge.improves(e, before)) continue;
             const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
             const OpenMesh::EdgeHandle outer[4] = {
                 m.edge_handle(m.next_halfedge_handle(h0)), m.edge_handle(m.prev_halfedge_handle(h0)),
@@ -118,6 +193,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
                 for (const auto v : {m.from_vertex_handle(h), m.to_vertex_handle(m.next_halfedge_handle(h))})
                     rep.corners.push_back(v.idx());
             m.flip(e);
+            judge.flipped(e);
             ++swaps;
             push(e);
             for (const auto f : outer) push(f);
@@ -148,6 +224,14 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
     // corners of the swapped quads (and their periodic partners), whose triangles changed.
     SmoothMemory local;
     SmoothMemory& memory = carried ? *carried : local;
+    using Clock = std::chrono::steady_clock;
+    auto lap = [t = Clock::now()](double& into) mutable {  // the time since the last lap, added to \p into
+        const auto now = Clock::now();
+        into += std::chrono::duration<double>(now - t).count();
+        t = now;
+    };
+    double ignored = 0.0;
+    lap(ignored);
     auto rounds = [&](int count) {
         for (int r = 0; r < count; ++r) {
             ImproveRound round;
@@ -155,7 +239,9 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
                 round.sweeps += s.sweeps;
                 round.moves += s.moves;
             }
+            lap(rep.seconds_smoothing);
             const SwapReport w = swap_edges(st, wo);
+            lap(rep.seconds_swapping);
             for (int v : w.corners) {
                 memory.forget(v);
                 memory.forget(st.partner(OpenMesh::VertexHandle(v)));
@@ -177,12 +263,14 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         rep.relaxation = relax_layers(st, ro);
         for (const RelaxReport& r : rep.relaxation)
             if (r.kept) memory.forget_layer(r.layer);
+        lap(rep.seconds_relaxation);
     };
     if (o.relax && !o.relax_first) {
         rounds(std::min(o.max_rounds, o.rounds_before_relax));
         relax();
         // The relaxed points: swapping alone (a round of no sweeps).
         const SwapReport w = swap_edges(st, wo);
+        lap(rep.seconds_swapping);
         if (carried)
             for (int v : w.corners) {
                 memory.forget(v);
@@ -206,6 +294,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         rep.polish = polish_angles(st, po);
         if (carried)
             for (int k : layers) memory.forget_layer(k);  // the polish moved the points
+        lap(rep.seconds_polish);
     }
     layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
     return rep;

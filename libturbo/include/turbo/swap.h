@@ -112,6 +112,9 @@ struct ImproveReport {
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
     PolishReport polish;  ///< the angle polishing after the rounds (ImproveOptions::angles)
+    /// \brief Where the time went (wall seconds; turbo mesh --timings): the smoothing of the
+    /// rounds, their swapping (and the swapping after the relaxation), the relaxation, the polish.
+    double seconds_smoothing = 0.0, seconds_swapping = 0.0, seconds_relaxation = 0.0, seconds_polish = 0.0;
     /// The relaxation (ImproveOptions::relax), per layer; empty if it did not run.
     std::vector<RelaxReport> relaxation;
 };
