@@ -3,6 +3,7 @@
 #include "turbo/error.h"
 #include "turbo/quality.h"
 
+#include "angles.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -130,27 +131,41 @@ public:
         return w.g > bar;  // around() caps the score at 2
     }
 
+    // The triangles with an angle out of bounds, and the smallest and largest angle (as
+    // angles_deg gives them; see angles.h).
     void count(int& outside, double& smallest, double& largest) const {
-        for (std::size_t f = 0; f < tri_.size(); ++f) {
-            const auto& t = tri_[f];
-            const auto ang = angles_deg(x_[static_cast<std::size_t>(t[0])], x_[static_cast<std::size_t>(t[1])],
-                                        x_[static_cast<std::size_t>(t[2])]);
-            const double s = std::min({ang[0], ang[1], ang[2]}), l = std::max({ang[0], ang[1], ang[2]});
-            smallest = std::min(smallest, s);
-            largest = std::max(largest, l);
-            outside += s < o_.min_angle || l > o_.max_angle;
+        detail::AngleRange range;
+        const detail::AngleBound low(o_.min_angle), high(o_.max_angle);
+        for (const auto& t : tri_) {
+            const std::array<Vec2, 3> p{x_[static_cast<std::size_t>(t[0])], x_[static_cast<std::size_t>(t[1])],
+                                        x_[static_cast<std::size_t>(t[2])]};
+            bool out = false;
+            for (std::size_t i = 0; i < 3; ++i) {
+                const Vec2 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+                const double x = cross(u, v), d = u.dot(v);
+                range.add(x, d);
+                out = out || low.below(x, d) || high.above(x, d);
+            }
+            outside += out;
         }
+        smallest = std::min(smallest, range.min());
+        largest = std::max(largest, range.max());
     }
 
     int run() {
         // Every triangle's score, kept up to date as nodes move (a move changes its node's
         // triangles only).
+        // A triangle clearly within the bounds (told from its cosines, as beats() tells a
+        // failure) starts at 1: its exact score is needed only once it is out of bounds, which
+        // takes a move of a corner, and the move scores it again.
         score_.resize(tri_.size());
         double layer_tau = 1.0;
+        set_bar(1.0);
         for (std::size_t f = 0; f < tri_.size(); ++f) {
-            const Score s = score(static_cast<int>(f));
-            score_[f] = s.g;
-            layer_tau = std::min(layer_tau, s.tau);
+            const Cosines c = cosines(static_cast<int>(f));
+            if (c.tau > 0.0 && c.small < cos_small_ - 1e-12 && c.large > cos_large_ + 1e-12) score_[f] = 1.0;
+            else score_[f] = score(static_cast<int>(f)).g;
+            layer_tau = std::min(layer_tau, c.tau);
         }
         int moves = 0;
         std::vector<int> nodes;

@@ -1,5 +1,6 @@
 #include "turbo/quality.h"
 
+#include "angles.h"
 #include "parallel.h"
 
 #include <algorithm>
@@ -11,40 +12,6 @@ namespace turbo {
 namespace {
 constexpr double rad2deg = 180.0 / 3.14159265358979323846;
 
-// The smallest and largest of many triangle angles, each as angles_deg() computes it, with
-// atan2 evaluated only where an angle may be a new extreme. The angle between u and v falls as
-// its cotangent u.v / |u x v| rises (the two numbers atan2 takes), so an angle whose
-// cotangent is clearly below that of the smallest so far (by far more than rounding) is larger
-// and skipped; likewise for the largest. The same extremes as taking every angle's atan2.
-class AngleRange {
-public:
-    void add(const Vec2& u, const Vec2& v) {
-        const double x = cross(u, v), c = std::abs(x), d = u.dot(v);
-        const double cot = d / c;  // c = 0: +-inf, or NaN (compared false: evaluated)
-        if (!(cot < low_cot_ - slack(low_cot_))) {
-            const double a = std::abs(std::atan2(x, d)) * rad2deg;
-            if (a < min_) {
-                min_ = a;
-                low_cot_ = cot;
-            }
-        }
-        if (!(cot > high_cot_ + slack(high_cot_))) {
-            const double a = std::abs(std::atan2(x, d)) * rad2deg;
-            if (a > max_) {
-                max_ = a;
-                high_cot_ = cot;
-            }
-        }
-    }
-    double min() const { return min_; }
-    double max() const { return max_; }
-
-private:
-    static double slack(double cot) { return 1e-9 * (1.0 + std::abs(cot)); }  // inf: inf, nothing skipped
-    double min_ = 180.0, max_ = 0.0;
-    double low_cot_ = -std::numeric_limits<double>::infinity();   // of the smallest angle so far
-    double high_cot_ = std::numeric_limits<double>::infinity();   // of the largest
-};
 }  // namespace
 
 std::array<double, 3> angles_deg(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -100,7 +67,7 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
         if (q.set) {
             std::vector<double> taus;
             taus.reserve(mesh.n_faces());
-            AngleRange angles;
+            detail::AngleRange angles;
             for (const auto& f : tri) {
                 std::array<Vec2, 3> p;
                 for (std::size_t i = 0; i < 3; ++i)
@@ -108,7 +75,10 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
                 const double t = tau(p[0], p[1], p[2]);
                 taus.push_back(t);
                 if (t <= 0.0) ++q.inverted;
-                for (std::size_t i = 0; i < 3; ++i) angles.add(p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);  // as angles_deg
+                for (std::size_t i = 0; i < 3; ++i) {  // the corners as angles_deg takes them
+                    const Vec2 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+                    angles.add(cross(u, v), u.dot(v));
+                }
             }
             q.min_angle = angles.min();
             q.max_angle = angles.max();

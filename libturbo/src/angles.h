@@ -1,0 +1,74 @@
+#pragma once
+// Internal: triangle angles against bounds and running extremes without an atan2 per angle.
+//
+// An angle is taken as angles_deg() takes it: from the two edge vectors u, v at its corner,
+// |atan2(u x v, u.v)| in degrees. It falls as its cotangent u.v / |u x v| rises (the same two
+// numbers), so a cotangent clearly apart from a reference one (by 1e-9 relative, far more than
+// the rounding of either) decides a comparison; only near ties is the atan2 evaluated. The
+// answers are those of comparing the atan2 values.
+
+#include "turbo/geometry.h"
+
+#include <cmath>
+#include <limits>
+
+namespace turbo::detail {
+
+constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
+
+// The angle (degrees) of cross product x and dot product d, as angles_deg().
+inline double angle_deg(double x, double d) { return std::abs(std::atan2(x, d)) * rad_to_deg; }
+
+inline double cot_slack(double cot) { return 1e-9 * (1.0 + std::abs(cot)); }  // inf: inf
+
+// The smallest and largest of many angles.
+class AngleRange {
+public:
+    void add(double x, double d) {
+        const double cot = d / std::abs(x);  // x = 0: +-inf, or NaN (compared false: evaluated)
+        if (!(cot < low_cot_ - cot_slack(low_cot_))) {
+            const double a = angle_deg(x, d);
+            if (a < min_) {
+                min_ = a;
+                low_cot_ = cot;
+            }
+        }
+        if (!(cot > high_cot_ + cot_slack(high_cot_))) {
+            const double a = angle_deg(x, d);
+            if (a > max_) {
+                max_ = a;
+                high_cot_ = cot;
+            }
+        }
+    }
+    double min() const { return min_; }
+    double max() const { return max_; }
+
+private:
+    double min_ = 180.0, max_ = 0.0;
+    double low_cot_ = -std::numeric_limits<double>::infinity();  // of the smallest angle so far
+    double high_cot_ = std::numeric_limits<double>::infinity();  // of the largest
+};
+
+// An angle bound (degrees, strictly between 0 and 180).
+class AngleBound {
+public:
+    explicit AngleBound(double deg) : deg_(deg), cot_(1.0 / std::tan(deg / rad_to_deg)) {}
+    bool below(double x, double d) const {  // angle_deg(x, d) < the bound
+        const double cot = d / std::abs(x);
+        if (cot > cot_ + cot_slack(cot_)) return true;
+        if (cot < cot_ - cot_slack(cot_)) return false;
+        return angle_deg(x, d) < deg_;
+    }
+    bool above(double x, double d) const {  // angle_deg(x, d) > the bound
+        const double cot = d / std::abs(x);
+        if (cot < cot_ - cot_slack(cot_)) return true;
+        if (cot > cot_ + cot_slack(cot_)) return false;
+        return angle_deg(x, d) > deg_;
+    }
+
+private:
+    double deg_, cot_;
+};
+
+}  // namespace turbo::detail
