@@ -235,6 +235,7 @@ TEST(Relax, SmoothingAndSwappingRelaxAfterTheFirstRound) {
     EXPECT_EQ(with.rounds[0].swaps, without.rounds[0].swaps);
     EXPECT_EQ(with.rounds[0].moves, without.rounds[0].moves);
     EXPECT_EQ(with.rounds[1].sweeps, 0);
+    EXPECT_TRUE(with.converged);  // the swapping after the relaxation ran until nothing was left
     ASSERT_EQ(settled.rounds.size(), without.rounds.size() + 1);  // every round, then the swapping alone
     for (std::size_t r = 0; r < without.rounds.size(); ++r) EXPECT_EQ(settled.rounds[r].swaps, without.rounds[r].swaps);
     EXPECT_EQ(settled.rounds.back().sweeps, 0);

@@ -11,6 +11,9 @@
 
 #include <algorithm>
 #include <map>
+#include <numeric>
+#include <queue>
+#include <tuple>
 #include <set>
 
 using namespace turbo;
@@ -61,7 +64,67 @@ std::vector<int> inverted_per_layer(const LayerStack& st) {
     return out;
 }
 
+// Swapping as specified, judging every edge by tube_quality in every pass (swap_edges judges
+// faster; it must flip the same edges in the same order).
+std::vector<int> reference_swaps(LayerStack& st, int max_passes) {
+    TriMesh& m = st.mesh();
+    std::vector<int> layers;
+    for (int k = 0; k < st.layer_count(); ++k) layers.push_back(k);
+    std::vector<int> per_pass;
+    std::vector<unsigned> stamp(m.n_edges(), 0);
+    using Entry = std::tuple<double, int, unsigned>;
+    for (int pass = 0; pass < max_passes; ++pass) {
+        std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+        auto push = [&](OpenMesh::EdgeHandle e) {
+            const auto i = static_cast<std::size_t>(e.idx());
+            ++stamp[i];
+            const TubeQuality q = tube_quality(st, e, layers);
+            if (q.improves(1e-12)) queue.emplace(q.before, e.idx(), stamp[i]);
+        };
+        for (const auto e : m.edges()) push(e);
+        int swaps = 0;
+        while (!queue.empty()) {
+            const auto [value, idx, s] = queue.top();
+            queue.pop();
+            const OpenMesh::EdgeHandle e(idx);
+            if (s != stamp[static_cast<std::size_t>(idx)] || !tube_quality(st, e, layers).improves(1e-12)) continue;
+            const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+            const OpenMesh::EdgeHandle outer[4] = {
+                m.edge_handle(m.next_halfedge_handle(h0)), m.edge_handle(m.prev_halfedge_handle(h0)),
+                m.edge_handle(m.next_halfedge_handle(h1)), m.edge_handle(m.prev_halfedge_handle(h1))};
+            m.flip(e);
+            ++swaps;
+            push(e);
+            for (const auto f : outer) push(f);
+        }
+        per_pass.push_back(swaps);
+        if (swaps == 0) break;
+    }
+    return per_pass;
+}
+
 }  // namespace
+
+// swap_edges flips the edges the plain specification flips, in its order: the same faces, the
+// same swaps per pass, on a smoothed stack and on a mapped one with inverted triangles.
+TEST(Swap, TheSameFlipsAsJudgingEveryTubeInEveryPass) {
+    LayerStack mapped = source_rotor(7);
+    map_layers(mapped, MapOptions{});
+    const std::vector<int> inverted = inverted_per_layer(mapped);
+    ASSERT_GT(std::accumulate(inverted.begin(), inverted.end(), 0), 0);
+    for (const bool smoothed : {false, true}) {
+        SCOPED_TRACE(smoothed ? "smoothed" : "mapped");
+        LayerStack a = smoothed ? smoothed_rotor(7) : mapped;
+        LayerStack b = a;
+        SwapOptions o;
+        o.rebuild = false;  // compare the halfedge structures as flipped
+        const SwapReport r = swap_edges(a, o);
+        const std::vector<int> expected = reference_swaps(b, o.max_passes);
+        EXPECT_GT(r.swaps, 0);
+        EXPECT_EQ(r.swaps_per_pass, expected);
+        EXPECT_EQ(faces(a), faces(b));
+    }
+}
 
 // The two triangles tube_quality scores as "after" are exactly those OpenMesh's flip makes.
 TEST(Swap, TubeCandidatesAreOpenMeshFlipTriangles) {

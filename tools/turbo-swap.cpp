@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)")
             ("with-smoothing", po::bool_switch(&with_smoothing),
-             "alternate smoothing and swapping until a round swaps nothing");
+             "alternate smoothing and swapping until a round swaps nothing (with the relaxation: "
+             "--rounds-before-relax rounds, the relaxation, then swapping alone)");
         opts.add(turbo::cli::improve_options(o, flags, "--with-smoothing: smooth + swap rounds at most"))
             .add(turbo::cli::polish_options(o, flags))
             .add(turbo::cli::relax_options(o, flags))
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
         if (inverted > 0)
             std::cerr << "turbo-swap: note: " << inverted << " inverted triangles remain; min tau " << after << "\n";
         if (with_smoothing && !improve.converged)
-            std::cerr << "turbo-swap: note: smoothing and swapping did not settle in " << o.max_rounds << " rounds\n";
+            std::cerr << "turbo-swap: note: smoothing and swapping did not settle within --max-rounds " << o.max_rounds
+                      << " and --max-passes " << o.swap.max_passes << "\n";
         if (common.verbose) {
             std::fprintf(stderr, "turbo-swap: %d swaps, min tau %.4f -> %.4f over the set layers%s; %.3f s\n", swaps,
                          before, after, turbo::cli::relaxed_note(improve.relaxation).c_str(), seconds);

@@ -337,7 +337,8 @@ int mesh(int argc, char** argv) {
         if (final_inverted > 0)
             std::cerr << "turbo mesh: note: " << final_inverted << " inverted triangles remain; min tau " << final_tau << "\n";
         if (!settled)
-            std::cerr << "turbo mesh: note: smoothing and swapping did not settle in " << io.max_rounds << " rounds\n";
+            std::cerr << "turbo mesh: note: smoothing and swapping did not settle within --max-rounds " << io.max_rounds
+                      << " and --max-passes " << io.swap.max_passes << "\n";
         if (!common.quiet) summary(stack, times, rows, common.threads);
         if (timings) print_timings(times, ir, refined ? &*refined : nullptr);
     } catch (const turbo::MeshingError& e) {

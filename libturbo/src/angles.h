@@ -3,8 +3,8 @@
 //
 // An angle is taken as angles_deg() takes it: from the two edge vectors u, v at its corner,
 // |atan2(u x v, u.v)| in degrees. It falls as its cotangent u.v / |u x v| rises (the same two
-// numbers), so a cotangent clearly apart from a reference one (by 1e-9 relative, far more than
-// the rounding of either) decides a comparison; only near ties is the atan2 evaluated. The
+// numbers), so a cotangent clearly apart from a reference one (see cot_slack) decides a
+// comparison; only near ties is the atan2 evaluated. The
 // answers are those of comparing the atan2 values.
 
 #include "turbo/geometry.h"
@@ -19,7 +19,9 @@ constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
 // The angle (degrees) of cross product x and dot product d, as angles_deg().
 inline double angle_deg(double x, double d) { return std::abs(std::atan2(x, d)) * rad_to_deg; }
 
-inline double cot_slack(double cot) { return 1e-9 * (1.0 + std::abs(cot)); }  // inf: inf
+// Two cotangents this far apart are two angles apart by about 1e-9 rad (d theta = -d cot /
+// (1 + cot^2)): far more than the rounding of either, near 0 and 180 deg as well. inf: inf.
+inline double cot_slack(double cot) { return 1e-9 * (1.0 + cot * cot); }
 
 // The smallest and largest of many angles.
 class AngleRange {
@@ -53,7 +55,10 @@ private:
 // An angle bound (degrees, strictly between 0 and 180).
 class AngleBound {
 public:
-    explicit AngleBound(double deg) : deg_(deg), cot_(1.0 / std::tan(deg / rad_to_deg)) {}
+    // Near 180 deg the cotangent is taken from the supplement (180 - deg is exact there), so
+    // that it keeps its relative accuracy however close the bound comes to 180.
+    explicit AngleBound(double deg)
+        : deg_(deg), cot_(deg <= 90.0 ? 1.0 / std::tan(deg / rad_to_deg) : -1.0 / std::tan((180.0 - deg) / rad_to_deg)) {}
     bool below(double x, double d) const {  // angle_deg(x, d) < the bound
         const double cot = d / std::abs(x);
         if (cot > cot_ + cot_slack(cot_)) return true;

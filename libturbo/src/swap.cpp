@@ -46,7 +46,8 @@ void layers_quality(const LayerStack& st, const std::vector<int>& layers, double
     }
 }
 
-// Whether swapping an edge improves its tube, as tube_quality(...).improves(margin) says,
+// Whether swapping an edge improves its tube, as tube_quality(...).improves(margin) says for
+// finite coordinates (a stack's are; a NaN tau would be skipped per face here, per layer there),
 // faster: the tube values of the faces (their min tau over the layers) are kept, computed when
 // first needed and again after a flip; the flipped triangles are scored layer by layer only
 // until one shows the swap cannot improve (the tube's min after the flip can only fall).
@@ -232,8 +233,10 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
     };
     double ignored = 0.0;
     lap(ignored);
+    // \p count rounds at most, and more (up to max_rounds) while the swapping counts an
+    // inverted triangle: the relaxation leaves a layer with one alone.
     auto rounds = [&](int count) {
-        for (int r = 0; r < count; ++r) {
+        for (int r = 0; r < o.max_rounds; ++r) {
             ImproveRound round;
             for (const SmoothReport& s : smooth_layers(st, so, &memory)) {
                 round.sweeps += s.sweeps;
@@ -251,6 +254,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
             rep.rounds.push_back(round);
             if (o.on_round) o.on_round(round);
             if (w.swaps == 0) return true;
+            if (r + 1 >= count && w.inverted_after == 0) return false;
         }
         return false;
     };
@@ -281,8 +285,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         round.min_tau = w.min_tau_after;
         rep.rounds.push_back(round);
         if (o.on_round) o.on_round(round);
-        // A seeded swapping runs one queue, to its end.
-        rep.converged = !wo.seed.empty() || w.swaps_per_pass.empty() || w.swaps_per_pass.back() == 0;
+        // As a round's: nothing swapped, or (unseeded) its passes ended with one that swapped nothing.
+        rep.converged = w.swaps == 0 || (wo.seed.empty() && w.swaps_per_pass.back() == 0);
     } else {
         if (o.relax) relax();  // relax_first
         rep.converged = rounds(o.max_rounds);

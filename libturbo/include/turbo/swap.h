@@ -88,7 +88,9 @@ struct ImproveOptions {
     /// nodes: 0.4147 against 0.4087, for 1.3 s more, and at 10 million nodes twice the stage's
     /// time: not done.)
     bool relax = true;
-    /// With `relax` (and not `relax_first`): the rounds before the relaxation at most. The
+    /// With `relax` (and not `relax_first`): the rounds before the relaxation at most (more, up
+    /// to `max_rounds`, while the swapping counts an inverted triangle: the relaxation leaves a
+    /// layer with one alone). The
     /// relaxation moves every node from where the rounds left them, so later rounds' node-by-node
     /// smoothing is undone, and the swaps it leads to are chosen for points that then move.
     /// Measured on rotor88 (`--add 0`; one round against rounds until settled): 730,836 nodes
@@ -107,7 +109,8 @@ struct ImproveOptions {
 struct ImproveReport {
     std::vector<ImproveRound> rounds;
     /// The last round's swapping found nothing to swap, or (the swapping after the relaxation)
-    /// ran until a pass found nothing: no edge's swap improves its tube at the final points.
+    /// ran until a pass found nothing: no edge's swap improves its tube at the final points
+    /// (within `swap.max_passes`; a seeded swapping only if it found nothing).
     bool converged = false;
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
