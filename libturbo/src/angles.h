@@ -9,6 +9,7 @@
 
 #include "turbo/geometry.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,16 @@ inline double angle_deg(double x, double d) { return std::abs(std::atan2(x, d)) 
 // Two cotangents this far apart are two angles apart by about 1e-9 rad (d theta = -d cot /
 // (1 + cot^2)): far more than the rounding of either, near 0 and 180 deg as well. inf: inf.
 inline double cot_slack(double cot) { return 1e-9 * (1.0 + cot * cot); }
+
+// Calls f(x, d) for the three corners of triangle p (cross and dot product of the corner's two
+// edge vectors), in angles_deg()'s order.
+template <class F>
+void for_each_corner(const std::array<Vec2, 3>& p, F&& f) {
+    for (std::size_t i = 0; i < 3; ++i) {
+        const Vec2 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+        f(cross(u, v), u.dot(v));
+    }
+}
 
 // The smallest and largest of many angles.
 class AngleRange {

@@ -140,12 +140,10 @@ public:
             const std::array<Vec2, 3> p{x_[static_cast<std::size_t>(t[0])], x_[static_cast<std::size_t>(t[1])],
                                         x_[static_cast<std::size_t>(t[2])]};
             bool out = false;
-            for (std::size_t i = 0; i < 3; ++i) {
-                const Vec2 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
-                const double x = cross(u, v), d = u.dot(v);
+            detail::for_each_corner(p, [&](double x, double d) {
                 range.add(x, d);
                 out = out || low.below(x, d) || high.above(x, d);
-            }
+            });
             outside += out;
         }
         smallest = std::min(smallest, range.min());

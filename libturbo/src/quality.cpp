@@ -75,10 +75,7 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
                 const double t = tau(p[0], p[1], p[2]);
                 taus.push_back(t);
                 if (t <= 0.0) ++q.inverted;
-                for (std::size_t i = 0; i < 3; ++i) {  // the corners as angles_deg takes them
-                    const Vec2 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
-                    angles.add(cross(u, v), u.dot(v));
-                }
+                detail::for_each_corner(p, [&](double x, double d) { angles.add(x, d); });
             }
             q.min_angle = angles.min();
             q.max_angle = angles.max();

@@ -46,6 +46,19 @@ void layers_quality(const LayerStack& st, const std::vector<int>& layers, double
     }
 }
 
+// The quad of interior edge e: halfedge a -> b with face f0 = (a, b, c), its opposite b -> a
+// with face f1 = (b, a, d). The quad a, d, b, c is counter-clockwise; the flipped edge c-d gives
+// (a, d, c) and (d, b, c).
+struct Quad {
+    int a, b, c, d;
+    OpenMesh::FaceHandle f0, f1;
+};
+Quad quad_of(const TriMesh& m, OpenMesh::EdgeHandle e) {
+    const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+    return {m.from_vertex_handle(h0).idx(), m.to_vertex_handle(h0).idx(), m.to_vertex_handle(m.next_halfedge_handle(h0)).idx(),
+            m.to_vertex_handle(m.next_halfedge_handle(h1)).idx(), m.face_handle(h0), m.face_handle(h1)};
+}
+
 // Whether swapping an edge improves its tube, as tube_quality(...).improves(margin) says for
 // finite coordinates (a stack's are; a NaN tau would be skipped per face here, per layer there),
 // faster: the tube values of the faces (their min tau over the layers) are kept, computed when
@@ -67,11 +80,7 @@ public:
             blocked_[i] = 1;
             return false;
         }
-        const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
-        const int a = m.from_vertex_handle(h0).idx(), b = m.to_vertex_handle(h0).idx();
-        const int c = m.to_vertex_handle(m.next_halfedge_handle(h0)).idx();
-        const int d = m.to_vertex_handle(m.next_halfedge_handle(h1)).idx();
-        const auto f0 = m.face_handle(h0), f1 = m.face_handle(h1);
+        const auto [a, b, c, d, f0, f1] = quad_of(m, e);
         before = std::min(face(f0), face(f1));
         // tube_quality's "after" starts at 1 and takes the min over the layers (NaN skipped).
         if (!(1.0 > before + margin_)) return false;
@@ -122,24 +131,13 @@ TubeQuality tube_quality(const LayerStack& st, OpenMesh::EdgeHandle e, const std
     TubeQuality q;
     if (m.is_boundary(e) || !m.is_flip_ok(e)) return q;
     q.swappable = true;
-    // Halfedge a -> b with face (a, b, c); its opposite b -> a with face (b, a, d). The quad
-    // a, d, b, c is counter-clockwise; the flipped edge c-d gives (a, d, c) and (d, b, c).
-    const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
-    const auto a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
-    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h0));
-    const auto d = m.to_vertex_handle(m.next_halfedge_handle(h1));
-    const auto f0 = m.face_handle(h0), f1 = m.face_handle(h1);
+    const auto [a, b, c, d, f0, f1] = quad_of(m, e);
     q.before = q.after = 1.0;
     const std::array<int, 3> t0 = face_vertices(m, f0), t1 = face_vertices(m, f1);
     for (int k : layers) {
         const auto& xy = st.coordinates(k);
         const double before = std::min(tau(xy, t0), tau(xy, t1));
-        auto at = [&](OpenMesh::VertexHandle v) {
-            const auto& p = xy[static_cast<std::size_t>(v.idx())];
-            return Vec2(p[0], p[1]);
-        };
-        const Vec2 A = at(a), B = at(b), C = at(c), D = at(d);
-        const double after = std::min(tau(A, D, C), tau(D, B, C));
+        const double after = std::min(tau(xy, {a, d, c}), tau(xy, {d, b, c}));
         if (after <= 0.0 && before > 0.0) q.creates_inverted = true;
         q.before = std::min(q.before, before);
         q.after = std::min(q.after, after);
@@ -231,10 +229,19 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         into += std::chrono::duration<double>(now - t).count();
         t = now;
     };
-    double ignored = 0.0;
-    lap(ignored);
     // \p count rounds at most, and more (up to max_rounds) while the swapping counts an
     // inverted triangle: the relaxation leaves a layer with one alone.
+    // A round's swapping done: its swapped quads' corners forgotten, the round reported.
+    auto record = [&](ImproveRound& round, const SwapReport& w) {
+        for (int v : w.corners) {
+            memory.forget(v);
+            memory.forget(st.partner(OpenMesh::VertexHandle(v)));
+        }
+        round.swaps = w.swaps;
+        round.min_tau = w.min_tau_after;
+        rep.rounds.push_back(round);
+        if (o.on_round) o.on_round(round);
+    };
     auto rounds = [&](int count) {
         for (int r = 0; r < o.max_rounds; ++r) {
             ImproveRound round;
@@ -245,14 +252,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
             lap(rep.seconds_smoothing);
             const SwapReport w = swap_edges(st, wo);
             lap(rep.seconds_swapping);
-            for (int v : w.corners) {
-                memory.forget(v);
-                memory.forget(st.partner(OpenMesh::VertexHandle(v)));
-            }
-            round.swaps = w.swaps;
-            round.min_tau = w.min_tau_after;
-            rep.rounds.push_back(round);
-            if (o.on_round) o.on_round(round);
+            record(round, w);
             if (w.swaps == 0) return true;
             if (r + 1 >= count && w.inverted_after == 0) return false;
         }
@@ -275,16 +275,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         // The relaxed points: swapping alone (a round of no sweeps).
         const SwapReport w = swap_edges(st, wo);
         lap(rep.seconds_swapping);
-        if (carried)
-            for (int v : w.corners) {
-                memory.forget(v);
-                memory.forget(st.partner(OpenMesh::VertexHandle(v)));
-            }
         ImproveRound round;
-        round.swaps = w.swaps;
-        round.min_tau = w.min_tau_after;
-        rep.rounds.push_back(round);
-        if (o.on_round) o.on_round(round);
+        record(round, w);
         // As a round's: nothing swapped, or (unseeded) its passes ended with one that swapped nothing.
         rep.converged = w.swaps == 0 || (wo.seed.empty() && w.swaps_per_pass.back() == 0);
     } else {
