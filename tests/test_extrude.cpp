@@ -6,11 +6,12 @@
 #include "turbo/preset.h"
 #include "turbo/source.h"
 
+#include <boost/multiprecision/cpp_int.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
 #include <map>
+#include <random>
 #include <set>
 
 using namespace turbo;
@@ -296,6 +297,56 @@ double min_sampled_jacobian(const VolumeMesh& vm) {
 }
 
 }  // namespace
+
+// The certificate is exact: prisms around the twist limit (tops turned 60 .. 180 deg, of
+// sizes 1e-3 .. 1e2 and 1e3 away from the origin, coordinates on a grid of 2^-40 so that integers
+// give the exact verdict) are judged as exact arithmetic judges them: every corner tetrahedron
+// positive and, along each vertical edge, S > 0 or S^2 < 4 q0 q1.
+TEST(ExtrudeCheck, PrismsNearTheTwistLimitAreJudgedExactly) {
+    using boost::multiprecision::cpp_int;
+    struct I3 {
+        cpp_int x, y, z;
+    };
+    auto grid = [](double v) { return std::ldexp(std::round(std::ldexp(v, 40)), -40); };
+    auto exact = [](const Vec3& p) {
+        auto i = [](double v) { return cpp_int(static_cast<long long>(std::llround(std::ldexp(v, 40)))); };
+        return I3{i(p.x()), i(p.y()), i(p.z())};
+    };
+    auto sub = [](const I3& a, const I3& b) { return I3{a.x - b.x, a.y - b.y, a.z - b.z}; };
+    auto triple = [](const I3& a, const I3& b, const I3& c) {
+        return cpp_int(a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x));
+    };
+    std::mt19937_64 rng(20261218);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int valid = 0, invalid = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        const double size = std::pow(10.0, -3.0 + 5.0 * unit(rng));
+        const Vec3 origin = trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero();
+        VolumeMesh vm = turned_prism(60.0 + 120.0 * unit(rng), 0.02 + unit(rng));
+        for (Vec3& p : vm.nodes) {
+            p += 0.05 * Vec3(unit(rng), unit(rng), unit(rng));
+            p = origin + size * p;
+            p = Vec3(grid(p.x()), grid(p.y()), grid(p.z()));
+        }
+        std::array<I3, 6> X;
+        for (std::size_t i = 0; i < 6; ++i) X[i] = exact(vm.nodes[i]);
+        bool ok = true;
+        for (int i = 0; i < 3; ++i) {
+            const auto ui = static_cast<std::size_t>(i), a = static_cast<std::size_t>((i + 1) % 3), b = static_cast<std::size_t>((i + 2) % 3);
+            const cpp_int q0 = triple(sub(X[a], X[ui]), sub(X[b], X[ui]), sub(X[ui + 3], X[ui]));
+            const cpp_int q1 = triple(sub(X[b + 3], X[ui + 3]), sub(X[a + 3], X[ui + 3]), sub(X[ui], X[ui + 3]));
+            if (q0 <= 0 || q1 <= 0) ok = false;
+            const I3 b1 = sub(X[a], X[ui]), b2 = sub(X[b], X[ui]), t1 = sub(X[a + 3], X[ui + 3]), t2 = sub(X[b + 3], X[ui + 3]), h = sub(X[ui + 3], X[ui]);
+            const cpp_int top = triple(t1, t2, h), S = triple(b1, t2, h) + triple(t1, b2, h);
+            if (!(S > 0 || S * S < 4 * q0 * top)) ok = false;
+        }
+        (ok ? valid : invalid) += 1;
+        EXPECT_EQ(check_volume(vm).invalid_cells, ok ? 0u : 1u) << "trial " << trial;
+    }
+    // Both verdicts occur often, so the comparison can fail either way.
+    EXPECT_GT(valid, 200) << invalid;
+    EXPECT_GT(invalid, 200) << valid;
+}
 
 TEST(ExtrudeCheck, TwistedPrismFailsEvenWithPositiveCorners) {
     // All six corner tetrahedra positive, but the Jacobian changes sign inside (along the edge
