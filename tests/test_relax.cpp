@@ -141,6 +141,39 @@ TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
     }
 }
 
+// The preconditioner's factor with its small entries dropped (the default) against the exact
+// factor, from the same settled stack at the same iterations: every layer still kept, the
+// stack's min tau within 0.01 of the exact factor's, nothing inverted, pairs exact.
+TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
+    const LayerStack settled = rotor_settled(11);
+    LayerStack dropped = settled, exact = settled;
+    RelaxOptions o;
+    o.threads = 2;
+    o.iterations = 40;
+    ASSERT_GT(o.drop, 0.0);
+    const std::vector<RelaxReport> rd = relax_layers(dropped, o);
+    o.drop = 0.0;
+    const std::vector<RelaxReport> re = relax_layers(exact, o);
+    double min_d = 1.0, min_e = 1.0, before = 1.0;
+    for (int k = 0; k < settled.layer_count(); ++k) {
+        const auto j = static_cast<std::size_t>(k);
+        EXPECT_TRUE(rd[j].kept) << "layer " << k;
+        min_d = std::min(min_d, rd[j].min_tau_after);
+        min_e = std::min(min_e, re[j].min_tau_after);
+        before = std::min(before, rd[j].min_tau_before);
+    }
+    EXPECT_GT(min_d, before + 0.02) << before << " -> " << min_d;
+    EXPECT_GT(min_d, min_e - 0.01) << "exact " << min_e << ", dropped " << min_d;
+    bool differ = false;
+    for (int k = 0; k < settled.layer_count(); ++k) differ = differ || dropped.coordinates(k) != exact.coordinates(k);
+    EXPECT_TRUE(differ) << "the drop made no difference";
+    const double P = dropped.period();
+    for (const auto& lq : stack_quality(dropped)) {
+        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
+        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
+    }
+}
+
 // The same positions for any thread count; the chosen layers only; --no-periodic and
 // --no-slide keep those nodes.
 TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
@@ -206,6 +239,9 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.iterations = -1; });
     bad([](RelaxOptions& o) { o.tolerance = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.history = 0; });
+    bad([](RelaxOptions& o) { o.drop = -1e-3; });
+    bad([](RelaxOptions& o) { o.drop = 1.0; });
+    bad([](RelaxOptions& o) { o.drop = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.threads = 0; });
     bad([](RelaxOptions& o) { o.layers = {3}; });
 }

@@ -242,7 +242,8 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
 }
 
 /// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
-/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-power, --relax-plain.
+/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-drop, --relax-power,
+/// --relax-plain.
 template <class Improve>
 po::options_description relax_options(Improve& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
@@ -256,6 +257,9 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
         ("rounds-before-relax", po::value(&o.rounds_before_relax)->default_value(o.rounds_before_relax),
          "when the relaxation follows the smoothing and swapping rounds: this many rounds at most before it "
          "(then one round of swapping alone on the relaxed points)")
+        ("relax-drop", po::value(&o.relaxation.drop)->default_value(o.relaxation.drop, shortest(o.relaxation.drop)),
+         "leave the preconditioner's factor entries below this magnitude out (0: the exact factor; "
+         "smaller factor, faster iterations on large layers)")
         ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
         ("relax-plain", po::bool_switch(&f.plain_relax),
@@ -325,6 +329,7 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
     if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
     if (!(o.relaxation.tolerance >= 0.0)) throw UsageError("--relax-tolerance must be a non-negative number");
+    if (!(o.relaxation.drop >= 0.0 && o.relaxation.drop < 1.0)) throw UsageError("--relax-drop must lie in [0, 1)");
     if (o.rounds_before_relax < 1) throw UsageError("--rounds-before-relax must be at least 1");
     o.relax = !f.no_relax;
     o.relaxation.precondition = !f.plain_relax;

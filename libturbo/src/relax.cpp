@@ -100,10 +100,12 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
 // it (the Laplacian's Green's function), so a step moves a stretched region as a whole instead
 // of one ring of nodes per iteration: without it, the iterations needed grow with the layer's
 // node count. It depends on the topology and the node roles only, so one factorisation (sparse
-// LDL^T, AMD order) serves every layer.
+// LDL^T, AMD order) serves every layer. The factor's entries below \p drop in magnitude (of a
+// unit lower triangle) are left out: L' D L'^T is still positive definite, so still a valid first
+// inverse Hessian, and on large layers the factor is half as large (RelaxOptions::drop).
 class Preconditioner {
 public:
-    Preconditioner(const Plan& p, const TriMesh& m) {
+    Preconditioner(const Plan& p, const TriMesh& m, double drop) {
         const std::size_t n = p.move.size();
         std::vector<int> row(n, -1);
         std::vector<int> free_var;
@@ -153,7 +155,7 @@ public:
         start_.assign(nf + 1, 0);
         for (Eigen::Index c = 0; c < l.outerSize(); ++c) {
             for (Eigen::SparseMatrix<double>::InnerIterator it(l, c); it; ++it)
-                if (it.row() > c) {
+                if (it.row() > c && !(std::abs(it.value()) < drop)) {
                     below_.push_back(static_cast<int>(it.row()));
                     value_.push_back(it.value());
                 }
@@ -504,13 +506,14 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     if (o.iterations < 0) throw InvalidInputError("relaxation: the iteration limit must not be negative");
     if (!(o.tolerance >= 0.0)) throw InvalidInputError("relaxation: the tolerance must be a non-negative number");
     if (o.history < 1) throw InvalidInputError("relaxation: at least one correction pair must be kept");
+    if (!(o.drop >= 0.0 && o.drop < 1.0)) throw InvalidInputError("relaxation: the preconditioner's drop threshold must lie in [0, 1)");
     if (o.threads < 1) throw InvalidInputError("relaxation: at least one thread is needed");
     const int L = st.layer_count();
     if (L == 0) return {};
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::optional<Preconditioner> pc;
-    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh());
+    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh(), o.drop);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each
