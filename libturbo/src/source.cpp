@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -194,6 +195,46 @@ std::vector<Vec2> ring_of(const OGridBlock& g) {
 struct Boundary {
     std::vector<double> lower_f;  // interior node fractions along the periodic ribs
     std::vector<double> inlet_f, outlet_f;  // interior node fractions from the lower corner up
+};
+
+
+// A point's place along a Hilbert curve through the square around the bounding box of
+// \p points, on a grid of 2^16 by 2^16 cells (points in one cell share the key).
+class HilbertKey {
+public:
+    explicit HilbertKey(const std::vector<Vec2>& points) {
+        if (!points.empty()) lo_ = hi_ = points.front();
+        for (const Vec2& p : points) {
+            lo_ = lo_.cwiseMin(p);
+            hi_ = hi_.cwiseMax(p);
+        }
+        const double size = (hi_ - lo_).maxCoeff();
+        scale_ = size > 0.0 ? (n - 1) / size : 0.0;
+    }
+    std::uint64_t operator()(const Vec2& p) const {
+        auto cell = [&](double v, double lo) {
+            return static_cast<std::uint32_t>(std::clamp(std::floor((v - lo) * scale_), 0.0, static_cast<double>(n - 1)));
+        };
+        std::uint32_t x = cell(p.x(), lo_.x()), y = cell(p.y(), lo_.y());
+        std::uint64_t d = 0;
+        for (std::uint32_t s = n / 2; s > 0; s /= 2) {
+            const std::uint32_t rx = (x & s) != 0, ry = (y & s) != 0;
+            d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+            if (ry == 0) {  // the quadrant's curve turned, so that the pieces join
+                if (rx == 1) {
+                    x = n - 1 - x;
+                    y = n - 1 - y;
+                }
+                std::swap(x, y);
+            }
+        }
+        return d;
+    }
+
+private:
+    static constexpr std::uint32_t n = 1u << 16;
+    Vec2 lo_ = Vec2::Zero(), hi_ = Vec2::Zero();
+    double scale_ = 0.0;
 };
 
 }  // namespace
@@ -567,6 +608,10 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         if (std::abs(lower[r].first - upper[r].first) > 1e-9)
             throw MeshingError(on_layer(src, spans[src]) + ": unpaired periodic nodes");
     std::vector<int> vmap(mesh.points.size(), -1);
+    // Room for every vertex, edge and face at once: a vertex carries one coordinate array per
+    // layer, and growing them vertex by vertex moved them again and again (a tenth of this
+    // stage at 201 layers).
+    stack.mesh().reserve(mesh.points.size(), mesh.points.size() + mesh.triangles.size(), mesh.triangles.size());
     for (int i = 0; i < ni; ++i) {
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
         vmap[static_cast<std::size_t>(n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
@@ -628,8 +673,17 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(a)]), vmap[static_cast<std::size_t>(c)]);
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(c)]), vmap[static_cast<std::size_t>(a)]);
     }
-    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) {
-        if (kind_of(i) != k_interior) continue;
+    // Interior nodes and triangles in the order of a Hilbert curve through the source layer:
+    // neighbours in the mesh are then mostly near in memory too, so every later stage (node by
+    // node smoothing, relaxation, swapping, extrusion) reads a node's ring from cache; the
+    // triangulator's own order follows its refinement and scatters them (at 40,000 nodes a
+    // layer, smoothing took about twice the time in that order).
+    const HilbertKey key(mesh.points);
+    std::vector<std::pair<std::uint64_t, int>> interior;
+    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i)
+        if (kind_of(i) == k_interior) interior.emplace_back(key(mesh.points[static_cast<std::size_t>(i)]), i);
+    std::sort(interior.begin(), interior.end());
+    for (const auto& [unused, i] : interior) {
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = Vec2(nan, nan);
         per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
         vmap[static_cast<std::size_t>(i)] = stack.add_vertex(VertexRole::interior, per).idx();
@@ -637,7 +691,17 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     for (std::size_t i = 0; i < vmap.size(); ++i)
         if (vmap[i] < 0) throw MeshingError("internal: an unmapped source-mesh vertex");
     TriMesh& tm = stack.mesh();
-    for (const auto& t : mesh.triangles) {
+    std::vector<std::pair<std::uint64_t, int>> faces;
+    faces.reserve(mesh.triangles.size());
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        const auto& t = mesh.triangles[f];
+        const Vec2 c = (mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
+                        mesh.points[static_cast<std::size_t>(t[2])]) / 3.0;
+        faces.emplace_back(key(c), static_cast<int>(f));
+    }
+    std::sort(faces.begin(), faces.end());
+    for (const auto& [unused, index] : faces) {
+        const auto& t = mesh.triangles[static_cast<std::size_t>(index)];
         const auto f = tm.add_face(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[0])]),
                                    OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[1])]),
                                    OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[2])]));
