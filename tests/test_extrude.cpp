@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <random>
 #include <set>
@@ -298,54 +299,89 @@ double min_sampled_jacobian(const VolumeMesh& vm) {
 
 }  // namespace
 
-// The certificate is exact: prisms around the twist limit (tops turned 60 .. 180 deg, of
-// sizes 1e-3 .. 1e2 and 1e3 away from the origin, coordinates on a grid of 2^-40 so that integers
-// give the exact verdict) are judged as exact arithmetic judges them: every corner tetrahedron
-// positive and, along each vertical edge, S > 0 or S^2 < 4 q0 q1.
-TEST(ExtrudeCheck, PrismsNearTheTwistLimitAreJudgedExactly) {
+namespace {
+
+// The exact verdict of check_cell on a prism, from its coordinates as exact dyadic rationals:
+// every corner tetrahedron positive and, along each vertical edge, S > 0 or S^2 < 4 q0 q1.
+bool prism_valid_exactly(const std::vector<Vec3>& P) {
     using boost::multiprecision::cpp_int;
+    int low = 0;  // the lowest bit of any coordinate: all are integers times 2^low
+    for (const Vec3& p : P)
+        for (int i = 0; i < 3; ++i)
+            if (p[i] != 0.0) {
+                int e = 0;
+                std::frexp(p[i], &e);
+                low = std::min(low, e - 53);
+            }
+    auto exact = [&](double v) {
+        if (v == 0.0) return cpp_int(0);
+        int e = 0;
+        const double m = std::frexp(v, &e);  // v = m 2^e, 0.5 <= |m| < 1
+        return cpp_int(std::llround(std::ldexp(m, 53))) * boost::multiprecision::pow(cpp_int(2), static_cast<unsigned>(e - 53 - low));
+    };
     struct I3 {
         cpp_int x, y, z;
     };
-    auto grid = [](double v) { return std::ldexp(std::round(std::ldexp(v, 40)), -40); };
-    auto exact = [](const Vec3& p) {
-        auto i = [](double v) { return cpp_int(static_cast<long long>(std::llround(std::ldexp(v, 40)))); };
-        return I3{i(p.x()), i(p.y()), i(p.z())};
-    };
+    std::vector<I3> X;
+    for (const Vec3& p : P) X.push_back({exact(p.x()), exact(p.y()), exact(p.z())});
     auto sub = [](const I3& a, const I3& b) { return I3{a.x - b.x, a.y - b.y, a.z - b.z}; };
-    auto triple = [](const I3& a, const I3& b, const I3& c) {
-        return cpp_int(a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x));
+    auto triple = [](const I3& a, const I3& b, const I3& c) -> cpp_int {
+        return a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x);
     };
+    for (std::size_t i = 0; i < 3; ++i) {
+        const std::size_t a = (i + 1) % 3, b = (i + 2) % 3;
+        const I3 b1 = sub(X[a], X[i]), b2 = sub(X[b], X[i]), t1 = sub(X[a + 3], X[i + 3]), t2 = sub(X[b + 3], X[i + 3]),
+                 h = sub(X[i + 3], X[i]);
+        const cpp_int q0 = triple(b1, b2, h), q1 = triple(t1, t2, h);  // the corner tetrahedra at i and i'
+        if (q0 <= 0 || q1 <= 0) return false;
+        const cpp_int S = triple(b1, t2, h) + triple(t1, b2, h);
+        if (!(S > 0 || S * S < 4 * q0 * q1)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+// The certificate is exact: prisms around the twist limit (tops turned 60 .. 180 deg), of sizes
+// 1e-3 .. 1e2, 1e3 away from the origin or not, and half of them stretched by up to 1e150 one
+// way and 1e-150 another (products of differences underflow), are judged as exact arithmetic
+// judges them.
+TEST(ExtrudeCheck, PrismsNearTheTwistLimitAreJudgedExactly) {
     std::mt19937_64 rng(20261218);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     int valid = 0, invalid = 0;
     for (int trial = 0; trial < 3000; ++trial) {
         const double size = std::pow(10.0, -3.0 + 5.0 * unit(rng));
         const Vec3 origin = trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero();
+        Vec3 stretch = Vec3::Ones();
+        if (trial % 4 >= 2)
+            for (int i = 0; i < 3; ++i) stretch[i] = std::pow(10.0, -150.0 + 300.0 * unit(rng));
         VolumeMesh vm = turned_prism(60.0 + 120.0 * unit(rng), 0.02 + unit(rng));
         for (Vec3& p : vm.nodes) {
             p += 0.05 * Vec3(unit(rng), unit(rng), unit(rng));
-            p = origin + size * p;
-            p = Vec3(grid(p.x()), grid(p.y()), grid(p.z()));
+            p = (origin + size * p).cwiseProduct(stretch);
         }
-        std::array<I3, 6> X;
-        for (std::size_t i = 0; i < 6; ++i) X[i] = exact(vm.nodes[i]);
-        bool ok = true;
-        for (int i = 0; i < 3; ++i) {
-            const auto ui = static_cast<std::size_t>(i), a = static_cast<std::size_t>((i + 1) % 3), b = static_cast<std::size_t>((i + 2) % 3);
-            const cpp_int q0 = triple(sub(X[a], X[ui]), sub(X[b], X[ui]), sub(X[ui + 3], X[ui]));
-            const cpp_int q1 = triple(sub(X[b + 3], X[ui + 3]), sub(X[a + 3], X[ui + 3]), sub(X[ui], X[ui + 3]));
-            if (q0 <= 0 || q1 <= 0) ok = false;
-            const I3 b1 = sub(X[a], X[ui]), b2 = sub(X[b], X[ui]), t1 = sub(X[a + 3], X[ui + 3]), t2 = sub(X[b + 3], X[ui + 3]), h = sub(X[ui + 3], X[ui]);
-            const cpp_int top = triple(t1, t2, h), S = triple(b1, t2, h) + triple(t1, b2, h);
-            if (!(S > 0 || S * S < 4 * q0 * top)) ok = false;
-        }
+        const bool ok = prism_valid_exactly(vm.nodes);
         (ok ? valid : invalid) += 1;
         EXPECT_EQ(check_volume(vm).invalid_cells, ok ? 0u : 1u) << "trial " << trial;
     }
     // Both verdicts occur often, so the comparison can fail either way.
     EXPECT_GT(valid, 200) << invalid;
     EXPECT_GT(invalid, 200) << valid;
+}
+
+// A prism twisted along all three vertical edges, stretched by 2^340 one way and 2^-545 the
+// others: in doubles the y-z products underflow to 0 and S comes out positive, though exactly
+// it is negative. Found in review of the plain-double filter, which now leaves such cells to
+// interval and exact arithmetic.
+TEST(ExtrudeCheck, ATwistedPrismWhoseProductsUnderflowIsInvalid) {
+    VolumeMesh vm = turned_prism(0.0);
+    const double X = std::ldexp(1.0, 340), Y = std::ldexp(1.0, -545);
+    vm.nodes = {{0, 0, 0}, {0.5 * X, Y, 0}, {X, 0, Y}, {-3.875 * X, 0, -4 * Y}, {-3.875 * X, -Y, -3.5 * Y}, {-4.625 * X, 0.5 * Y, -5 * Y}};
+    ASSERT_FALSE(prism_valid_exactly(vm.nodes));
+    const VolumeCheck r = check_volume(vm);
+    EXPECT_EQ(r.invalid_cells, 1u);
+    EXPECT_EQ(r.first_what, "twisted side faces along the vertical edge");
 }
 
 TEST(ExtrudeCheck, TwistedPrismFailsEvenWithPositiveCorners) {

@@ -209,11 +209,12 @@ public:
             hi_ = hi_.cwiseMax(p);
         }
         const double size = (hi_ - lo_).maxCoeff();
-        scale_ = size > 0.0 ? (n - 1) / size : 0.0;
+        scale_ = size > 0.0 && std::isfinite((n - 1) / size) ? (n - 1) / size : 0.0;
     }
     std::uint64_t operator()(const Vec2& p) const {
-        auto cell = [&](double v, double lo) {
-            return static_cast<std::uint32_t>(std::clamp(std::floor((v - lo) * scale_), 0.0, static_cast<double>(n - 1)));
+        auto cell = [&](double v, double lo) {  // NaN (and a box too small to scale) to cell 0
+            const double t = std::floor((v - lo) * scale_);
+            return static_cast<std::uint32_t>(t >= 0.0 ? std::min(t, static_cast<double>(n - 1)) : 0.0);
         };
         std::uint32_t x = cell(p.x(), lo_.x()), y = cell(p.y(), lo_.y());
         std::uint64_t d = 0;

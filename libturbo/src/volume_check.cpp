@@ -76,13 +76,21 @@ int edge_sign<CGAL::Exact_rational>(const Vec3& B0, const Vec3& B1, const Vec3& 
     const Q S = triple(b1, t2, h) + triple(t1, b2, h);
     return (S > 0 || S * S < 4 * q0 * q1) ? 1 : -1;
 }
-// S > 0 certainly, decided in plain doubles: each triple product of rounded coordinate
-// differences is within (7u + 56u^2) of its permanent (the sum of its six terms' magnitudes; u =
-// 2^-53, Shewchuk's orient3d bound), and the sum adds u |S|. 16u of the two permanents covers
-// that with room for the permanents' own rounding; false: not decided here. Nearly every cell
-// of a mesh is decided here, without the rounding-mode switch of interval arithmetic.
+// S > 0 certainly, decided in plain doubles: each computed triple product of rounded coordinate
+// differences is within about 8u of its permanent (the sum of its six terms' magnitudes; u =
+// 2^-53: Shewchuk's orient3d bound, 7u, plus the triple's own last addition), so 16u of the two
+// permanents covers both triples, the sum and the permanents' own rounding, with a margin of
+// two. That holds only where no product underflows or overflows: every difference is 0 or of a
+// magnitude in [2^-250, 2^250] (then no intermediate leaves [2^-854, 2^752]), else (and for NaN
+// or infinities) false: not decided here. Nearly every cell of a mesh is decided here, without
+// the rounding-mode switch of interval arithmetic.
 bool surely_untwisted(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1, const Vec3& T2) {
     const Vec3 b1 = B1 - B0, b2 = B2 - B0, t1 = T1 - T0, t2 = T2 - T0, h = T0 - B0;
+    for (const Vec3* d : {&b1, &b2, &t1, &t2, &h})
+        for (int i = 0; i < 3; ++i) {
+            const double a = std::abs((*d)[i]);
+            if (!(a == 0.0 || (a >= 0x1p-250 && a <= 0x1p250))) return false;
+        }
     auto permanent = [](const Vec3& a, const Vec3& b, const Vec3& c) {
         return std::abs(a.x()) * (std::abs(b.y() * c.z()) + std::abs(b.z() * c.y())) +
                std::abs(a.y()) * (std::abs(b.x() * c.z()) + std::abs(b.z() * c.x())) +
@@ -92,9 +100,8 @@ bool surely_untwisted(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3
         return a.x() * (b.y() * c.z() - b.z() * c.y()) - a.y() * (b.x() * c.z() - b.z() * c.x()) + a.z() * (b.x() * c.y() - b.y() * c.x());
     };
     const double S = triple(b1, t2, h) + triple(t1, b2, h);
-    const double bound = 16.0 * std::numeric_limits<double>::epsilon() / 2.0 * (permanent(b1, t2, h) + permanent(t1, b2, h));
-    // Far from underflow, where the relative bounds hold.
-    return bound > 1e-250 && S > bound;
+    const double bound = 16.0 * 0x1p-53 * (permanent(b1, t2, h) + permanent(t1, b2, h));
+    return S > bound;
 }
 
 bool edge_ok(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1, const Vec3& T2) {
