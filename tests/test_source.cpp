@@ -151,19 +151,19 @@ TEST(Source, Deterministic) {
     EXPECT_TRUE(a.str() == b.str());
 }
 
-// Interior nodes (and triangles) come along a Hilbert curve: the two ends of an edge between
-// interior nodes are near in the vertex numbering too. In the triangulator's refinement order
-// they were a third of the count apart on average.
+// On large layers interior nodes (and triangles) come along a Hilbert curve: the two ends of an
+// edge between interior nodes are near in the vertex numbering too. In the triangulator's
+// refinement order they were a third of the count apart on average.
 TEST(Source, NeighboursAreNearInTheNumbering) {
     const BladeSurface blade(generate_blade(preset("rotor88")));
     SourceOptions o;
     o.layers = 5;
-    o.source_nodes = 4000;
+    o.source_nodes = 6000;
     const LayerStack st = build_source(blade, o);
     const TriMesh& m = st.mesh();
     int interior = 0;
     for (const auto v : m.vertices()) interior += st.role(v) == VertexRole::interior;
-    ASSERT_GT(interior, 3000);
+    ASSERT_GT(interior, 5000);
     double gap = 0.0;
     int edges = 0;
     for (const auto e : m.edges()) {

@@ -198,6 +198,9 @@ struct Boundary {
 };
 
 
+// Source meshes of more interior nodes than this are numbered along a Hilbert curve (below).
+constexpr std::size_t hilbert_order_above = 5000;
+
 // A point's place along a Hilbert curve through the square around the bounding box of
 // \p points, on a grid of 2^16 by 2^16 cells (points in one cell share the key).
 class HilbertKey {
@@ -674,15 +677,20 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(a)]), vmap[static_cast<std::size_t>(c)]);
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(c)]), vmap[static_cast<std::size_t>(a)]);
     }
-    // Interior nodes and triangles in the order of a Hilbert curve through the source layer:
-    // neighbours in the mesh are then mostly near in memory too, so every later stage (node by
-    // node smoothing, relaxation, swapping, extrusion) reads a node's ring from cache; the
-    // triangulator's own order follows its refinement and scatters them (at 40,000 nodes a
-    // layer, smoothing took about twice the time in that order).
+    // On large layers, interior nodes and triangles in the order of a Hilbert curve through the
+    // source layer: neighbours in the mesh are then mostly near in memory too, so every later
+    // stage (node-by-node smoothing, relaxation, swapping, extrusion) reads a node's ring from
+    // cache; the triangulator's own order follows its refinement and scatters them. Small
+    // layers fit the caches whatever the order and keep the triangulator's: the order of the
+    // node-by-node sweeps changes the result, and at the paper's resolution the Hilbert order
+    // happened to cost rotor88 15 % more time at the defaults (and 0.46 against 0.49 min tau).
+    std::size_t interior_count = 0;
+    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) interior_count += kind_of(i) == k_interior;
+    const bool curve = interior_count > hilbert_order_above;
     const HilbertKey key(mesh.points);
     std::vector<std::pair<std::uint64_t, int>> interior;
     for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i)
-        if (kind_of(i) == k_interior) interior.emplace_back(key(mesh.points[static_cast<std::size_t>(i)]), i);
+        if (kind_of(i) == k_interior) interior.emplace_back(curve ? key(mesh.points[static_cast<std::size_t>(i)]) : 0, i);
     std::sort(interior.begin(), interior.end());
     for (const auto& [unused, i] : interior) {
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = Vec2(nan, nan);
@@ -698,7 +706,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         const auto& t = mesh.triangles[f];
         const Vec2 c = (mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
                         mesh.points[static_cast<std::size_t>(t[2])]) / 3.0;
-        faces.emplace_back(key(c), static_cast<int>(f));
+        faces.emplace_back(curve ? key(c) : 0, static_cast<int>(f));
     }
     std::sort(faces.begin(), faces.end());
     for (const auto& [unused, index] : faces) {
