@@ -174,6 +174,27 @@ TEST(Source, NeighboursAreNearInTheNumbering) {
         ++edges;
     }
     EXPECT_LT(gap / edges, 0.02 * interior) << "mean gap " << gap / edges << " of " << interior;
+    // Faces follow the curve too: consecutive faces of interior nodes only lie near each other
+    // in the vertex numbering.
+    double face_gap = 0.0;
+    int pairs = 0, last = -1;
+    for (const auto f : m.faces()) {
+        int lo = -1;
+        for (const auto v : m.fv_range(f)) {
+            if (st.role(v) != VertexRole::interior) {
+                lo = -1;
+                break;
+            }
+            lo = lo < 0 ? v.idx() : std::min(lo, v.idx());
+        }
+        if (lo >= 0 && last >= 0) {
+            face_gap += std::abs(lo - last);
+            ++pairs;
+        }
+        last = lo;
+    }
+    ASSERT_GT(pairs, 5000);
+    EXPECT_LT(face_gap / pairs, 0.02 * interior) << "mean gap " << face_gap / pairs << " of " << interior;
 }
 
 TEST(Source, BadOptions) {

@@ -44,13 +44,14 @@ struct RelaxOptions {
     /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
     bool precondition = true;
     /// Entries of the preconditioner's factor smaller than this in magnitude (the unit lower
-    /// triangle of L D L^T) are dropped; 0: the exact factor. Applying the factor is most of the
+    /// triangle of L D L^T) are dropped; 0: the exact factor; [0, 1). Applying the factor is most of the
     /// relaxation's time on large layers, and its small entries carry little. Measured on rotor88
     /// with `--add 0`, 21 layers of 39,132 free nodes each (10 million nodes' layers), entries
     /// kept / relaxation seconds / final min tau, drop 0, 3e-4, 1e-3, 1e-2: 1.21 M / 10.2 / 0.3974,
     /// 0.76 M / 8.0 / 0.3994, 0.62 M / 7.2 / 0.3996, 0.35 M / 6.2 / 0.3882; at 10 million nodes
-    /// 1e-3 takes 36 s against 50 (min tau 0.4161 against 0.4283). At the paper's resolution with
-    /// node insertion, rotor88 0.4861 against 0.4845.
+    /// 1e-3 takes 36 s against 50 (min tau 0.4161 against 0.4283), both before large source
+    /// meshes were numbered along a Hilbert curve. At the paper's resolution with node
+    /// insertion, rotor88 0.4861 against 0.4845.
     double drop = 1e-3;
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
