@@ -112,6 +112,7 @@ cli_test(swap.bad_passes 1 "--max-passes must not be negative" ${SWAP} --max-pas
 cli_test(swap.bad_rounds_before_relax 1 "--rounds-before-relax must be at least 1" ${SWAP} --with-smoothing --rounds-before-relax 0)
 cli_test(swap.bad_relax_tolerance 1 "--relax-tolerance must be a non-negative number" ${SWAP} --with-smoothing --relax-tolerance -1)
 cli_test(swap.bad_relax_drop 1 "--relax-drop must lie in" ${SWAP} --with-smoothing --relax-drop 1)
+cli_test(swap.bad_relax_again 1 "--relax-again must lie in" ${SWAP} --with-smoothing --relax-again 1.5)
 cli_test(swap.bad_min_angle 1 "--polish-min-angle must lie in" ${SWAP} --with-smoothing --polish-min-angle 60)
 cli_test(refine.bad_max_angle 1 "--polish-max-angle must lie in" ${REFINE} --polish-max-angle 180)
 cli_test(mesh.bad_min_angle 1 "--polish-min-angle must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --polish-min-angle -1 -o ${TMP}/x.om)

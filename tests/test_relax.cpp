@@ -35,6 +35,35 @@ double layer_min_tau(const LayerStack& st, int k) {
     return t;
 }
 
+// Nothing inverted on any layer, periodic pairs one pitch apart to 1e-12.
+void expect_valid(const LayerStack& st) {
+    const double P = st.period();
+    for (const auto& lq : stack_quality(st)) {
+        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
+        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
+    }
+}
+
+// One settled stack relaxed twice on two threads at \p iterations: with the default options
+// changed by \p first, then by \p second.
+struct TwoRelaxations {
+    LayerStack a, b;
+    std::vector<RelaxReport> ra, rb;
+};
+template <class First, class Second>
+TwoRelaxations relax_twice(const LayerStack& settled, int iterations, First first, Second second) {
+    TwoRelaxations t{settled, settled, {}, {}};
+    RelaxOptions o;
+    o.threads = 2;
+    o.iterations = iterations;
+    RelaxOptions p = o;
+    first(o);
+    second(p);
+    t.ra = relax_layers(t.a, o);
+    t.rb = relax_layers(t.b, p);
+    return t;
+}
+
 }  // namespace
 
 // Where node-by-node smoothing has settled (another run moves nothing), relaxation raises the
@@ -103,10 +132,7 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
     EXPECT_GT(moved, 0);
     EXPECT_GT(pairs_moved, 0);
     EXPECT_GT(slid, 0);
-    for (const auto& lq : stack_quality(st)) {
-        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
-        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
-    }
+    expect_valid(st);
 }
 
 // The Laplacian preconditioner against plain L-BFGS from the same settled stack, at the same
@@ -115,13 +141,9 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
 // pairs exact, nothing inverted).
 TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
     const LayerStack settled = rotor_settled(11);
-    LayerStack pc = settled, plain = settled;
-    RelaxOptions o;
-    o.threads = 2;
-    o.iterations = 20;
-    const std::vector<RelaxReport> rp = relax_layers(pc, o);
-    o.precondition = false;
-    const std::vector<RelaxReport> rq = relax_layers(plain, o);
+    const TwoRelaxations t = relax_twice(settled, 20, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.precondition = false; });
+    const LayerStack& pc = t.a;
+    const std::vector<RelaxReport>&rp = t.ra, &rq = t.rb;
     double min_pc = 1.0, min_plain = 1.0;
     for (int k = 0; k < settled.layer_count(); ++k) {
         const auto j = static_cast<std::size_t>(k);
@@ -130,11 +152,7 @@ TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
         EXPECT_TRUE(rp[j].kept) << "layer " << k;
     }
     EXPECT_GT(min_pc, min_plain + 0.02) << min_plain << " -> " << min_pc;
-    const double P = pc.period();
-    for (const auto& lq : stack_quality(pc)) {
-        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
-        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
-    }
+    expect_valid(pc);
     for (const auto v : pc.mesh().vertices()) {
         if (pc.role(v) != VertexRole::interface && pc.role(v) != VertexRole::corner) continue;
         for (int k = 0; k < pc.layer_count(); ++k) EXPECT_EQ(pc.point(k, v), settled.point(k, v));
@@ -145,17 +163,12 @@ TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
 // factor, from the same settled stack at the same iterations: every layer still kept, the
 // stack's min tau within 0.01 of the exact factor's, nothing inverted, pairs exact.
 TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
-    const LayerStack settled = rotor_settled(11);
-    LayerStack dropped = settled, exact = settled;
-    RelaxOptions o;
-    o.threads = 2;
-    o.iterations = 40;
-    ASSERT_GT(o.drop, 0.0);
-    const std::vector<RelaxReport> rd = relax_layers(dropped, o);
-    o.drop = 0.0;
-    const std::vector<RelaxReport> re = relax_layers(exact, o);
+    ASSERT_GT(RelaxOptions{}.drop, 0.0);
+    const TwoRelaxations t = relax_twice(rotor_settled(11), 40, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.drop = 0.0; });
+    const LayerStack &dropped = t.a, &exact = t.b;
+    const std::vector<RelaxReport>&rd = t.ra, &re = t.rb;
     double min_d = 1.0, min_e = 1.0, before = 1.0;
-    for (int k = 0; k < settled.layer_count(); ++k) {
+    for (int k = 0; k < dropped.layer_count(); ++k) {
         const auto j = static_cast<std::size_t>(k);
         EXPECT_TRUE(rd[j].kept) << "layer " << k;
         min_d = std::min(min_d, rd[j].min_tau_after);
@@ -165,17 +178,67 @@ TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
     EXPECT_GT(min_d, before + 0.02) << before << " -> " << min_d;
     EXPECT_GT(min_d, min_e - 0.01) << "exact " << min_e << ", dropped " << min_d;
     bool differ = false;
-    for (int k = 0; k < settled.layer_count(); ++k) differ = differ || dropped.coordinates(k) != exact.coordinates(k);
+    for (int k = 0; k < dropped.layer_count(); ++k) differ = differ || dropped.coordinates(k) != exact.coordinates(k);
     EXPECT_TRUE(differ) << "the drop made no difference";
-    const double P = dropped.period();
-    for (const auto& lq : stack_quality(dropped)) {
-        EXPECT_EQ(lq.inverted, 0) << "layer " << lq.layer;
-        EXPECT_LE(lq.periodic_error, 1e-12 * P) << "layer " << lq.layer;
-    }
+    expect_valid(dropped);
 }
 
 // The same positions for any thread count; the chosen layers only; --no-periodic and
 // --no-slide keep those nodes.
+// The second pass (RelaxOptions::again) against none, from the same settled stack: the first
+// pass is the same (it runs after each chain), so a layer not relaxed again has the same points;
+// the layers relaxed again are the worst of their chain among those at the iteration limit, at
+// most the asked part of each chain; none falls in min tau, the stack's worst rises, nothing
+// inverted, pairs exact.
+TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
+    // Chains of 6 and 5 layers (source layer 5 starts the upper): 0.2 of them are 2 and 1 layers.
+    const int limit = 15;
+    const TwoRelaxations t = relax_twice(rotor_settled(11), limit, [](RelaxOptions& o) { o.again = 0.0; }, [](RelaxOptions& o) { o.again = 0.2; });
+    const LayerStack &once = t.a, &twice = t.b;
+    const std::vector<RelaxReport>&r1 = t.ra, &r2 = t.rb;
+    const int L = once.layer_count(), src = once.source_layer;
+    ASSERT_EQ(L, 11);
+    ASSERT_EQ(src, 5);
+    int upper = 0, lower = 0, worst = -1;
+    double min1 = 1.0, min2 = 1.0;
+    for (int k = 0; k < L; ++k) {
+        const auto j = static_cast<std::size_t>(k);
+        ASSERT_TRUE(r1[j].kept) << "layer " << k;
+        EXPECT_FALSE(r1[j].again);
+        EXPECT_GE(r2[j].min_tau_after, r1[j].min_tau_after) << "layer " << k;
+        if (r2[j].again) {
+            EXPECT_EQ(r1[j].iterations, limit) << "layer " << k << " was not at the limit";
+            EXPECT_GT(r2[j].iterations, r1[j].iterations) << "layer " << k;
+            EXPECT_EQ(r2[j].min_tau_before, r1[j].min_tau_before) << "layer " << k;
+            ++(k >= src ? upper : lower);
+        } else {
+            EXPECT_EQ(twice.coordinates(k), once.coordinates(k)) << "layer " << k;
+            EXPECT_EQ(r2[j].iterations, r1[j].iterations) << "layer " << k;
+        }
+        if (r1[j].min_tau_after < min1) {
+            min1 = r1[j].min_tau_after;
+            worst = k;
+        }
+        min2 = std::min(min2, r2[j].min_tau_after);
+    }
+    EXPECT_LE(upper, 2);
+    EXPECT_LE(lower, 1);
+    // In each chain, a layer at the limit not relaxed again is no worse than one that was.
+    for (int k = 0; k < L; ++k)
+        for (int q = 0; q < L; ++q) {
+            const auto j = static_cast<std::size_t>(k), i = static_cast<std::size_t>(q);
+            if ((k >= src) != (q >= src) || !r2[j].again || r2[i].again || r1[i].iterations < limit) continue;
+            EXPECT_LE(r1[j].min_tau_after, r1[i].min_tau_after) << "layer " << k << " relaxed again before " << q;
+        }
+    ASSERT_GE(worst, 0);
+    if (r1[static_cast<std::size_t>(worst)].iterations == limit) {
+        EXPECT_TRUE(r2[static_cast<std::size_t>(worst)].again);
+        EXPECT_GT(min2, min1) << "the worst layer " << worst << " did not rise";
+    }
+    EXPECT_GT(upper + lower, 0);
+    expect_valid(twice);
+}
+
 TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
     const LayerStack start = rotor_settled(7);
     LayerStack a = start, b = start, c = start, d = start;
@@ -243,6 +306,9 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.drop = 1.0; });
     bad([](RelaxOptions& o) { o.drop = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.threads = 0; });
+    bad([](RelaxOptions& o) { o.again = -0.1; });
+    bad([](RelaxOptions& o) { o.again = 1.5; });
+    bad([](RelaxOptions& o) { o.again = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.layers = {3}; });
 }
 

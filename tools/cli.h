@@ -242,8 +242,8 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
 }
 
 /// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
-/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-drop, --relax-power,
-/// --relax-plain.
+/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-drop, --relax-again,
+/// --relax-power, --relax-plain.
 template <class Improve>
 po::options_description relax_options(Improve& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
@@ -260,6 +260,9 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
         ("relax-drop", po::value(&o.relaxation.drop)->default_value(o.relaxation.drop, shortest(o.relaxation.drop)),
          "leave the preconditioner's factor entries below this magnitude out (0: the exact factor; "
          "smaller factor, faster iterations on large layers)")
+        ("relax-again", po::value(&o.relaxation.again)->default_value(o.relaxation.again, shortest(o.relaxation.again)),
+         "relax this part of each chain's layers once more: the worst in min tau among those that reached the "
+         "iteration limit (0 .. 1; 0: none)")
         ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
         ("relax-plain", po::bool_switch(&f.plain_relax),
@@ -330,6 +333,7 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
     if (!(o.relaxation.tolerance >= 0.0)) throw UsageError("--relax-tolerance must be a non-negative number");
     if (!(o.relaxation.drop >= 0.0 && o.relaxation.drop < 1.0)) throw UsageError("--relax-drop must lie in [0, 1)");
+    if (!(o.relaxation.again >= 0.0 && o.relaxation.again <= 1.0)) throw UsageError("--relax-again must lie in [0, 1]");
     if (o.rounds_before_relax < 1) throw UsageError("--rounds-before-relax must be at least 1");
     o.relax = !f.no_relax;
     o.relaxation.precondition = !f.plain_relax;

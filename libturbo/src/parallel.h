@@ -8,6 +8,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace turbo::detail {
@@ -104,6 +105,88 @@ private:
     int n_ = 0;
     std::atomic<int> next_{0}, busy_{0};
     int failed_at_ = 0;
+    std::exception_ptr failure_;
+};
+
+// A second thread lent to one owner thread for the parts of its loop that split in two. The
+// owner calls both(f) for f(0) and f(1): on two threads while a helper is there, else one after
+// the other on its own. Each part's arithmetic is the same either way, so the results do not
+// depend on whether or when help came. A thread whose own work is done calls help(), which
+// serves until the owner calls finish() (and returns at once if the owner has not started or has
+// finished). The owner must not throw out of both(); a part that throws is rethrown by both().
+class Assist {
+public:
+    void start() {
+        std::lock_guard<std::mutex> g(lock_);
+        started_ = true;
+    }
+    void finish() {
+        std::lock_guard<std::mutex> g(lock_);
+        finished_ = true;
+        if (state_.load() == idle) state_.store(stop, std::memory_order_release);
+    }
+    // True while a helper waits for parts (it stays until finish()).
+    bool helped() const { return state_.load(std::memory_order_acquire) == idle; }
+
+    template <class F>
+    void both(F&& f) {
+        if (!helped()) {
+            f(0);
+            f(1);
+            return;
+        }
+        call_ = [](void* c) { (*static_cast<std::remove_reference_t<F>*>(c))(1); };
+        context_ = static_cast<void*>(&f);
+        failure_ = nullptr;
+        state_.store(posted, std::memory_order_release);
+        std::exception_ptr mine;
+        try {
+            f(0);
+        } catch (...) {
+            mine = std::current_exception();
+        }
+        while (state_.load(std::memory_order_acquire) != done) relax_cpu();
+        state_.store(idle, std::memory_order_release);
+        if (mine) std::rethrow_exception(mine);
+        if (failure_) std::rethrow_exception(failure_);
+    }
+
+    void help() {
+        {
+            std::lock_guard<std::mutex> g(lock_);
+            if (!started_ || finished_) return;
+            state_.store(idle, std::memory_order_release);
+        }
+        for (;;) {
+            const int s = state_.load(std::memory_order_acquire);
+            if (s == stop) return;
+            if (s != posted) {
+                relax_cpu();
+                continue;
+            }
+            try {
+                call_(context_);
+            } catch (...) {
+                failure_ = std::current_exception();
+            }
+            state_.store(done, std::memory_order_release);
+        }
+    }
+
+private:
+    static void relax_cpu() {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#else
+        std::this_thread::yield();
+#endif
+    }
+    enum { absent, idle, posted, done, stop };
+    std::mutex lock_;
+    bool started_ = false, finished_ = false;
+    std::atomic<int> state_{absent};
+    void (*call_)(void*) = nullptr;
+    void* context_ = nullptr;
     std::exception_ptr failure_;
 };
 

@@ -10,6 +10,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -30,6 +31,7 @@ struct Plan {
     std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
     int variables = 0;
     std::vector<int> movers;                 // the vertices that are not fixed, ascending
+    std::vector<int> followers;              // the movers that follow a partner, ascending
 };
 
 Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
@@ -89,6 +91,7 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
             p.variables += 1;
         }
         if (p.move[v] != Move::fixed) p.movers.push_back(static_cast<int>(v));
+        if (p.move[v] == Move::follows) p.followers.push_back(static_cast<int>(v));
     }
     return p;
 }
@@ -163,10 +166,16 @@ public:
         }
     }
 
-    // d = P^-1 d; \p work is scratch space.
-    void apply(Eigen::VectorXd& d, std::vector<double>& work) const {
+    // d = P^-1 d; \p work is scratch space. With a helper, x and y are solved on two threads;
+    // each component's arithmetic is the same as in the interleaved solve.
+    void apply(Eigen::VectorXd& d, std::vector<double>& work, detail::Assist& team) const {
         const std::size_t nf = var_.size();
         work.resize(2 * nf);
+        if (team.helped()) {
+            team.both([&](int c) { solve_component(d, work.data() + static_cast<std::size_t>(c) * nf, c); });
+            for (const auto& [j, w] : slides_) d[j] *= w;
+            return;
+        }
         double* y = work.data();
         for (std::size_t q = 0; q < nf; ++q) {
             y[2 * q] = d[var_[q]];
@@ -202,6 +211,23 @@ public:
     }
 
 private:
+    // One component (0: x, 1: y) of the solve above, in \p y (nf entries).
+    void solve_component(Eigen::VectorXd& d, double* y, int component) const {
+        const std::size_t nf = var_.size();
+        for (std::size_t q = 0; q < nf; ++q) y[q] = d[var_[q] + component];
+        for (std::size_t c = 0; c < nf; ++c) {
+            const double yc = y[c];
+            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) y[below_[t]] -= value_[t] * yc;
+        }
+        for (std::size_t q = 0; q < nf; ++q) y[q] *= inv_d_[q];
+        for (std::size_t c = nf; c-- > 0;) {
+            double yc = y[c];
+            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) yc -= value_[t] * y[below_[t]];
+            y[c] = yc;
+        }
+        for (std::size_t q = 0; q < nf; ++q) d[var_[q] + component] = y[q];
+    }
+
     std::vector<int> var_;                          // per row: the node's x variable (y follows)
     std::vector<double> inv_d_;                     // 1 / D
     std::vector<std::size_t> start_;                // per column of L: its first entry below the diagonal
@@ -213,8 +239,8 @@ private:
 // (m0 / tau)^p and its gradient for one layer, over the variables of the plan.
 class LayerRelaxer {
 public:
-    LayerRelaxer(const Plan& plan, const Preconditioner* pc, std::vector<Vec2>& x, const RelaxOptions& o)
-        : plan_(plan), pc_(pc), x0_(x), x_(x), o_(o) {}
+    LayerRelaxer(const Plan& plan, const Preconditioner* pc, std::vector<Vec2>& x, const RelaxOptions& o, detail::Assist& team)
+        : plan_(plan), pc_(pc), team_(team), x0_(x), x_(x), o_(o) {}
 
     // \p shift: per vertex, a displacement to start from (a neighbouring layer's result), used
     // if it inverts no triangle; on return, this layer's displacement (zero if not kept).
@@ -259,7 +285,7 @@ public:
         m0_ = rep.min_tau_before;
         rep.relaxed = true;
         y_ = x0_;
-        gv_.assign(n, Vec2::Zero());
+        for (auto& gv : gv_) gv.assign(n, Vec2::Zero());
         Eigen::VectorXd z = Eigen::VectorXd::Zero(plan_.variables), g(plan_.variables);
         double e = energy(z, &g);
         if (!std::isfinite(e)) return rep;
@@ -289,67 +315,112 @@ public:
             double sy = 0.0, yy = 0.0;
         };
         const bool pc = pc_ != nullptr;
+        const Eigen::Index nv = plan_.variables;
         Eigen::VectorXd h, hn;  // P^-1 g
         if (pc) {
             h = g;
-            pc_->apply(h, work_);
+            pc_->apply(h, work_, team_);
+            hn.resize(nv);
         }
         std::deque<Pair> pairs;
         Pair spare;
         std::vector<double> alpha;
         std::deque<double> recent{e};
-        Eigen::VectorXd d, hq, zn, gn;
+        Eigen::VectorXd d(nv), hq(pc ? nv : 0), zn(nv), gn(nv);
+        // The vector work below runs in two halves of the variables (on two threads once the
+        // other chain is done; see detail::Assist): elementwise, and dot products as the sum of
+        // the halves' (so the same whether or not they ran apart).
+        auto halves = [&](auto&& f) {
+            team_.both([&](int part) {
+                const Eigen::Index a = part == 0 ? 0 : nv / 2, len = part == 0 ? nv / 2 : nv - nv / 2;
+                f(part, a, len);
+            });
+        };
+        auto dot = [&](const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+            double sum[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) { sum[part] = u.segment(a, len).dot(w.segment(a, len)); });
+            return sum[0] + sum[1];
+        };
+        auto steepest = [&]() {  // d = -P^-1 g (or -g), scaled to the first step; false if g = 0
+            double gmax[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) {
+                d.segment(a, len) = pc ? -h.segment(a, len) : -g.segment(a, len);
+                gmax[part] = len > 0 ? d.segment(a, len).cwiseAbs().maxCoeff() : 0.0;
+            });
+            const double m = std::max(gmax[0], gmax[1]);
+            if (!(m > 0.0)) return false;
+            halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) *= 0.1 * edge / m; });
+            return true;
+        };
         for (int it = 0; it < o_.iterations; ++it) {
             // L-BFGS two-loop recursion (H0 = gamma P^-1).
-            d = -g;
-            if (pc) hq = -h;
+            halves([&](int, Eigen::Index a, Eigen::Index len) {
+                d.segment(a, len) = -g.segment(a, len);
+                if (pc) hq.segment(a, len) = -h.segment(a, len);
+            });
             alpha.assign(pairs.size(), 0.0);
             for (std::size_t j = pairs.size(); j-- > 0;) {
                 const Pair& q = pairs[j];
-                alpha[j] = q.s.dot(d) / q.sy;
-                d -= alpha[j] * q.y;
-                if (pc) hq -= alpha[j] * q.py;
+                alpha[j] = dot(q.s, d) / q.sy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) {
+                    d.segment(a, len) -= alpha[j] * q.y.segment(a, len);
+                    if (pc) hq.segment(a, len) -= alpha[j] * q.py.segment(a, len);
+                });
             }
             if (pc) d.swap(hq);
+            bool moving = true;
             if (pairs.empty()) {
-                const double gmax = d.cwiseAbs().maxCoeff();
-                if (!(gmax > 0.0)) break;
-                d *= 0.1 * edge / gmax;
+                if (!steepest()) break;
             } else {
-                d *= pairs.back().sy / pairs.back().yy;
+                const double gamma = pairs.back().sy / pairs.back().yy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) *= gamma; });
             }
             for (std::size_t j = 0; j < pairs.size(); ++j) {
                 const Pair& q = pairs[j];
-                d += q.s * (alpha[j] - q.y.dot(d) / q.sy);
+                const double c = alpha[j] - dot(q.y, d) / q.sy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) += q.s.segment(a, len) * c; });
             }
-            double slope = d.dot(g);
+            double slope = dot(d, g);
             if (!(slope < 0.0)) {  // not a descent direction: start the memory again
                 pairs.clear();
-                d = pc ? Eigen::VectorXd(-h) : Eigen::VectorXd(-g);
-                const double gmax = d.cwiseAbs().maxCoeff();
-                if (!(gmax > 0.0)) break;
-                d *= 0.1 * edge / gmax;
-                slope = d.dot(g);
+                moving = steepest();
+                if (moving) slope = dot(d, g);
             }
+            if (!moving) break;
             // Backtracking (Armijo); an inverted triangle makes E infinite.
             double step = 1.0, en = std::numeric_limits<double>::infinity();
             for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
-                zn = z + step * d;
+                halves([&](int, Eigen::Index a, Eigen::Index len) { zn.segment(a, len) = z.segment(a, len) + step * d.segment(a, len); });
                 en = energy(zn, &gn);
                 if (std::isfinite(en) && en <= e + 1e-4 * step * slope) break;
                 en = std::numeric_limits<double>::infinity();
             }
             if (!std::isfinite(en)) break;
             if (pc) {
-                hn = gn;
-                pc_->apply(hn, work_);
+                halves([&](int, Eigen::Index a, Eigen::Index len) { hn.segment(a, len) = gn.segment(a, len); });
+                pc_->apply(hn, work_, team_);
             }
-            spare.s = zn - z;  // reuses the storage of a dropped pair
-            spare.y = gn - g;
-            spare.sy = spare.s.dot(spare.y);
-            if (pc) spare.py = hn - h;
+            // The new pair reuses the storage of a dropped one.
+            spare.s.resize(nv);
+            spare.y.resize(nv);
+            if (pc) spare.py.resize(nv);
+            double sy[2], yy[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) {
+                auto ds = spare.s.segment(a, len), dy = spare.y.segment(a, len);
+                ds = zn.segment(a, len) - z.segment(a, len);
+                dy = gn.segment(a, len) - g.segment(a, len);
+                sy[part] = ds.dot(dy);
+                if (pc) {
+                    auto dpy = spare.py.segment(a, len);
+                    dpy = hn.segment(a, len) - h.segment(a, len);
+                    yy[part] = dy.dot(dpy);
+                } else {
+                    yy[part] = dy.dot(dy);
+                }
+            });
+            spare.sy = sy[0] + sy[1];
             if (spare.sy > 0.0) {
-                spare.yy = pc ? spare.y.dot(spare.py) : spare.y.dot(spare.y);
+                spare.yy = yy[0] + yy[1];
                 pairs.push_back(std::move(spare));
                 spare = Pair{};
                 if (static_cast<int>(pairs.size()) > o_.history) {
@@ -405,8 +476,14 @@ private:
 
     // The movers' positions for variables z (the others are as in x0).
     void place(const Eigen::VectorXd& z, std::vector<Vec2>& y) const {
-        for (int v : plan_.movers) {
-            const auto i = static_cast<std::size_t>(v);
+        place_own(z, y, 0, plan_.movers.size());
+        place_followers(y);
+    }
+
+    // The free and sliding nodes among movers [from, to).
+    void place_own(const Eigen::VectorXd& z, std::vector<Vec2>& y, std::size_t from, std::size_t to) const {
+        for (std::size_t m = from; m < to; ++m) {
+            const auto i = static_cast<std::size_t>(plan_.movers[m]);
             const int j = plan_.var[i];
             switch (plan_.move[i]) {
                 case Move::free:
@@ -419,25 +496,55 @@ private:
                     break;
             }
         }
-        for (int v : plan_.movers) {  // after their lower partners
+    }
+
+    // The periodic nodes that follow their lower partners (placed first).
+    void place_followers(std::vector<Vec2>& y) const {
+        for (int v : plan_.followers) {
             const auto i = static_cast<std::size_t>(v);
             if (plan_.move[i] == Move::follows) y[i] = y[static_cast<std::size_t>(plan_.var[i])] + offset_[i];
         }
     }
 
-    // E(z) and its gradient; infinite (gradient unset) if a triangle is not positive.
+    // E(z) and its gradient; infinite (gradient unset) if a triangle is not positive. In two
+    // halves (of the movers, then of the triangles, each half with its own gradient buffer, then
+    // of the movers again), on two threads while a helper is there.
     double energy(const Eigen::VectorXd& z, Eigen::VectorXd* grad) {
-        place(z, y_);  // the fixed nodes' entries stay as run() copied them
-        std::fill(gv_.begin(), gv_.end(), Vec2::Zero());
+        const std::size_t nm = plan_.movers.size(), nt = plan_.tri.size();
+        team_.both([&](int part) { place_own(z, y_, part == 0 ? 0 : nm / 2, part == 0 ? nm / 2 : nm); });
+        place_followers(y_);  // the fixed nodes' entries stay as run() copied them
+        double e[2];
+        bool ok[2];
+        team_.both([&](int part) { e[part] = triangles(part == 0 ? 0 : nt / 2, part == 0 ? nt / 2 : nt, gv_[static_cast<std::size_t>(part)], ok[part]); });
+        if (!ok[0] || !ok[1]) return std::numeric_limits<double>::infinity();
+        if (grad) {
+            grad->resize(plan_.variables);
+            team_.both([&](int part) { gradient(*grad, part == 0 ? 0 : nm / 2, part == 0 ? nm / 2 : nm); });
+            for (int v : plan_.followers) {  // onto their lower partners' variables
+                const auto i = static_cast<std::size_t>(v), lower = static_cast<std::size_t>(plan_.var[i]);
+                const Vec2 gi = gv_[0][i] + gv_[1][i];
+                (*grad)[plan_.var[lower]] += scale_[lower] * gi.x();
+                (*grad)[plan_.var[lower] + 1] += scale_[lower] * gi.y();
+            }
+        }
+        return e[0] + e[1];
+    }
+
+    // The sum of (m0 / tau)^p over triangles [from, to), their gradient by node in \p gv;
+    // \p ok false (and the sum unset) if one is not positive.
+    double triangles(std::size_t from, std::size_t to, std::vector<Vec2>& gv, bool& ok) const {
+        std::fill(gv.begin(), gv.end(), Vec2::Zero());
         const double k = m0_ / (2.0 * std::numbers::sqrt3);  // r = m0 / tau = k S / cross
         const int p = o_.power;
         double e = 0.0;
-        for (const auto& t : plan_.tri) {
+        ok = false;
+        for (std::size_t q = from; q < to; ++q) {
+            const auto& t = plan_.tri[q];
             const auto i0 = static_cast<std::size_t>(t[0]), i1 = static_cast<std::size_t>(t[1]), i2 = static_cast<std::size_t>(t[2]);
             const double ax = y_[i0].x(), ay = y_[i0].y(), bx = y_[i1].x(), by = y_[i1].y(), cx = y_[i2].x(), cy = y_[i2].y();
             const double e12x = bx - ax, e12y = by - ay, e13x = cx - ax, e13y = cy - ay, e23x = cx - bx, e23y = cy - by;
             const double cr = e12x * e13y - e12y * e13x;
-            if (!(cr > 0.0)) return std::numeric_limits<double>::infinity();
+            if (!(cr > 0.0)) return e;
             const double S = e12x * e12x + e12y * e12y + e13x * e13x + e13y * e13y + e23x * e23x + e23y * e23y;
             const double inv = 1.0 / (cr * S), inv_cr = S * inv, inv_s = cr * inv;
             const double r = k * S * inv_cr;
@@ -448,53 +555,52 @@ private:
             } else {
                 rp = 1.0;
                 double base = r;
-                for (int q = p; q > 0; q >>= 1) {
-                    if (q & 1) rp *= base;
+                for (int pw = p; pw > 0; pw >>= 1) {
+                    if (pw & 1) rp *= base;
                     base *= base;
                 }
             }
             e += rp;
             // d(r^p) = p r^p (dS / S - dcross / cross).
             const double f = p * rp, fs = 2.0 * f * inv_s, fc = f * inv_cr;
-            gv_[i0] += Vec2(-fs * (e12x + e13x) - fc * (by - cy), -fs * (e12y + e13y) - fc * (cx - bx));
-            gv_[i1] += Vec2(fs * (e12x - e23x) - fc * e13y, fs * (e12y - e23y) + fc * e13x);
-            gv_[i2] += Vec2(fs * (e13x + e23x) + fc * e12y, fs * (e13y + e23y) - fc * e12x);
+            gv[i0] += Vec2(-fs * (e12x + e13x) - fc * (by - cy), -fs * (e12y + e13y) - fc * (cx - bx));
+            gv[i1] += Vec2(fs * (e12x - e23x) - fc * e13y, fs * (e12y - e23y) + fc * e13x);
+            gv[i2] += Vec2(fs * (e13x + e23x) + fc * e12y, fs * (e13y + e23y) - fc * e12x);
         }
-        if (grad) {
-            grad->setZero(plan_.variables);
-            for (int v : plan_.movers) {
-                const auto i = static_cast<std::size_t>(v);
-                const int j = plan_.var[i];
-                switch (plan_.move[i]) {
-                    case Move::free:
-                        (*grad)[j] += scale_[i] * gv_[i].x();
-                        (*grad)[j + 1] += scale_[i] * gv_[i].y();
-                        break;
-                    case Move::follows: {
-                        const auto lower = static_cast<std::size_t>(j);
-                        (*grad)[plan_.var[lower]] += scale_[lower] * gv_[i].x();
-                        (*grad)[plan_.var[lower] + 1] += scale_[lower] * gv_[i].y();
-                        break;
-                    }
-                    case Move::slides:
-                        if (active_[i]) (*grad)[j] += scale_[i] * dir_[i].dot(gv_[i]);
-                        break;
-                    default:
-                        break;
-                }
+        ok = true;
+        return e;
+    }
+
+    // The gradient's entries of the free and sliding nodes among movers [from, to).
+    void gradient(Eigen::VectorXd& grad, std::size_t from, std::size_t to) const {
+        for (std::size_t m = from; m < to; ++m) {
+            const auto i = static_cast<std::size_t>(plan_.movers[m]);
+            const int j = plan_.var[i];
+            const Vec2 gi = gv_[0][i] + gv_[1][i];
+            switch (plan_.move[i]) {
+                case Move::free:
+                    grad[j] = scale_[i] * gi.x();
+                    grad[j + 1] = scale_[i] * gi.y();
+                    break;
+                case Move::slides:
+                    grad[j] = active_[i] ? scale_[i] * dir_[i].dot(gi) : 0.0;
+                    break;
+                default:
+                    break;
             }
         }
-        return e;
     }
 
     const Plan& plan_;
     const Preconditioner* pc_;
+    detail::Assist& team_;
     std::vector<double> work_;
     const std::vector<Vec2> x0_;
     std::vector<Vec2>& x_;
     const RelaxOptions& o_;
     double m0_ = 1.0;
-    std::vector<Vec2> offset_, dir_, y_, gv_;
+    std::vector<Vec2> offset_, dir_, y_;
+    std::array<std::vector<Vec2>, 2> gv_;  // the gradient by node of the two halves of the triangles
     std::vector<double> scale_;  // per vertex: its variables' unit
     std::vector<char> active_;
 };
@@ -508,6 +614,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     if (o.history < 1) throw InvalidInputError("relaxation: at least one correction pair must be kept");
     if (!(o.drop >= 0.0 && o.drop < 1.0)) throw InvalidInputError("relaxation: the preconditioner's drop threshold must lie in [0, 1)");
     if (o.threads < 1) throw InvalidInputError("relaxation: at least one thread is needed");
+    if (!(o.again >= 0.0 && o.again <= 1.0)) throw InvalidInputError("relaxation: the part of the layers relaxed again must lie in [0, 1]");
     const int L = st.layer_count();
     if (L == 0) return {};
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
@@ -525,26 +632,74 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
         if (chosen[static_cast<std::size_t>(k)]) chains[0].push_back(k);
     for (int k = src - 1; k >= 0; --k)
         if (chosen[static_cast<std::size_t>(k)]) chains[1].push_back(k);
-    auto relax = [&](int k, std::vector<Vec2>& shift) {
+    auto relax = [&](int k, std::vector<Vec2>& shift, detail::Assist& team) {
         auto& xy = st.coordinates(k);
         std::vector<Vec2> x;
         x.reserve(xy.size());
         for (const auto& q : xy) x.emplace_back(q[0], q[1]);
         RelaxReport& r = reps[static_cast<std::size_t>(k)];
-        r = LayerRelaxer(plan, pc ? &*pc : nullptr, x, o).run(shift);
+        r = LayerRelaxer(plan, pc ? &*pc : nullptr, x, o, team).run(shift);
         r.layer = k;
         if (r.kept)
             for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
     };
+    // A chain's worst layers among those that reached the iteration limit (RelaxOptions::again
+    // of its layers), once more from their relaxed points; after the chain, so no other layer's
+    // start changes.
+    auto again = [&](const std::vector<int>& chain, detail::Assist& team) {
+        std::vector<int> capped;
+        for (int k : chain) {
+            const RelaxReport& r = reps[static_cast<std::size_t>(k)];
+            if (r.kept && r.iterations >= o.iterations) capped.push_back(k);
+        }
+        std::stable_sort(capped.begin(), capped.end(), [&](int a, int b) {
+            return reps[static_cast<std::size_t>(a)].min_tau_after < reps[static_cast<std::size_t>(b)].min_tau_after;
+        });
+        const auto want = static_cast<std::size_t>(std::ceil(o.again * static_cast<double>(chain.size())));
+        if (capped.size() > want) capped.resize(want);
+        for (int k : capped) {
+            const RelaxReport first = reps[static_cast<std::size_t>(k)];
+            std::vector<Vec2> none;  // from its own (relaxed) points
+            relax(k, none, team);
+            RelaxReport& r = reps[static_cast<std::size_t>(k)];
+            r.iterations += first.iterations;
+            r.inherited = first.inherited;
+            r.min_tau_before = first.min_tau_before;
+            r.again = true;
+            if (!r.kept) {  // the first pass's points stay
+                r.kept = true;
+                r.min_tau_after = first.min_tau_after;
+            }
+        }
+    };
+    const std::vector<std::vector<int>> whole = chains;
     // The lower chain starts from the source layer's displacement: it waits for that one layer.
     std::vector<Vec2> from_source;
     if (!chains[0].empty() && chains[0].front() == src && !chains[1].empty()) {
-        relax(src, from_source);
+        detail::Assist alone;  // never helped
+        relax(src, from_source, alone);
         chains[0].erase(chains[0].begin());
     }
+    // The chain done first lends its thread to the other (the layers' vector work, energy and
+    // preconditioner in halves; the results are the same with or without the help). Only on
+    // large layers: on small ones a half's work is shorter than handing it over (rotor88 at
+    // 85,629 nodes, 2,000 variables a layer: the swapping stage took 0.07 against 0.055 s with
+    // help; at 10 million nodes, 78,000 variables, helped layers ran 1.25 times as fast).
+    constexpr int helped_from = 20000;  // variables
+    std::array<detail::Assist, 2> team;
     detail::parallel_for(2, o.threads, [&](int c) {
+        auto& mine = team[static_cast<std::size_t>(c)];
+        mine.start();
         std::vector<Vec2> shift = from_source;
-        for (int k : chains[static_cast<std::size_t>(c)]) relax(k, shift);
+        try {
+            for (int k : chains[static_cast<std::size_t>(c)]) relax(k, shift, mine);
+            again(whole[static_cast<std::size_t>(c)], mine);
+        } catch (...) {
+            mine.finish();
+            throw;
+        }
+        mine.finish();
+        if (plan.variables >= helped_from) team[static_cast<std::size_t>(1 - c)].help();
     });
     return reps;
 }

@@ -53,10 +53,21 @@ struct RelaxOptions {
     /// meshes were numbered along a Hilbert curve. At the paper's resolution with node
     /// insertion, rotor88 0.4861 against 0.4845.
     double drop = 1e-3;
+    /// Of each chain's layers (see threads), this part are relaxed once more from their relaxed
+    /// points, after the chain: the worst in min tau among those that reached the iteration
+    /// limit. The stack's min tau is its worst layer's, and a layer at the limit was still
+    /// improving; [0, 1], 0: none. Measured on rotor88 with `--add 0` at 10 million nodes (201
+    /// layers, chains of 101 and 100), final min tau and angles: none 0.3976 (14.79 .. 135.44
+    /// deg), 0.03 (3 + 3 layers) 0.4202 (16.00 .. 134.67), 0.05 (6 + 5) 0.4226; the worst layer
+    /// there rose from 0.3947 to 0.4423. The chain done first relaxes its layers again while the
+    /// other still runs, so the relaxation took no longer in all (36.4 s against 36.1).
+    double again = 0.03;
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
     /// Threads: the layers run in two chains outward from the source layer (after the source
-    /// layer itself), so at most two work at once; the result does not depend on it.
+    /// layer itself), so at most two work at once; the chain done first lends its thread to the
+    /// other (each layer's vector work, energy and preconditioner solve in two halves). The result
+    /// does not depend on it.
     int threads = 1;
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
 };
@@ -66,7 +77,8 @@ struct RelaxReport {
     int layer = 0;
     bool relaxed = false;      ///< false if left alone: unset, an inverted triangle, or nothing moves
     bool kept = false;         ///< the relaxed positions were kept (the min tau rose)
-    int iterations = 0;
+    int iterations = 0;        ///< in all, both passes if it was relaxed again
+    bool again = false;        ///< relaxed a second time (RelaxOptions::again)
     /// The part of the previous layer's displacement it started from (1, 1/2, 1/4 or 1/8; 0:
     /// from its own points: the first layer of a chain, where no part lowered E, or after a
     /// layer that was relaxed but not kept; a layer left alone passes the displacement before
