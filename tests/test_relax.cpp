@@ -248,6 +248,13 @@ TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
     o.threads = 3;
     relax_layers(b, o);
     for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(a.coordinates(k), b.coordinates(k)) << "layer " << k;
+    // The lower chain (3 layers) ends first and helps the upper (4) on every layer: the same.
+    LayerStack helped = start;
+    o.threads = 2;
+    o.help_from = 0;
+    relax_layers(helped, o);
+    for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(a.coordinates(k), helped.coordinates(k)) << "layer " << k;
+    o.help_from = RelaxOptions{}.help_from;
     o.layers = {0, 6};
     relax_layers(c, o);
     for (int k = 0; k < c.layer_count(); ++k) {

@@ -681,11 +681,8 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
         chains[0].erase(chains[0].begin());
     }
     // The chain done first lends its thread to the other (the layers' vector work, energy and
-    // preconditioner in halves; the results are the same with or without the help). Only on
-    // large layers: on small ones a half's work is shorter than handing it over (rotor88 at
-    // 85,629 nodes, 2,000 variables a layer: the swapping stage took 0.07 against 0.055 s with
-    // help; at 10 million nodes, 78,000 variables, helped layers ran 1.25 times as fast).
-    constexpr int helped_from = 20000;  // variables
+    // preconditioner in halves; the results are the same with or without the help), on layers
+    // of RelaxOptions::help_from variables or more.
     std::array<detail::Assist, 2> team;
     detail::parallel_for(2, o.threads, [&](int c) {
         auto& mine = team[static_cast<std::size_t>(c)];
@@ -699,7 +696,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
             throw;
         }
         mine.finish();
-        if (plan.variables >= helped_from) team[static_cast<std::size_t>(1 - c)].help();
+        if (plan.variables >= o.help_from) team[static_cast<std::size_t>(1 - c)].help();
     });
     return reps;
 }

@@ -69,6 +69,12 @@ struct RelaxOptions {
     /// other (each layer's vector work, energy and preconditioner solve in two halves). The result
     /// does not depend on it.
     int threads = 1;
+    /// The chain done first helps the other only if a layer has this many variables or more: on
+    /// small layers a half's work is shorter than handing it over (rotor88 at 85,629 nodes, 2,000
+    /// variables a layer: the swapping stage took 0.07 s against 0.055 with help; at 10 million
+    /// nodes, 78,000 variables, helped layers ran 1.25 times as fast). The result does not
+    /// depend on it.
+    int help_from = 20000;
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
 };
 
