@@ -7,6 +7,7 @@
 #include "turbo/section_metrics.h"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -684,14 +685,15 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     // layers fit the caches whatever the order and keep the triangulator's: the order of the
     // node-by-node sweeps changes the result, and at the paper's resolution the Hilbert order
     // happened to cost rotor88 15 % more time at the defaults (and 0.46 against 0.49 min tau).
-    std::size_t interior_count = 0;
-    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) interior_count += kind_of(i) == k_interior;
-    const bool curve = interior_count > hilbert_order_above;
-    const HilbertKey key(mesh.points);
-    std::vector<std::pair<std::uint64_t, int>> interior;
+    std::vector<std::pair<std::uint64_t, int>> interior;  // (its key on the curve, or 0; its index)
     for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i)
-        if (kind_of(i) == k_interior) interior.emplace_back(curve ? key(mesh.points[static_cast<std::size_t>(i)]) : 0, i);
-    std::sort(interior.begin(), interior.end());
+        if (kind_of(i) == k_interior) interior.emplace_back(0, i);
+    std::optional<HilbertKey> key;
+    if (interior.size() > hilbert_order_above) {
+        key.emplace(mesh.points);
+        for (auto& [at, i] : interior) at = (*key)(mesh.points[static_cast<std::size_t>(i)]);
+        std::sort(interior.begin(), interior.end());
+    }
     for (const auto& [unused, i] : interior) {
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = Vec2(nan, nan);
         per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
@@ -700,15 +702,17 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     for (std::size_t i = 0; i < vmap.size(); ++i)
         if (vmap[i] < 0) throw MeshingError("internal: an unmapped source-mesh vertex");
     TriMesh& tm = stack.mesh();
-    std::vector<std::pair<std::uint64_t, int>> faces;
+    std::vector<std::pair<std::uint64_t, int>> faces;  // as the interior nodes, by centroid
     faces.reserve(mesh.triangles.size());
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-        const auto& t = mesh.triangles[f];
-        const Vec2 c = (mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
-                        mesh.points[static_cast<std::size_t>(t[2])]) / 3.0;
-        faces.emplace_back(curve ? key(c) : 0, static_cast<int>(f));
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) faces.emplace_back(0, static_cast<int>(f));
+    if (key) {
+        for (auto& [at, f] : faces) {
+            const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
+            at = (*key)((mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
+                         mesh.points[static_cast<std::size_t>(t[2])]) / 3.0);
+        }
+        std::sort(faces.begin(), faces.end());
     }
-    std::sort(faces.begin(), faces.end());
     for (const auto& [unused, index] : faces) {
         const auto& t = mesh.triangles[static_cast<std::size_t>(index)];
         const auto f = tm.add_face(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[0])]),
