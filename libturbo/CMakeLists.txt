@@ -61,6 +61,10 @@ endif()
 if(TURBO_SANITIZE)
     target_link_options(turbo INTERFACE -fsanitize=address,undefined)
 endif()
+# The relaxation computes each layer in two halves, on one thread or two, and its preconditioner
+# solve interleaved or by component: the same operations in the same order, so the same bits,
+# as long as the compiler fuses none of them into FMAs differently (possible with FMA enabled).
+set_source_files_properties(src/relax.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(turbo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # turbo::tet: the TetGen baseline (turbo/tet.h). TetGen 1.5 is AGPL v3, so it lives in its own

@@ -44,8 +44,9 @@ void expect_valid(const LayerStack& st) {
     }
 }
 
-// One settled stack relaxed twice on two threads at \p iterations: with the default options
-// changed by \p first, then by \p second.
+// One settled stack relaxed twice on two threads at \p iterations, without the second pass on
+// the worst layers (so both runs stop at the same limit): with those options changed by \p
+// first, then by \p second.
 struct TwoRelaxations {
     LayerStack a, b;
     std::vector<RelaxReport> ra, rb;
@@ -56,6 +57,7 @@ TwoRelaxations relax_twice(const LayerStack& settled, int iterations, First firs
     RelaxOptions o;
     o.threads = 2;
     o.iterations = iterations;
+    o.again = 0.0;
     RelaxOptions p = o;
     first(o);
     second(p);
@@ -183,17 +185,17 @@ TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
     expect_valid(dropped);
 }
 
-// The same positions for any thread count; the chosen layers only; --no-periodic and
-// --no-slide keep those nodes.
 // The second pass (RelaxOptions::again) against none, from the same settled stack: the first
 // pass is the same (it runs after each chain), so a layer not relaxed again has the same points;
 // the layers relaxed again are the worst of their chain among those at the iteration limit, at
 // most the asked part of each chain; none falls in min tau, the stack's worst rises, nothing
 // inverted, pairs exact.
 TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
-    // Chains of 6 and 5 layers (source layer 5 starts the upper): 0.2 of them are 2 and 1 layers.
-    const int limit = 15;
-    const TwoRelaxations t = relax_twice(rotor_settled(11), limit, [](RelaxOptions& o) { o.again = 0.0; }, [](RelaxOptions& o) { o.again = 0.2; });
+    // Chains of 6 and 5 layers (source layer 5 starts the upper): 0.2 of them are 2 and 1 layers
+    // (rounded up). At 40 iterations the middle layers stop before the limit.
+    const int limit = 40;
+    const LayerStack settled = rotor_settled(11);
+    const TwoRelaxations t = relax_twice(settled, limit, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.again = 0.2; });
     const LayerStack &once = t.a, &twice = t.b;
     const std::vector<RelaxReport>&r1 = t.ra, &r2 = t.rb;
     const int L = once.layer_count(), src = once.source_layer;
@@ -208,8 +210,10 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
         EXPECT_GE(r2[j].min_tau_after, r1[j].min_tau_after) << "layer " << k;
         if (r2[j].again) {
             EXPECT_EQ(r1[j].iterations, limit) << "layer " << k << " was not at the limit";
-            EXPECT_GT(r2[j].iterations, r1[j].iterations) << "layer " << k;
+            EXPECT_GE(r2[j].iterations, r1[j].iterations) << "layer " << k;
             EXPECT_EQ(r2[j].min_tau_before, r1[j].min_tau_before) << "layer " << k;
+            EXPECT_EQ(r2[j].inherited, r1[j].inherited) << "layer " << k;
+            EXPECT_TRUE(r2[j].kept) << "layer " << k;
             ++(k >= src ? upper : lower);
         } else {
             EXPECT_EQ(twice.coordinates(k), once.coordinates(k)) << "layer " << k;
@@ -237,7 +241,27 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
     }
     EXPECT_GT(upper + lower, 0);
     expect_valid(twice);
+    // All of each chain asked for: exactly the layers that reached the limit, and some did not.
+    LayerStack all = settled;
+    RelaxOptions o;
+    o.threads = 2;
+    o.iterations = limit;
+    o.again = 1.0;
+    const std::vector<RelaxReport> r3 = relax_layers(all, o);
+    int early = 0;
+    for (int k = 0; k < L; ++k) {
+        const auto j = static_cast<std::size_t>(k);
+        EXPECT_EQ(r3[j].again, r1[j].iterations == limit) << "layer " << k;
+        if (r1[j].iterations < limit) {
+            ++early;
+            EXPECT_EQ(all.coordinates(k), once.coordinates(k)) << "layer " << k;
+        }
+    }
+    EXPECT_GT(early, 0) << "every layer reached the limit: the test shows nothing";
 }
+
+// The same positions for any thread count; the chosen layers only; --no-periodic and
+// --no-slide keep those nodes.
 
 TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
     const LayerStack start = rotor_settled(7);
@@ -248,12 +272,17 @@ TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
     o.threads = 3;
     relax_layers(b, o);
     for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(a.coordinates(k), b.coordinates(k)) << "layer " << k;
-    // The lower chain (3 layers) ends first and helps the upper (4) on every layer: the same.
-    LayerStack helped = start;
+    // With help on any layer (help_from 0), layers 2 .. 6 only: the source layer 3 first, alone,
+    // then chains of 3 layers (4 .. 6) and 1 (2), so the lower ends first and helps: the same.
+    ASSERT_EQ(start.source_layer, 3);
+    LayerStack one = start, helped = start;
+    o.threads = 1;
+    o.layers = {2, 3, 4, 5, 6};
+    relax_layers(one, o);
     o.threads = 2;
     o.help_from = 0;
     relax_layers(helped, o);
-    for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(a.coordinates(k), helped.coordinates(k)) << "layer " << k;
+    for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(one.coordinates(k), helped.coordinates(k)) << "layer " << k;
     o.help_from = RelaxOptions{}.help_from;
     o.layers = {0, 6};
     relax_layers(c, o);

@@ -116,6 +116,18 @@ private:
 // finished). The owner must not throw out of both(); a part that throws is rethrown by both().
 class Assist {
 public:
+    // start() at construction, finish() at destruction (on any exit).
+    class Owner {
+    public:
+        explicit Owner(Assist& a) : a_(a) { a_.start(); }
+        ~Owner() { a_.finish(); }
+        Owner(const Owner&) = delete;
+        Owner& operator=(const Owner&) = delete;
+
+    private:
+        Assist& a_;
+    };
+
     void start() {
         std::lock_guard<std::mutex> g(lock_);
         started_ = true;
@@ -145,7 +157,7 @@ public:
         } catch (...) {
             mine = std::current_exception();
         }
-        while (state_.load(std::memory_order_acquire) != done) relax_cpu();
+        for (int spin = 0; state_.load(std::memory_order_acquire) != done; ++spin) relax_cpu(spin);
         state_.store(idle, std::memory_order_release);
         if (mine) std::rethrow_exception(mine);
         if (failure_) std::rethrow_exception(failure_);
@@ -157,13 +169,14 @@ public:
             if (!started_ || finished_) return;
             state_.store(idle, std::memory_order_release);
         }
-        for (;;) {
+        for (int spin = 0;; ++spin) {
             const int s = state_.load(std::memory_order_acquire);
             if (s == stop) return;
             if (s != posted) {
-                relax_cpu();
+                relax_cpu(spin);
                 continue;
             }
+            spin = 0;
             try {
                 call_(context_);
             } catch (...) {
@@ -174,7 +187,13 @@ public:
     }
 
 private:
-    static void relax_cpu() {
+    // A pause while waiting; after a while, a yield, so a waiter that shares a core with the
+    // thread it waits for (more threads than free cores) lets it run.
+    static void relax_cpu(int spin) {
+        if (spin > 4000) {
+            std::this_thread::yield();
+            return;
+        }
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #else

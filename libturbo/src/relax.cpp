@@ -172,7 +172,18 @@ public:
         const std::size_t nf = var_.size();
         work.resize(2 * nf);
         if (team.helped()) {
-            team.both([&](int c) { solve_component(d, work.data() + static_cast<std::size_t>(c) * nf, c); });
+            // Gathered and scattered here, so the two threads share no cache line of d.
+            double* x = work.data();
+            double* y = x + nf;
+            for (std::size_t q = 0; q < nf; ++q) {
+                x[q] = d[var_[q]];
+                y[q] = d[var_[q] + 1];
+            }
+            team.both([&](int c) { solve_component(c == 0 ? x : y); });
+            for (std::size_t q = 0; q < nf; ++q) {
+                d[var_[q]] = x[q];
+                d[var_[q] + 1] = y[q];
+            }
             for (const auto& [j, w] : slides_) d[j] *= w;
             return;
         }
@@ -211,10 +222,10 @@ public:
     }
 
 private:
-    // One component (0: x, 1: y) of the solve above, in \p y (nf entries).
-    void solve_component(Eigen::VectorXd& d, double* y, int component) const {
+    // One component (x or y) of the solve above, in place in \p y (nf entries, rows in
+    // elimination order).
+    void solve_component(double* y) const {
         const std::size_t nf = var_.size();
-        for (std::size_t q = 0; q < nf; ++q) y[q] = d[var_[q] + component];
         for (std::size_t c = 0; c < nf; ++c) {
             const double yc = y[c];
             for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) y[below_[t]] -= value_[t] * yc;
@@ -225,7 +236,6 @@ private:
             for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) yc -= value_[t] * y[below_[t]];
             y[c] = yc;
         }
-        for (std::size_t q = 0; q < nf; ++q) d[var_[q] + component] = y[q];
     }
 
     std::vector<int> var_;                          // per row: the node's x variable (y follows)
@@ -647,6 +657,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     // of its layers), once more from their relaxed points; after the chain, so no other layer's
     // start changes.
     auto again = [&](const std::vector<int>& chain, detail::Assist& team) {
+        if (o.iterations == 0) return;  // nothing reached a limit
         std::vector<int> capped;
         for (int k : chain) {
             const RelaxReport& r = reps[static_cast<std::size_t>(k)];
@@ -686,16 +697,12 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     std::array<detail::Assist, 2> team;
     detail::parallel_for(2, o.threads, [&](int c) {
         auto& mine = team[static_cast<std::size_t>(c)];
-        mine.start();
-        std::vector<Vec2> shift = from_source;
-        try {
+        {
+            const detail::Assist::Owner owner(mine);  // finishes on any exit, so a helper leaves
+            std::vector<Vec2> shift = from_source;
             for (int k : chains[static_cast<std::size_t>(c)]) relax(k, shift, mine);
             again(whole[static_cast<std::size_t>(c)], mine);
-        } catch (...) {
-            mine.finish();
-            throw;
         }
-        mine.finish();
         if (plan.variables >= o.help_from) team[static_cast<std::size_t>(1 - c)].help();
     });
     return reps;

@@ -53,14 +53,16 @@ struct RelaxOptions {
     /// meshes were numbered along a Hilbert curve. At the paper's resolution with node
     /// insertion, rotor88 0.4861 against 0.4845.
     double drop = 1e-3;
-    /// Of each chain's layers (see threads), this part are relaxed once more from their relaxed
-    /// points, after the chain: the worst in min tau among those that reached the iteration
-    /// limit. The stack's min tau is its worst layer's, and a layer at the limit was still
-    /// improving; [0, 1], 0: none. Measured on rotor88 with `--add 0` at 10 million nodes (201
-    /// layers, chains of 101 and 100), final min tau and angles: none 0.3976 (14.79 .. 135.44
-    /// deg), 0.03 (3 + 3 layers) 0.4202 (16.00 .. 134.67), 0.05 (6 + 5) 0.4226; the worst layer
-    /// there rose from 0.3947 to 0.4423. The chain done first relaxes its layers again while the
-    /// other still runs, so the relaxation took no longer in all (36.4 s against 36.1).
+    /// Of each chain's layers (see threads), this part (rounded up: at least one layer of a
+    /// chain when above 0) are relaxed once more from their relaxed points, after the chain: the
+    /// worst in min tau among those that reached the iteration limit (none if the limit is 0).
+    /// The stack's min tau is its worst layer's, and a layer at the limit was still improving;
+    /// [0, 1], 0: none. Measured on rotor88 with `--add 0` at 10 million nodes (201 layers,
+    /// chains of 101 and 100), final min tau and angles: none 0.3976 (14.79 .. 135.44 deg), 0.03
+    /// (4 + 3 layers) 0.4202 (16.00 .. 134.67); the 11 worst of all layers, an earlier form,
+    /// 0.4226; the worst layer rose from 0.3947 to 0.4423. The chain done first relaxes its
+    /// layers again while the other still runs, so the relaxation took no longer in all (36.4 s
+    /// against 36.1).
     double again = 0.03;
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)

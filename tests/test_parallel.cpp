@@ -1,0 +1,85 @@
+// The library's internal thread helpers (libturbo/src/parallel.h): detail::Assist, the second
+// thread one owner borrows for the parts of its loop that split in two.
+#include "../libturbo/src/parallel.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace turbo::detail {
+namespace {
+
+// A helper that has joined runs part 1 of every both() on its own thread, part 0 on the owner's;
+// finish() sends it away, and later both() calls run both parts on the owner.
+TEST(Assist, AHelperRunsTheSecondPartsUntilTheOwnerFinishes) {
+    Assist a;
+    a.start();
+    EXPECT_FALSE(a.helped());
+    std::thread helper([&] { a.help(); });
+    while (!a.helped()) std::this_thread::yield();
+    const auto owner_id = std::this_thread::get_id();
+    std::vector<std::thread::id> ran(2);
+    std::vector<long> sum(2, 0);
+    for (int round = 0; round < 1000; ++round)
+        a.both([&](int part) {
+            ran[static_cast<std::size_t>(part)] = std::this_thread::get_id();
+            for (int i = 0; i < 100; ++i) sum[static_cast<std::size_t>(part)] += part == 0 ? i : 2 * i;
+        });
+    EXPECT_EQ(ran[0], owner_id);
+    EXPECT_EQ(ran[1], helper.get_id());
+    EXPECT_EQ(sum[0], 1000L * 4950);
+    EXPECT_EQ(sum[1], 1000L * 9900);
+    a.finish();
+    helper.join();  // it left
+    EXPECT_FALSE(a.helped());
+    a.both([&](int part) { ran[static_cast<std::size_t>(part)] = std::this_thread::get_id(); });
+    EXPECT_EQ(ran[0], owner_id);
+    EXPECT_EQ(ran[1], owner_id);
+}
+
+// help() returns at once when the owner has not started (one thread running both chains one
+// after the other must not wait for itself) or has finished.
+TEST(Assist, HelpReturnsAtOnceWithoutARunningOwner) {
+    Assist not_started;
+    not_started.help();
+    EXPECT_FALSE(not_started.helped());
+    Assist finished;
+    {
+        const Assist::Owner owner(finished);
+    }
+    finished.help();
+    EXPECT_FALSE(finished.helped());
+}
+
+// A part that throws on the helper is rethrown by both() on the owner, after both parts ended;
+// the helper stays for the next call. The Owner guard finishes on the way out of an exception,
+// so the helper is not left waiting.
+TEST(Assist, AFailingPartIsRethrownAndTheHelperLeavesOnAnException) {
+    Assist a;
+    std::thread helper;
+    std::atomic<int> parts{0};
+    try {
+        const Assist::Owner owner(a);
+        helper = std::thread([&] { a.help(); });
+        while (!a.helped()) std::this_thread::yield();
+        EXPECT_THROW(a.both([&](int part) {
+            ++parts;
+            if (part == 1) throw std::runtime_error("part 1");
+        }),
+                     std::runtime_error);
+        EXPECT_EQ(parts.load(), 2);
+        EXPECT_TRUE(a.helped());  // still there
+        a.both([&](int) { ++parts; });
+        EXPECT_EQ(parts.load(), 4);
+        throw std::logic_error("the owner's own failure");
+    } catch (const std::logic_error&) {
+    }
+    helper.join();  // finished by the guard: the helper left
+    EXPECT_FALSE(a.helped());
+}
+
+}  // namespace
+}  // namespace turbo::detail
