@@ -113,7 +113,8 @@ private:
 // the other on its own. Each part's arithmetic is the same either way, so the results do not
 // depend on whether or when help came. A thread whose own work is done calls help(), which
 // serves until the owner calls finish() (and returns at once if the owner has not started or has
-// finished). The owner must not throw out of both(); a part that throws is rethrown by both().
+// finished; Owner calls start() and finish() around a scope). A part that throws is rethrown by
+// both() once both parts have ended (the owner's own first).
 class Assist {
 public:
     // start() at construction, finish() at destruction (on any exit).
