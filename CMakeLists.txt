@@ -23,6 +23,15 @@ if(TURBO_SANITIZE)
     set(TURBO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     add_compile_options(${TURBO_SANITIZER_FLAGS})
     add_link_options(-fsanitize=address,undefined)
+    # Line tables are all a sanitizer report needs for its file:line stack; full debug info of
+    # the CGAL and Eigen templates in every statically linked test made this build about 1.5 GB,
+    # too much for the CI machine's disk. It comes after CMake's -g, so it wins (GCC and clang);
+    # a Debug build keeps full debug info.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        add_compile_options($<$<NOT:$<CONFIG:Debug>>:-gline-tables-only>)
+    else()
+        add_compile_options($<$<NOT:$<CONFIG:Debug>>:-g1>)
+    endif()
 endif()
 if(TURBO_FUZZ)
     if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -41,4 +41,5 @@ for spec in "rotor88:$meshes/rotor88.blade:--layers 6 --add 30" \
         n=$((n + 1))
     done
 done
+rm -rf "$dir"  # a failure exits first and leaves its files to compare
 echo "ok: $n outputs byte-identical across runs, thread counts and driver vs pipe"

@@ -47,7 +47,9 @@ for b in rotor88 flared cascade; do
         su2_counts "$s.su2" "$cells" "$n"
         # OpenFOAM.
         foam "$s-22.msh"
+        drop "$s"
     done
+    rm -f "$dir/$b.om"
 done
 # A stack with a folded prism: exit 2 naming the cell and its layers, and nothing written (the
 # certificate comes before any file is opened).
@@ -59,8 +61,10 @@ for f in vtu msh cgns su2; do
     [ ! -e "$dir/folded.$f" ] && [ ! -e "$dir/folded.patches.vtp" ] || fail "output left behind for a folded stack"
 done
 # An existing file is left untouched by a failed run.
-cp "$dir/cascade-hybrid.msh" "$dir/keep.msh"
+"$bin/turbo" mesh "$meshes/cascade.blade" --layers 5 --add 0 -q -o "$dir/c5.om"
+"$bin/turbo-extrude" "$dir/c5.om" -o "$dir/c5.msh" -q
+cp "$dir/c5.msh" "$dir/keep.msh"
 if "$bin/turbo-extrude" "$dir/folded.om" -o "$dir/keep.msh" 2>/dev/null; then fail "folded"; fi
-cmp "$dir/keep.msh" "$dir/cascade-hybrid.msh" || fail "a failed run changed an existing file"
+cmp "$dir/keep.msh" "$dir/c5.msh" || fail "a failed run changed an existing file"
 [ -z "$(ls -A "$dir" | grep '\.tmp\.')" ] || fail "temporary files left behind"
-echo ok
+finish

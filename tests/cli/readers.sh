@@ -8,6 +8,9 @@
 #   gmsh_counts MESH.msh NODES ELEMENTS: gmsh -check reads them without an error.
 #   cgns_clean MESH.cgns: cgnscheck passes with no error or warning.
 #   su2_counts MESH.su2 CELLS NODES: the SU2 header's counts (and 7 markers).
+#   drop PREFIX: removes PREFIX.* and PREFIX-* and their OpenFOAM cases, once checked (a study
+#     writes about 1.6 GB in all otherwise; a failure exits first and leaves them to look at).
+#   finish: removes $dir and prints "ok" (what a failure leaves stays).
 fail() { echo "FAIL: $*"; exit 1; }
 for p in gmsh cgnscheck cgnsdiff /usr/bin/python3; do
     command -v "$p" >/dev/null 2>&1 || fail "$p is not installed (apt-get install gmsh cgns-convert python3-vtk9)"
@@ -55,4 +58,11 @@ cgns_clean() {
 }
 su2_counts() {
     grep -q "^NELEM= $2\$" "$1" && grep -q "^NPOIN= $3\$" "$1" && grep -q "^NMARK= 7\$" "$1" || fail "SU2 counts in $1"
+}
+drop() {
+    rm -rf "$1".* "$1"-* "$dir/foam-$(basename "$1")"*
+}
+finish() {
+    rm -rf "$dir"
+    echo ok
 }

@@ -56,6 +56,8 @@ PY
     /usr/bin/python3 "$here/vtk_check.py" "$s.vtu" "$s.patches.vtp" "$cells" "$faces" || fail "VTK on $s.vtu"
     su2_counts "$s.su2" "$cells" "$n"
     foam "$s-22.msh" shape
+    drop "$s"
+    rm -f "$dir/$b.om"
 done
 # A blade given: the driver meshes it first (timed), with the options passed on.
 "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=5 --mesh-option=--add --mesh-option=0 \
@@ -76,12 +78,12 @@ rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers 
 # A folded stack: exit 2 from the certificate of its hybrid mesh, nothing written; an existing
 # file survives.
 "$make_bad" "$dir"
-cp "$dir/cascade-tet.msh" "$dir/keep.msh"
+cp "$dir/c5-stack.msh" "$dir/keep.msh"
 for out in "$dir/folded.vtu" "$dir/keep.msh"; do
     rc=0; "$bin/turbo-tet" "$dir/folded.om" -o "$out" 2>"$dir/err" || rc=$?
     [ $rc -eq 2 ] && [ "$(wc -l <"$dir/err")" -eq 1 ] || { cat "$dir/err"; fail "exit $rc for a folded stack, expected 2"; }
 done
 [ ! -e "$dir/folded.vtu" ] && [ ! -e "$dir/folded.patches.vtp" ] || fail "output left behind for a folded stack"
-cmp "$dir/keep.msh" "$dir/cascade-tet.msh" || fail "a failed run changed an existing file"
+cmp "$dir/keep.msh" "$dir/c5-stack.msh" || fail "a failed run changed an existing file"
 [ -z "$(ls -A "$dir" | grep '\.tmp\.')" ] || fail "temporary files left behind"
-echo ok
+finish
