@@ -5,6 +5,7 @@
 
 #include "chosen_layers.h"
 #include "parallel.h"
+#include "relax_plan.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
@@ -18,21 +19,7 @@
 
 namespace turbo {
 
-namespace {
-
-// How a vertex moves: not at all, freely (two variables), with its periodic partner (the lower
-// one of the pair carries the variables), or along its line (one variable).
-enum class Move { fixed, free, follows, slides };
-
-struct Plan {
-    std::vector<std::array<int, 3>> tri;
-    std::vector<Move> move;
-    std::vector<int> var;                    // free / slides: its first variable; follows: the lower partner
-    std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
-    int variables = 0;
-    std::vector<int> movers;                 // the vertices that are not fixed, ascending
-    std::vector<int> followers;              // the movers that follow a partner, ascending
-};
+namespace detail {
 
 Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
     const TriMesh& m = st.mesh();
@@ -96,155 +83,140 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
     return p;
 }
 
-// The preconditioner P of the relaxation's L-BFGS (its first inverse Hessian is gamma P^-1):
-// the graph Laplacian of the layer's free nodes in the scaled variables, the same for x and y.
-// A periodic pair is one node; sliding and fixed nodes bound it (Dirichlet), and a sliding
-// variable gets its own diagonal. P^-1 spreads a node's gradient over the whole region around
-// it (the Laplacian's Green's function), so a step moves a stretched region as a whole instead
-// of one ring of nodes per iteration: without it, the iterations needed grow with the layer's
-// node count. It depends on the topology and the node roles only, so one factorisation (sparse
-// LDL^T, AMD order) serves every layer. The factor's entries below \p drop in magnitude (of a
-// unit lower triangle) are left out: L' D L'^T is still positive definite, so still a valid first
-// inverse Hessian, and on large layers the factor is half as large (RelaxOptions::drop).
-class Preconditioner {
-public:
-    Preconditioner(const Plan& p, const TriMesh& m, double drop) {
-        const std::size_t n = p.move.size();
-        std::vector<int> row(n, -1);
-        std::vector<int> free_var;
-        for (std::size_t v = 0; v < n; ++v)
-            if (p.move[v] == Move::free) {
-                row[v] = static_cast<int>(free_var.size());
-                free_var.push_back(p.var[v]);
-            }
-        auto of = [&](int v) {
-            const auto i = static_cast<std::size_t>(v);
-            return p.move[i] == Move::follows ? row[static_cast<std::size_t>(p.var[i])] : row[i];
-        };
-        const auto nf = free_var.size();
-        // A small multiple of the degree on the diagonal keeps P definite whatever bounds it.
-        constexpr double shift = 1e-3;
-        std::vector<double> degree(n, 0.0), diag(nf, 0.0);
-        std::vector<Eigen::Triplet<double>> entries;
-        for (const auto e : m.edges()) {
-            const auto h = m.halfedge_handle(e, 0);
-            const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
-            degree[static_cast<std::size_t>(a)] += 1.0;
-            degree[static_cast<std::size_t>(b)] += 1.0;
-            const int ra = of(a), rb = of(b);
-            if (ra == rb) continue;  // a pair's own edge, or two bounding nodes
-            if (ra >= 0) diag[static_cast<std::size_t>(ra)] += 1.0 + shift;
-            if (rb >= 0) diag[static_cast<std::size_t>(rb)] += 1.0 + shift;
-            if (ra >= 0 && rb >= 0) {
-                entries.emplace_back(ra, rb, -1.0);
-                entries.emplace_back(rb, ra, -1.0);
-            }
+Preconditioner::Preconditioner(const Plan& p, const TriMesh& m, double drop) {
+    const std::size_t n = p.move.size();
+    std::vector<int> row(n, -1);
+    std::vector<int> free_var;
+    for (std::size_t v = 0; v < n; ++v)
+        if (p.move[v] == Move::free) {
+            row[v] = static_cast<int>(free_var.size());
+            free_var.push_back(p.var[v]);
         }
-        for (std::size_t r = 0; r < nf; ++r) entries.emplace_back(static_cast<int>(r), static_cast<int>(r), diag[r]);
-        for (std::size_t v = 0; v < n; ++v)
-            if (p.move[v] == Move::slides) slides_.emplace_back(p.var[v], 1.0 / ((1.0 + shift) * std::max(degree[v], 1.0)));
-        if (nf == 0) return;
-        Eigen::SparseMatrix<double> k(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nf));
-        k.setFromTriplets(entries.begin(), entries.end());
-        const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(k);
-        if (f.info() != Eigen::Success) throw MeshingError("relaxation: the preconditioner could not be factorised");
-        // The factor in plain arrays, rows in elimination order: free node r is row perm[r].
-        const auto& l = f.matrixL().nestedExpression();
-        const auto& perm = f.permutationP().indices();
-        var_.assign(nf, 0);
-        for (std::size_t r = 0; r < nf; ++r) var_[static_cast<std::size_t>(perm[static_cast<Eigen::Index>(r)])] = free_var[r];
-        inv_d_.resize(nf);
-        for (std::size_t q = 0; q < nf; ++q) inv_d_[q] = 1.0 / f.vectorD()[static_cast<Eigen::Index>(q)];
-        start_.assign(nf + 1, 0);
-        for (Eigen::Index c = 0; c < l.outerSize(); ++c) {
-            for (Eigen::SparseMatrix<double>::InnerIterator it(l, c); it; ++it)
-                if (it.row() > c && !(std::abs(it.value()) < drop)) {
-                    below_.push_back(static_cast<int>(it.row()));
-                    value_.push_back(it.value());
-                }
-            start_[static_cast<std::size_t>(c) + 1] = below_.size();
+    auto of = [&](int v) {
+        const auto i = static_cast<std::size_t>(v);
+        return p.move[i] == Move::follows ? row[static_cast<std::size_t>(p.var[i])] : row[i];
+    };
+    const auto nf = free_var.size();
+    std::vector<double> degree(n, 0.0), diag(nf, 0.0);
+    std::vector<Eigen::Triplet<double>> entries;
+    for (const auto e : m.edges()) {
+        const auto h = m.halfedge_handle(e, 0);
+        const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
+        degree[static_cast<std::size_t>(a)] += 1.0;
+        degree[static_cast<std::size_t>(b)] += 1.0;
+        const int ra = of(a), rb = of(b);
+        if (ra == rb) continue;  // a pair's own edge, or two bounding nodes
+        if (ra >= 0) diag[static_cast<std::size_t>(ra)] += 1.0 + shift;
+        if (rb >= 0) diag[static_cast<std::size_t>(rb)] += 1.0 + shift;
+        if (ra >= 0 && rb >= 0) {
+            entries.emplace_back(ra, rb, -1.0);
+            entries.emplace_back(rb, ra, -1.0);
         }
     }
+    for (std::size_t r = 0; r < nf; ++r) entries.emplace_back(static_cast<int>(r), static_cast<int>(r), diag[r]);
+    for (std::size_t v = 0; v < n; ++v)
+        if (p.move[v] == Move::slides) slides_.emplace_back(p.var[v], 1.0 / ((1.0 + shift) * std::max(degree[v], 1.0)));
+    if (nf == 0) return;
+    Eigen::SparseMatrix<double> k(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nf));
+    k.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> f(k);
+    if (f.info() != Eigen::Success) throw MeshingError("relaxation: the preconditioner could not be factorised");
+    // The factor in plain arrays, rows in elimination order: free node r is row perm[r].
+    const auto& l = f.matrixL().nestedExpression();
+    const auto& perm = f.permutationP().indices();
+    var_.assign(nf, 0);
+    for (std::size_t r = 0; r < nf; ++r) var_[static_cast<std::size_t>(perm[static_cast<Eigen::Index>(r)])] = free_var[r];
+    inv_d_.resize(nf);
+    for (std::size_t q = 0; q < nf; ++q) inv_d_[q] = 1.0 / f.vectorD()[static_cast<Eigen::Index>(q)];
+    start_.assign(nf + 1, 0);
+    for (Eigen::Index c = 0; c < l.outerSize(); ++c) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(l, c); it; ++it)
+            if (it.row() > c && !(std::abs(it.value()) < drop)) {
+                below_.push_back(static_cast<int>(it.row()));
+                value_.push_back(it.value());
+            }
+        start_[static_cast<std::size_t>(c) + 1] = below_.size();
+    }
+}
 
-    // d = P^-1 d; \p work is scratch space. With a helper, x and y are solved on two threads;
-    // each component's arithmetic is the same as in the interleaved solve.
-    void apply(Eigen::VectorXd& d, std::vector<double>& work, detail::Assist& team) const {
-        const std::size_t nf = var_.size();
-        work.resize(2 * nf);
-        if (team.helped()) {
-            // Gathered and scattered here, so the two threads share no cache line of d.
-            double* x = work.data();
-            double* y = x + nf;
-            for (std::size_t q = 0; q < nf; ++q) {
-                x[q] = d[var_[q]];
-                y[q] = d[var_[q] + 1];
-            }
-            team.both([&](int c) { solve_component(c == 0 ? x : y); });
-            for (std::size_t q = 0; q < nf; ++q) {
-                d[var_[q]] = x[q];
-                d[var_[q] + 1] = y[q];
-            }
-            for (const auto& [j, w] : slides_) d[j] *= w;
-            return;
-        }
-        double* y = work.data();
+
+void Preconditioner::apply(Eigen::VectorXd& d, std::vector<double>& work, detail::Assist& team) const {
+    const std::size_t nf = var_.size();
+    work.resize(2 * nf);
+    if (team.helped()) {
+        // Gathered and scattered here, so the two threads share no cache line of d.
+        double* x = work.data();
+        double* y = x + nf;
         for (std::size_t q = 0; q < nf; ++q) {
-            y[2 * q] = d[var_[q]];
-            y[2 * q + 1] = d[var_[q] + 1];
+            x[q] = d[var_[q]];
+            y[q] = d[var_[q] + 1];
         }
-        for (std::size_t c = 0; c < nf; ++c) {  // L y' = y (unit lower, by columns)
-            const double yx = y[2 * c], yy = y[2 * c + 1];
-            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
-                const auto r = static_cast<std::size_t>(below_[t]);
-                y[2 * r] -= value_[t] * yx;
-                y[2 * r + 1] -= value_[t] * yy;
-            }
-        }
+        team.both([&](int c) { solve_component(c == 0 ? x : y); });
         for (std::size_t q = 0; q < nf; ++q) {
-            y[2 * q] *= inv_d_[q];
-            y[2 * q + 1] *= inv_d_[q];
-        }
-        for (std::size_t c = nf; c-- > 0;) {  // L^T y' = y
-            double yx = y[2 * c], yy = y[2 * c + 1];
-            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
-                const auto r = static_cast<std::size_t>(below_[t]);
-                yx -= value_[t] * y[2 * r];
-                yy -= value_[t] * y[2 * r + 1];
-            }
-            y[2 * c] = yx;
-            y[2 * c + 1] = yy;
-        }
-        for (std::size_t q = 0; q < nf; ++q) {
-            d[var_[q]] = y[2 * q];
-            d[var_[q] + 1] = y[2 * q + 1];
+            d[var_[q]] = x[q];
+            d[var_[q] + 1] = y[q];
         }
         for (const auto& [j, w] : slides_) d[j] *= w;
+        return;
     }
-
-private:
-    // One component (x or y) of the solve above, in place in \p y (nf entries, rows in
-    // elimination order).
-    void solve_component(double* y) const {
-        const std::size_t nf = var_.size();
-        for (std::size_t c = 0; c < nf; ++c) {
-            const double yc = y[c];
-            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) y[below_[t]] -= value_[t] * yc;
-        }
-        for (std::size_t q = 0; q < nf; ++q) y[q] *= inv_d_[q];
-        for (std::size_t c = nf; c-- > 0;) {
-            double yc = y[c];
-            for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) yc -= value_[t] * y[below_[t]];
-            y[c] = yc;
+    double* y = work.data();
+    for (std::size_t q = 0; q < nf; ++q) {
+        y[2 * q] = d[var_[q]];
+        y[2 * q + 1] = d[var_[q] + 1];
+    }
+    for (std::size_t c = 0; c < nf; ++c) {  // L y' = y (unit lower, by columns)
+        const double yx = y[2 * c], yy = y[2 * c + 1];
+        for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
+            const auto r = static_cast<std::size_t>(below_[t]);
+            y[2 * r] -= value_[t] * yx;
+            y[2 * r + 1] -= value_[t] * yy;
         }
     }
+    for (std::size_t q = 0; q < nf; ++q) {
+        y[2 * q] *= inv_d_[q];
+        y[2 * q + 1] *= inv_d_[q];
+    }
+    for (std::size_t c = nf; c-- > 0;) {  // L^T y' = y
+        double yx = y[2 * c], yy = y[2 * c + 1];
+        for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) {
+            const auto r = static_cast<std::size_t>(below_[t]);
+            yx -= value_[t] * y[2 * r];
+            yy -= value_[t] * y[2 * r + 1];
+        }
+        y[2 * c] = yx;
+        y[2 * c + 1] = yy;
+    }
+    for (std::size_t q = 0; q < nf; ++q) {
+        d[var_[q]] = y[2 * q];
+        d[var_[q] + 1] = y[2 * q + 1];
+    }
+    for (const auto& [j, w] : slides_) d[j] *= w;
+}
 
-    std::vector<int> var_;                          // per row: the node's x variable (y follows)
-    std::vector<double> inv_d_;                     // 1 / D
-    std::vector<std::size_t> start_;                // per column of L: its first entry below the diagonal
-    std::vector<int> below_;                        // the entries' rows
-    std::vector<double> value_;
-    std::vector<std::pair<int, double>> slides_;    // sliding variables and 1 / their diagonal
-};
+
+void Preconditioner::solve_component(double* y) const {
+    const std::size_t nf = var_.size();
+    for (std::size_t c = 0; c < nf; ++c) {
+        const double yc = y[c];
+        for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) y[below_[t]] -= value_[t] * yc;
+    }
+    for (std::size_t q = 0; q < nf; ++q) y[q] *= inv_d_[q];
+    for (std::size_t c = nf; c-- > 0;) {
+        double yc = y[c];
+        for (std::size_t t = start_[c]; t < start_[c + 1]; ++t) yc -= value_[t] * y[below_[t]];
+        y[c] = yc;
+    }
+}
+
+
+}  // namespace detail
+
+namespace {
+
+using detail::make_plan;
+using detail::Move;
+using detail::Plan;
+using detail::Preconditioner;
 
 // (m0 / tau)^p and its gradient for one layer, over the variables of the plan.
 class LayerRelaxer {
