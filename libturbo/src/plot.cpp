@@ -127,6 +127,14 @@ void Canvas::text(double x, double y, const std::string& s, double size, const C
     cairo_show_text(impl_->cr, s.c_str());
 }
 
+double Canvas::text_width(const std::string& s, double size) {
+    cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(impl_->cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(impl_->cr, s.c_str(), &e);
+    return e.x_advance;
+}
+
 void Canvas::rect(double x, double y, double w, double h, const Colour& fill) {
     cairo_rectangle(impl_->cr, x, y, w, h);
     cairo_set_source_rgb(impl_->cr, fill.r, fill.g, fill.b);
@@ -172,6 +180,14 @@ std::string fixed(double v, int digits) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
     return buf;
+}
+
+// The legend's width: its longest entry at the legend's size (11) after the 42 px of its line
+// sample, and a margin; at least 200 px, at most half the picture.
+double legend_width(Canvas& cv, const std::vector<std::string>& entries, int width) {
+    double longest = 0.0;
+    for (const auto& e : entries) longest = std::max(longest, cv.text_width(e, 11));
+    return std::min(0.5 * width, std::max(200.0, longest + 42.0 + 20.0));
 }
 
 void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w, double h,
@@ -371,7 +387,15 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
     Canvas cv(path, o.width, o.height);
     const double top = o.title.empty() ? 10.0 : 40.0;
     if (!o.title.empty()) cv.text(10, 24, o.title, 16);
-    const double left = 70, legend = 400, w = o.width - left - legend, h = o.height - top - 60;
+    // The legend's entries, and room for the longest (the plot keeps at least half the width).
+    std::vector<std::string> entries;
+    for (const auto& r : refs) entries.push_back(r.label + " (" + fixed(r.value, 4) + ")");
+    for (const auto& p : profiles) {
+        double m = 1.0;
+        for (double t : p.min_tau) m = std::min(m, t);
+        entries.push_back(p.label + " (min " + fixed(m, 4) + ")");
+    }
+    const double left = 110, legend = legend_width(cv, entries, o.width), w = o.width - left - legend, h = o.height - top - 60;
     // Pixel coordinates with y up inside the plot box.
     cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
     auto X = [&](double span) { return span * w; };
@@ -389,13 +413,13 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
         cv.text(left - 40, top + h - Y(t) + 4, fixed(t, 1), 11);
     }
     cv.text(left + 0.5 * w - 30, top + h + 40, "span %", 13);
-    cv.text(8, top + 0.5 * h, "min tau", 13);
+    cv.text(8, top + 0.5 * h, "min tau", 13);  // left of the tick labels
     double ly = top + 20;
     for (std::size_t n = 0; n < refs.size(); ++n) {
         // Dashed: short segments.
         for (double x = 0; x < w; x += 12) cv.polyline({Vec2(x, Y(refs[n].value)), Vec2(std::min(w, x + 6), Y(refs[n].value))}, axis, 1.0);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, axis, 1.0);
-        cv.text(left + w + 42, ly, refs[n].label + " (" + fixed(refs[n].value, 4) + ")", 11);
+        cv.text(left + w + 42, ly, entries[n], 11);
         ly += 18;
     }
     for (std::size_t n = 0; n < profiles.size(); ++n) {
@@ -404,10 +428,8 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
         for (std::size_t i = 0; i < profiles[n].span.size(); ++i) pts.emplace_back(X(profiles[n].span[i]), Y(profiles[n].min_tau[i]));
         cv.polyline(pts, c, 2.0);
         for (const Vec2& p : pts) cv.dot(p, 2.5, c);
-        double m = 1.0;
-        for (double t : profiles[n].min_tau) m = std::min(m, t);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
-        cv.text(left + w + 42, ly, profiles[n].label + " (min " + fixed(m, 4) + ")", 11);
+        cv.text(left + w + 42, ly, entries[refs.size() + n], 11);
         ly += 18;
     }
     cv.finish();
@@ -493,7 +515,9 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
     Canvas cv(path, o.width, o.height);
     const double top = o.title.empty() ? 10.0 : 40.0;
     if (!o.title.empty()) cv.text(10, 24, o.title, 16);
-    const double left = 80, legend = 330, w = o.width - left - legend, h = o.height - top - 60;
+    std::vector<std::string> entries;
+    for (const auto& c : curves) entries.push_back(c.label);
+    const double left = 80, legend = legend_width(cv, entries, o.width), w = o.width - left - legend, h = o.height - top - 60;
     cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
     auto X = [&](double x) { return unit(x, xlo, xhi, axes.log_x) * w; };
     auto Y = [&](double y) { return unit(y, ylo, yhi, axes.log_y) * h; };

@@ -32,6 +32,10 @@ if "$bin/turbo-source" "$meshes/rotor88.blade" --first-cell 0.05 -o "$dir/fold.o
 [ -s "$dir/p.png" ] || fail "no picture"
 "$bin/turbo-plot" -i "$dir/direct.om" -o "$dir/p.svg" --layers 0 --two-pitches --width 300 --height 300
 grep -q "<svg" "$dir/p.svg" || fail "no SVG"
+# Profiles with a long label and a reference line: the legend is sized to its text.
+"$bin/turbo-plot" --profile "$dir/direct.om" "$dir/direct.om" --label "a label longer than the four hundred pixels the legend once had, and then some more" \
+    --label b --reference 0.35:target -o "$dir/prof.svg" --width 900 --height 400
+grep -q "<svg" "$dir/prof.svg" || fail "no profile picture"
 # Curves from a table (the scaling benchmark's picture), and a bad table refused by line.
 printf '# a comment\nnodes total stage\n1e5 5.5 2\n1e6 9.25 4\n1e7 20 8\n' >"$dir/t.tsv"
 "$bin/turbo-plot" --curves "$dir/t.tsv" --log-x --x-label nodes --y-label us -o "$dir/c.svg" --width 500 --height 300

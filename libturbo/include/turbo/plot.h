@@ -40,6 +40,8 @@ public:
     void dot(const Vec2& p, double radius_px, const Colour& c);
     /// \brief Text at page pixel position (x, y).
     void text(double x, double y, const std::string& s, double size = 12.0, const Colour& c = {});
+    /// \brief The width in pixels text() would give \p s at \p size.
+    double text_width(const std::string& s, double size = 12.0);
     /// \brief A filled rectangle at page pixel position.
     void rect(double x, double y, double w, double h, const Colour& fill);
     /// \brief Writes the file. \throw IOError on failure.
