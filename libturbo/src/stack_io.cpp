@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -22,6 +23,50 @@ namespace turbo {
 namespace {
 
 constexpr const char* kMagic = "libturbo-stack 1";
+
+// The .om bytes pass through memory once each way: OpenMesh reads from a view of the bytes read
+// (std::istringstream would copy them) and writes into a string reserved for them
+// (std::ostringstream grows by doubling, then str() copies). On this machine a fresh page costs
+// a fault, and a stack's bytes are megabytes: each copy was a few milliseconds of every tool in
+// a pipe.
+class ViewBuf : public std::streambuf {
+public:
+    explicit ViewBuf(const std::string& bytes) {
+        char* b = const_cast<char*>(bytes.data());  // read only: no put area
+        setg(b, b, b + bytes.size());
+    }
+
+protected:
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+        if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
+        const off_type size = egptr() - eback();
+        const off_type at = dir == std::ios_base::beg ? off : dir == std::ios_base::cur ? (gptr() - eback()) + off : size + off;
+        if (at < 0 || at > size) return pos_type(off_type(-1));
+        setg(eback(), eback() + at, egptr());
+        return pos_type(at);
+    }
+    pos_type seekpos(pos_type p, std::ios_base::openmode which) override {
+        return seekoff(off_type(p), std::ios_base::beg, which);
+    }
+};
+
+class AppendBuf : public std::streambuf {
+public:
+    explicit AppendBuf(std::string& out) : out_(out) {}
+
+protected:
+    int_type overflow(int_type c) override {
+        if (!traits_type::eq_int_type(c, traits_type::eof())) out_.push_back(traits_type::to_char_type(c));
+        return traits_type::not_eof(c);
+    }
+    std::streamsize xsputn(const char* p, std::streamsize n) override {
+        out_.append(p, static_cast<std::size_t>(n));
+        return n;
+    }
+
+private:
+    std::string& out_;
+};
 
 // OpenMesh reports through its own streams and, in places, straight to std::clog. Library code
 // prints nothing: silence both while OpenMesh works.
@@ -199,11 +244,17 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
     }
     std::string bytes;
     {
+        // What the file takes, about: per vertex its points on every layer, role, partner and
+        // its connectivity; per layer the O-grid; headroom for the rest.
+        std::size_t guess = 1 << 16;
+        guess += m.n_vertices() * (16 * static_cast<std::size_t>(stack.layer_count()) + 64) + m.n_faces() * 16 + m.n_edges() * 32;
+        for (int k = 0; k < stack.layer_count(); ++k) guess += 16 * stack.layer(k).ogrid.nodes.size();
+        bytes.reserve(guess);
         QuietOpenMesh quiet;
-        std::ostringstream buf(std::ios::binary);
+        AppendBuf sink(bytes);
+        std::ostream buf(&sink);
         if (!OpenMesh::IO::write_mesh(m, buf, ".om", OpenMesh::IO::Options::Binary))
             throw IOError("cannot write the stack");
-        bytes = buf.str();
     }
     const auto [cv, nv] = header_fields(bytes);
     if (cv == std::string::npos) throw IOError("cannot write the stack (no header fields)");
@@ -368,9 +419,23 @@ void detail::repair_stack_header(std::string& bytes) {
     bytes.replace(cv, kChecksumWidth, hex_checksum(bytes, cv));
 }
 
+namespace {
+
+LayerStack stack_from_bytes(const std::string& bytes, const std::string& name);
+
+}  // namespace
+
 LayerStack read_stack(std::istream& in, const std::string& name) {
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string bytes;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
     if (in.bad()) throw IOError(name + ": read error");
+    return stack_from_bytes(bytes, name);
+}
+
+namespace {
+
+LayerStack stack_from_bytes(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InvalidInputError(name + ": empty input, expected a libturbo stack (.om)");
     if (bytes.size() < 4 || bytes[0] != 'O' || bytes[1] != 'M')
         throw InvalidInputError(name + ": not an OpenMesh .om file (a libturbo stack was expected)");
@@ -396,7 +461,8 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     TriMesh m;
     {
         QuietOpenMesh quiet;
-        std::istringstream is(bytes, std::ios::binary);
+        ViewBuf view(bytes);
+        std::istream is(&view);
         OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
         bool ok = false;
         try {
@@ -530,12 +596,25 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     return stack;
 }
 
+}  // namespace
+
 LayerStack read_stack_file(const std::string& path) {
     if (path.empty() || path == "-") return read_stack(std::cin, "<stdin>");
-    std::error_code ec;
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IOError(path + ": cannot open file");
-    return read_stack(in, path);
+    // A regular file in one read of its size (and then whatever follows, should it have grown).
+    std::string bytes;
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > 0 && size < (std::uintmax_t(1) << 40)) {
+        bytes.resize(static_cast<std::size_t>(size));
+        in.read(bytes.data(), static_cast<std::streamsize>(size));
+        bytes.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw IOError(path + ": read error");
+    return stack_from_bytes(bytes, path);
 }
 
 void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const OffOptions& o) {
