@@ -119,19 +119,59 @@ void Canvas::dot(const Vec2& p, double r, const Colour& c) {
     cairo_fill(impl_->cr);
 }
 
+namespace {
+
+// \p s with every byte that does not begin or continue a well-formed UTF-8 sequence (RFC 3629)
+// replaced by '?': Cairo refuses malformed text by putting its context in an error state, after
+// which nothing more is drawn (a label is a file name by default, and a file name is any bytes).
+std::string utf8_or_marks(const std::string& s) {
+    std::string out;
+    out.reserve(s.size());
+    const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+    const std::size_t n = s.size();
+    for (std::size_t i = 0; i < n;) {
+        const unsigned char b = p[i];
+        std::size_t len = 0;
+        unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
+        if (b < 0x80) len = 1;
+        else if (b >= 0xC2 && b <= 0xDF) len = 2;
+        else if (b >= 0xE0 && b <= 0xEF) {
+            len = 3;
+            if (b == 0xE0) lo = 0xA0;
+            if (b == 0xED) hi = 0x9F;
+        } else if (b >= 0xF0 && b <= 0xF4) {
+            len = 4;
+            if (b == 0xF0) lo = 0x90;
+            if (b == 0xF4) hi = 0x8F;
+        }
+        bool ok = len > 0 && i + len <= n;
+        for (std::size_t j = 1; ok && j < len; ++j) ok = j == 1 ? p[i + 1] >= lo && p[i + 1] <= hi : p[i + j] >= 0x80 && p[i + j] <= 0xBF;
+        if (ok) {
+            out.append(s, i, len);
+            i += len;
+        } else {
+            out.push_back('?');
+            ++i;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
 void Canvas::text(double x, double y, const std::string& s, double size, const Colour& c) {
     cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(impl_->cr, size);
     cairo_set_source_rgb(impl_->cr, c.r, c.g, c.b);
     cairo_move_to(impl_->cr, x, y);
-    cairo_show_text(impl_->cr, s.c_str());
+    cairo_show_text(impl_->cr, utf8_or_marks(s).c_str());
 }
 
 double Canvas::text_width(const std::string& s, double size) {
     cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(impl_->cr, size);
     cairo_text_extents_t e;
-    cairo_text_extents(impl_->cr, s.c_str(), &e);
+    cairo_text_extents(impl_->cr, utf8_or_marks(s).c_str(), &e);
     return e.x_advance;
 }
 
@@ -142,6 +182,9 @@ void Canvas::rect(double x, double y, double w, double h, const Colour& fill) {
 }
 
 void Canvas::finish() {
+    // A context in an error state has drawn nothing since: that picture is not written.
+    if (const cairo_status_t cs = cairo_status(impl_->cr); cs != CAIRO_STATUS_SUCCESS)
+        throw IOError(impl_->path + ": cannot draw the picture (" + cairo_status_to_string(cs) + ")");
     cairo_surface_flush(impl_->surface);
     cairo_status_t st = CAIRO_STATUS_SUCCESS;
     if (impl_->png) {
@@ -183,11 +226,24 @@ std::string fixed(double v, int digits) {
 }
 
 // The legend's width: its longest entry at the legend's size (11) after the 42 px of its line
-// sample, and a margin; at least 200 px, at most half the picture.
-double legend_width(Canvas& cv, const std::vector<std::string>& entries, int width) {
+// sample, and a margin; at least 200 px, at most half the picture. An entry longer than that
+// leaves is cut short with "..." (at a character boundary) so that it ends inside the picture.
+double legend_width(Canvas& cv, std::vector<std::string>& entries, int width) {
     double longest = 0.0;
     for (const auto& e : entries) longest = std::max(longest, cv.text_width(e, 11));
-    return std::min(0.5 * width, std::max(200.0, longest + 42.0 + 20.0));
+    const double legend = std::min(0.5 * width, std::max(200.0, longest + 42.0 + 20.0));
+    const double room = legend - 42.0 - 10.0;
+    for (auto& e : entries) {
+        if (cv.text_width(e, 11) <= room) continue;
+        std::string cut = e;
+        while (!cut.empty() && cv.text_width(cut + "...", 11) > room) {
+            // The last character: its continuation bytes, then its first.
+            while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
+            if (!cut.empty()) cut.pop_back();
+        }
+        e = cut + "...";
+    }
+    return legend;
 }
 
 void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w, double h,

@@ -32,10 +32,16 @@ if "$bin/turbo-source" "$meshes/rotor88.blade" --first-cell 0.05 -o "$dir/fold.o
 [ -s "$dir/p.png" ] || fail "no picture"
 "$bin/turbo-plot" -i "$dir/direct.om" -o "$dir/p.svg" --layers 0 --two-pitches --width 300 --height 300
 grep -q "<svg" "$dir/p.svg" || fail "no SVG"
-# Profiles with a long label and a reference line: the legend is sized to its text.
-"$bin/turbo-plot" --profile "$dir/direct.om" "$dir/direct.om" --label "a label longer than the four hundred pixels the legend once had, and then some more" \
-    --label b --reference 0.35:target -o "$dir/prof.svg" --width 900 --height 400
+# Profiles with a reference line, a label too long for half the picture (cut short with "...")
+# and one not UTF-8 (its bad bytes drawn as '?'; Cairo would draw nothing after it): every
+# glyph starts inside the picture, and there are glyphs after the bad label's.
+"$bin/turbo-plot" --profile "$dir/direct.om" "$dir/direct.om" "$dir/direct.om" \
+    --label "a label longer than the four hundred pixels the legend once had, and then some more" \
+    --label "$(printf 'bad \377\376 bytes')" --label c --reference 0.35:target -o "$dir/prof.svg" --width 900 --height 400
 grep -q "<svg" "$dir/prof.svg" || fail "no profile picture"
+glyphs=$(grep -o '<use[^>]* x="[0-9.]*"' "$dir/prof.svg" | sed 's/.* x="\([0-9.]*\)"/\1/')
+[ "$(echo "$glyphs" | wc -l)" -gt 100 ] || fail "too few glyphs in the profile picture"
+echo "$glyphs" | awk '$1 >= 900 { bad = 1 } END { exit bad }' || fail "a legend entry runs off the picture"
 # Curves from a table (the scaling benchmark's picture), and a bad table refused by line.
 printf '# a comment\nnodes total stage\n1e5 5.5 2\n1e6 9.25 4\n1e7 20 8\n' >"$dir/t.tsv"
 "$bin/turbo-plot" --curves "$dir/t.tsv" --log-x --x-label nodes --y-label us -o "$dir/c.svg" --width 500 --height 300
