@@ -6,6 +6,8 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 
 using namespace turbo;
@@ -64,6 +66,32 @@ TEST(StackIO, RoundTripIsByteIdentical) {
     // A stack read back still writes after a copy.
     const LayerStack copy = back;
     EXPECT_TRUE(bytes_of(copy) == a);
+}
+
+// read_stack reads to the end of its stream whatever the stream's exception mask, and leaves it
+// at its end with the mask given back and its fail and eof bits clear; from bytes, from a
+// stream and from a file (one read of its size), the same stack.
+TEST(StackIO, ReadingLeavesTheStreamAtItsEndUnfailed) {
+    const std::string a = bytes_of(rotor_stack());
+    std::istringstream in(a + "");
+    in.exceptions(std::ios::failbit | std::ios::eofbit | std::ios::badbit);
+    const LayerStack from_stream = read_stack(in, "test.om");
+    EXPECT_EQ(in.exceptions(), std::ios::failbit | std::ios::eofbit | std::ios::badbit);
+    EXPECT_TRUE(in.good());
+    in.exceptions(std::ios::goodbit);
+    EXPECT_EQ(in.get(), std::char_traits<char>::eof());  // at its end
+    EXPECT_TRUE(bytes_of(from_stream) == a);
+    EXPECT_TRUE(bytes_of(read_stack_bytes(a, "test.om")) == a);
+    const std::string path = ::testing::TempDir() + "stack_io_read.om";
+    {
+        std::ofstream f(path, std::ios::binary);
+        f.write(a.data(), static_cast<std::streamsize>(a.size()));
+    }
+    EXPECT_TRUE(read_file_bytes(path) == a);
+    EXPECT_TRUE(bytes_of(read_stack_file(path)) == a);
+    std::remove(path.c_str());
+    EXPECT_THROW(read_stack_file(::testing::TempDir()), IOError);  // a directory
+    EXPECT_THROW(read_stack_file(path), IOError);                   // gone
 }
 
 TEST(StackIO, TruncatedFilesAreRefused) {

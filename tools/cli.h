@@ -6,6 +6,7 @@
 #include "turbo/advance.h"
 #include "turbo/error.h"
 #include "turbo/relax.h"
+#include "turbo/stack_io.h"
 #include "turbo/version.h"
 
 #include <boost/program_options.hpp>
@@ -407,16 +408,7 @@ struct Input {
 inline Input read_input(const std::string& input) {
     Input in;
     in.name = input.empty() || input == "-" ? "<stdin>" : input;
-    if (in.name == "<stdin>") {
-        in.bytes.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-        return in;
-    }
-    std::error_code ec;
-    if (std::filesystem::is_directory(input, ec)) throw IOError(input + ": is a directory");
-    std::ifstream file(input, std::ios::binary);
-    if (!file) throw IOError(input + ": cannot open file");
-    in.bytes.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-    if (file.bad()) throw IOError(input + ": read error");
+    in.bytes = read_file_bytes(input);
     return in;
 }
 

@@ -159,10 +159,10 @@ int main(int argc, char** argv) {
         if (!turbo::cli::parse("turbo-quality", "[stack.om | layer.off] [--json]", argc, argv, opts, common, pos))
             return 0;
         const turbo::cli::Input data = turbo::cli::read_input(input);
-        std::istringstream in(data.bytes);
         if (data.is_stack()) {
-            report_stack(turbo::read_stack(in, data.name), json);
+            report_stack(turbo::read_stack_bytes(data.bytes, data.name), json);
         } else if (data.is_off()) {
+            std::istringstream in(data.bytes);
             report_off(turbo::read_off(in, data.name), data.name, json);
         } else {
             throw turbo::InvalidInputError(data.name + ": neither a libturbo stack (.om) nor an OFF mesh");

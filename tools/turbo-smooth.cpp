@@ -84,10 +84,10 @@ int main(int argc, char** argv) {
         turbo::cli::check_output_folder(output);
         const auto t0 = std::chrono::steady_clock::now();
         const turbo::cli::Input data = turbo::cli::read_input(input);
-        std::istringstream in(data.bytes);
         auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         if (data.is_off()) {
             if (warm) throw turbo::cli::UsageError("--warm-start needs a stack (.om), not an OFF mesh");
+            std::istringstream in(data.bytes);
             turbo::PolyMesh poly = turbo::read_off(in, data.name);
             turbo::PlanarMesh mesh = planar(poly, data.name);
             const turbo::SmoothReport r = turbo::smooth_planar(mesh, o);
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
         if (!data.is_stack())
             throw turbo::InvalidInputError(data.name + ": neither a libturbo stack (.om) nor an OFF mesh");
         turbo::cli::check_binary_stdout(output, "a stack");
-        turbo::LayerStack stack = turbo::read_stack(in, data.name);
+        turbo::LayerStack stack = turbo::read_stack_bytes(data.bytes, data.name);
         const std::vector<turbo::SmoothReport> reps = warm ? turbo::smooth_layers_outward(stack, o) : turbo::smooth_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         int inverted = 0, inverted_layers = 0, unset = 0, sweeps = 0, moves = 0;

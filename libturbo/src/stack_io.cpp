@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -40,8 +39,9 @@ protected:
     pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
         if (!(which & std::ios_base::in)) return pos_type(off_type(-1));
         const off_type size = egptr() - eback();
-        const off_type at = dir == std::ios_base::beg ? off : dir == std::ios_base::cur ? (gptr() - eback()) + off : size + off;
-        if (at < 0 || at > size) return pos_type(off_type(-1));
+        const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : size;
+        if (off < -base || off > size - base) return pos_type(off_type(-1));  // (no overflow)
+        const off_type at = base + off;
         setg(eback(), eback() + at, egptr());
         return pos_type(at);
     }
@@ -253,7 +253,7 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
         QuietOpenMesh quiet;
         AppendBuf sink(bytes);
         std::ostream buf(&sink);
-        if (!OpenMesh::IO::write_mesh(m, buf, ".om", OpenMesh::IO::Options::Binary))
+        if (!OpenMesh::IO::write_mesh(m, buf, ".om", OpenMesh::IO::Options::Binary) || !buf)
             throw IOError("cannot write the stack");
     }
     const auto [cv, nv] = header_fields(bytes);
@@ -421,21 +421,42 @@ void detail::repair_stack_header(std::string& bytes) {
 
 namespace {
 
-LayerStack stack_from_bytes(const std::string& bytes, const std::string& name);
+// Appends the rest of \p in to \p bytes, read straight into them. The stream's exception mask
+// is set aside meanwhile (an end of input is no error here) and given back; the stream is left
+// at its end with its fail and eof bits clear. Throws IOError on a read error.
+void read_rest(std::istream& in, const std::string& name, std::string& bytes) {
+    const auto mask = in.exceptions();
+    in.exceptions(std::ios::goodbit);
+    constexpr std::size_t chunk = 1 << 16;
+    std::size_t have = bytes.size();
+    for (;;) {
+        bytes.resize(have + chunk);
+        in.read(bytes.data() + have, static_cast<std::streamsize>(chunk));
+        have += static_cast<std::size_t>(in.gcount());
+        if (!in) break;
+    }
+    bytes.resize(have);
+    const bool bad = in.bad();
+    in.clear(in.rdstate() & ~(std::ios::failbit | std::ios::eofbit));
+    if (bad) {
+        try {
+            in.exceptions(mask);
+        } catch (const std::ios_base::failure&) {  // the mask asks for it: ours is the error
+        }
+        throw IOError(name + ": read error");
+    }
+    in.exceptions(mask);
+}
 
 }  // namespace
 
 LayerStack read_stack(std::istream& in, const std::string& name) {
     std::string bytes;
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (in.bad()) throw IOError(name + ": read error");
-    return stack_from_bytes(bytes, name);
+    read_rest(in, name, bytes);
+    return read_stack_bytes(bytes, name);
 }
 
-namespace {
-
-LayerStack stack_from_bytes(const std::string& bytes, const std::string& name) {
+LayerStack read_stack_bytes(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InvalidInputError(name + ": empty input, expected a libturbo stack (.om)");
     if (bytes.size() < 4 || bytes[0] != 'O' || bytes[1] != 'M')
         throw InvalidInputError(name + ": not an OpenMesh .om file (a libturbo stack was expected)");
@@ -596,25 +617,32 @@ LayerStack stack_from_bytes(const std::string& bytes, const std::string& name) {
     return stack;
 }
 
-}  // namespace
-
-LayerStack read_stack_file(const std::string& path) {
-    if (path.empty() || path == "-") return read_stack(std::cin, "<stdin>");
+std::string read_file_bytes(const std::string& path) {
+    std::string bytes;
+    if (path.empty() || path == "-") {
+        read_rest(std::cin, "<stdin>", bytes);
+        return bytes;
+    }
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw IOError(path + ": is a directory");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IOError(path + ": cannot open file");
-    // A regular file in one read of its size (and then whatever follows, should it have grown).
-    std::string bytes;
-    std::error_code ec;
+    // A regular file in one read of its size (then whatever follows, should it have grown; a
+    // pipe or a device has no size and is read in chunks).
     const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && size > 0 && size < (std::uintmax_t(1) << 40)) {
+    if (!ec && size > 0 && size < bytes.max_size()) {
         bytes.resize(static_cast<std::size_t>(size));
         in.read(bytes.data(), static_cast<std::streamsize>(size));
         bytes.resize(static_cast<std::size_t>(in.gcount()));
+        if (in.bad()) throw IOError(path + ": read error");
     }
-    char chunk[1 << 16];
-    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (in.bad()) throw IOError(path + ": read error");
-    return stack_from_bytes(bytes, path);
+    if (in) read_rest(in, path, bytes);
+    return bytes;
+}
+
+LayerStack read_stack_file(const std::string& path) {
+    const std::string name = path.empty() || path == "-" ? "<stdin>" : path;
+    return read_stack_bytes(read_file_bytes(path), name);
 }
 
 void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const OffOptions& o) {

@@ -78,6 +78,12 @@ stack "$d/corrupt.om" "corrupt.om: the stack's checksum does not match"
 { head -c 8 "$d/good.om"; printf '\377\377\377\377\377\377\377\377'; tail -c +17 "$d/good.om"; } >"$d/hugecount.om"
 stack "$d/hugecount.om" "hugecount.om:"
 mkdir -p "$d/dir.om"; stack "$d/dir.om" "dir.om: is a directory"
+# The same through tools that read a stack by its path (read_stack_file), and from stdin.
+expect 1 "dir.om: is a directory" "$bin/turbo-convert" -i "$d/dir.om" -o "$d/x.om"
+expect 1 "corrupt.om: the stack's checksum does not match" "$bin/turbo-extrude" "$d/corrupt.om" -o "$d/x.vtu"
+expect 1 "truncated.om: not a libturbo stack" "$bin/turbo-map" "$d/truncated.om" -o "$d/x.om"
+expect 1 "<stdin>: the stack's checksum does not match" sh -c "'$bin/turbo-convert' -o '$d/x.om' <'$d/corrupt.om'"
+[ ! -e "$d/x.om" ] && [ ! -e "$d/x.vtu" ] || fail "output left behind for a bad stack"
 # A crafted stack with a valid checksum and a halfedge's face out of range (made by fuzz_om).
 stack "$bad/om_crafted_index.om" "om_crafted_index.om: corrupt .om stack at byte 8850: a halfedge's face out of range"
 [ $n -ge 40 ] || fail "only $n malformed inputs"

@@ -22,13 +22,23 @@ namespace turbo {
 /// \throw IOError on a write error.
 void write_stack(std::ostream& out, const LayerStack& stack);
 
-/// \brief Reads a `.om` stack from \p in; \p name names the source in messages.
-/// \throw InvalidInputError naming \p name for a foreign, truncated or inconsistent file.
+/// \brief Reads a `.om` stack from \p in to its end; \p name names the source in messages.
+/// The stream is left at its end with its fail and eof bits clear, whatever its exception mask.
+/// \throw InvalidInputError naming \p name for a foreign, truncated or inconsistent file;
+/// IOError on a read error.
 LayerStack read_stack(std::istream& in, const std::string& name);
+
+/// \brief The stack in \p bytes (a whole `.om` file); as read_stack.
+LayerStack read_stack_bytes(const std::string& bytes, const std::string& name);
 
 /// \brief Reads a stack from \p path, or from stdin for "" or "-".
 /// \throw IOError if it cannot be read; InvalidInputError as read_stack.
 LayerStack read_stack_file(const std::string& path);
+
+/// \brief The bytes of the file \p path (stdin for "" or "-"), in one read of its size where it
+/// has one.
+/// \throw IOError for a directory, a file that cannot be opened, or a read error.
+std::string read_file_bytes(const std::string& path);
 
 /// \brief What writing a layer as OFF includes.
 struct OffOptions {
