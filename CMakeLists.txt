@@ -24,9 +24,10 @@ if(TURBO_SANITIZE)
     add_compile_options(${TURBO_SANITIZER_FLAGS})
     add_link_options(-fsanitize=address,undefined)
     # Line tables are all a sanitizer report needs for its file:line stack; full debug info of
-    # the CGAL and Eigen templates in every statically linked test made this build about 1.5 GB,
-    # too much for the CI machine's disk. It comes after CMake's -g, so it wins (GCC and clang);
-    # a Debug build keeps full debug info.
+    # the CGAL and Eigen templates in every statically linked test made this build 2.4 GB (CI's
+    # RelWithDebInfo; 0.7 GB now), too much for the CI machine's disk. It comes after CMake's
+    # -g, so it wins (GCC and clang); a Release build gets line tables where it had none, and a
+    # Debug build keeps full debug info.
     if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
         add_compile_options($<$<NOT:$<CONFIG:Debug>>:-gline-tables-only>)
     else()
