@@ -226,8 +226,9 @@ std::string fixed(double v, int digits) {
 }
 
 // The legend's width: its longest entry at the legend's size (11) after the 42 px of its line
-// sample, and a margin; at least 200 px, at most half the picture. An entry longer than that
-// leaves is cut short with "..." (at a character boundary) so that it ends inside the picture.
+// sample, and a margin; at least 200 px, at most half the picture. An entry too long for the
+// room that leaves is cut short with "..." (at a character boundary), so it ends inside the
+// picture.
 double legend_width(Canvas& cv, std::vector<std::string>& entries, int width) {
     double longest = 0.0;
     for (const auto& e : entries) longest = std::max(longest, cv.text_width(e, 11));
@@ -597,7 +598,7 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
         if (pts.size() > 1) cv.polyline(pts, c, 2.0);
         for (const Vec2& p : pts) cv.dot(p, 3.0, c);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
-        cv.text(left + w + 42, ly, curves[n].label, 11);
+        cv.text(left + w + 42, ly, entries[n], 11);
         ly += 18;
     }
     cv.finish();

@@ -39,13 +39,19 @@ grep -q "<svg" "$dir/p.svg" || fail "no SVG"
     --label "a label longer than the four hundred pixels the legend once had, and then some more" \
     --label "$(printf 'bad \377\376 bytes')" --label c --reference 0.35:target -o "$dir/prof.svg" --width 900 --height 400
 grep -q "<svg" "$dir/prof.svg" || fail "no profile picture"
-glyphs=$(grep -o '<use[^>]* x="[0-9.]*"' "$dir/prof.svg" | sed 's/.* x="\([0-9.]*\)"/\1/')
-[ "$(echo "$glyphs" | wc -l)" -gt 100 ] || fail "too few glyphs in the profile picture"
-echo "$glyphs" | awk '$1 >= 900 { bad = 1 } END { exit bad }' || fail "a legend entry runs off the picture"
-# Curves from a table (the scaling benchmark's picture), and a bad table refused by line.
-printf '# a comment\nnodes total stage\n1e5 5.5 2\n1e6 9.25 4\n1e7 20 8\n' >"$dir/t.tsv"
+# inside SVG WIDTH MIN: at least MIN glyphs, each starting left of WIDTH.
+inside() {
+    glyphs=$(grep -o '<use[^>]* x="[0-9.]*"' "$1" | sed 's/.* x="\([0-9.]*\)"/\1/')
+    [ "$(echo "$glyphs" | wc -l)" -ge "$3" ] || fail "too few glyphs in $1"
+    echo "$glyphs" | awk -v w="$2" '$1 >= w { bad = 1 } END { exit bad }' || fail "a legend entry runs off $1"
+}
+inside "$dir/prof.svg" 900 100
+# Curves from a table (the scaling benchmark's picture; a column name too long for its legend),
+# and a bad table refused by line.
+printf '# a comment\nnodes total stage_with_a_name_much_longer_than_half_of_a_picture_five_hundred_pixels_wide\n1e5 5.5 2\n1e6 9.25 4\n1e7 20 8\n' >"$dir/t.tsv"
 "$bin/turbo-plot" --curves "$dir/t.tsv" --log-x --x-label nodes --y-label us -o "$dir/c.svg" --width 500 --height 300
 grep -q "<svg" "$dir/c.svg" || fail "no curves picture"
+inside "$dir/c.svg" 500 20
 printf 'nodes total\n1e5 5.5\n1e6 x\n' >"$dir/bad.tsv"
 if "$bin/turbo-plot" --curves "$dir/bad.tsv" -o "$dir/bad.svg" 2>"$dir/err"; then fail "accepted a bad table"; fi
 grep -q "bad.tsv:3: 'x' is not a number" "$dir/err" || fail "bad table: $(cat "$dir/err")"
