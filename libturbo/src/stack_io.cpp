@@ -636,7 +636,10 @@ std::string read_file_bytes(const std::string& path) {
         bytes.resize(static_cast<std::size_t>(in.gcount()));
         if (in.bad()) throw IOError(path + ": read error");
     }
-    if (in) read_rest(in, path, bytes);
+    // Only if more follows: read_rest's first chunk would grow the string past its size, a
+    // reallocation and a copy of every byte read.
+    if (in && in.peek() != std::ifstream::traits_type::eof()) read_rest(in, path, bytes);
+    if (in.bad()) throw IOError(path + ": read error");
     return bytes;
 }
 
