@@ -139,7 +139,6 @@ Preconditioner::Preconditioner(const Plan& p, const TriMesh& m, double drop) {
     }
 }
 
-
 void Preconditioner::apply(Eigen::VectorXd& d, std::vector<double>& work, detail::Assist& team) const {
     const std::size_t nf = var_.size();
     work.resize(2 * nf);
@@ -193,7 +192,6 @@ void Preconditioner::apply(Eigen::VectorXd& d, std::vector<double>& work, detail
     for (const auto& [j, w] : slides_) d[j] *= w;
 }
 
-
 void Preconditioner::solve_component(double* y) const {
     const std::size_t nf = var_.size();
     for (std::size_t c = 0; c < nf; ++c) {
@@ -207,7 +205,6 @@ void Preconditioner::solve_component(double* y) const {
         y[c] = yc;
     }
 }
-
 
 }  // namespace detail
 

@@ -7,11 +7,11 @@
 #include "turbo/section_metrics.h"
 
 #include <algorithm>
-#include <optional>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace turbo {
