@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -149,6 +151,63 @@ TEST(Source, Deterministic) {
     write_stack(a, build_source(blade, SourceOptions{}));
     write_stack(b, build_source(blade, SourceOptions{}));
     EXPECT_TRUE(a.str() == b.str());
+}
+
+// The room the O-grid leaves to the periodic ribs on each layer, against the source layer's:
+// at rotor88's defaults 0.41 of it at the tip; with 14 rings instead of 10 less than a third
+// there (the mesh then misses issue 7's angle targets), which a note says. A cascade's layers
+// are all alike.
+TEST(Source, LittleRoomToTheRibsIsNoted) {
+    auto noted = [](const SourceReport& r) {
+        return std::any_of(r.notes.begin(), r.notes.end(),
+                           [](const std::string& n) { return n.find("the O-grid comes within") != std::string::npos; });
+    };
+    // The distance reported is positive and no more than the distance to the nearest node on
+    // the ribs of its layer (they lie on the ribs).
+    auto check_gap = [](const LayerStack& st, const SourceReport& r, const std::string& what) {
+        ASSERT_GE(r.ogrid_squeeze_layer, 0) << what;
+        ASSERT_GE(r.ogrid_squeeze_node, 0) << what;
+        ASSERT_LT(r.ogrid_squeeze_node, st.ni()) << what;
+        const OpenMesh::VertexHandle ring(r.ogrid_squeeze_node);
+        EXPECT_EQ(st.role(ring), VertexRole::interface) << what;
+        const Vec2 q = st.point(r.ogrid_squeeze_layer, ring);
+        double nearest = std::numeric_limits<double>::infinity();
+        int on_ribs = 0;
+        for (const auto v : st.mesh().vertices()) {
+            const VertexRole role = st.role(v);
+            if (role != VertexRole::periodic_lower && role != VertexRole::periodic_upper && role != VertexRole::corner) continue;
+            nearest = std::min(nearest, (st.point(r.ogrid_squeeze_layer, v) - q).norm());
+            ++on_ribs;
+        }
+        EXPECT_GT(on_ribs, 20) << what;
+        EXPECT_GT(r.ogrid_squeeze_gap, 0.0) << what;
+        EXPECT_LE(r.ogrid_squeeze_gap, nearest * (1.0 + 1e-12)) << what;
+    };
+    const BladeSurface rotor(generate_blade(preset("rotor88")));
+    SourceOptions o;
+    o.layers = 6;
+    SourceReport plain;
+    const LayerStack st = build_source(rotor, o, &plain);
+    EXPECT_FALSE(noted(plain));
+    EXPECT_GT(plain.ogrid_squeeze, 1.0 / 3.0);
+    EXPECT_LT(plain.ogrid_squeeze, 0.5);
+    EXPECT_EQ(plain.ogrid_squeeze_layer, 5);
+    check_gap(st, plain, "rotor88");
+    o.ogrid.nj = 14;
+    SourceReport narrow;
+    const LayerStack sn = build_source(rotor, o, &narrow);
+    EXPECT_TRUE(noted(narrow));
+    EXPECT_LT(narrow.ogrid_squeeze, 1.0 / 3.0);
+    EXPECT_GT(narrow.ogrid_squeeze, 0.2);
+    EXPECT_EQ(narrow.ogrid_squeeze_layer, 5);
+    check_gap(sn, narrow, "rotor88, 14 rings");
+    bool named = false;
+    for (const auto& n : narrow.notes) named = named || n.find("on layer 5 (span 1)") != std::string::npos;
+    EXPECT_TRUE(named);
+    SourceReport alike;
+    const LayerStack sc = build_source(BladeSurface(generate_blade(preset("cascade"))), SourceOptions{}, &alike);
+    EXPECT_FALSE(noted(alike));
+    EXPECT_GT(alike.ogrid_squeeze, 0.999999);  // alike to rounding
 }
 
 // On large layers interior nodes (and triangles) come along a Hilbert curve: the two ends of an

@@ -46,12 +46,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr,
                          "turbo-source: %d layers, O-grid %dx%d, source layer %d: %d nodes "
                          "(ring excluded), %d triangles, angles %.2f..%.2f deg, min tau %.4f; "
-                         "O-grid quads %.2f..%.2f deg, min Jacobian ratio %.3f; "
-                         "inlet z = %g m, outlet z = %g m; %.3f s\n",
+                         "O-grid quads %.2f..%.2f deg, min Jacobian ratio %.3f, room to the ribs %.3f "
+                         "of the source layer's (layer %d); inlet z = %g m, outlet z = %g m; %.3f s\n",
                          o.layers, o.ogrid.ni, o.ogrid.nj, report.source_layer, report.source_nodes,
                          report.triangles, report.min_angle, report.max_angle, report.min_tau,
                          report.ogrid_min_angle, report.ogrid_max_angle,
-                         report.ogrid_min_jacobian_ratio, report.inlet, report.outlet, seconds);
+                         report.ogrid_min_jacobian_ratio, report.ogrid_squeeze, report.ogrid_squeeze_layer, report.inlet, report.outlet, seconds);
         }
         return 0;
     });

@@ -245,6 +245,8 @@ int mesh(int argc, char** argv) {
         times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
                                                    " triangles on layer " + std::to_string(sr.source_layer) +
                                                    fmt(", min tau %.4f", sr.min_tau)));
+        if (!common.quiet)
+            for (const std::string& n : sr.notes) std::cerr << "turbo mesh: note: " << n << "\n";
         std::vector<Row> rows{{"mapping only (all from the source)", -0.6994, "-"},
                               {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
                               {"MS + ES", 0.2137, "3.5 .. 150.0"},

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -82,6 +83,7 @@ struct LayerPlan {
     std::vector<Vec2> lower;  // from the inlet to the outlet
     std::vector<double> lower_s;
     std::size_t le = 1, te = 0;  // lower[le], lower[te]: where the rib passes the leading and trailing edges
+    std::vector<double> gap{};   // per O-grid ring node: its distance to the nearer periodic rib
 };
 
 // A rib and the indices of its points abreast of the leading and trailing edges, which split it
@@ -190,6 +192,38 @@ std::vector<Vec2> ring_of(const OGridBlock& g) {
     std::vector<Vec2> r;
     for (int i = 0; i < g.ni; ++i) r.push_back(g.at(i, g.nj - 1));
     return r;
+}
+
+// The distance from \p q to the nearer of the periodic ribs \p lower and lower + (0, period).
+// A rib that runs forward in m' (as ribs from a camber line do) is searched outward from q's m'
+// and stops where the segments' m' alone is farther than the nearest found; any other, segment
+// by segment.
+double rib_distance(const Vec2& q, const std::vector<Vec2>& lower, double period) {
+    const std::size_t n = lower.size();
+    double best = std::numeric_limits<double>::infinity();
+    auto visit = [&](std::size_t j) {
+        const Vec2 a = lower[j], b = lower[j + 1], up(0.0, period);
+        best = std::min({best, point_segment_distance(q, a, b), point_segment_distance(q, a + up, b + up)});
+    };
+    if (n < 2) return best;
+    bool forward = true;
+    for (std::size_t j = 0; j + 1 < n && forward; ++j) forward = lower[j].x() <= lower[j + 1].x();
+    if (!forward) {
+        for (std::size_t j = 0; j + 1 < n; ++j) visit(j);
+        return best;
+    }
+    // Segment j spans m' in [lower[j].x, lower[j + 1].x]: first the one at q's m', then outward.
+    const auto at = std::upper_bound(lower.begin(), lower.end(), q.x(), [](double x, const Vec2& p) { return x < p.x(); });
+    const std::size_t start = std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - lower.begin() - 1)));
+    for (std::size_t j = start + 1; j-- > 0;) {
+        if (q.x() - lower[j + 1].x() > best) break;
+        visit(j);
+    }
+    for (std::size_t j = start + 1; j + 1 < n; ++j) {
+        if (lower[j].x() - q.x() > best) break;
+        visit(j);
+    }
+    return best;
 }
 
 // Source-mesh boundary and size field on the source layer for one far-field size.
@@ -368,7 +402,40 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                ": the O-grid does not fit in the blade passage (it reaches a "
                                "periodic boundary): reduce --first-cell, --growth or nj");
         p.lower_s = arc_lengths(p.lower);
+        p.gap.resize(ring.size());
+        for (std::size_t i = 0; i < ring.size(); ++i) p.gap[i] = rib_distance(ring[i], p.lower, period);
     });
+    // The mapping carries the source layer's triangles between the O-grid and the ribs to every
+    // layer: where a layer's gap is a small part of the source layer's, they arrive squeezed
+    // across it by that part, more than smoothing can mend (rotor88 at 120 x 14 and more rings,
+    // or a first cell of 0.006 chord: the gap at the tip about 0.32 of the mid-span's or less,
+    // the final min tau 0.36 and below with angles beyond 140 deg; 0.41 at the defaults).
+    {
+        const auto& own = plan[static_cast<std::size_t>(src)].gap;
+        for (int k = 0; k < L; ++k) {
+            const auto& gap = plan[static_cast<std::size_t>(k)].gap;
+            for (std::size_t i = 0; i < gap.size(); ++i) {
+                const double r = gap[i] / own[i];
+                if (own[i] > 0.0 && r < rep.ogrid_squeeze) {
+                    rep.ogrid_squeeze = r;
+                    rep.ogrid_squeeze_layer = k;
+                    rep.ogrid_squeeze_gap = gap[i];
+                    rep.ogrid_squeeze_node = static_cast<int>(i);
+                }
+            }
+        }
+        if (rep.ogrid_squeeze < 1.0 / 3.0) {
+            const int k = rep.ogrid_squeeze_layer;
+            char room[160];
+            std::snprintf(room, sizeof room, "%.3g (in m', theta) of a periodic boundary at node %d of its outer ring on ",
+                          rep.ogrid_squeeze_gap, rep.ogrid_squeeze_node);
+            char part[120];
+            std::snprintf(part, sizeof part, ", %.3g of that node's room on the source layer", rep.ogrid_squeeze);
+            rep.notes.push_back("the O-grid comes within " + std::string(room) + on_layer(k, spans[k]) + part +
+                                ": the triangles between arrive squeezed and the mesh may be poor; fewer O-grid rings, "
+                                "a smaller --growth or --first-cell leave more room");
+        }
+    }
 
     // The source mesh.
     LayerPlan& sp = plan[static_cast<std::size_t>(src)];

@@ -49,6 +49,14 @@ struct SourceReport {
     /// O-grid quads over all layers: smallest and largest corner angle (degrees) and the
     /// smallest ratio of corner Jacobians.
     double ogrid_min_angle = 0.0, ogrid_max_angle = 0.0, ogrid_min_jacobian_ratio = 0.0;
+    /// The room the O-grid leaves: over the layers and the nodes of its outer ring, the smallest
+    /// ratio of a node's distance to the nearer periodic rib to that node's distance on the
+    /// source layer (1 if no layer's is smaller); its layer, its ring node (the vertex index)
+    /// and that distance (in m', theta). Mapping squeezes the source triangles between by about
+    /// this ratio; below 1/3 a note says so.
+    double ogrid_squeeze = 1.0;
+    int ogrid_squeeze_layer = -1, ogrid_squeeze_node = -1;
+    double ogrid_squeeze_gap = 0.0;
 };
 
 /// \brief Builds the stack. Layers other than the source layer get their O-grid and ribs; their
