@@ -197,33 +197,41 @@ std::vector<Vec2> ring_of(const OGridBlock& g) {
 // The distance from \p q to the nearer of the periodic ribs \p lower and lower + (0, period).
 // A rib that runs forward in m' (as ribs from a camber line do) is searched outward from q's m'
 // and stops where the segments' m' alone is farther than the nearest found; any other, segment
-// by segment.
+// by segment. A segment whose theta range alone is farther is passed over.
 double rib_distance(const Vec2& q, const std::vector<Vec2>& lower, double period) {
     const std::size_t n = lower.size();
-    double best = std::numeric_limits<double>::infinity();
+    double best2 = std::numeric_limits<double>::infinity();  // squared
     auto visit = [&](std::size_t j) {
-        const Vec2 a = lower[j], b = lower[j + 1], up(0.0, period);
-        best = std::min({best, point_segment_distance(q, a, b), point_segment_distance(q, a + up, b + up)});
+        for (const double shift : {0.0, period}) {
+            const Vec2 a(lower[j].x(), lower[j].y() + shift), ab = lower[j + 1] - lower[j];
+            const double lo = std::min(a.y(), a.y() + ab.y()), hi = std::max(a.y(), a.y() + ab.y());
+            const double dy = q.y() < lo ? lo - q.y() : q.y() > hi ? q.y() - hi : 0.0;
+            if (dy * dy >= best2) continue;
+            const double len2 = ab.squaredNorm();
+            const double t = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            best2 = std::min(best2, (a + t * ab - q).squaredNorm());
+        }
     };
-    if (n < 2) return best;
+    if (n < 2) return std::sqrt(best2);
     bool forward = true;
     for (std::size_t j = 0; j + 1 < n && forward; ++j) forward = lower[j].x() <= lower[j + 1].x();
     if (!forward) {
         for (std::size_t j = 0; j + 1 < n; ++j) visit(j);
-        return best;
+        return std::sqrt(best2);
     }
     // Segment j spans m' in [lower[j].x, lower[j + 1].x]: first the one at q's m', then outward.
+    auto beyond = [&](double dx) { return dx > 0.0 && dx * dx > best2; };
     const auto at = std::upper_bound(lower.begin(), lower.end(), q.x(), [](double x, const Vec2& p) { return x < p.x(); });
     const std::size_t start = std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - lower.begin() - 1)));
     for (std::size_t j = start + 1; j-- > 0;) {
-        if (q.x() - lower[j + 1].x() > best) break;
+        if (beyond(q.x() - lower[j + 1].x())) break;
         visit(j);
     }
     for (std::size_t j = start + 1; j + 1 < n; ++j) {
-        if (lower[j].x() - q.x() > best) break;
+        if (beyond(lower[j].x() - q.x())) break;
         visit(j);
     }
-    return best;
+    return std::sqrt(best2);
 }
 
 // Source-mesh boundary and size field on the source layer for one far-field size.
