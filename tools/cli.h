@@ -22,6 +22,11 @@
 #include <iostream>
 #include <new>
 #include <string>
+#include <thread>
+
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 namespace turbo::cli {
 
@@ -34,6 +39,20 @@ enum Exit { ok = 0, bad_input = 1, failed = 2 };
 struct UsageError : InvalidInputError {
     using InvalidInputError::InvalidInputError;
 };
+
+/// --threads' default: the cores this process may run on (its CPU affinity, so taskset and
+/// cgroup cpusets count), at most 8: every loop starts its own threads, and the stages gain
+/// little beyond that at the sizes we mesh. The output does not depend on it.
+inline int default_threads() {
+    int n = 0;
+#ifdef __linux__
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
+#endif
+    if (n <= 0) n = static_cast<int>(std::thread::hardware_concurrency());
+    return std::clamp(n, 1, 8);
+}
 
 struct Common {
     bool quiet = false;
@@ -50,7 +69,8 @@ inline po::options_description common_options(Common& c) {
         ("version", po::bool_switch(&c.version), "print the version and exit")
         ("quiet,q", po::bool_switch(&c.quiet), "print nothing but errors")
         ("verbose,v", po::bool_switch(&c.verbose), "log progress to stderr")
-        ("threads", po::value<int>(&c.threads)->default_value(1), "worker threads (>= 1)");
+        ("threads", po::value<int>(&c.threads)->default_value(default_threads(), "the cores available, at most 8"),
+         "worker threads (>= 1; the output is the same for any count)");
     return o;
 }
 

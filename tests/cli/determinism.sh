@@ -1,7 +1,7 @@
 #!/bin/sh
 # determinism.sh BINDIR MESHES TMPDIR: the same input gives byte-identical output, run to run and
 # for --threads 1 vs 2 (issue 11), for the bundled blades, the BladeGen import and a random blade:
-# the stack from the driver three times (1, 2, 2 threads), then its volume mesh in every format
+# the stack from the driver four times (1, 2, the default and 3 threads), then its volume mesh in every format
 # from turbo-extrude (1 and 2 threads) and from the driver. CGNS files are compared by content
 # (cgnsdiff): HDF5 stamps every object with the time it was written, and the CGNS library
 # offers no switch to turn that off.
@@ -22,10 +22,15 @@ for spec in "rotor88:$meshes/rotor88.blade:--layers 6 --add 30" \
     "$bin/turbo" mesh "$blade" $opts --threads 1 -q -o "$s-t1.om"
     # shellcheck disable=SC2086
     "$bin/turbo" mesh "$blade" $opts --threads 2 -q -o "$s-t2.om"
+    # Again at the default thread count (the cores available: 2 here, so a second run too), and
+    # on more threads than cores.
     # shellcheck disable=SC2086
-    "$bin/turbo" mesh "$blade" $opts --threads 2 -q -o "$s-t2-again.om"
+    "$bin/turbo" mesh "$blade" $opts -q -o "$s-t2-again.om"
+    # shellcheck disable=SC2086
+    "$bin/turbo" mesh "$blade" $opts --threads 3 -q -o "$s-t3.om"
     cmp "$s-t1.om" "$s-t2.om" || fail "$name: turbo mesh --threads 1 and 2 differ"
-    cmp "$s-t2.om" "$s-t2-again.om" || fail "$name: two runs of turbo mesh differ"
+    cmp "$s-t2.om" "$s-t2-again.om" || fail "$name: two runs of turbo mesh (2 and the default threads) differ"
+    cmp "$s-t2.om" "$s-t3.om" || fail "$name: turbo mesh --threads 2 and 3 differ"
     for f in vtu msh su2 cgns; do
         "$bin/turbo-extrude" "$s-t1.om" --threads 1 -q -o "$s-x1.$f"
         "$bin/turbo-extrude" "$s-t1.om" --threads 2 -q -o "$s-x2.$f"
