@@ -320,32 +320,45 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     const Blade& b = blade.blade();
     const double period = blade.meridional().period();
 
-    // Sections and O-grids of every layer.
-    std::vector<LayerPlan> plan;
-    plan.reserve(static_cast<std::size_t>(L));
-    double le_axial = 1e300, te_axial = -1e300, axial_chord = 0.0;
-    for (int k = 0; k < L; ++k) {
-        plan.push_back(LayerPlan{blade.section(spans[k]), {}, 0.0, 0.0, {}, {}});
-        LayerPlan& p = plan.back();
+    // Sections and O-grids of every layer, in parallel (a failure is reported for the lowest
+    // layer that fails, as in order); their quality and axial extent gathered in layer order.
+    std::vector<std::optional<LayerPlan>> made(static_cast<std::size_t>(L));
+    std::vector<OGridQuality> ogrid_q(static_cast<std::size_t>(L));
+    std::vector<std::pair<double, double>> extent(static_cast<std::size_t>(L));  // axial: foremost, aftmost
+    detail::parallel_for(L, o.threads, [&](int k) {
+        const auto i = static_cast<std::size_t>(k);
+        made[i].emplace(LayerPlan{blade.section(spans[k]), {}, 0.0, 0.0, {}, {}});
+        LayerPlan& p = *made[i];
         const LayerSurface& surf = p.section.surface;
         const Vec2 le = p.section.leading_edge(), te = p.section.trailing_edge();
         const double chord = (te - le).norm() * surf.scale(0.5 * (le.x() + te.x()));
         p.ogrid = build_ogrid(p.section, chord, o.ogrid, k);
-        const OGridQuality oq = ogrid_quality(p.ogrid);
-        rep.ogrid_min_angle = k == 0 ? oq.min_angle : std::min(rep.ogrid_min_angle, oq.min_angle);
-        rep.ogrid_max_angle = k == 0 ? oq.max_angle : std::max(rep.ogrid_max_angle, oq.max_angle);
-        rep.ogrid_min_jacobian_ratio =
-            k == 0 ? oq.min_jacobian_ratio : std::min(rep.ogrid_min_jacobian_ratio, oq.min_jacobian_ratio);
+        ogrid_q[i] = ogrid_quality(p.ogrid);
         double lo = 1e300, hi = -1e300;
         for (const Vec2& q : p.section.points) {
             const double z = surf.meridional_point(q.x()).x();
             lo = std::min(lo, z);
             hi = std::max(hi, z);
         }
+        extent[i] = {lo, hi};
+    });
+    std::vector<LayerPlan> plan;
+    plan.reserve(static_cast<std::size_t>(L));
+    double le_axial = 1e300, te_axial = -1e300, axial_chord = 0.0;
+    for (int k = 0; k < L; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        plan.push_back(std::move(*made[i]));
+        const OGridQuality& oq = ogrid_q[i];
+        rep.ogrid_min_angle = k == 0 ? oq.min_angle : std::min(rep.ogrid_min_angle, oq.min_angle);
+        rep.ogrid_max_angle = k == 0 ? oq.max_angle : std::max(rep.ogrid_max_angle, oq.max_angle);
+        rep.ogrid_min_jacobian_ratio =
+            k == 0 ? oq.min_jacobian_ratio : std::min(rep.ogrid_min_jacobian_ratio, oq.min_jacobian_ratio);
+        const auto [lo, hi] = extent[i];
         le_axial = std::min(le_axial, lo);
         te_axial = std::max(te_axial, hi);
         axial_chord = std::max(axial_chord, hi - lo);
     }
+    made.clear();
 
     // Inlet and outlet: half the largest axial chord beyond the blade, within the endwalls.
     double z_in = le_axial - 0.5 * axial_chord, z_out = te_axial + 0.5 * axial_chord;
