@@ -473,13 +473,32 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     // Graded up from the ring's spacing to h_far; where the ring is coarser than h_far (many
     // source nodes), graded down from it instead: a triangle on a ring edge can never be smaller
     // than that edge, and asking for it would keep the refinement going for ever.
+    // The ring nodes are visited outward in m' from x, and a direction ends where neither term
+    // can change any more: from there on s + d >= s_min + grading |dm'| cannot be below h, nor
+    // s - d <= s_max - grading |dm'| above the floor (with a margin for rounding, so the value is
+    // exactly the one over every node).
+    std::vector<int> by_m(static_cast<std::size_t>(ni));
+    for (int i = 0; i < ni; ++i) by_m[static_cast<std::size_t>(i)] = i;
+    std::stable_sort(by_m.begin(), by_m.end(), [&](int a, int b) {
+        return ring[static_cast<std::size_t>(a)].x() < ring[static_cast<std::size_t>(b)].x();
+    });
+    const double s_min = *std::min_element(spacing.begin(), spacing.end());
+    const double s_max = *std::max_element(spacing.begin(), spacing.end());
     const std::function<double(const Vec2&)> size = [&](const Vec2& x) {
         double h = h_far, floor = 0.0;
-        for (int i = 0; i < ni; ++i) {
+        auto visit = [&](int i) {
             const double s = spacing[static_cast<std::size_t>(i)], d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
             h = std::min(h, s + d);
             floor = std::max(floor, s - d);
-        }
+        };
+        auto settled = [&](int i) {
+            const double reach = grading * std::abs(x.x() - ring[static_cast<std::size_t>(i)].x()) * (1.0 - 1e-12);
+            return s_min + reach >= h && s_max - reach <= floor;
+        };
+        const auto mid = std::lower_bound(by_m.begin(), by_m.end(), x.x(),
+                                          [&](int i, double v) { return ring[static_cast<std::size_t>(i)].x() < v; });
+        for (auto up = mid; up != by_m.end() && !settled(*up); ++up) visit(*up);
+        for (auto down = mid; down != by_m.begin() && !settled(*(down - 1)); --down) visit(*(down - 1));
         return std::max(h, floor);
     };
     const std::function<double(const Vec2&)> size_periodic = [&](const Vec2& x) {
