@@ -143,7 +143,10 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
     // polyline extended along its straight end parts: straight parts longer than three widths
     // keep their ends, the kinks where the camber line meets them round off.
     const double sigma = smoothing * (te.x() - le.x());
-    auto theta_at = [&](double m) {
+    // theta on the polyline (which advances in m') at m, from segment \p seg on: m never lies
+    // before line[seg] (the calls come in increasing m), and seg moves on to the last point
+    // at or before m.
+    auto theta_at = [&](double m, std::size_t& seg) {
         if (m <= line.front().x()) {
             const Vec2 d = line[1] - line[0];
             return line[0].y() + d.y() / d.x() * (m - line[0].x());
@@ -152,10 +155,9 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
             const Vec2 d = line[line.size() - 1] - line[line.size() - 2];
             return line.back().y() + d.y() / d.x() * (m - line.back().x());
         }
-        const auto it = std::upper_bound(line.begin(), line.end(), m,
-                                         [](double x, const Vec2& q) { return x < q.x(); });
-        const Vec2& b = *it;
-        const Vec2& a = *(it - 1);
+        while (line[seg + 1].x() <= m) ++seg;
+        const Vec2& b = line[seg + 1];
+        const Vec2& a = line[seg];
         return a.y() + (b.y() - a.y()) * (m - a.x()) / (b.x() - a.x());
     };
     // Sampled uniformly in m' on each of the three pieces (about 400 points in all), the
@@ -167,11 +169,15 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
         offset[static_cast<std::size_t>(j + taps)] = u;
         weight[static_cast<std::size_t>(j + taps)] = std::exp(-0.5 * u * u);
     }
+    // The first tap's segment, kept from one sample to the next (their m increases).
+    std::size_t first_seg = 0;
     auto smoothed = [&](double m) {
         double sum = 0.0, total = 0.0;
+        std::size_t seg = first_seg;
         for (std::size_t j = 0; j < offset.size(); ++j) {
-            sum += weight[j] * theta_at(m + offset[j] * sigma);
+            sum += weight[j] * theta_at(m + offset[j] * sigma, seg);
             total += weight[j];
+            if (j == 0) first_seg = seg;
         }
         return Vec2(m, sum / total);
     };
