@@ -279,6 +279,31 @@ TEST(Swap, SmoothingMemoryGivesTheSamePositionsAcrossSwaps) {
     EXPECT_GT(rounds_with_swaps, 0);
 }
 
+// A memory carried from one smooth_and_swap to the next (as turbo-advance carries it from
+// control layer to control layer) gives the positions of calls that each start afresh, the
+// angle polish included: the polish moves points the memory held for settled, and must be
+// forgotten with them.
+TEST(Swap, CarriedMemoryGivesTheSamePositionsAsFreshCalls) {
+    LayerStack carried = smoothed_rotor(7);
+    LayerStack fresh = carried;
+    ImproveOptions o;
+    o.smooth.threads = 2;
+    o.relax = false;
+    o.max_rounds = 2;
+    SmoothMemory memory;
+    int polished = 0;
+    for (int call = 0; call < 3; ++call) {
+        const ImproveReport a = smooth_and_swap(carried, o, &memory);
+        const ImproveReport b = smooth_and_swap(fresh, o);
+        polished += a.polish.moves;
+        EXPECT_EQ(a.polish.moves, b.polish.moves) << "call " << call;
+        ASSERT_EQ(faces(carried), faces(fresh)) << "call " << call;
+        for (int k = 0; k < carried.layer_count(); ++k)
+            ASSERT_EQ(carried.coordinates(k), fresh.coordinates(k)) << "call " << call << ", layer " << k;
+    }
+    EXPECT_GT(polished, 0);  // else this would not test the polish's forgetting
+}
+
 TEST(Advance, ControlLayersOneStepApartBothWays) {
     const LayerStack st = source_rotor(51);
     EXPECT_EQ(control_layers(st, 0.1), (std::vector<int>{0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50}));
