@@ -204,7 +204,14 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
     std::sort(rep.corners.begin(), rep.corners.end());
     rep.corners.erase(std::unique(rep.corners.begin(), rep.corners.end()), rep.corners.end());
     if (rep.swaps > 0 && o.rebuild) st.rebuild_topology();  // the layout a file copy of the stack would have
-    if (o.measure) layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
+    if (o.measure) {
+        if (rep.swaps == 0) {  // nothing changed
+            rep.min_tau_after = rep.min_tau_before;
+            rep.inverted_after = rep.inverted_before;
+        } else {
+            layers_quality(st, layers, rep.min_tau_after, rep.inverted_after);
+        }
+    }
     return rep;
 }
 
