@@ -134,7 +134,7 @@ add_test(NAME cli.mesh.timings
          COMMAND sh -c "'${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 10 -q --timings -o '${TMP}/timings.om' 2>&1 >/dev/null | grep -q 'candidates tried'")
 # A note when the O-grid leaves the triangles little room to the periodic boundaries (none at the defaults).
 add_test(NAME cli.mesh.little_room_noted
-         COMMAND sh -c "'${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --ogrid 120x14 --layers 6 --add 0 -o '${TMP}/room.om' 2>&1 >/dev/null | grep -q 'turbo mesh: note: the O-grid comes within .* on layer 5 (span 1)' && ! '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --layers 6 --add 0 -o '${TMP}/room.om' 2>&1 >/dev/null | grep -q 'O-grid comes within'")
+         COMMAND sh -c "set -e; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --ogrid 120x14 --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; grep -q 'turbo mesh: note: the O-grid comes within .* on layer 5 (span 1)' '${TMP}/room.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; ! grep -q 'O-grid comes within' '${TMP}/room.err'")
 cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade)
 cli_test(mesh.bad_format 1 "unknown output format '.stl'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.stl)
 cli_test(mesh.tets_for_a_stack 1 "--tets and --msh2 go with a volume mesh" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --tets -o ${TMP}/x.om)

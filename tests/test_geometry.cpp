@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 
@@ -69,6 +71,39 @@ TEST(Geometry, SelfIntersectionSweepEqualsEveryPair) {
     }
     EXPECT_GT(hits, 100);  // the test saw both kinds
     EXPECT_LT(hits, 400);
+}
+
+// The distance to a periodic boundary and its image: the least distance to any segment of
+// either, for lines that advance in x (searched outward) and lines that do not.
+TEST(Geometry, PeriodicPolylineDistanceIsTheNearestSegments) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int checked = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const bool advancing = trial % 4 != 0;
+        const int n = 2 + static_cast<int>(u(rng) * 60);
+        std::vector<Vec2> line;
+        double x = -1.0 + u(rng);
+        for (int i = 0; i < n; ++i) {
+            // Some segments vertical or of no length; the rest forward (or anywhere).
+            const double r = u(rng);
+            x += advancing ? (r < 0.1 ? 0.0 : 0.05 * u(rng)) : 0.2 * (u(rng) - 0.5);
+            line.emplace_back(x, r < 0.05 && !line.empty() ? line.back().y() : 0.3 * (u(rng) - 0.5));
+        }
+        const double period = 0.2 + u(rng);
+        for (int k = 0; k < 20; ++k) {
+            const Vec2 p(-1.5 + 3.0 * u(rng), -1.0 + 2.5 * u(rng));
+            double brute = std::numeric_limits<double>::infinity();
+            for (std::size_t j = 0; j + 1 < line.size(); ++j)
+                brute = std::min({brute, point_segment_distance(p, line[j], line[j + 1]),
+                                  point_segment_distance(p, line[j] + Vec2(0.0, period), line[j + 1] + Vec2(0.0, period))});
+            const double d = periodic_polyline_distance(p, line, period);
+            ASSERT_NEAR(d, brute, 1e-12 * (1.0 + brute)) << "trial " << trial << ", point " << k;
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 8000);
+    EXPECT_TRUE(std::isinf(periodic_polyline_distance(Vec2(0, 0), {Vec2(1, 1)}, 1.0)));
 }
 
 TEST(Geometry, FarthestPair) {

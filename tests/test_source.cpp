@@ -210,6 +210,35 @@ TEST(Source, LittleRoomToTheRibsIsNoted) {
     EXPECT_GT(alike.ogrid_squeeze, 0.999999);  // alike to rounding
 }
 
+// The layers' O-grids and ribs are built in parallel: the same stack for any thread count, and
+// a failure names the same (lowest) layer.
+TEST(Source, ThreadsGiveTheSameStackAndTheSameFailure) {
+    const BladeSurface blade(generate_blade(preset("rotor88")));
+    SourceOptions o;
+    o.layers = 11;
+    std::string bytes[2];
+    for (int t : {1, 2}) {
+        o.threads = t;
+        std::ostringstream os;
+        write_stack(os, build_source(blade, o));
+        bytes[t - 1] = os.str();
+    }
+    EXPECT_FALSE(bytes[0].empty());
+    EXPECT_TRUE(bytes[0] == bytes[1]);
+    o.ogrid.nj = 40;  // far too thick for the passage
+    std::string why[2];
+    for (int t : {1, 2}) {
+        o.threads = t;
+        try {
+            build_source(blade, o);
+        } catch (const MeshingError& e) {
+            why[t - 1] = e.what();
+        }
+    }
+    EXPECT_NE(why[0].find("layer 0 "), std::string::npos) << why[0];
+    EXPECT_EQ(why[0], why[1]);
+}
+
 // On large layers interior nodes (and triangles) come along a Hilbert curve: the two ends of an
 // edge between interior nodes are near in the vertex numbering too. In the triangulator's
 // refinement order they were a third of the count apart on average.

@@ -40,9 +40,49 @@ struct UsageError : InvalidInputError {
     using InvalidInputError::InvalidInputError;
 };
 
+/// The CPUs a cgroup CPU quota allows this process (rounded up; cgroup v2's cpu.max or v1's
+/// cfs quota and period, on the process's own group and its parents), 0 if none limits it or it
+/// cannot be read. Containers (docker --cpus, Kubernetes limits) are limited so, not by affinity.
+inline int cgroup_cpus() {
+    double limit = 0.0;
+    try {
+        auto consider = [&](double quota, double period) {
+            if (quota > 0.0 && period > 0.0 && (limit == 0.0 || quota / period < limit)) limit = quota / period;
+        };
+        std::ifstream groups("/proc/self/cgroup");
+        std::string line;
+        while (std::getline(groups, line)) {  // id:controllers:path
+            const auto a = line.find(':'), b = a == std::string::npos ? a : line.find(':', a + 1);
+            if (b == std::string::npos) continue;
+            const std::string controllers = line.substr(a + 1, b - a - 1);
+            const bool v2 = line.compare(0, a, "0") == 0 && controllers.empty();
+            const bool v1 = ("," + controllers + ",").find(",cpu,") != std::string::npos;
+            if (!v2 && !v1) continue;
+            for (std::string path = line.substr(b + 1);;) {
+                if (v2) {
+                    std::ifstream f("/sys/fs/cgroup" + path + "/cpu.max");
+                    std::string quota;
+                    double period = 0.0;
+                    if (f >> quota >> period && quota != "max") consider(std::stod(quota), period);
+                } else {
+                    std::ifstream q("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_quota_us"), p("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_period_us");
+                    double quota = 0.0, period = 0.0;
+                    if (q >> quota && p >> period) consider(quota, period);  // quota -1: none
+                }
+                if (path.empty() || path == "/") break;
+                path.erase(path.find_last_of('/'));
+            }
+        }
+    } catch (...) {  // unreadable or malformed: no limit known
+        return 0;
+    }
+    return limit > 0.0 ? std::max(1, static_cast<int>(std::ceil(limit - 1e-9))) : 0;
+}
+
 /// --threads' default: the cores this process may run on (its CPU affinity, so taskset and
-/// cgroup cpusets count), at most 8: every loop starts its own threads, and the stages gain
-/// little beyond that at the sizes we mesh. The output does not depend on it.
+/// cgroup cpusets count, and no more than a cgroup CPU quota allows), at most 8: every loop
+/// starts its own threads, and the stages gain little beyond that at the sizes we mesh. The
+/// output does not depend on it.
 inline int default_threads() {
     int n = 0;
 #ifdef __linux__
@@ -51,6 +91,7 @@ inline int default_threads() {
     if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
 #endif
     if (n <= 0) n = static_cast<int>(std::thread::hardware_concurrency());
+    if (const int quota = cgroup_cpus(); quota > 0) n = std::min(n, quota);
     return std::clamp(n, 1, 8);
 }
 

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 int main(int argc, char** argv) {
     return turbo::cli::run("turbo-source", [&] {
@@ -47,11 +48,13 @@ int main(int argc, char** argv) {
                          "turbo-source: %d layers, O-grid %dx%d, source layer %d: %d nodes "
                          "(ring excluded), %d triangles, angles %.2f..%.2f deg, min tau %.4f; "
                          "O-grid quads %.2f..%.2f deg, min Jacobian ratio %.3f, room to the ribs %.3f "
-                         "of the source layer's (layer %d); inlet z = %g m, outlet z = %g m; %.3f s\n",
+                         "of the source layer's%s; inlet z = %g m, outlet z = %g m; %.3f s\n",
                          o.layers, o.ogrid.ni, o.ogrid.nj, report.source_layer, report.source_nodes,
                          report.triangles, report.min_angle, report.max_angle, report.min_tau,
                          report.ogrid_min_angle, report.ogrid_max_angle,
-                         report.ogrid_min_jacobian_ratio, report.ogrid_squeeze, report.ogrid_squeeze_layer, report.inlet, report.outlet, seconds);
+                         report.ogrid_min_jacobian_ratio, report.ogrid_squeeze,
+                         report.ogrid_squeeze_layer >= 0 ? (" (layer " + std::to_string(report.ogrid_squeeze_layer) + ")").c_str() : "",
+                         report.inlet, report.outlet, seconds);
         }
         return 0;
     });

@@ -1,6 +1,8 @@
 #include "turbo/geometry.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace turbo {
@@ -34,6 +36,46 @@ double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
     double f = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
     f = std::clamp(f, 0.0, 1.0);
     return (a + f * ab - p).norm();
+}
+
+// A line that advances in x is searched outward from p's x and stops where the segments' x
+// alone is farther than the nearest found; any other, segment by segment. A segment whose y range
+// alone is farther is passed over.
+double periodic_polyline_distance(const Vec2& p, const std::vector<Vec2>& line, double period) {
+    const std::size_t n = line.size();
+    double best2 = std::numeric_limits<double>::infinity();  // squared
+    auto visit = [&](std::size_t j) {
+        for (const double shift : {0.0, period}) {
+            const Vec2 a(line[j].x(), line[j].y() + shift), ab = line[j + 1] - line[j];
+            const double lo = std::min(a.y(), a.y() + ab.y()), hi = std::max(a.y(), a.y() + ab.y());
+            const double dy = p.y() < lo ? lo - p.y() : p.y() > hi ? p.y() - hi : 0.0;
+            if (dy * dy * (1.0 - 1e-12) >= best2) continue;
+            const double len2 = ab.squaredNorm();
+            const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            best2 = std::min(best2, (a + t * ab - p).squaredNorm());
+        }
+    };
+    if (n < 2) return std::sqrt(best2);
+    bool forward = true;
+    for (std::size_t j = 0; j + 1 < n && forward; ++j) forward = line[j].x() <= line[j + 1].x();
+    if (!forward) {
+        for (std::size_t j = 0; j + 1 < n; ++j) visit(j);
+        return std::sqrt(best2);
+    }
+    // Segment j spans x in [line[j].x, line[j + 1].x]: first the one at p's x, then outward. (The
+    // margins allow for a closest point computed an ulp beyond its segment's end.)
+    auto beyond = [&](double dx) { return dx > 0.0 && dx * dx * (1.0 - 1e-12) > best2; };
+    const auto at = std::upper_bound(line.begin(), line.end(), p.x(), [](double x, const Vec2& v) { return x < v.x(); });
+    const std::size_t start = std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - line.begin() - 1)));
+    for (std::size_t j = start + 1; j-- > 0;) {
+        if (beyond(p.x() - line[j + 1].x())) break;
+        visit(j);
+    }
+    for (std::size_t j = start + 1; j + 1 < n; ++j) {
+        if (beyond(line[j].x() - p.x())) break;
+        visit(j);
+    }
+    return std::sqrt(best2);
 }
 
 namespace {

@@ -200,46 +200,6 @@ std::vector<Vec2> ring_of(const OGridBlock& g) {
     return r;
 }
 
-// The distance from \p q to the nearer of the periodic ribs \p lower and lower + (0, period).
-// A rib that runs forward in m' (as ribs from a camber line do) is searched outward from q's m'
-// and stops where the segments' m' alone is farther than the nearest found; any other, segment
-// by segment. A segment whose theta range alone is farther is passed over.
-double rib_distance(const Vec2& q, const std::vector<Vec2>& lower, double period) {
-    const std::size_t n = lower.size();
-    double best2 = std::numeric_limits<double>::infinity();  // squared
-    auto visit = [&](std::size_t j) {
-        for (const double shift : {0.0, period}) {
-            const Vec2 a(lower[j].x(), lower[j].y() + shift), ab = lower[j + 1] - lower[j];
-            const double lo = std::min(a.y(), a.y() + ab.y()), hi = std::max(a.y(), a.y() + ab.y());
-            const double dy = q.y() < lo ? lo - q.y() : q.y() > hi ? q.y() - hi : 0.0;
-            if (dy * dy >= best2) continue;
-            const double len2 = ab.squaredNorm();
-            const double t = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-            best2 = std::min(best2, (a + t * ab - q).squaredNorm());
-        }
-    };
-    if (n < 2) return std::sqrt(best2);
-    bool forward = true;
-    for (std::size_t j = 0; j + 1 < n && forward; ++j) forward = lower[j].x() <= lower[j + 1].x();
-    if (!forward) {
-        for (std::size_t j = 0; j + 1 < n; ++j) visit(j);
-        return std::sqrt(best2);
-    }
-    // Segment j spans m' in [lower[j].x, lower[j + 1].x]: first the one at q's m', then outward.
-    auto beyond = [&](double dx) { return dx > 0.0 && dx * dx > best2; };
-    const auto at = std::upper_bound(lower.begin(), lower.end(), q.x(), [](double x, const Vec2& p) { return x < p.x(); });
-    const std::size_t start = std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - lower.begin() - 1)));
-    for (std::size_t j = start + 1; j-- > 0;) {
-        if (beyond(q.x() - lower[j + 1].x())) break;
-        visit(j);
-    }
-    for (std::size_t j = start + 1; j + 1 < n; ++j) {
-        if (beyond(lower[j].x() - q.x())) break;
-        visit(j);
-    }
-    return std::sqrt(best2);
-}
-
 // Source-mesh boundary and size field on the source layer for one far-field size.
 struct Boundary {
     std::vector<double> lower_f;  // interior node fractions along the periodic ribs
@@ -430,7 +390,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                "periodic boundary): reduce --first-cell, --growth or nj");
         p.lower_s = arc_lengths(p.lower);
         p.gap.resize(ring.size());
-        for (std::size_t i = 0; i < ring.size(); ++i) p.gap[i] = rib_distance(ring[i], p.lower, period);
+        for (std::size_t i = 0; i < ring.size(); ++i) p.gap[i] = periodic_polyline_distance(ring[i], p.lower, period);
     });
     // The mapping carries the source layer's triangles between the O-grid and the ribs to every
     // layer: where a layer's gap is a small part of the source layer's, they arrive squeezed

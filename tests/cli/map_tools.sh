@@ -5,7 +5,7 @@ bin=$1; meshes=$2; dir=$3; make_bad=$4
 rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 # A pipe from turbo-source; every layer set, nodes inside, same bytes whatever the threads.
-"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q >"$dir/piped.om" 2>"$dir/qerr"
+"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q --threads 1 >"$dir/piped.om" 2>"$dir/qerr"
 grep -q "inverted triangles" "$dir/qerr" || fail "-q silenced the inverted-triangle warning"
 "$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 -o "$dir/source.om"
 "$bin/turbo-map" "$dir/source.om" --threads 2 -o "$dir/threads.om" 2>"$dir/err"

@@ -6,7 +6,7 @@ rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 # The pipe of the paper's method so far: the smoothed stack has no inverted triangle although
 # the mapping left some, and its periodic pairs are exact.
-"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" >"$dir/piped.om" 2>"$dir/err"
+"$bin/turbo-source" "$meshes/rotor88.blade" --source-span 0 --periodic-angle-limit 60 --rib-smoothing 0 | "$bin/turbo-map" -q 2>/dev/null | "$bin/turbo-smooth" --threads 1 >"$dir/piped.om" 2>"$dir/err"
 [ ! -s "$dir/err" ] || fail "smoothing rotor88 reported: $(cat "$dir/err")"
 "$bin/turbo-quality" --json "$dir/piped.om" >"$dir/q.json"
 grep -q '"inverted": 0,' "$dir/q.json" || fail "inverted triangles after smoothing"

@@ -7,7 +7,7 @@ rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "FAIL: $*"; exit 1; }
 blade=$meshes/rotor88.blade
 # The driver and the pipe of single tools doing the same steps give the same bytes.
-"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --add 0 -q -o "$dir/driver.om"
+"$bin/turbo" mesh "$blade" --layers 6 --advance 0.4 --add 0 --threads 1 -q -o "$dir/driver.om"
 "$bin/turbo-source" "$blade" --layers 6 | "$bin/turbo-advance" --advance 0.4 | "$bin/turbo-swap" --with-smoothing >"$dir/pipe.om"
 cmp "$dir/driver.om" "$dir/pipe.om" || fail "turbo mesh and the pipe differ"
 "$bin/turbo" mesh "$blade" --layers 6 --advance 0 --add 0 -q -o "$dir/driver0.om"

@@ -27,6 +27,12 @@ Vec2 polygon_centroid(const std::vector<Vec2>& polygon);
 /// \brief Euclidean distance from \p p to the closed segment [\p a, \p b].
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 
+/// \brief Distance from \p p to the nearer of the open polyline \p line and its copy shifted by
+/// (0, \p period) (a periodic boundary and its image); infinite for fewer than two points. The
+/// least point_segment_distance over both copies' segments, to rounding (the comparisons are
+/// made squared); fast where the line advances in x, as a passage's periodic rib does.
+double periodic_polyline_distance(const Vec2& p, const std::vector<Vec2>& line, double period);
+
 /// \brief Whether the closed segments [a, b] and [c, d] share a point (touching counts).
 bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
 
