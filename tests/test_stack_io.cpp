@@ -71,6 +71,14 @@ TEST(StackIO, RoundTripIsByteIdentical) {
 // read_stack reads to the end of its stream whatever the stream's exception mask, and leaves it
 // at its end with the mask given back and its fail and eof bits clear; from bytes, from a
 // stream and from a file (one read of its size), the same stack.
+// One name for stdin in every message: "" and "-" read from it.
+TEST(StackIO, StdinIsNamedAlike) {
+    EXPECT_EQ(input_name(""), "<stdin>");
+    EXPECT_EQ(input_name("-"), "<stdin>");
+    EXPECT_EQ(input_name("a/b.om"), "a/b.om");
+    EXPECT_EQ(input_name("--"), "--");
+}
+
 TEST(StackIO, ReadingLeavesTheStreamAtItsEndUnfailed) {
     const std::string a = bytes_of(rotor_stack());
     std::istringstream in(a + "");

@@ -468,7 +468,7 @@ struct Input {
 
 inline Input read_input(const std::string& input) {
     Input in;
-    in.name = input.empty() || input == "-" ? "<stdin>" : input;
+    in.name = input_name(input);
     in.bytes = read_file_bytes(input);
     return in;
 }

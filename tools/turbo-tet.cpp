@@ -358,7 +358,7 @@ int main(int argc, char** argv) {
         };
 
         Study study;
-        study.input = input.empty() ? "<stdin>" : input;
+        study.input = turbo::input_name(input);
         study.growth = growth;
         // The hybrid mesh: from the blade by the driver (timed), or the stack given.
         std::optional<Child> driver;

@@ -617,10 +617,12 @@ LayerStack read_stack_bytes(const std::string& bytes, const std::string& name) {
     return stack;
 }
 
+std::string input_name(const std::string& path) { return path.empty() || path == "-" ? "<stdin>" : path; }
+
 std::string read_file_bytes(const std::string& path) {
     std::string bytes;
     if (path.empty() || path == "-") {
-        read_rest(std::cin, "<stdin>", bytes);
+        read_rest(std::cin, input_name(path), bytes);
         return bytes;
     }
     std::error_code ec;
@@ -644,8 +646,7 @@ std::string read_file_bytes(const std::string& path) {
 }
 
 LayerStack read_stack_file(const std::string& path) {
-    const std::string name = path.empty() || path == "-" ? "<stdin>" : path;
-    return read_stack_bytes(read_file_bytes(path), name);
+    return read_stack_bytes(read_file_bytes(path), input_name(path));
 }
 
 void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const OffOptions& o) {

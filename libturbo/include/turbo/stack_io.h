@@ -35,6 +35,9 @@ LayerStack read_stack_bytes(const std::string& bytes, const std::string& name);
 /// \throw IOError if it cannot be read; InvalidInputError as read_stack.
 LayerStack read_stack_file(const std::string& path);
 
+/// \brief How messages name input \p path: "<stdin>" for "" or "-" (read from stdin), else \p path.
+std::string input_name(const std::string& path);
+
 /// \brief The bytes of the file \p path (stdin for "" or "-"), in one read of its size where it
 /// has one.
 /// \throw IOError for a directory, a file that cannot be opened, or a read error.
