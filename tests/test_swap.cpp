@@ -47,6 +47,14 @@ std::vector<std::array<int, 3>> faces(const LayerStack& st) {
     return out;
 }
 
+// The same connectivity and the same points on every layer, bit for bit.
+::testing::AssertionResult same_stack(const LayerStack& a, const LayerStack& b) {
+    if (faces(a) != faces(b)) return ::testing::AssertionFailure() << "the faces differ";
+    for (int k = 0; k < a.layer_count(); ++k)
+        if (a.coordinates(k) != b.coordinates(k)) return ::testing::AssertionFailure() << "layer " << k << "'s points differ";
+    return ::testing::AssertionSuccess();
+}
+
 std::set<std::pair<int, int>> boundary_edges(const LayerStack& st) {
     std::set<std::pair<int, int>> out;
     for (const auto e : st.mesh().edges())
@@ -265,10 +273,10 @@ TEST(Swap, SmoothingMemoryGivesTheSamePositionsAcrossSwaps) {
             EXPECT_EQ(a[k].moves, b[k].moves) << "round " << round << ", layer " << k;
             EXPECT_EQ(a[k].min_tau_after, b[k].min_tau_after);
         }
-        for (int k = 0; k < with.layer_count(); ++k) ASSERT_EQ(with.coordinates(k), without.coordinates(k)) << "layer " << k;
+        ASSERT_TRUE(same_stack(with, without)) << "round " << round << ", smoothed";
         const SwapReport sa = swap_edges(with, wo), sb = swap_edges(without, wo);
         ASSERT_EQ(sa.swaps, sb.swaps);
-        ASSERT_EQ(faces(with), faces(without));
+        ASSERT_TRUE(same_stack(with, without)) << "round " << round << ", swapped";
         rounds_with_swaps += sa.swaps > 0;
         for (int v : sa.corners) {
             EXPECT_GE(v, 0);
@@ -297,9 +305,7 @@ TEST(Swap, CarriedMemoryGivesTheSamePositionsAsFreshCalls) {
         const ImproveReport b = smooth_and_swap(fresh, o);
         polished += a.polish.moves;
         EXPECT_EQ(a.polish.moves, b.polish.moves) << "call " << call;
-        ASSERT_EQ(faces(carried), faces(fresh)) << "call " << call;
-        for (int k = 0; k < carried.layer_count(); ++k)
-            ASSERT_EQ(carried.coordinates(k), fresh.coordinates(k)) << "call " << call << ", layer " << k;
+        ASSERT_TRUE(same_stack(carried, fresh)) << "call " << call;
     }
     EXPECT_GT(polished, 0);  // else this would not test the polish's forgetting
 }

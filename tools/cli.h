@@ -6,6 +6,7 @@
 #include "turbo/advance.h"
 #include "turbo/error.h"
 #include "turbo/relax.h"
+#include "turbo/source.h"
 #include "turbo/stack_io.h"
 #include "turbo/version.h"
 
@@ -358,6 +359,11 @@ inline void finish_advance_options(turbo::AdvanceOptions& o, const AdvanceFlags&
     if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0)) throw UsageError("--fallback-advance must lie in [0, 1]");
     o.repair = !f.no_repair;
     o.warm_start = !f.no_warm;
+}
+
+/// The source stage's notes on stderr (defaults moved, targets missed, little room to the ribs).
+inline void source_notes(const char* tool, const turbo::SourceReport& r) {
+    for (const std::string& n : r.notes) std::cerr << tool << ": note: " << n << "\n";
 }
 
 /// The notes on stderr when mapping every layer at once needed the repair or the fallback.

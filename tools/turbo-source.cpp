@@ -41,8 +41,7 @@ int main(int argc, char** argv) {
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (!common.quiet)
-            for (const std::string& n : report.notes) std::cerr << "turbo-source: note: " << n << "\n";
+        if (!common.quiet) turbo::cli::source_notes("turbo-source", report);
         if (common.verbose) {
             std::fprintf(stderr,
                          "turbo-source: %d layers, O-grid %dx%d, source layer %d: %d nodes "

@@ -245,8 +245,7 @@ int mesh(int argc, char** argv) {
         times.emplace_back("source", progress.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
                                                    " triangles on layer " + std::to_string(sr.source_layer) +
                                                    fmt(", min tau %.4f", sr.min_tau)));
-        if (!common.quiet)
-            for (const std::string& n : sr.notes) std::cerr << "turbo mesh: note: " << n << "\n";
+        if (!common.quiet) turbo::cli::source_notes("turbo mesh", sr);
         std::vector<Row> rows{{"mapping only (all from the source)", -0.6994, "-"},
                               {"MS (all from the source)", -0.0643, "n/a .. 179.8"},
                               {"MS + ES", 0.2137, "3.5 .. 150.0"},

@@ -402,25 +402,25 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         for (int k = 0; k < L; ++k) {
             const auto& gap = plan[static_cast<std::size_t>(k)].gap;
             for (std::size_t i = 0; i < gap.size(); ++i) {
-                const double r = gap[i] / own[i];
-                if (own[i] > 0.0 && r < rep.ogrid_squeeze) {
-                    rep.ogrid_squeeze = r;
-                    rep.ogrid_squeeze_layer = k;
-                    rep.ogrid_squeeze_gap = gap[i];
-                    rep.ogrid_squeeze_node = static_cast<int>(i);
-                }
+                if (!(own[i] > 0.0) || !(gap[i] / own[i] < rep.ogrid_squeeze)) continue;
+                rep.ogrid_squeeze = gap[i] / own[i];
+                rep.ogrid_squeeze_layer = k;
+                rep.ogrid_squeeze_gap = gap[i];
+                rep.ogrid_squeeze_node = static_cast<int>(i);
             }
         }
         if (rep.ogrid_squeeze < 1.0 / 3.0) {
+            auto g3 = [](double v) {
+                char b[32];
+                std::snprintf(b, sizeof b, "%.3g", v);
+                return std::string(b);
+            };
             const int k = rep.ogrid_squeeze_layer;
-            char room[160];
-            std::snprintf(room, sizeof room, "%.3g (in m', theta) of a periodic boundary at node %d of its outer ring on ",
-                          rep.ogrid_squeeze_gap, rep.ogrid_squeeze_node);
-            char part[120];
-            std::snprintf(part, sizeof part, ", %.3g of that node's room on the source layer", rep.ogrid_squeeze);
-            rep.notes.push_back("the O-grid comes within " + std::string(room) + on_layer(k, spans[k]) + part +
-                                ": the triangles between arrive squeezed and the mesh may be poor; fewer O-grid rings, "
-                                "a smaller --growth or --first-cell leave more room");
+            rep.notes.push_back("the O-grid comes within " + g3(rep.ogrid_squeeze_gap) + " (in m', theta) of a periodic boundary at node " +
+                                std::to_string(rep.ogrid_squeeze_node) + " of its outer ring on " + on_layer(k, spans[k]) + ", " +
+                                g3(rep.ogrid_squeeze) + " of that node's room on the source layer: the triangles between arrive "
+                                "squeezed and the mesh may be poor; fewer O-grid rings, a smaller --growth or --first-cell "
+                                "leave more room");
         }
     }
 
