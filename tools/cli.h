@@ -377,21 +377,24 @@ inline void advance_notes(const char* tool, const turbo::AdvanceReport& r, const
                   << o.fallback_step << " of the span at a time instead\n";
 }
 
-/// ", K of N layers relaxed (their min tau A -> B)" for a relaxation's reports (the layers it
-/// ran on); empty if it did not run.
+/// ", K of N layers relaxed in I iterations (their min tau A -> B)" for a relaxation's reports
+/// (the layers it ran on); empty if it did not run.
 inline std::string relaxed_note(const std::vector<turbo::RelaxReport>& reports) {
     int ran = 0, kept = 0;
+    long iterations = 0;
     double before = 1.0, after = 1.0;
     for (const auto& r : reports) {
         if (!r.relaxed) continue;
         ++ran;
         kept += r.kept;
+        iterations += r.iterations;
         before = std::min(before, r.min_tau_before);
         after = std::min(after, r.min_tau_after);
     }
     if (ran == 0) return "";
-    char buf[120];
-    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed (min tau %.4f -> %.4f)", kept, ran, before, after);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations (min tau %.4f -> %.4f)", kept, ran, iterations, before,
+                  after);
     return buf;
 }
 

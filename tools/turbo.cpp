@@ -167,6 +167,8 @@ void print_timings(const std::vector<std::pair<const char*, double>>& times, con
             const std::string c = "  " + std::to_string(rr->candidates) + " candidates tried";
             line(c.c_str(), rr->seconds_candidates);
             line("  smoothing + swapping the changes", rr->seconds_batches);
+            if (!rr->relaxation.empty()) line("    of which relaxation", rr->seconds_relaxation);
+            line("  angle polish", rr->seconds_polish);
         }
     }
 }

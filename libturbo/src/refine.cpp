@@ -715,6 +715,7 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
         const auto t_settle = Clock::now();
         const ImproveReport ir = smooth_and_swap(st, settle_improve);
         rep.seconds_batches += since(t_settle);
+        rep.seconds_relaxation = ir.seconds_relaxation;
         for (const auto& r : ir.rounds) rep.settle_swaps += r.swaps;
         rep.settle_rounds = static_cast<int>(ir.rounds.size());
         rep.converged = ir.converged;
@@ -726,7 +727,9 @@ RefineReport refine(LayerStack& st, const RefineOptions& o) {
     if (settle && o.improve.angles) {
         PolishOptions po = o.improve.polish;
         po.threads = o.improve.smooth.threads;
+        const auto t_polish = Clock::now();
         rep.polish = polish_angles(st, po);
+        rep.seconds_polish = since(t_polish);
     }
     const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     forget_all();  // the settling and the polish moved the points

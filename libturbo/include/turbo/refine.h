@@ -74,8 +74,10 @@ struct RefineReport {
     /// \brief Where the time went (wall seconds; turbo mesh --timings): scoring the tubes (tau
     /// and the length scale of every tube, per batch), the candidates' changes (split or
     /// collapse, swaps and local smoothing, kept or undone), the smoothing and swapping of every
-    /// change's neighbourhood after the last batch.
+    /// change's neighbourhood after the last batch (seconds_batches; the relaxation that starts
+    /// it is seconds_relaxation of those), the angle polish at the end.
     double seconds_scoring = 0.0, seconds_candidates = 0.0, seconds_batches = 0.0;
+    double seconds_relaxation = 0.0, seconds_polish = 0.0;
     int candidates = 0;  ///< changes tried (kept or undone)
     PolishReport polish;  ///< the angle polishing at the end (ImproveOptions::angles)
     std::vector<RelaxReport> relaxation;  ///< the settling's relaxation (ImproveOptions::relax)
