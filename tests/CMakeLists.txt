@@ -129,9 +129,10 @@ set_tests_properties(cli.refine.unset_layers PROPERTIES DEPENDS cli.stack_tools)
 cli_test(mesh.no_command 1 "no command given" ${DRIVER})
 cli_test(mesh.unknown_command 1 "unknown command 'extrude'" ${DRIVER} extrude)
 cli_test(mesh.help 0 "mesh BLADE -o OUT.om" ${DRIVER} --help)
-# --timings on stderr (stdout carries data), also with -q: every stage and node insertion's parts.
+# --timings on stderr (stdout carries data), also with -q: every stage and node insertion's parts
+# (its relaxation and polish too); the relaxation's note counts its iterations.
 add_test(NAME cli.mesh.timings
-         COMMAND sh -c "'${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 10 -q --timings -o '${TMP}/timings.om' 2>&1 >/dev/null | grep -q 'candidates tried'")
+         COMMAND sh -c "set -e; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 10 -q --timings -o '${TMP}/timings.om' 2>'${TMP}/timings.err' >/dev/null; grep -q 'candidates tried' '${TMP}/timings.err'; grep -q '^      of which relaxation  *[0-9.]* s' '${TMP}/timings.err'; grep -A3 'candidates tried' '${TMP}/timings.err' | grep -q '^    angle polish'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 10 -o '${TMP}/timings.om' 2>'${TMP}/timings.err' >/dev/null; grep -q 'layers relaxed in [1-9][0-9]* iterations (min tau' '${TMP}/timings.err'")
 # A note when the O-grid leaves the triangles little room to the periodic boundaries (none at the defaults).
 add_test(NAME cli.mesh.little_room_noted
          COMMAND sh -c "set -e; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --ogrid 120x14 --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; grep -q 'turbo mesh: note: the O-grid comes within .* on layer 5 (span 1)' '${TMP}/room.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; ! grep -q 'O-grid comes within' '${TMP}/room.err'")
@@ -143,10 +144,10 @@ cli_test(mesh.missing_blade 1 "nothere.blade: cannot open" ${DRIVER} mesh nother
 cli_test(mesh.bad_advance 1 "--advance must lie in" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --advance -1 -o ${TMP}/x.om)
 cli_test(mesh.missing_folder 1 "does not exist" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --layers 3 --add 0 -o /nonexistent/dir/x.om)
 
-# Benchmarks (not run by ctest): build/tests/bench/bench_source, bench_map, bench_smooth, bench_swap
+# Benchmarks (not run by ctest): build/tests/bench/bench_source, bench_map, bench_smooth, bench_swap, bench_relax
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-    foreach(bench source map smooth swap)
+    foreach(bench source map smooth swap relax)
         add_executable(bench_${bench} bench/bench_${bench}.cpp)
         set_target_properties(bench_${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
         target_link_libraries(bench_${bench} PRIVATE turbo::turbo benchmark::benchmark turbo_warnings)
