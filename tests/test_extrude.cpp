@@ -5,12 +5,16 @@
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/source.h"
+#include "turbo/volume_io.h"
 
 #include <boost/multiprecision/cpp_int.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <cstring>
+#include <regex>
+#include <sstream>
 #include <map>
 #include <random>
 #include <set>
@@ -498,4 +502,66 @@ TEST(ExtrudeCheck, UnsetLayersAreRefused) {
     o.layers = 3;
     const LayerStack st = build_source(BladeSurface(generate_blade(preset("cascade"))), o);
     EXPECT_THROW(extrude(st), InvalidInputError);
+}
+
+// The VTU writer streams its appended blocks with offsets computed beforehand: each block's
+// UInt64 byte count sits at the offset its DataArray names, the blocks tile the appended data
+// exactly, and they hold the mesh (points bit-exact, offsets ending at the connectivity's
+// length, VTK's cell types, the layers).
+TEST(VolumeIO, VtuAppendedBlocksTileTheDataAtTheirOffsets) {
+    for (const bool tets : {false, true}) {
+        ExtrudeOptions eo;
+        eo.tets = tets;
+        const VolumeMesh vm = extrude(stack_of("rotor88"), eo);
+        std::ostringstream out;
+        write_vtu(out, vm);
+        const std::string f = out.str();
+        const std::string mark = "<AppendedData encoding=\"raw\">\n   _";
+        const std::size_t at = f.find(mark);
+        ASSERT_NE(at, std::string::npos);
+        const std::size_t data = at + mark.size();
+        std::vector<std::size_t> offsets;
+        const std::string head = f.substr(0, at);
+        const std::regex re("offset=\"([0-9]+)\"");
+        for (auto it = std::sregex_iterator(head.begin(), head.end(), re); it != std::sregex_iterator(); ++it)
+            offsets.push_back(std::stoull((*it)[1].str()));
+        ASSERT_EQ(offsets.size(), 5u);  // points, connectivity, offsets, types, layer
+        std::size_t cells = 0, entries = 0;
+        for (const CellBlock& b : vm.cells) {
+            cells += b.size();
+            entries += b.size() * static_cast<std::size_t>(b.nodes_per_cell());
+        }
+        const std::array<std::size_t, 5> bytes{24 * vm.nodes.size(), 8 * entries, 8 * cells, cells, 4 * cells};
+        auto count_at = [&](std::size_t o) {
+            std::uint64_t n = 0;
+            std::memcpy(&n, f.data() + data + o, sizeof n);
+            return n;
+        };
+        std::size_t next = 0;
+        for (std::size_t i = 0; i < 5; ++i) {
+            ASSERT_EQ(offsets[i], next) << "block " << i;
+            ASSERT_EQ(count_at(offsets[i]), bytes[i]) << "block " << i;
+            next = offsets[i] + 8 + bytes[i];
+        }
+        EXPECT_EQ(f.substr(data + next), "\n  </AppendedData>\n</VTKFile>\n");
+        const char* block = f.data() + data;
+        for (std::size_t v = 0; v < vm.nodes.size(); ++v)
+            for (int j = 0; j < 3; ++j) {
+                double x = 0.0;
+                std::memcpy(&x, block + offsets[0] + 8 + 8 * (3 * v + static_cast<std::size_t>(j)), sizeof x);
+                ASSERT_EQ(std::memcmp(&x, &vm.nodes[v][j], sizeof x), 0) << "node " << v;
+            }
+        std::int64_t last = 0;
+        std::memcpy(&last, block + offsets[2] + 8 + 8 * (cells - 1), sizeof last);
+        EXPECT_EQ(last, static_cast<std::int64_t>(entries));
+        std::size_t c = 0;
+        for (const CellBlock& b : vm.cells)
+            for (std::size_t i = 0; i < b.size(); ++i, ++c) {
+                const auto type = static_cast<std::uint8_t>(block[offsets[3] + 8 + c]);
+                ASSERT_EQ(type, b.type == CellType::hex ? 12 : b.type == CellType::prism ? 13 : 10) << "cell " << c;
+                std::int32_t layer = 0;
+                std::memcpy(&layer, block + offsets[4] + 8 + 4 * c, sizeof layer);
+                ASSERT_EQ(layer, b.layer[i]) << "cell " << c;
+            }
+    }
 }

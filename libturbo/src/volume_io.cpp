@@ -154,29 +154,26 @@ void msh_periodic(Text& t, const VolumeMesh& m, const char* affine) {
 }  // namespace
 
 void write_vtu(std::ostream& out, const VolumeMesh& m) {
-    std::vector<std::int64_t> conn, offsets;
-    std::vector<std::uint8_t> types;
-    std::vector<std::int32_t> layer;
-    conn.reserve(m.cell_count() * 6);
+    // The appended blocks are written as they are made, through one small buffer: their sizes
+    // (and so the offsets in the header) are known beforehand, and at 10 million nodes the
+    // arrays built whole and then copied into one string had been 3 GB more than the mesh.
+    std::size_t cells = 0, entries = 0;
     for (const CellBlock& b : m.cells) {
-        const int n = b.nodes_per_cell();
-        NodeId o[8];
-        for (std::size_t c = 0; c < b.size(); ++c) {
-            vtk_order(b.type, b.nodes.data() + c * static_cast<std::size_t>(n), o);
-            conn.insert(conn.end(), o, o + n);
-            offsets.push_back(static_cast<std::int64_t>(conn.size()));
-            types.push_back(static_cast<std::uint8_t>(vtk_type(b.type)));
-            layer.push_back(b.layer[c]);
-        }
+        cells += b.size();
+        entries += b.size() * static_cast<std::size_t>(b.nodes_per_cell());
     }
-    Appended a;
-    const std::size_t op = a.add(flat_points(m)), oc = a.add(conn), oo = a.add(offsets), ot = a.add(types), ol = a.add(layer);
+    const std::size_t header = sizeof(std::uint64_t);
+    const std::size_t points_bytes = 3 * sizeof(double) * m.nodes.size(), conn_bytes = sizeof(std::int64_t) * entries,
+                      offsets_bytes = sizeof(std::int64_t) * cells, types_bytes = sizeof(std::uint8_t) * cells,
+                      layer_bytes = sizeof(std::int32_t) * cells;
+    const std::size_t op = 0, oc = op + header + points_bytes, oo = oc + header + conn_bytes, ot = oo + header + offsets_bytes,
+                      ol = ot + header + types_bytes;
     out << "<?xml version=\"1.0\"?>\n"
         << "<!-- libturbo volume mesh \"" << volume_name() << "\": hexahedra (O-grid) and wedges (triangle region), "
         << "or tetrahedra; cell data layer: the cell lies between layers layer and layer + 1 -->\n"
         << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "  <UnstructuredGrid>\n"
-        << "    <Piece NumberOfPoints=\"" << m.nodes.size() << "\" NumberOfCells=\"" << types.size() << "\">\n"
+        << "    <Piece NumberOfPoints=\"" << m.nodes.size() << "\" NumberOfCells=\"" << cells << "\">\n"
         << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << op << "\"/>\n      </Points>\n"
         << "      <Cells>\n"
         << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << oc << "\"/>\n"
@@ -186,8 +183,42 @@ void write_vtu(std::ostream& out, const VolumeMesh& m) {
         << "      <CellData Scalars=\"layer\">\n"
         << "        <DataArray type=\"Int32\" Name=\"layer\" format=\"appended\" offset=\"" << ol << "\"/>\n"
         << "      </CellData>\n"
-        << "    </Piece>\n  </UnstructuredGrid>\n";
-    vtk_tail(out, a);
+        << "    </Piece>\n  </UnstructuredGrid>\n"
+        << "  <AppendedData encoding=\"raw\">\n   _";
+    std::string buf;
+    buf.reserve(1 << 16);
+    auto put = [&](const auto& v) {
+        buf.append(reinterpret_cast<const char*>(&v), sizeof v);
+        if (buf.size() >= (1 << 16) - 64) {
+            out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+            buf.clear();
+        }
+    };
+    put(static_cast<std::uint64_t>(points_bytes));
+    for (const Vec3& x : m.nodes)
+        for (int i = 0; i < 3; ++i) put(x[i]);
+    put(static_cast<std::uint64_t>(conn_bytes));
+    for (const CellBlock& b : m.cells) {
+        const int n = b.nodes_per_cell();
+        NodeId o[8];
+        for (std::size_t c = 0; c < b.size(); ++c) {
+            vtk_order(b.type, b.nodes.data() + c * static_cast<std::size_t>(n), o);
+            for (int i = 0; i < n; ++i) put(static_cast<std::int64_t>(o[i]));
+        }
+    }
+    put(static_cast<std::uint64_t>(offsets_bytes));
+    std::int64_t end = 0;
+    for (const CellBlock& b : m.cells)
+        for (std::size_t c = 0; c < b.size(); ++c) put(end += b.nodes_per_cell());
+    put(static_cast<std::uint64_t>(types_bytes));
+    for (const CellBlock& b : m.cells)
+        for (std::size_t c = 0; c < b.size(); ++c) put(static_cast<std::uint8_t>(vtk_type(b.type)));
+    put(static_cast<std::uint64_t>(layer_bytes));
+    for (const CellBlock& b : m.cells)
+        for (std::size_t c = 0; c < b.size(); ++c) put(static_cast<std::int32_t>(b.layer[c]));
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    out << "\n  </AppendedData>\n</VTKFile>\n";
+    if (!out) throw IOError("write error");
 }
 
 void write_vtp_patches(std::ostream& out, const VolumeMesh& m) {
