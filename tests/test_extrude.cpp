@@ -13,11 +13,11 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-#include <regex>
-#include <sstream>
 #include <map>
 #include <random>
+#include <regex>
 #include <set>
+#include <sstream>
 
 using namespace turbo;
 
@@ -506,8 +506,8 @@ TEST(ExtrudeCheck, UnsetLayersAreRefused) {
 
 // The VTU writer streams its appended blocks with offsets computed beforehand: each block's
 // UInt64 byte count sits at the offset its DataArray names, the blocks tile the appended data
-// exactly, and they hold the mesh (points bit-exact, offsets ending at the connectivity's
-// length, VTK's cell types, the layers).
+// exactly, and they hold the mesh (points bit-exact, every cell's nodes and end in the
+// connectivity, VTK's cell types, the layers).
 TEST(VolumeIO, VtuAppendedBlocksTileTheDataAtTheirOffsets) {
     for (const bool tets : {false, true}) {
         ExtrudeOptions eo;
@@ -540,10 +540,11 @@ TEST(VolumeIO, VtuAppendedBlocksTileTheDataAtTheirOffsets) {
         std::size_t next = 0;
         for (std::size_t i = 0; i < 5; ++i) {
             ASSERT_EQ(offsets[i], next) << "block " << i;
+            ASSERT_LE(data + offsets[i] + 8 + bytes[i], f.size()) << "block " << i;
             ASSERT_EQ(count_at(offsets[i]), bytes[i]) << "block " << i;
             next = offsets[i] + 8 + bytes[i];
         }
-        EXPECT_EQ(f.substr(data + next), "\n  </AppendedData>\n</VTKFile>\n");
+        ASSERT_EQ(f.substr(data + next), "\n  </AppendedData>\n</VTKFile>\n");
         const char* block = f.data() + data;
         for (std::size_t v = 0; v < vm.nodes.size(); ++v)
             for (int j = 0; j < 3; ++j) {
@@ -551,12 +552,23 @@ TEST(VolumeIO, VtuAppendedBlocksTileTheDataAtTheirOffsets) {
                 std::memcpy(&x, block + offsets[0] + 8 + 8 * (3 * v + static_cast<std::size_t>(j)), sizeof x);
                 ASSERT_EQ(std::memcmp(&x, &vm.nodes[v][j], sizeof x), 0) << "node " << v;
             }
-        std::int64_t last = 0;
-        std::memcpy(&last, block + offsets[2] + 8 + 8 * (cells - 1), sizeof last);
-        EXPECT_EQ(last, static_cast<std::int64_t>(entries));
-        std::size_t c = 0;
+        // Per cell: its end in the connectivity, its nodes there (ours in VTK's order: the same
+        // set), its type and its layer.
+        std::size_t c = 0, end = 0;
         for (const CellBlock& b : vm.cells)
             for (std::size_t i = 0; i < b.size(); ++i, ++c) {
+                const auto n = static_cast<std::size_t>(b.nodes_per_cell());
+                std::vector<std::int64_t> ours(b.nodes.begin() + static_cast<std::ptrdiff_t>(i * n),
+                                               b.nodes.begin() + static_cast<std::ptrdiff_t>((i + 1) * n)),
+                    theirs(n);
+                std::memcpy(theirs.data(), block + offsets[1] + 8 + 8 * end, 8 * n);
+                std::sort(ours.begin(), ours.end());
+                std::sort(theirs.begin(), theirs.end());
+                ASSERT_EQ(theirs, ours) << "cell " << c;
+                end += n;
+                std::int64_t stop = 0;
+                std::memcpy(&stop, block + offsets[2] + 8 + 8 * c, sizeof stop);
+                ASSERT_EQ(stop, static_cast<std::int64_t>(end)) << "cell " << c;
                 const auto type = static_cast<std::uint8_t>(block[offsets[3] + 8 + c]);
                 ASSERT_EQ(type, b.type == CellType::hex ? 12 : b.type == CellType::prism ? 13 : 10) << "cell " << c;
                 std::int32_t layer = 0;

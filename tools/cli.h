@@ -377,8 +377,9 @@ inline void advance_notes(const char* tool, const turbo::AdvanceReport& r, const
                   << o.fallback_step << " of the span at a time instead\n";
 }
 
-/// ", K of N layers relaxed in I iterations (their min tau A -> B)" for a relaxation's reports
-/// (the layers it ran on); empty if it did not run.
+/// ", K of N layers relaxed in I iterations in all (their min tau A -> B)" for a relaxation's
+/// reports (the layers it ran on; I over them all, second passes included); empty if it did not
+/// run.
 inline std::string relaxed_note(const std::vector<turbo::RelaxReport>& reports) {
     int ran = 0, kept = 0;
     long iterations = 0;
@@ -393,7 +394,7 @@ inline std::string relaxed_note(const std::vector<turbo::RelaxReport>& reports) 
     }
     if (ran == 0) return "";
     char buf[160];
-    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations (min tau %.4f -> %.4f)", kept, ran, iterations, before,
+    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations in all (min tau %.4f -> %.4f)", kept, ran, iterations, before,
                   after);
     return buf;
 }

@@ -192,6 +192,7 @@ void write_vtu(std::ostream& out, const VolumeMesh& m) {
         if (buf.size() >= (1 << 16) - 64) {
             out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
             buf.clear();
+            if (!out) throw IOError("write error");  // at once, not after the whole mesh
         }
     };
     put(static_cast<std::uint64_t>(points_bytes));
@@ -203,13 +204,16 @@ void write_vtu(std::ostream& out, const VolumeMesh& m) {
         NodeId o[8];
         for (std::size_t c = 0; c < b.size(); ++c) {
             vtk_order(b.type, b.nodes.data() + c * static_cast<std::size_t>(n), o);
-            for (int i = 0; i < n; ++i) put(static_cast<std::int64_t>(o[i]));
+            for (int i = 0; i < n; ++i) put(o[i]);
         }
     }
     put(static_cast<std::uint64_t>(offsets_bytes));
     std::int64_t end = 0;
     for (const CellBlock& b : m.cells)
-        for (std::size_t c = 0; c < b.size(); ++c) put(end += b.nodes_per_cell());
+        for (std::size_t c = 0; c < b.size(); ++c) {
+            end += b.nodes_per_cell();
+            put(end);
+        }
     put(static_cast<std::uint64_t>(types_bytes));
     for (const CellBlock& b : m.cells)
         for (std::size_t c = 0; c < b.size(); ++c) put(static_cast<std::uint8_t>(vtk_type(b.type)));
