@@ -1,11 +1,14 @@
 // The library's internal thread helpers (libturbo/src/parallel.h): detail::Assist, the second
-// thread one owner borrows for the parts of its loop that split in two.
+// thread one owner borrows for the parts of its loop that split in two; and the huge-page hint
+// for large arrays (libturbo/src/huge_pages.h).
+#include "../libturbo/src/huge_pages.h"
 #include "../libturbo/src/parallel.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -79,6 +82,29 @@ TEST(Assist, AFailingPartIsRethrownAndTheHelperLeavesOnAnException) {
     }
     helper.join();  // finished by the guard: the helper left
     EXPECT_FALSE(a.helped());
+}
+
+// reserve_huge is a reserve (the contents kept, a smaller request ignored) with a hint that
+// changes no value; the hint takes any range, mapped or not, without failing.
+TEST(HugePages, ReserveKeepsTheContentsAndTheHintChangesNothing) {
+    std::vector<double> v{1.0, 2.0, 3.0};
+    reserve_huge(v, std::size_t{1} << 20);  // 8 MB: four whole 2 MB pages at least
+    EXPECT_GE(v.capacity(), std::size_t{1} << 20);
+    EXPECT_EQ(v, (std::vector<double>{1.0, 2.0, 3.0}));
+    const double* at = v.data();
+    reserve_huge(v, 10);
+    EXPECT_EQ(v.data(), at);
+    v.resize(std::size_t{1} << 20, 4.0);
+    EXPECT_EQ(v[2], 3.0);
+    EXPECT_EQ(v.back(), 4.0);
+    std::string s = "abc";
+    reserve_huge(s, std::size_t{5} << 20);
+    EXPECT_GE(s.capacity(), std::size_t{5} << 20);
+    EXPECT_EQ(s, "abc");
+    advise_huge_pages(nullptr, 0);
+    advise_huge_pages(v.data(), 1);
+    advise_huge_pages(reinterpret_cast<const void*>(std::uintptr_t{1} << 40), std::size_t{64} << 20);  // nothing mapped there
+    EXPECT_EQ(v[0], 1.0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include "turbo/extrude.h"
 
+#include "huge_pages.h"
 #include "outer_loop.h"
 #include "parallel.h"
 #include "turbo/error.h"
@@ -356,6 +357,7 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
     const int n = static_cast<int>(m.n_vertices());
     const NodeId N = n + static_cast<NodeId>(ni) * (nj - 1);
     vm.nodes_per_layer = N;
+    detail::reserve_huge(vm.nodes, static_cast<std::size_t>(N * L));
     vm.nodes.resize(static_cast<std::size_t>(N * L));
     auto og = [&](int i, int j) -> NodeId { return j == nj - 1 ? i : n + i + static_cast<NodeId>(ni) * j; };
 
@@ -424,8 +426,10 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
     TetSplit split(N, X, std::move(rep), L - 1);
     if (!o.tets) {
         CellBlock hex{CellType::hex, {}, {}}, prism{CellType::prism, {}, {}};
-        hex.nodes.reserve(8 * Q * static_cast<std::size_t>(L - 1));
-        prism.nodes.reserve(6 * F * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(hex.nodes, 8 * Q * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(prism.nodes, 6 * F * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(hex.layer, Q * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(prism.layer, F * static_cast<std::size_t>(L - 1));
         for (int k = 0; k + 1 < L; ++k) {
             const NodeId b = k * N, t = b + N;
             for (const auto& p : quad) {
@@ -450,7 +454,8 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
         }
         split.decide();
         CellBlock tet{CellType::tet, {}, {}};
-        tet.nodes.reserve(4 * (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(tet.nodes, 4 * (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
+        detail::reserve_huge(tet.layer, (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
         split.emit(tet, extra, N * L);
         vm.cells.push_back(std::move(tet));
     }

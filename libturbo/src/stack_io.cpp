@@ -2,6 +2,8 @@
 
 #include "turbo/error.h"
 
+#include "huge_pages.h"
+
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
@@ -633,6 +635,7 @@ std::string read_file_bytes(const std::string& path) {
     // pipe or a device has no size and is read in chunks).
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec && size > 0 && size < bytes.max_size()) {
+        detail::reserve_huge(bytes, static_cast<std::size_t>(size));
         bytes.resize(static_cast<std::size_t>(size));
         in.read(bytes.data(), static_cast<std::streamsize>(size));
         bytes.resize(static_cast<std::size_t>(in.gcount()));

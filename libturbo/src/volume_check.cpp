@@ -3,6 +3,7 @@
 
 #include "turbo/extrude.h"
 
+#include "huge_pages.h"
 #include "parallel.h"
 #include "turbo/error.h"
 
@@ -24,7 +25,7 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 struct Exact {
     std::vector<K::Point_3> pts;
     explicit Exact(const std::vector<Vec3>& nodes) {
-        pts.reserve(nodes.size());
+        detail::reserve_huge(pts, nodes.size());
         for (const Vec3& p : nodes) pts.emplace_back(p.x(), p.y(), p.z());
     }
     // orient(p, q, r, s) > 0: det(q - p, r - p, s - p) > 0, decided exactly.
