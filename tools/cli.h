@@ -28,6 +28,9 @@
 #ifdef __linux__
 #include <sched.h>
 #endif
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace turbo::cli {
 
@@ -147,8 +150,23 @@ inline void write_output(const std::string& path, const std::function<void(std::
     write_file_atomically(path, write);
 }
 
+/// The tools' allocator policy (glibc): blocks below 32 MB come from the heap, and freed memory
+/// stays there up to 1 GB instead of going back to the system. By default glibc gives large
+/// freed blocks back, and the next layer's arrays of the same size are faulted in again page by
+/// page; a page fault is dear on a virtual machine like this one. Measured on rotor88 at 10
+/// million nodes: 57.8 .. 62.6 s against 65.5 .. 68.5 s (the relaxation 30.1 .. 33.1 s against
+/// 35.6 .. 36.1). The library leaves the allocator alone: a program that links it keeps its
+/// own policy.
+inline void tune_allocator() {
+#ifdef __GLIBC__
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 /// Runs a tool's body, mapping every exception to one line on stderr and an exit code.
 inline int run(const char* tool, const std::function<int()>& body) {
+    tune_allocator();
     try {
         return body();
     } catch (const po::error& e) {
