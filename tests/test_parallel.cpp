@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <string>
@@ -101,6 +102,9 @@ TEST(HugePages, ReserveKeepsTheContentsAndTheHintChangesNothing) {
     reserve_huge(s, std::size_t{5} << 20);
     EXPECT_GE(s.capacity(), std::size_t{5} << 20);
     EXPECT_EQ(s, "abc");
+    const std::vector<int> w = huge_vector<int>(std::size_t{3} << 20);
+    EXPECT_EQ(w.size(), std::size_t{3} << 20);
+    EXPECT_TRUE(std::all_of(w.begin(), w.end(), [](int x) { return x == 0; }));
     advise_huge_pages(nullptr, 0);
     advise_huge_pages(v.data(), 1);
     advise_huge_pages(reinterpret_cast<const void*>(std::uintptr_t{1} << 40), std::size_t{64} << 20);  // nothing mapped there

@@ -68,9 +68,7 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
     const cgsize_t size[3] = {static_cast<cgsize_t>(m.nodes.size()), static_cast<cgsize_t>(m.cell_count()), 0};
     CgnsFile::check(cg_zone_write(fn, B, volume_name(), size, CGNS_ENUMV(Unstructured), &Z), "zone");
     {
-        std::vector<double> c;
-        detail::reserve_huge(c, m.nodes.size());
-        c.resize(m.nodes.size());
+        std::vector<double> c = detail::huge_vector<double>(m.nodes.size());
         const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
         for (int d = 0; d < 3; ++d) {
             for (std::size_t i = 0; i < c.size(); ++i) c[i] = m.nodes[i][d];
@@ -82,9 +80,7 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
     cgsize_t next = 1;  // element numbers run on across sections
     auto section = [&](const std::string& name, CGNS_ENUMT(ElementType_t) type, const std::vector<NodeId>& ids, int nv) {
         if (ids.empty()) return;
-        std::vector<cgsize_t> conn;
-        detail::reserve_huge(conn, ids.size());
-        conn.resize(ids.size());
+        std::vector<cgsize_t> conn = detail::huge_vector<cgsize_t>(ids.size());
         for (std::size_t i = 0; i < ids.size(); ++i) conn[i] = static_cast<cgsize_t>(ids[i] + 1);
         const cgsize_t count = static_cast<cgsize_t>(ids.size() / static_cast<std::size_t>(nv));
         CgnsFile::check(cg_section_write(fn, B, Z, name.c_str(), type, next, next + count - 1, 0, conn.data(), &S),

@@ -357,8 +357,7 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
     const int n = static_cast<int>(m.n_vertices());
     const NodeId N = n + static_cast<NodeId>(ni) * (nj - 1);
     vm.nodes_per_layer = N;
-    detail::reserve_huge(vm.nodes, static_cast<std::size_t>(N * L));
-    vm.nodes.resize(static_cast<std::size_t>(N * L));
+    vm.nodes = detail::huge_vector<Vec3>(static_cast<std::size_t>(N * L));
     auto og = [&](int i, int j) -> NodeId { return j == nj - 1 ? i : n + i + static_cast<NodeId>(ni) * j; };
 
     // Nodes, layer by layer; the O-grid ring must be the stack's ring.

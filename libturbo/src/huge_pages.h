@@ -40,6 +40,15 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
+// A vector of n value-initialised elements on advised storage.
+template <class T>
+std::vector<T> huge_vector(std::size_t n) {
+    std::vector<T> v;
+    reserve_huge(v, n);
+    v.resize(n);
+    return v;
+}
+
 inline void reserve_huge(std::string& s, std::size_t n) {
     if (n <= s.capacity()) return;
     s.reserve(n);
