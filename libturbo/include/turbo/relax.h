@@ -39,7 +39,14 @@ struct RelaxOptions {
     /// 0.4949 / 0.4867 / 0.4783; 10 million 0.4199 / 0.4283 / 0.4178. At the paper's resolution
     /// with node insertion, 0.4836 / 0.4845 / 0.4853.
     double tolerance = 3e-3;
-    int history = 8;           ///< L-BFGS correction pairs kept
+    /// L-BFGS correction pairs kept. On large layers the relaxation's time is mostly memory
+    /// traffic, and each pair is three vectors read twice per iteration. Measured on rotor88 with
+    /// `--add 0` (relaxation seconds, final min tau), 8 against 5 pairs: 730,836 nodes 0.80 /
+    /// 0.5324 against 0.75 / 0.5321; 2.5 million 4.03 / 0.5131 against 3.84 / 0.5125; 10 million
+    /// 26.8 / 0.4202 against 24.5 / 0.4197 (max angle 134.67 against 134.10 deg); at the paper's
+    /// resolution with node insertion the same time, rotor88 0.4865 against 0.4860. 3 and 4
+    /// pairs at 10 million: 0.4122 and 0.3906; 12: 0.4179 and slower.
+    int history = 5;
     /// Precondition L-BFGS with the layer's graph Laplacian (see relax.cpp), so that a step
     /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
     bool precondition = true;
