@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +32,8 @@
 #endif
 #ifdef __GLIBC__
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace turbo::cli {
@@ -157,10 +161,33 @@ inline void write_output(const std::string& path, const std::function<void(std::
 /// million nodes: 57.8 .. 62.6 s against 65.5 .. 68.5 s (the relaxation 30.1 .. 33.1 s against
 /// 35.6 .. 36.1). The library leaves the allocator alone: a program that links it keeps its
 /// own policy.
+///
+/// The heap's first 64 MB are also asked for transparent huge pages (where the kernel has them:
+/// `/sys/kernel/mm/transparent_hugepage/enabled` madvise or always), as
+/// `GLIBC_TUNABLES=glibc.malloc.hugetlb=1` would do for the whole heap: the heap is grown by 64 MB
+/// once, here, and the whole 2 MB pages of that growth get `madvise(MADV_HUGEPAGE)`. Mapping a
+/// 4 KB page costs about 9 us on this machine (40 MB touched page by page: 93 ms; as huge
+/// pages: 2.4 ms). Measured on rotor88 at the paper's resolution to `.cgns`, alternating: 5,900
+/// page faults against 2,000, 0.757 .. 0.785 s against 0.81 s (`.om`: the same time). Nothing
+/// is resident before it is written; a hint, no value depends on it.
 inline void tune_allocator() {
 #ifdef __GLIBC__
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    constexpr std::uintptr_t huge = 2u << 20, pad = 64u << 20;
+    mallopt(M_TOP_PAD, static_cast<int>(pad));
+    const auto top0 = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    void* grow = std::malloc(1 << 20);  // the heap grows by it and the pad
+    const auto top1 = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    const auto at = reinterpret_cast<std::uintptr_t>(grow);
+    // Only if the heap grew and the block lies at its top (else glibc mapped it elsewhere):
+    // from the block to the break is heap.
+    if (grow && top1 >= top0 + pad && at < top1 && at + pad / 2 >= top0) {
+        const std::uintptr_t a = (at + huge - 1) & ~(huge - 1), b = top1 & ~(huge - 1);
+        if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
+    }
+    std::free(grow);  // back to the heap's top, which stays (the trim threshold)
+    mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
 #endif
 }
 
