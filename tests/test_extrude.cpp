@@ -305,10 +305,17 @@ double min_sampled_jacobian(const VolumeMesh& vm) {
 
 namespace {
 
-// The exact verdict of check_cell on a prism, from its coordinates as exact dyadic rationals:
-// every corner tetrahedron positive and, along each vertical edge, S > 0 or S^2 < 4 q0 q1.
-bool prism_valid_exactly(const std::vector<Vec3>& P) {
-    using boost::multiprecision::cpp_int;
+using boost::multiprecision::cpp_int;
+struct I3 {
+    cpp_int x, y, z;
+};
+I3 sub(const I3& a, const I3& b) { return I3{a.x - b.x, a.y - b.y, a.z - b.z}; }
+cpp_int triple(const I3& a, const I3& b, const I3& c) {
+    return a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x);
+}
+
+// Points as exact integers, all scaled by one power of two (doubles are dyadic rationals).
+std::vector<I3> exact_points(const std::vector<Vec3>& P) {
     int low = 0;  // the lowest bit of any coordinate: all are integers times 2^low
     for (const Vec3& p : P)
         for (int i = 0; i < 3; ++i)
@@ -323,15 +330,15 @@ bool prism_valid_exactly(const std::vector<Vec3>& P) {
         const double m = std::frexp(v, &e);  // v = m 2^e, 0.5 <= |m| < 1
         return cpp_int(std::llround(std::ldexp(m, 53))) * boost::multiprecision::pow(cpp_int(2), static_cast<unsigned>(e - 53 - low));
     };
-    struct I3 {
-        cpp_int x, y, z;
-    };
     std::vector<I3> X;
     for (const Vec3& p : P) X.push_back({exact(p.x()), exact(p.y()), exact(p.z())});
-    auto sub = [](const I3& a, const I3& b) { return I3{a.x - b.x, a.y - b.y, a.z - b.z}; };
-    auto triple = [](const I3& a, const I3& b, const I3& c) -> cpp_int {
-        return a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) + a.z * (b.x * c.y - b.y * c.x);
-    };
+    return X;
+}
+
+// The exact verdict of check_cell on a prism, from its coordinates as exact dyadic rationals:
+// every corner tetrahedron positive and, along each vertical edge, S > 0 or S^2 < 4 q0 q1.
+bool prism_valid_exactly(const std::vector<Vec3>& P) {
+    const std::vector<I3> X = exact_points(P);
     for (std::size_t i = 0; i < 3; ++i) {
         const std::size_t a = (i + 1) % 3, b = (i + 2) % 3;
         const I3 b1 = sub(X[a], X[i]), b2 = sub(X[b], X[i]), t1 = sub(X[a + 3], X[i + 3]), t2 = sub(X[b + 3], X[i + 3]),
@@ -372,6 +379,41 @@ TEST(ExtrudeCheck, PrismsNearTheTwistLimitAreJudgedExactly) {
     // Both verdicts occur often, so the comparison can fail either way.
     EXPECT_GT(valid, 200) << invalid;
     EXPECT_GT(invalid, 200) << valid;
+}
+
+// Corner tetrahedra are decided in doubles where the determinant clears its rounding bound and
+// exactly otherwise: tetrahedra whose fourth corner lies on the plane of the other three up to
+// rounding (of sizes 1e-3 .. 1e2, 1e3 away from the origin or not, a quarter stretched by up to
+// 1e150 one way and 1e-150 another) get the exact sign's verdict.
+TEST(ExtrudeCheck, NearlyFlatTetrahedraAreJudgedExactly) {
+    std::mt19937_64 rng(20261219);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int valid = 0, invalid = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+        const double size = std::pow(10.0, -3.0 + 5.0 * unit(rng));
+        const Vec3 origin = trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero();
+        Vec3 stretch = Vec3::Ones();
+        if (trial % 4 == 3)
+            for (int i = 0; i < 3; ++i) stretch[i] = std::pow(10.0, -150.0 + 300.0 * unit(rng));
+        VolumeMesh vm;
+        vm.kind = MachineKind::cascade;
+        vm.period = 10.0;
+        for (int i = 0; i < 3; ++i) vm.nodes.push_back(Vec3(unit(rng), unit(rng), unit(rng)));
+        const Vec3 n = (vm.nodes[1] - vm.nodes[0]).cross(vm.nodes[2] - vm.nodes[0]);
+        const double u = unit(rng), v = (1.0 - u) * unit(rng);
+        // On the plane, or a few rounding units off it either way, or clearly off (a tenth).
+        const double off = trial % 8 == 0 ? 0.1 * (unit(rng) - 0.5) : (std::floor(5.0 * unit(rng)) - 2.0) * 0x1p-52;
+        vm.nodes.push_back(vm.nodes[0] + u * (vm.nodes[1] - vm.nodes[0]) + v * (vm.nodes[2] - vm.nodes[0]) + off * n);
+        for (Vec3& p : vm.nodes) p = (origin + size * p).cwiseProduct(stretch);
+        vm.cells.push_back({CellType::tet, {0, 1, 2, 3}, {0}});
+        const std::vector<I3> X = exact_points(vm.nodes);
+        const bool ok = triple(sub(X[1], X[0]), sub(X[2], X[0]), sub(X[3], X[0])) > 0;
+        (ok ? valid : invalid) += 1;
+        EXPECT_EQ(check_volume(vm).invalid_cells, ok ? 0u : 1u) << "trial " << trial;
+    }
+    // Both verdicts occur often, so the comparison can fail either way.
+    EXPECT_GT(valid, 500) << invalid;
+    EXPECT_GT(invalid, 500) << valid;
 }
 
 // A prism twisted along all three vertical edges, stretched by 2^340 one way and 2^-545 the

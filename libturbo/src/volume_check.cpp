@@ -1,9 +1,9 @@
-// The exact validity certificate of a volume mesh: CGAL's filtered exact orientation predicate
-// on every corner tetrahedron (the second and last file that includes CGAL).
+// The exact validity certificate of a volume mesh: every corner tetrahedron's orientation,
+// decided in doubles where that is certain and else by CGAL's filtered exact predicate, and the
+// twist along every vertical edge (the second and last file that includes CGAL).
 
 #include "turbo/extrude.h"
 
-#include "huge_pages.h"
 #include "parallel.h"
 #include "turbo/error.h"
 
@@ -12,6 +12,7 @@
 #include <CGAL/Interval_nt.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -22,16 +23,48 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
+// Every difference is 0 or of a magnitude in [2^-250, 2^250], so that no product in a triple
+// product of them underflows or overflows (no intermediate leaves [2^-854, 2^752]); false also
+// for NaN and infinities. Where true, the error bounds below hold.
+bool in_safe_range(std::initializer_list<const Vec3*> ds) {
+    for (const Vec3* d : ds)
+        for (int i = 0; i < 3; ++i) {
+            const double a = std::abs((*d)[i]);
+            if (!(a == 0.0 || (a >= 0x1p-250 && a <= 0x1p250))) return false;
+        }
+    return true;
+}
+// The triple product [a, b, c] in doubles, and its permanent (the sum of its six terms'
+// magnitudes), which bounds its rounding error.
+double triple_d(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return a.x() * (b.y() * c.z() - b.z() * c.y()) - a.y() * (b.x() * c.z() - b.z() * c.x()) + a.z() * (b.x() * c.y() - b.y() * c.x());
+}
+double permanent(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return std::abs(a.x()) * (std::abs(b.y() * c.z()) + std::abs(b.z() * c.y())) +
+           std::abs(a.y()) * (std::abs(b.x() * c.z()) + std::abs(b.z() * c.x())) +
+           std::abs(a.z()) * (std::abs(b.x() * c.y()) + std::abs(b.y() * c.x()));
+}
+
+// orient(p, q, r, s) > 0: det(q - p, r - p, s - p) > 0, decided exactly. First in plain doubles:
+// the computed determinant of the rounded differences is within 8u of its permanent (u = 2^-53;
+// Shewchuk's orient3d bound, 7u, with a margin), so beyond 16u it has its sign; else (and
+// outside the safe range) CGAL's filtered exact predicate decides. Nearly every corner of a mesh
+// is decided in doubles, without a copy of the points.
 struct Exact {
-    std::vector<K::Point_3> pts;
-    explicit Exact(const std::vector<Vec3>& nodes) {
-        detail::reserve_huge(pts, nodes.size());
-        for (const Vec3& p : nodes) pts.emplace_back(p.x(), p.y(), p.z());
-    }
-    // orient(p, q, r, s) > 0: det(q - p, r - p, s - p) > 0, decided exactly.
+    const std::vector<Vec3>& X;
     bool positive(NodeId p, NodeId q, NodeId r, NodeId s) const {
-        return CGAL::orientation(pts[static_cast<std::size_t>(p)], pts[static_cast<std::size_t>(q)],
-                                 pts[static_cast<std::size_t>(r)], pts[static_cast<std::size_t>(s)]) == CGAL::POSITIVE;
+        const Vec3& P = X[static_cast<std::size_t>(p)];
+        const Vec3 a = X[static_cast<std::size_t>(q)] - P, b = X[static_cast<std::size_t>(r)] - P, c = X[static_cast<std::size_t>(s)] - P;
+        if (in_safe_range({&a, &b, &c})) {
+            const double det = triple_d(a, b, c), bound = 16.0 * 0x1p-53 * permanent(a, b, c);
+            if (det > bound) return true;
+            if (det < -bound) return false;
+        }
+        auto pt = [&](NodeId i) {
+            const Vec3& v = X[static_cast<std::size_t>(i)];
+            return K::Point_3(v.x(), v.y(), v.z());
+        };
+        return CGAL::orientation(pt(p), pt(q), pt(r), pt(s)) == CGAL::POSITIVE;
     }
 };
 
@@ -87,20 +120,8 @@ int edge_sign<CGAL::Exact_rational>(const Vec3& B0, const Vec3& B1, const Vec3& 
 // the rounding-mode switch of interval arithmetic.
 bool surely_untwisted(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1, const Vec3& T2) {
     const Vec3 b1 = B1 - B0, b2 = B2 - B0, t1 = T1 - T0, t2 = T2 - T0, h = T0 - B0;
-    for (const Vec3* d : {&b1, &b2, &t1, &t2, &h})
-        for (int i = 0; i < 3; ++i) {
-            const double a = std::abs((*d)[i]);
-            if (!(a == 0.0 || (a >= 0x1p-250 && a <= 0x1p250))) return false;
-        }
-    auto permanent = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-        return std::abs(a.x()) * (std::abs(b.y() * c.z()) + std::abs(b.z() * c.y())) +
-               std::abs(a.y()) * (std::abs(b.x() * c.z()) + std::abs(b.z() * c.x())) +
-               std::abs(a.z()) * (std::abs(b.x() * c.y()) + std::abs(b.y() * c.x()));
-    };
-    auto triple = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-        return a.x() * (b.y() * c.z() - b.z() * c.y()) - a.y() * (b.x() * c.z() - b.z() * c.x()) + a.z() * (b.x() * c.y() - b.y() * c.x());
-    };
-    const double S = triple(b1, t2, h) + triple(t1, b2, h);
+    if (!in_safe_range({&b1, &b2, &t1, &t2, &h})) return false;
+    const double S = triple_d(b1, t2, h) + triple_d(t1, b2, h);
     const double bound = 16.0 * 0x1p-53 * (permanent(b1, t2, h) + permanent(t1, b2, h));
     return S > bound;
 }
@@ -203,7 +224,7 @@ std::string VolumeCheck::describe() const {
 }
 
 VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
-    const Exact e(vm.nodes);
+    const Exact e{vm.nodes};
     VolumeCheck r;
     r.min_volume = std::numeric_limits<double>::infinity();
     r.max_volume = -r.min_volume;
