@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -167,13 +168,18 @@ inline void write_output(const std::string& path, const std::function<void(std::
 /// `GLIBC_TUNABLES=glibc.malloc.hugetlb=1` would do for the whole heap: the heap is grown by 64 MB
 /// once, here, and the whole 2 MB pages of that growth get `madvise(MADV_HUGEPAGE)`. Mapping a
 /// 4 KB page costs about 9 us on this machine (40 MB touched page by page: 93 ms; as huge
-/// pages: 2.4 ms). Measured on rotor88 at the paper's resolution to `.cgns`, alternating: 5,900
-/// page faults against 2,000, 0.757 .. 0.785 s against 0.81 s (`.om`: the same time). Nothing
-/// is resident before it is written; a hint, no value depends on it.
+/// pages: 2.4 ms). Measured on rotor88 at the paper's resolution to `.cgns`, alternating: 1,600
+/// .. 1,800 page faults against 5,880, 0.664 .. 0.672 s against 0.697 s (`.om`: 0.633 against
+/// 0.643 s). Nothing is resident before it is written; a hint, no value depends on it. Left out
+/// where the environment sets glibc's own top pad (`GLIBC_TUNABLES=...malloc.top_pad...`),
+/// which this would override.
 inline void tune_allocator() {
 #ifdef __GLIBC__
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#ifdef MADV_HUGEPAGE
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    if (tunables && std::strstr(tunables, "malloc.top_pad")) return;
     constexpr std::uintptr_t huge = 2u << 20, pad = 64u << 20;
     mallopt(M_TOP_PAD, static_cast<int>(pad));
     const auto top0 = reinterpret_cast<std::uintptr_t>(sbrk(0));
@@ -188,6 +194,7 @@ inline void tune_allocator() {
     }
     std::free(grow);  // back to the heap's top, which stays (the trim threshold)
     mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
+#endif
 #endif
 }
 

@@ -25,7 +25,8 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 // Every difference is 0 or of a magnitude in [2^-250, 2^250], so that no product in a triple
 // product of them underflows or overflows (no intermediate leaves [2^-854, 2^752]); false also
-// for NaN and infinities. Where true, the error bounds below hold.
+// for NaN and infinities. Where true, the error bounds below hold. (A computed difference of 0
+// is exact under IEEE gradual underflow, which the build keeps: no flush-to-zero.)
 bool in_safe_range(std::initializer_list<const Vec3*> ds) {
     for (const Vec3* d : ds)
         for (int i = 0; i < 3; ++i) {

@@ -39,8 +39,9 @@ struct RelaxOptions {
     /// 0.4949 / 0.4867 / 0.4783; 10 million 0.4199 / 0.4283 / 0.4178. At the paper's resolution
     /// with node insertion, 0.4836 / 0.4845 / 0.4853.
     double tolerance = 3e-3;
-    /// L-BFGS correction pairs kept. On large layers the relaxation's time is mostly memory
-    /// traffic, and each pair is three vectors read twice per iteration. Measured on rotor88 with
+    /// L-BFGS correction pairs kept: each is three vectors, read twice per iteration, so fewer
+    /// pairs are less work per iteration (where the limit lies was not isolated: fusing the
+    /// two-loop's passes to read each vector once was slower). Measured on rotor88 with
     /// `--add 0` (relaxation seconds, final min tau), 8 against 5 pairs: 730,836 nodes 0.80 /
     /// 0.5324 against 0.75 / 0.5321; 2.5 million 4.03 / 0.5131 against 3.84 / 0.5125; 10 million
     /// 26.8 / 0.4202 against 24.5 / 0.4197 (max angle 134.67 against 134.10 deg); at the paper's
