@@ -10,6 +10,8 @@
 #include "turbo/stack_io.h"
 #include "turbo/version.h"
 
+#include "../libturbo/src/huge_pages.h"  // the library's huge-page hint, also for the heap here
+
 #include <boost/program_options.hpp>
 
 #include <algorithm>
@@ -33,7 +35,6 @@
 #endif
 #ifdef __GLIBC__
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 #endif
 
@@ -180,7 +181,7 @@ inline void tune_allocator() {
 #ifdef MADV_HUGEPAGE
     const char* tunables = std::getenv("GLIBC_TUNABLES");
     if (tunables && std::strstr(tunables, "malloc.top_pad")) return;
-    constexpr std::uintptr_t huge = 2u << 20, pad = 64u << 20;
+    constexpr std::uintptr_t pad = 64u << 20;
     mallopt(M_TOP_PAD, static_cast<int>(pad));
     const auto top0 = reinterpret_cast<std::uintptr_t>(sbrk(0));
     void* grow = std::malloc(1 << 20);  // the heap grows by it and the pad
@@ -188,10 +189,7 @@ inline void tune_allocator() {
     const auto at = reinterpret_cast<std::uintptr_t>(grow);
     // Only if the heap grew and the block lies at its top (else glibc mapped it elsewhere):
     // from the block to the break is heap.
-    if (grow && top1 >= top0 + pad && at < top1 && at + pad / 2 >= top0) {
-        const std::uintptr_t a = (at + huge - 1) & ~(huge - 1), b = top1 & ~(huge - 1);
-        if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
-    }
+    if (grow && top1 >= top0 + pad && at < top1 && at + pad / 2 >= top0) detail::advise_huge_pages(grow, top1 - at);
     std::free(grow);  // back to the heap's top, which stays (the trim threshold)
     mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
 #endif
