@@ -351,6 +351,22 @@ bool prism_valid_exactly(const std::vector<Vec3>& P) {
     return true;
 }
 
+// A random placement of a test cell: scaled to 1e-3 .. 1e2, on odd trials 1e3 away from the
+// origin, and where asked stretched by up to 1e150 one way and 1e-150 another (products of
+// differences underflow).
+struct Placement {
+    double size;
+    Vec3 origin, stretch;
+    Vec3 operator()(const Vec3& p) const { return (origin + size * p).cwiseProduct(stretch); }
+};
+Placement random_placement(std::mt19937_64& rng, int trial, bool stretched) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Placement pl{std::pow(10.0, -3.0 + 5.0 * unit(rng)), trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero(), Vec3::Ones()};
+    if (stretched)
+        for (int i = 0; i < 3; ++i) pl.stretch[i] = std::pow(10.0, -150.0 + 300.0 * unit(rng));
+    return pl;
+}
+
 }  // namespace
 
 // The certificate is exact: prisms around the twist limit (tops turned 60 .. 180 deg), of sizes
@@ -362,15 +378,11 @@ TEST(ExtrudeCheck, PrismsNearTheTwistLimitAreJudgedExactly) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     int valid = 0, invalid = 0;
     for (int trial = 0; trial < 3000; ++trial) {
-        const double size = std::pow(10.0, -3.0 + 5.0 * unit(rng));
-        const Vec3 origin = trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero();
-        Vec3 stretch = Vec3::Ones();
-        if (trial % 4 >= 2)
-            for (int i = 0; i < 3; ++i) stretch[i] = std::pow(10.0, -150.0 + 300.0 * unit(rng));
+        const Placement place = random_placement(rng, trial, trial % 4 >= 2);
         VolumeMesh vm = turned_prism(60.0 + 120.0 * unit(rng), 0.02 + unit(rng));
         for (Vec3& p : vm.nodes) {
             p += 0.05 * Vec3(unit(rng), unit(rng), unit(rng));
-            p = (origin + size * p).cwiseProduct(stretch);
+            p = place(p);
         }
         const bool ok = prism_valid_exactly(vm.nodes);
         (ok ? valid : invalid) += 1;
@@ -390,11 +402,7 @@ TEST(ExtrudeCheck, NearlyFlatTetrahedraAreJudgedExactly) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     int valid = 0, invalid = 0;
     for (int trial = 0; trial < 4000; ++trial) {
-        const double size = std::pow(10.0, -3.0 + 5.0 * unit(rng));
-        const Vec3 origin = trial % 2 ? Vec3(1e3, -1e3, 5e2) : Vec3::Zero();
-        Vec3 stretch = Vec3::Ones();
-        if (trial % 4 == 3)
-            for (int i = 0; i < 3; ++i) stretch[i] = std::pow(10.0, -150.0 + 300.0 * unit(rng));
+        const Placement place = random_placement(rng, trial, trial % 4 == 3);
         VolumeMesh vm;
         vm.kind = MachineKind::cascade;
         vm.period = 10.0;
@@ -404,7 +412,7 @@ TEST(ExtrudeCheck, NearlyFlatTetrahedraAreJudgedExactly) {
         // On the plane, or a few rounding units off it either way, or clearly off (a tenth).
         const double off = trial % 8 == 0 ? 0.1 * (unit(rng) - 0.5) : (std::floor(5.0 * unit(rng)) - 2.0) * 0x1p-52;
         vm.nodes.push_back(vm.nodes[0] + u * (vm.nodes[1] - vm.nodes[0]) + v * (vm.nodes[2] - vm.nodes[0]) + off * n);
-        for (Vec3& p : vm.nodes) p = (origin + size * p).cwiseProduct(stretch);
+        for (Vec3& p : vm.nodes) p = place(p);
         vm.cells.push_back({CellType::tet, {0, 1, 2, 3}, {0}});
         const std::vector<I3> X = exact_points(vm.nodes);
         const bool ok = triple(sub(X[1], X[0]), sub(X[2], X[0]), sub(X[3], X[0])) > 0;
