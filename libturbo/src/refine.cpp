@@ -93,65 +93,83 @@ OpenMesh::FaceHandle find_face(const TriMesh& m, const std::array<int, 3>& t) {
 
 SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), period_(st.period()) {
     const int ni = st.ni();
-    ring_.resize(static_cast<std::size_t>(st.layer_count()));
-    spacing_.resize(ring_.size());
+    sites_.resize(static_cast<std::size_t>(st.layer_count()));
+    boxes_.resize(sites_.size());
     for (int k = 0; k < st.layer_count(); ++k) {
-        auto& r = ring_[static_cast<std::size_t>(k)];
-        auto& h = spacing_[static_cast<std::size_t>(k)];
+        std::vector<Vec2> r;
         for (int i = 0; i < ni; ++i) r.push_back(st.point(k, OpenMesh::VertexHandle(i)));
-        for (int i = 0; i < ni; ++i)
-            h.push_back(0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[static_cast<std::size_t>(i)]).norm() +
-                               (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm()));
-        auto& order = by_x_.emplace_back(static_cast<std::size_t>(ni));
-        for (int i = 0; i < ni; ++i) order[static_cast<std::size_t>(i)] = i;
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-            return r[static_cast<std::size_t>(a)].x() < r[static_cast<std::size_t>(b)].x();
-        });
-        min_spacing_.push_back(h.empty() ? 0.0 : *std::min_element(h.begin(), h.end()));
+        auto& sites = sites_[static_cast<std::size_t>(k)];
+        for (const double shift : {0.0, period_, -period_})
+            for (int i = 0; i < ni; ++i) {
+                const auto j = static_cast<std::size_t>(i);
+                const double h = 0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[j]).norm() +
+                                        (r[j] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
+                sites.push_back({r[j], shift, h});
+            }
+        // A k-d tree: each box split at the median of its longer side, down to 8 sites.
+        auto& boxes = boxes_[static_cast<std::size_t>(k)];
+        auto x_of = [](const Site& s) { return s.r.x(); };
+        auto y_of = [](const Site& s) { return s.r.y() + s.shift; };
+        auto build = [&](auto&& self, std::size_t at, int begin, int end) -> void {
+            Box b{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity(), begin, end, -1};
+            for (int i = begin; i < end; ++i) {
+                const Site& s = sites[static_cast<std::size_t>(i)];
+                b.lo_x = std::min(b.lo_x, x_of(s));
+                b.hi_x = std::max(b.hi_x, x_of(s));
+                b.lo_y = std::min(b.lo_y, y_of(s));
+                b.hi_y = std::max(b.hi_y, y_of(s));
+                b.min_h = std::min(b.min_h, s.h);
+            }
+            if (end - begin > 8) {
+                const int mid = begin + (end - begin) / 2;
+                const bool by_x = b.hi_x - b.lo_x >= b.hi_y - b.lo_y;
+                std::nth_element(sites.begin() + begin, sites.begin() + mid, sites.begin() + end,
+                                 [&](const Site& p, const Site& q) { return by_x ? x_of(p) < x_of(q) : y_of(p) < y_of(q); });
+                b.left = static_cast<int>(boxes.size());
+                boxes.resize(boxes.size() + 2);
+                boxes[at] = b;
+                self(self, static_cast<std::size_t>(b.left), begin, mid);
+                self(self, static_cast<std::size_t>(b.left) + 1, mid, end);
+            } else boxes[at] = b;
+        };
+        boxes.resize(1);
+        build(build, 0, 0, static_cast<int>(sites.size()));
     }
 }
 
 double SizeField::at(int k, const Vec2& x) const {
-    const auto& r = ring_[static_cast<std::size_t>(k)];
-    const auto& h = spacing_[static_cast<std::size_t>(k)];
-    const auto& order = by_x_[static_cast<std::size_t>(k)];
-    const double h_min = min_spacing_[static_cast<std::size_t>(k)];
+    const auto& sites = sites_[static_cast<std::size_t>(k)];
+    const auto& boxes = boxes_[static_cast<std::size_t>(k)];
     double best = std::numeric_limits<double>::infinity();
-    auto visit = [&](std::size_t i) {
-        for (const double shift : {0.0, period_, -period_}) {
-            const Vec2 y(x.x(), x.y() - shift);
-            const Vec2 d = y - r[i];
-            // Not below h_min + grading |d.y| (margin as for `beyond` below): skipped if that
-            // cannot beat the best (mostly the periodic images, a pitch away).
-            if (h_min + grading_ * std::abs(d.y()) * (1.0 - 1e-12) > best) continue;
-            best = std::min(best, h[i] + grading_ * d.norm());
-        }
+    // No site in box b gives less than its smallest spacing + grading x the distance to the box
+    // (kept with a margin for rounding, so the minimum is exactly the brute-force one).
+    auto bound = [&](const Box& b) {
+        const double dx = std::max({b.lo_x - x.x(), 0.0, x.x() - b.hi_x});
+        const double dy = std::max({b.lo_y - x.y(), 0.0, x.y() - b.hi_y});
+        return b.min_h + grading_ * std::sqrt(dx * dx + dy * dy) * (1.0 - 1e-12);
     };
-    // Outward in m' from x: a node at |dm'| cannot give less than h_min + grading |dm'| (kept
-    // with a margin for rounding, so the minimum is exactly the brute-force one).
-    auto beyond = [&](std::size_t i) { return h_min + grading_ * std::abs(x.x() - r[i].x()) * (1.0 - 1e-12) > best; };
-    const auto mid = std::lower_bound(order.begin(), order.end(), x.x(),
-                                      [&](int i, double v) { return r[static_cast<std::size_t>(i)].x() < v; });
-    auto up = mid;
-    auto down = mid;
-    bool go_up = up != order.end(), go_down = down != order.begin();
-    while (go_up || go_down) {
-        if (go_up) {
-            const auto i = static_cast<std::size_t>(*up);
-            if (beyond(i)) go_up = false;
-            else {
-                visit(i);
-                go_up = ++up != order.end();
+    std::array<int, 64> todo;  // the boxes still to visit: the tree is at most log2(sites) deep
+    int n = 0;
+    todo[static_cast<std::size_t>(n++)] = 0;
+    while (n > 0) {
+        const Box& b = boxes[static_cast<std::size_t>(todo[static_cast<std::size_t>(--n)])];
+        if (bound(b) > best) continue;
+        if (b.left < 0) {
+            for (int i = b.begin; i < b.end; ++i) {
+                const Site& s = sites[static_cast<std::size_t>(i)];
+                const Vec2 d = Vec2(x.x(), x.y() - s.shift) - s.r;
+                best = std::min(best, s.h + grading_ * d.norm());
             }
+            continue;
         }
-        if (go_down) {
-            const auto i = static_cast<std::size_t>(*(down - 1));
-            if (beyond(i)) go_down = false;
-            else {
-                visit(i);
-                go_down = --down != order.begin();
-            }
-        }
+        // The nearer child last, so it is visited first.
+        const Box& l = boxes[static_cast<std::size_t>(b.left)];
+        const Box& r = boxes[static_cast<std::size_t>(b.left) + 1];
+        const bool left_first = bound(l) <= bound(r);
+        todo[static_cast<std::size_t>(n++)] = left_first ? b.left + 1 : b.left;
+        todo[static_cast<std::size_t>(n++)] = left_first ? b.left : b.left + 1;
     }
     return best;
 }

@@ -100,11 +100,19 @@ public:
     double ratio(const LayerStack& stack, OpenMesh::FaceHandle f) const;
 
 private:
+    /// A ring node or one of its periodic images (at r + (0, shift)).
+    struct Site {
+        Vec2 r;
+        double shift, h;
+    };
+    /// A box of the sites [begin, end) (a k-d tree node); children, if any, at `left` and `left + 1`.
+    struct Box {
+        double lo_x, hi_x, lo_y, hi_y, min_h;
+        int begin, end, left;
+    };
     double grading_, period_;
-    std::vector<std::vector<Vec2>> ring_;
-    std::vector<std::vector<double>> spacing_;
-    std::vector<std::vector<int>> by_x_;  ///< per layer: the ring nodes in increasing m'
-    std::vector<double> min_spacing_;     ///< per layer
+    std::vector<std::vector<Site>> sites_;  ///< per layer, in the tree's order
+    std::vector<std::vector<Box>> boxes_;   ///< per layer, the root first
 };
 
 /// \brief The min tau of face \p f over every layer: its tube's worst.
