@@ -33,12 +33,17 @@ struct RelaxOptions {
     /// 100 reaches 0.47 at the paper's 106,080 nodes and 0.45 at 770,000 (400: 0.51 there, 19 %
     /// more time in all); the relaxation costs about a tenth of a second at the paper's size.
     int iterations = 100;
-    /// Stop when E fell by less than this fraction over the last 10 iterations. Measured on
-    /// rotor88 with `--add 0` (iterations in all, final min tau), 1e-4 / 3e-3 / 1e-2: 730,836
-    /// nodes 7,840 / 4,294 / 3,441 iterations, 0.5289 / 0.5301 / 0.5310; 2.5 million nodes
-    /// 0.4949 / 0.4867 / 0.4783; 10 million 0.4199 / 0.4283 / 0.4178. At the paper's resolution
-    /// with node insertion, 0.4836 / 0.4845 / 0.4853.
-    double tolerance = 3e-3;
+    /// Stop when E fell by less than this fraction over the last 10 iterations. E is ruled by
+    /// the worst triangles, and E^(1/p) goes as m0 over a soft minimum of tau: 3 % of E in 10
+    /// iterations is 0.19 % of that minimum (3e-3: 0.019 %). Measured on rotor88 with `--add 0`
+    /// (`tests/bench/scaling.sh` sizes; wall seconds, final min tau), 3e-3 / 2e-2 / 3e-2:
+    /// 730,836 nodes 2.19 / - / 1.88 s, 0.5321 / - / 0.5284; 2.5 million 8.85 / - / 7.23 s,
+    /// 0.5125 / - / 0.5002; 10 million 47.2 / 42.7 / 40.4 s, 0.4197 / 0.4022 / 0.4069 (max
+    /// angle 134.10 / 134.77 / 134.45 deg); at the paper's resolution with node insertion the
+    /// same quality (0.4860 / - / 0.4871) in 7 % less time. Earlier rounds' code, 1e-4 / 3e-3 /
+    /// 1e-2: 730,836 nodes 7,840 / 4,294 / 3,441 iterations, 0.5289 / 0.5301 / 0.5310; 10
+    /// million 0.4199 / 0.4283 / 0.4178.
+    double tolerance = 3e-2;
     /// L-BFGS correction pairs kept: each is three vectors, read twice per iteration, so fewer
     /// pairs are less work per iteration (where the limit lies was not isolated: fusing the
     /// two-loop's passes to read each vector once was slower). Measured on rotor88 with
