@@ -205,10 +205,9 @@ TEST(Refine, SizeFieldSearchEqualsBruteForce) {
             lo_y = std::min(lo_y, p.y());
             hi_y = std::max(hi_y, p.y());
         }
-        std::uniform_real_distribution<double> ux(lo_x - 0.1, hi_x + 0.1), uy(lo_y, hi_y);
+        std::uniform_real_distribution<double> ux(lo_x - 0.1, hi_x + 0.1), uy(lo_y, hi_y), tiny(-1e-9, 1e-9);
         const int ni = st.ni();
-        for (int n = 0; n < 500; ++n) {
-            const Vec2 x(ux(rng), uy(rng));
+        auto brute_force = [&](const Vec2& x) {
             double best = std::numeric_limits<double>::infinity();
             for (const double shift : {0.0, st.period(), -st.period()}) {
                 const Vec2 y(x.x(), x.y() - shift);
@@ -220,7 +219,22 @@ TEST(Refine, SizeFieldSearchEqualsBruteForce) {
                     best = std::min(best, h + grading * (y - r).norm());
                 }
             }
-            ASSERT_EQ(field.at(k, x), best) << "layer " << k << " at " << x.transpose();
+            return best;
+        };
+        for (int n = 0; n < 500; ++n) {
+            const Vec2 x(ux(rng), uy(rng));
+            ASSERT_EQ(field.at(k, x), brute_force(x)) << "layer " << k << " at " << x.transpose();
         }
+        // At the ring nodes and their periodic images, exactly and a hair away: near ties, where
+        // a bound off by a rounding at the pitch's size would prune the best node.
+        for (int i = 0; i < ni; ++i)
+            for (const double shift : {0.0, st.period(), -st.period()}) {
+                const Vec2 r = st.point(k, OpenMesh::VertexHandle(i)) + Vec2(0.0, shift);
+                for (const Vec2& x : {r, Vec2(r + Vec2(tiny(rng), tiny(rng)))})
+                    ASSERT_EQ(field.at(k, x), brute_force(x)) << "layer " << k << " near node " << i << " at " << x.transpose();
+            }
+    }
+    for (const double bad : {0.0, -0.8, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+        EXPECT_THROW(SizeField(st, bad), InvalidInputError) << bad;
     }
 }

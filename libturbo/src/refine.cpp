@@ -92,6 +92,8 @@ OpenMesh::FaceHandle find_face(const TriMesh& m, const std::array<int, 3>& t) {
 }  // namespace
 
 SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), period_(st.period()) {
+    if (!(grading > 0.0) || !std::isfinite(grading))
+        throw InvalidInputError("size field: the grading must be a positive number");
     const int ni = st.ni();
     sites_.resize(static_cast<std::size_t>(st.layer_count()));
     boxes_.resize(sites_.size());
@@ -99,34 +101,31 @@ SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), 
         std::vector<Vec2> r;
         for (int i = 0; i < ni; ++i) r.push_back(st.point(k, OpenMesh::VertexHandle(i)));
         auto& sites = sites_[static_cast<std::size_t>(k)];
-        for (const double shift : {0.0, period_, -period_})
-            for (int i = 0; i < ni; ++i) {
-                const auto j = static_cast<std::size_t>(i);
-                const double h = 0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[j]).norm() +
-                                        (r[j] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
-                sites.push_back({r[j], shift, h});
-            }
-        // A k-d tree: each box split at the median of its longer side, down to 8 sites.
+        for (int i = 0; i < ni; ++i) {
+            const auto j = static_cast<std::size_t>(i);
+            const double h = 0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[j]).norm() +
+                                    (r[j] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
+            sites.push_back({r[j], h});
+        }
+        // A k-d tree: each box split at the median of its longer side, down to 8 nodes.
         auto& boxes = boxes_[static_cast<std::size_t>(k)];
-        auto x_of = [](const Site& s) { return s.r.x(); };
-        auto y_of = [](const Site& s) { return s.r.y() + s.shift; };
         auto build = [&](auto&& self, std::size_t at, int begin, int end) -> void {
             Box b{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                   std::numeric_limits<double>::infinity(), begin, end, -1};
             for (int i = begin; i < end; ++i) {
                 const Site& s = sites[static_cast<std::size_t>(i)];
-                b.lo_x = std::min(b.lo_x, x_of(s));
-                b.hi_x = std::max(b.hi_x, x_of(s));
-                b.lo_y = std::min(b.lo_y, y_of(s));
-                b.hi_y = std::max(b.hi_y, y_of(s));
+                b.lo_x = std::min(b.lo_x, s.r.x());
+                b.hi_x = std::max(b.hi_x, s.r.x());
+                b.lo_y = std::min(b.lo_y, s.r.y());
+                b.hi_y = std::max(b.hi_y, s.r.y());
                 b.min_h = std::min(b.min_h, s.h);
             }
             if (end - begin > 8) {
                 const int mid = begin + (end - begin) / 2;
-                const bool by_x = b.hi_x - b.lo_x >= b.hi_y - b.lo_y;
+                const int axis = b.hi_x - b.lo_x >= b.hi_y - b.lo_y ? 0 : 1;
                 std::nth_element(sites.begin() + begin, sites.begin() + mid, sites.begin() + end,
-                                 [&](const Site& p, const Site& q) { return by_x ? x_of(p) < x_of(q) : y_of(p) < y_of(q); });
+                                 [&](const Site& p, const Site& q) { return p.r[axis] < q.r[axis]; });
                 b.left = static_cast<int>(boxes.size());
                 boxes.resize(boxes.size() + 2);
                 boxes[at] = b;
@@ -143,33 +142,38 @@ double SizeField::at(int k, const Vec2& x) const {
     const auto& sites = sites_[static_cast<std::size_t>(k)];
     const auto& boxes = boxes_[static_cast<std::size_t>(k)];
     double best = std::numeric_limits<double>::infinity();
-    // No site in box b gives less than its smallest spacing + grading x the distance to the box
-    // (kept with a margin for rounding, so the minimum is exactly the brute-force one).
-    auto bound = [&](const Box& b) {
-        const double dx = std::max({b.lo_x - x.x(), 0.0, x.x() - b.hi_x});
-        const double dy = std::max({b.lo_y - x.y(), 0.0, x.y() - b.hi_y});
-        return b.min_h + grading_ * std::sqrt(dx * dx + dy * dy) * (1.0 - 1e-12);
-    };
-    std::array<int, 64> todo;  // the boxes still to visit: the tree is at most log2(sites) deep
-    int n = 0;
-    todo[static_cast<std::size_t>(n++)] = 0;
-    while (n > 0) {
-        const Box& b = boxes[static_cast<std::size_t>(todo[static_cast<std::size_t>(--n)])];
-        if (bound(b) > best) continue;
-        if (b.left < 0) {
-            for (int i = b.begin; i < b.end; ++i) {
-                const Site& s = sites[static_cast<std::size_t>(i)];
-                const Vec2 d = Vec2(x.x(), x.y() - s.shift) - s.r;
-                best = std::min(best, s.h + grading_ * d.norm());
+    std::array<int, 64> todo;  // the boxes still to visit: the tree is at most log2(nodes) deep
+    // Each periodic image of x in turn (a pitch away, the root's bound mostly ends it at once),
+    // the same point y for the bound and for the values.
+    for (const double shift : {0.0, period_, -period_}) {
+        const Vec2 y(x.x(), x.y() - shift);
+        // No node in box b gives less than its smallest spacing + grading x the distance from y to
+        // the box (kept with a margin for rounding, so the minimum is exactly the brute-force one).
+        auto bound = [&](const Box& b) {
+            const double dx = std::max({b.lo_x - y.x(), 0.0, y.x() - b.hi_x});
+            const double dy = std::max({b.lo_y - y.y(), 0.0, y.y() - b.hi_y});
+            return b.min_h + grading_ * std::sqrt(dx * dx + dy * dy) * (1.0 - 1e-12);
+        };
+        int n = 0;
+        todo[static_cast<std::size_t>(n++)] = 0;
+        while (n > 0) {
+            const Box& b = boxes[static_cast<std::size_t>(todo[static_cast<std::size_t>(--n)])];
+            if (bound(b) > best) continue;
+            if (b.left < 0) {
+                for (int i = b.begin; i < b.end; ++i) {
+                    const Site& s = sites[static_cast<std::size_t>(i)];
+                    const Vec2 d = y - s.r;
+                    best = std::min(best, s.h + grading_ * d.norm());
+                }
+                continue;
             }
-            continue;
+            // The nearer child last, so it is visited first.
+            const Box& l = boxes[static_cast<std::size_t>(b.left)];
+            const Box& r = boxes[static_cast<std::size_t>(b.left) + 1];
+            const bool left_first = bound(l) <= bound(r);
+            todo[static_cast<std::size_t>(n++)] = left_first ? b.left + 1 : b.left;
+            todo[static_cast<std::size_t>(n++)] = left_first ? b.left : b.left + 1;
         }
-        // The nearer child last, so it is visited first.
-        const Box& l = boxes[static_cast<std::size_t>(b.left)];
-        const Box& r = boxes[static_cast<std::size_t>(b.left) + 1];
-        const bool left_first = bound(l) <= bound(r);
-        todo[static_cast<std::size_t>(n++)] = left_first ? b.left + 1 : b.left;
-        todo[static_cast<std::size_t>(n++)] = left_first ? b.left : b.left + 1;
     }
     return best;
 }

@@ -93,6 +93,7 @@ struct RefineReport {
 class SizeField {
 public:
     /// \brief From the ring of every layer of \p stack; \p grading as the source mesh's.
+    /// \throw InvalidInputError if \p grading is not a positive number.
     explicit SizeField(const LayerStack& stack, double grading = 0.8);
     /// \brief The length scale at \p x on layer \p k.
     double at(int k, const Vec2& x) const;
@@ -102,10 +103,10 @@ public:
     double ratio(const LayerStack& stack, OpenMesh::FaceHandle f) const;
 
 private:
-    /// A ring node or one of its periodic images (at r + (0, shift)).
+    /// A ring node and its spacing.
     struct Site {
         Vec2 r;
-        double shift, h;
+        double h;
     };
     /// A box of the sites [begin, end) (a k-d tree node); children, if any, at `left` and `left + 1`.
     struct Box {
