@@ -42,8 +42,9 @@ struct RefineOptions {
     int trial_sweeps = 2;
     /// Smoothing sweeps per layer in each round of the settling after the last batch (at most
     /// improve.smooth.iterations): the changes' neighbourhoods settle within a few. Measured at
-    /// the defaults with the relaxation's tolerance of 3e-3 (final min tau, 3 against 2): rotor88 0.4860 / 0.4860, the BladeGen import
-    /// 0.4809 / 0.4809, flared 0.6877 / 0.6873, cascade 0.8385 / 0.8385, about 0.01 s less.
+    /// the defaults with the relaxation's tolerance of 3e-3 (final min tau, 3 against 2):
+    /// rotor88 0.4860 / 0.4860, the BladeGen import 0.4809 / 0.4809, flared 0.6877 / 0.6873,
+    /// cascade 0.8385 / 0.8385, about 0.01 s less.
     int settle_sweeps = 2;
     ImproveOptions improve;      ///< the smoothing and swapping after the last batch, and the polish
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.

@@ -39,9 +39,8 @@ struct RelaxOptions {
     /// (`tests/bench/scaling.sh` sizes; wall seconds, to `.om` except at 10 million, final min
     /// tau), 3e-3 / 2e-2 / 3e-2: 730,836 nodes 2.19 / - / 1.88 s, 0.5321 / - / 0.5284; 2.5
     /// million 8.85 / - / 7.23 s, 0.5125 / - / 0.5002; 10 million to `.cgns` 47.2 / 42.7 / 40.4
-    /// s, 0.4197 / 0.4022 / 0.4069 (max
-    /// angle 134.10 / 134.77 / 134.45 deg); at the paper's resolution with node insertion the
-    /// same quality (0.4860 / - / 0.4871) in 7 % less time. Earlier rounds' code, 1e-4 / 3e-3 /
+    /// s, 0.4197 / 0.4022 / 0.4069 (max angle 134.10 / 134.77 / 134.45 deg); at the paper's
+    /// resolution with node insertion the same quality (0.4860 / - / 0.4871) in 7 % less time. Earlier rounds' code, 1e-4 / 3e-3 /
     /// 1e-2: 730,836 nodes 7,840 / 4,294 / 3,441 iterations, 0.5289 / 0.5301 / 0.5310; 10
     /// million 0.4199 / 0.4283 / 0.4178.
     double tolerance = 3e-2;
