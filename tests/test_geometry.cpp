@@ -20,6 +20,19 @@ TEST(Geometry, SignedAreaAndCentroid) {
     EXPECT_DOUBLE_EQ(c.y(), 0.5);
 }
 
+// Each vertex's spacing is the mean of its two edges, the closing edge included.
+TEST(Geometry, RingSpacingIsTheMeanOfTheTwoEdges) {
+    const std::vector<Vec2> ring{Vec2(0, 0), Vec2(2, 0), Vec2(2, 1), Vec2(0, 1)};
+    const std::vector<double> h = ring_spacing(ring);
+    ASSERT_EQ(h.size(), 4u);
+    for (const double x : h) EXPECT_DOUBLE_EQ(x, 1.5);
+    const std::vector<double> tri = ring_spacing({Vec2(0, 0), Vec2(3, 0), Vec2(0, 4)});
+    EXPECT_DOUBLE_EQ(tri[0], 3.5);  // edges 4 (closing) and 3
+    EXPECT_DOUBLE_EQ(tri[1], 4.0);  // 3 and 5
+    EXPECT_DOUBLE_EQ(tri[2], 4.5);  // 5 and 4
+    EXPECT_TRUE(ring_spacing({}).empty());
+}
+
 TEST(Geometry, SegmentsIntersect) {
     EXPECT_TRUE(segments_intersect({0, 0}, {1, 1}, {0, 1}, {1, 0}));
     EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {0, 1}, {1, 1}));

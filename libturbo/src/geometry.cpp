@@ -30,6 +30,13 @@ Vec2 polygon_centroid(const std::vector<Vec2>& polygon) {
     return o + c / (3.0 * a2);
 }
 
+std::vector<double> ring_spacing(const std::vector<Vec2>& ring) {
+    const std::size_t n = ring.size();
+    std::vector<double> h(n);
+    for (std::size_t i = 0; i < n; ++i) h[i] = 0.5 * ((ring[(i + 1) % n] - ring[i]).norm() + (ring[i] - ring[(i + n - 1) % n]).norm());
+    return h;
+}
+
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
     const Vec2 ab = b - a;
     const double len2 = ab.squaredNorm();

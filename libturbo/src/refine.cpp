@@ -100,13 +100,9 @@ SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), 
     for (int k = 0; k < st.layer_count(); ++k) {
         std::vector<Vec2> r;
         for (int i = 0; i < ni; ++i) r.push_back(st.point(k, OpenMesh::VertexHandle(i)));
+        const std::vector<double> h = ring_spacing(r);
         auto& sites = sites_[static_cast<std::size_t>(k)];
-        for (int i = 0; i < ni; ++i) {
-            const auto j = static_cast<std::size_t>(i);
-            const double h = 0.5 * ((r[static_cast<std::size_t>((i + 1) % ni)] - r[j]).norm() +
-                                    (r[j] - r[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
-            sites.push_back({r[j], h});
-        }
+        for (std::size_t i = 0; i < r.size(); ++i) sites.push_back({r[i], h[i]});
         // A k-d tree: each box split at the median of its longer side, down to 8 nodes.
         auto& boxes = boxes_[static_cast<std::size_t>(k)];
         auto build = [&](auto&& self, std::size_t at, int begin, int end) -> void {

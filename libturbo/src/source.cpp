@@ -428,11 +428,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     LayerPlan& sp = plan[static_cast<std::size_t>(src)];
     const std::vector<Vec2> ring = ring_of(sp.ogrid);
     const int ni = o.ogrid.ni, nj = o.ogrid.nj;
-    std::vector<double> spacing(static_cast<std::size_t>(ni));
-    for (int i = 0; i < ni; ++i)
-        spacing[static_cast<std::size_t>(i)] =
-            0.5 * ((ring[static_cast<std::size_t>((i + 1) % ni)] - ring[static_cast<std::size_t>(i)]).norm() +
-                   (ring[static_cast<std::size_t>(i)] - ring[static_cast<std::size_t>((i + ni - 1) % ni)]).norm());
+    const std::vector<double> spacing = ring_spacing(ring);
     const double grading = o.grading;
     double h_far = 0.0;
     // The size: the O-grid ring's spacing, growing linearly away from it up to h_far.

@@ -24,6 +24,10 @@ double signed_area(const std::vector<Vec2>& polygon);
 /// \brief Area centroid of a closed polygon with non-zero area.
 Vec2 polygon_centroid(const std::vector<Vec2>& polygon);
 
+/// \brief Per vertex of a closed polyline, half the sum of the lengths of its two edges (the
+/// local spacing of a ring of nodes: the O-grid's outer ring sets the triangles' size from it).
+std::vector<double> ring_spacing(const std::vector<Vec2>& ring);
+
 /// \brief Euclidean distance from \p p to the closed segment [\p a, \p b].
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 
