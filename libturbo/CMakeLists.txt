@@ -42,6 +42,8 @@ add_library(turbo
     src/cgns_io.cpp
     src/boundary_surface.cpp
     src/volume_stats.cpp
+    src/pipeline.cpp
+    src/memory.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
             }
             std::fprintf(stderr, "turbo-refine: then %d rounds of smoothing and swapping around the changes, %d swaps%s; "
                          "angle polish: %d -> %d triangles out of the bounds\n",
-                         r.settle_rounds, r.settle_swaps, turbo::cli::relaxed_note(r.relaxation).c_str(),
+                         r.settle_rounds, r.settle_swaps, turbo::relaxation_summary(r.relaxation).c_str(),
                          r.polish.outside_before, r.polish.outside_after);
         }
         return 0;

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
                       << " and --max-passes " << o.swap.max_passes << "\n";
         if (common.verbose) {
             std::fprintf(stderr, "turbo-swap: %d swaps, min tau %.4f -> %.4f over the set layers%s; %.3f s\n", swaps,
-                         before, after, turbo::cli::relaxed_note(improve.relaxation).c_str(), seconds);
+                         before, after, turbo::relaxation_summary(improve.relaxation).c_str(), seconds);
             for (std::size_t p = 0; p < per_pass.size(); ++p)
                 std::fprintf(stderr, "turbo-swap: pass %zu: %d swaps\n", p + 1, per_pass[p]);
             for (std::size_t r = 0; r < improve.rounds.size(); ++r) {

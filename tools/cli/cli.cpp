@@ -1,140 +1,42 @@
-#pragma once
-// Shared plumbing of the turbo-* tools: the common options, output to a file or stdout, and
-// the one place where library exceptions become messages and exit codes.
+#include "cli.h"
 
-#include "turbo/atomic_file.h"
-#include "turbo/advance.h"
-#include "turbo/error.h"
-#include "turbo/relax.h"
-#include "turbo/source.h"
-#include "turbo/stack_io.h"
-#include "turbo/version.h"
-
-#include "../libturbo/src/huge_pages.h"  // the library's huge-page hint, also for the heap here
-
-#include <boost/program_options.hpp>
+#include "system.h"
 
 #include <algorithm>
 #include <charconv>
-#include <cmath>
-#include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <functional>
-#include <iostream>
 #include <new>
-#include <string>
-#include <thread>
 
-#ifdef __linux__
-#include <sched.h>
-#endif
-#ifdef __GLIBC__
-#include <malloc.h>
 #include <unistd.h>
-#endif
 
 namespace turbo::cli {
 
 namespace po = boost::program_options;
 
-/// Exit codes: 0 done, 1 bad input or usage, 2 the method could not produce a valid result.
-enum Exit { ok = 0, bad_input = 1, failed = 2 };
-
-/// Thrown for option errors the tools detect themselves.
-struct UsageError : InvalidInputError {
-    using InvalidInputError::InvalidInputError;
-};
-
-/// The CPUs a cgroup CPU quota allows this process (rounded up; cgroup v2's cpu.max or v1's
-/// cfs quota and period, on the process's own group and its parents), 0 if none limits it or it
-/// cannot be read. Containers (docker --cpus, Kubernetes limits) are limited so, not by affinity.
-inline int cgroup_cpus() {
-    double limit = 0.0;
-    try {
-        auto consider = [&](double quota, double period) {
-            if (quota > 0.0 && period > 0.0 && (limit == 0.0 || quota / period < limit)) limit = quota / period;
-        };
-        std::ifstream groups("/proc/self/cgroup");
-        std::string line;
-        while (std::getline(groups, line)) {  // id:controllers:path
-            const auto a = line.find(':'), b = a == std::string::npos ? a : line.find(':', a + 1);
-            if (b == std::string::npos) continue;
-            const std::string controllers = line.substr(a + 1, b - a - 1);
-            const bool v2 = line.compare(0, a, "0") == 0 && controllers.empty();
-            const bool v1 = ("," + controllers + ",").find(",cpu,") != std::string::npos;
-            if (!v2 && !v1) continue;
-            for (std::string path = line.substr(b + 1);;) {
-                if (v2) {
-                    std::ifstream f("/sys/fs/cgroup" + path + "/cpu.max");
-                    std::string quota;
-                    double period = 0.0;
-                    if (f >> quota >> period && quota != "max") consider(std::stod(quota), period);
-                } else {
-                    std::ifstream q("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_quota_us"), p("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_period_us");
-                    double quota = 0.0, period = 0.0;
-                    if (q >> quota && p >> period) consider(quota, period);  // quota -1: none
-                }
-                if (path.empty() || path == "/") break;
-                path.erase(path.find_last_of('/'));
-            }
-        }
-    } catch (...) {  // unreadable or malformed: no limit known
-        return 0;
-    }
-    return limit > 0.0 ? std::max(1, static_cast<int>(std::ceil(limit - 1e-9))) : 0;
-}
-
-/// --threads' default: the cores this process may run on (its CPU affinity, so taskset and
-/// cgroup cpusets count, and no more than a cgroup CPU quota allows), at most 8: every loop
-/// starts its own threads, and the stages gain little beyond that at the sizes we mesh. The
-/// output does not depend on it.
-inline int default_threads() {
-    int n = 0;
-#ifdef __linux__
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0) n = CPU_COUNT(&set);
-#endif
-    if (n <= 0) n = static_cast<int>(std::thread::hardware_concurrency());
-    if (const int quota = cgroup_cpus(); quota > 0) n = std::min(n, quota);
-    return std::clamp(n, 1, 8);
-}
-
-struct Common {
-    bool quiet = false;
-    bool verbose = false;
-    int threads = 1;
-    bool help = false;
-    bool version = false;
-};
-
-inline po::options_description common_options(Common& c) {
-    po::options_description o("Common options");
-    o.add_options()
-        ("help,h", po::bool_switch(&c.help), "print this help and exit")
-        ("version", po::bool_switch(&c.version), "print the version and exit")
+void add_common_options(po::options_description& main, po::options_description& rest, Common& c, bool help_all) {
+    main.add_options()("help,h", po::bool_switch(&c.help), help_all ? "print the main options and exit" : "print this help and exit");
+    if (help_all) main.add_options()("help-all", po::bool_switch(&c.help_all), "print every option and exit");
+    rest.add_options()("version", po::bool_switch(&c.version), "print the version and exit");
+    main.add_options()
         ("quiet,q", po::bool_switch(&c.quiet), "print nothing but errors")
         ("verbose,v", po::bool_switch(&c.verbose), "log progress to stderr")
         ("threads", po::value<int>(&c.threads)->default_value(default_threads(), "the cores available, at most 8"),
          "worker threads (>= 1; the output is the same for any count)");
+}
+
+po::options_description common_options(Common& c) {
+    po::options_description o("Common options");
+    add_common_options(o, o, c, false);
     return o;
 }
 
-/// Parses \p argv against \p options (and positional \p pos); returns false when --help or
-/// --version was handled.
-inline bool parse(const char* tool, const char* usage, int argc, char** argv,
-                  const po::options_description& options, Common& common,
-                  const po::positional_options_description& pos = {}) {
+bool parse(const char* tool, const char* usage, int argc, char** argv, const po::options_description& options,
+           Common& common, const po::positional_options_description& pos, const po::options_description* brief) {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(options).positional(pos).run(), vm);
     po::notify(vm);
-    if (common.help) {
-        std::cout << "usage: " << tool << " " << usage << "\n\n" << options << "\n";
+    if (common.help || common.help_all) {
+        std::cout << "usage: " << tool << " " << usage << "\n\n" << (brief && !common.help_all ? *brief : options) << "\n";
         return false;
     }
     if (common.version) {
@@ -145,8 +47,7 @@ inline bool parse(const char* tool, const char* usage, int argc, char** argv,
     return true;
 }
 
-/// Writes through \p write to \p path, or to stdout for "" or "-".
-inline void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
+void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
     if (path.empty() || path == "-") {
         write(std::cout);
         std::cout.flush();
@@ -156,48 +57,7 @@ inline void write_output(const std::string& path, const std::function<void(std::
     write_file_atomically(path, write);
 }
 
-/// The tools' allocator policy (glibc): blocks below 32 MB come from the heap, and freed memory
-/// stays there up to 1 GB instead of going back to the system. By default glibc gives large
-/// freed blocks back, and the next layer's arrays of the same size are faulted in again page by
-/// page; a page fault is dear on a virtual machine like this one. Measured on rotor88 at 10
-/// million nodes: 57.8 .. 62.6 s against 65.5 .. 68.5 s (the relaxation 30.1 .. 33.1 s against
-/// 35.6 .. 36.1). The library leaves the allocator alone: a program that links it keeps its
-/// own policy.
-///
-/// The heap's first 64 MB are also asked for transparent huge pages (where the kernel has them:
-/// `/sys/kernel/mm/transparent_hugepage/enabled` madvise or always), as
-/// `GLIBC_TUNABLES=glibc.malloc.hugetlb=1` would do for the whole heap: the heap is grown by 64 MB
-/// once, here, and the whole 2 MB pages of that growth get `madvise(MADV_HUGEPAGE)`. Mapping a
-/// 4 KB page costs about 9 us on this machine (40 MB touched page by page: 93 ms; as huge
-/// pages: 2.4 ms). Measured on rotor88 at the paper's resolution to `.cgns`, alternating: 1,600
-/// .. 1,800 page faults against 5,880, 0.664 .. 0.672 s against 0.697 s (`.om`: 0.633 against
-/// 0.643 s). Nothing is resident before it is written; a hint, no value depends on it. Left out
-/// where the environment sets glibc's own top pad (`GLIBC_TUNABLES=...malloc.top_pad...`),
-/// which this would override.
-inline void tune_allocator() {
-#ifdef __GLIBC__
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#ifdef MADV_HUGEPAGE
-    const char* tunables = std::getenv("GLIBC_TUNABLES");
-    if (tunables && std::strstr(tunables, "malloc.top_pad")) return;
-    constexpr std::uintptr_t pad = 64u << 20;
-    mallopt(M_TOP_PAD, static_cast<int>(pad));
-    const auto top0 = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    void* grow = std::malloc(1 << 20);  // the heap grows by it and the pad
-    const auto top1 = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    const auto at = reinterpret_cast<std::uintptr_t>(grow);
-    // Only if the heap grew and the block lies at its top (else glibc mapped it elsewhere):
-    // from the block to the break is heap.
-    if (grow && top1 >= top0 + pad && at < top1 && at + pad / 2 >= top0) detail::advise_huge_pages(grow, top1 - at);
-    std::free(grow);  // back to the heap's top, which stays (the trim threshold)
-    mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
-#endif
-#endif
-}
-
-/// Runs a tool's body, mapping every exception to one line on stderr and an exit code.
-inline int run(const char* tool, const std::function<int()>& body) {
+int run(const char* tool, const std::function<int()>& body) {
     tune_allocator();
     try {
         return body();
@@ -225,30 +85,20 @@ inline int run(const char* tool, const std::function<int()>& body) {
     }
 }
 
-}  // namespace turbo::cli
-
-#include <unistd.h>
-
-namespace turbo::cli {
-
-/// The options of the source stage (turbo-source, turbo mesh) kept as text until checked.
-struct SourceFlags {
-    std::string ogrid = "120x10", first_cell = "0.002", inlet, outlet;
-};
-
-template <class Options>
-po::options_description source_options(Options& o, SourceFlags& f, const char* title) {
-    po::options_description d(title);
-    d.add_options()
+void add_source_options(po::options_description& main, po::options_description& rest, SourceOptions& o, SourceFlags& f) {
+    f.ogrid = std::to_string(o.ogrid.ni) + "x" + std::to_string(o.ogrid.nj);
+    f.first_cell = shortest(o.ogrid.first_cell) + (o.ogrid.first_cell_absolute ? "m" : "");
+    main.add_options()
         ("layers", po::value(&o.layers)->default_value(o.layers), "number of layers, hub and shroud included")
-        ("cluster", po::value(&o.cluster)->default_value(o.cluster),
-         "first layer spacing at both endwalls as a span fraction (0: uniform)")
         ("ogrid", po::value(&f.ogrid)->default_value(f.ogrid), "O-grid nodes NIxNJ: around the blade x off the wall")
         ("first-cell", po::value(&f.first_cell)->default_value(f.first_cell),
          "first O-grid cell height: a fraction of the chord, or a length with a unit (e.g. 0.1mm)")
         ("growth", po::value(&o.ogrid.growth)->default_value(o.ogrid.growth), "O-grid cell height ratio")
         ("source-nodes", po::value(&o.source_nodes)->default_value(o.source_nodes),
-         "target node count of the source mesh, O-grid ring excluded")
+         "target node count of the source mesh, O-grid ring excluded");
+    rest.add_options()
+        ("cluster", po::value(&o.cluster)->default_value(o.cluster),
+         "first layer spacing at both endwalls as a span fraction (0: uniform)")
         ("source-span", po::value(&o.source_span)->default_value(o.source_span),
          "span fraction of the source layer (the nearest layer is used)")
         ("inlet", po::value(&f.inlet), "axial position of the inlet (metres, or with a unit); "
@@ -263,14 +113,15 @@ po::options_description source_options(Options& o, SourceFlags& f, const char* t
          "growth rate of the source triangles' size away from the O-grid")
         ("min-angle", po::value(&o.min_angle)->default_value(o.min_angle),
          "refinement bound on the source triangles' smallest angle (deg)");
+}
+
+po::options_description source_options(SourceOptions& o, SourceFlags& f, const char* title) {
+    po::options_description d(title);
+    add_source_options(d, d, o, f);
     return d;
 }
 
-inline std::pair<double, bool> parse_length(const std::string& text, const char* option);
-
-/// Parses the text options of the source stage into \p o.
-template <class Options>
-void finish_source_options(Options& o, const SourceFlags& f) {
+void finish_source_options(SourceOptions& o, const SourceFlags& f) {
     int ni = 0, nj = 0;
     char x = 0, extra = 0;
     if (std::sscanf(f.ogrid.c_str(), "%d%c%d%c", &ni, &x, &nj, &extra) != 3 || x != 'x')
@@ -284,23 +135,13 @@ void finish_source_options(Options& o, const SourceFlags& f) {
     if (!f.outlet.empty()) o.outlet = parse_length(f.outlet, "--outlet").first;
 }
 
-/// The smoothing options every tool that smooths takes (turbo-smooth, turbo-swap, turbo mesh).
-struct SmoothFlags {
-    bool no_periodic = false, no_slide = false;
-    bool no_polish = false;  // the improve options' --no-polish
-    bool no_relax = false;   // the improve options' --no-relax
-    bool plain_relax = false;  // --relax-plain
-};
-
-/// The shortest text that reads back as \p v (for option defaults in --help).
-inline std::string shortest(double v) {
+std::string shortest(double v) {
     char buf[32];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, r.ptr);
 }
 
-template <class Options>
-po::options_description smoothing_options(Options& o, SmoothFlags& f, const char* title) {
+po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, const char* title) {
     po::options_description d(title);
     d.add_options()
         ("iterations", po::value(&o.iterations)->default_value(o.iterations), "sweeps per layer at most")
@@ -314,9 +155,7 @@ po::options_description smoothing_options(Options& o, SmoothFlags& f, const char
     return d;
 }
 
-/// Checks the parsed smoothing options and applies the flags and the thread count.
-template <class Options>
-void finish_smoothing_options(Options& o, const SmoothFlags& f, const Common& c) {
+void finish_smoothing_options(SmoothOptions& o, const SmoothFlags& f, const Common& c) {
     if (o.iterations < 0) throw UsageError("--iterations must not be negative");
     if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
         throw UsageError("--tolerance and --tau-tolerance must be non-negative numbers");
@@ -326,11 +165,7 @@ void finish_smoothing_options(Options& o, const SmoothFlags& f, const Common& c)
     o.threads = c.threads;
 }
 
-/// The swapping and smoothing options of the tools that run the smoothing-swapping coupling
-/// (turbo-swap, turbo-advance, turbo-refine, turbo mesh): --max-passes, --max-rounds and the
-/// smoothing options. \p rounds says what a round limit applies to.
-template <class Improve>
-po::options_description improve_options(Improve& o, SmoothFlags& f, const char* rounds) {
+po::options_description improve_options(ImproveOptions& o, SmoothFlags& f, const char* rounds) {
     po::options_description d("swapping options (see turbo-swap)");
     d.add_options()
         ("max-passes", po::value(&o.swap.max_passes)->default_value(o.swap.max_passes),
@@ -340,10 +175,7 @@ po::options_description improve_options(Improve& o, SmoothFlags& f, const char* 
     return d;
 }
 
-/// The angle polishing options of the tools whose smoothing and swapping ends with it
-/// (turbo-swap --with-smoothing, turbo-refine, turbo mesh): --polish-min-angle, --polish-max-angle, --no-polish.
-template <class Improve>
-po::options_description polish_options(Improve& o, SmoothFlags& f) {
+po::options_description polish_options(ImproveOptions& o, SmoothFlags& f) {
     po::options_description d("angle polishing options (see turbo-swap)");
     d.add_options()
         ("polish-min-angle", po::value(&o.polish.min_angle)->default_value(o.polish.min_angle, shortest(o.polish.min_angle)),
@@ -354,11 +186,7 @@ po::options_description polish_options(Improve& o, SmoothFlags& f) {
     return d;
 }
 
-/// The relaxation options of the same tools (turbo-swap: with --with-smoothing only):
-/// --no-relax, --relax-iterations, --relax-tolerance, --rounds-before-relax, --relax-drop, --relax-again,
-/// --relax-power, --relax-plain.
-template <class Improve>
-po::options_description relax_options(Improve& o, SmoothFlags& f) {
+po::options_description relax_options(ImproveOptions& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
     d.add_options()
         ("relax-iterations", po::value(&o.relaxation.iterations)->default_value(o.relaxation.iterations),
@@ -384,13 +212,7 @@ po::options_description relax_options(Improve& o, SmoothFlags& f) {
     return d;
 }
 
-/// The advancing options of turbo-advance and turbo mesh, added to \p d: --advance,
-/// --fallback-advance, --no-repair, --no-warm-start; finish_advance_options checks them.
-struct AdvanceFlags {
-    bool no_repair = false, no_warm = false;
-};
-
-inline void add_advance_options(po::options_description& d, turbo::AdvanceOptions& o, AdvanceFlags& f) {
+void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceFlags& f) {
     d.add_options()
         ("advance", po::value(&o.step)->default_value(o.step, shortest(o.step)),
          "span fraction between control layers; 0: map every layer from the source at once and smooth")
@@ -404,53 +226,22 @@ inline void add_advance_options(po::options_description& d, turbo::AdvanceOption
          "starting from its neighbour's smoothing displacement)");
 }
 
-inline void finish_advance_options(turbo::AdvanceOptions& o, const AdvanceFlags& f) {
+void finish_advance_options(AdvanceOptions& o, const AdvanceFlags& f) {
     if (!(o.step >= 0.0 && o.step <= 1.0)) throw UsageError("--advance must lie in [0, 1]");
     if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0)) throw UsageError("--fallback-advance must lie in [0, 1]");
     o.repair = !f.no_repair;
     o.warm_start = !f.no_warm;
 }
 
-/// The source stage's notes on stderr (defaults moved, targets missed, little room to the ribs).
-inline void source_notes(const char* tool, const turbo::SourceReport& r) {
+void source_notes(const char* tool, const SourceReport& r) {
     for (const std::string& n : r.notes) std::cerr << tool << ": note: " << n << "\n";
 }
 
-/// The notes on stderr when mapping every layer at once needed the repair or the fallback.
-inline void advance_notes(const char* tool, const turbo::AdvanceReport& r, const turbo::AdvanceOptions& o) {
-    if (!r.repaired.empty())
-        std::cerr << tool << ": note: mapping every layer from the source left " << r.repaired.size()
-                  << (r.repaired.size() == 1 ? " layer" : " layers") << " unusable (" << r.repaired_why
-                  << "); mapped them again from their neighbours\n";
-    if (!r.fell_back.empty())
-        std::cerr << tool << ": note: mapping every layer from the source failed (" << r.fell_back << "); advanced "
-                  << o.fallback_step << " of the span at a time instead\n";
+void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOptions& o) {
+    for (const std::string& n : turbo::advance_notes(r, o)) std::cerr << tool << ": note: " << n << "\n";
 }
 
-/// ", K of N layers relaxed in I iterations in all (their min tau A -> B)" for a relaxation's
-/// reports (the layers it ran on; I over them all, second passes included); empty if it did not
-/// run.
-inline std::string relaxed_note(const std::vector<turbo::RelaxReport>& reports) {
-    int ran = 0, kept = 0;
-    long iterations = 0;
-    double before = 1.0, after = 1.0;
-    for (const auto& r : reports) {
-        if (!r.relaxed) continue;
-        ++ran;
-        kept += r.kept;
-        iterations += r.iterations;
-        before = std::min(before, r.min_tau_before);
-        after = std::min(after, r.min_tau_after);
-    }
-    if (ran == 0) return "";
-    char buf[160];
-    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations in all (min tau %.4f -> %.4f)", kept, ran, iterations, before,
-                  after);
-    return buf;
-}
-
-template <class Improve>
-void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
+void finish_improve_options(ImproveOptions& o, const SmoothFlags& f, const Common& c) {
     if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
     if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
     if (!(o.relaxation.tolerance >= 0.0)) throw UsageError("--relax-tolerance must be a non-negative number");
@@ -469,18 +260,10 @@ void finish_improve_options(Improve& o, const SmoothFlags& f, const Common& c) {
     finish_smoothing_options(o.smooth, f, c);
 }
 
-/// The negated switches of the node insertion options.
-struct RefineFlags {
-    bool no_remove = false;
-};
-
-/// The node insertion options of turbo-refine and turbo mesh: --add, --step-fraction,
-/// --until-size, --size-tolerance. \p add_help says what --add does in the tool.
-template <class Refine>
-po::options_description refine_options(Refine& o, RefineFlags& f, const char* add_help) {
-    po::options_description d("node insertion options (see turbo-refine)");
-    d.add_options()
-        ("add", po::value(&o.add)->default_value(o.add), add_help)
+void add_refine_options(po::options_description& main, po::options_description& rest, RefineOptions& o, RefineFlags& f,
+                        const char* add_help) {
+    main.add_options()("add", po::value(&o.add)->default_value(o.add), add_help);
+    rest.add_options()
         ("step-fraction", po::value(&o.step_fraction)->default_value(o.step_fraction, shortest(o.step_fraction)),
          "fraction of --add (with --until-size: of the tubes too large) inserted per batch before smoothing and swapping")
         ("until-size", po::bool_switch(&o.until_size),
@@ -500,11 +283,15 @@ po::options_description refine_options(Refine& o, RefineFlags& f, const char* ad
         ("no-remove", po::bool_switch(&f.no_remove),
          "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
          "layer is collapsed if that helps)");
+}
+
+po::options_description refine_options(RefineOptions& o, RefineFlags& f, const char* add_help) {
+    po::options_description d("node insertion options (see turbo-refine)");
+    add_refine_options(d, d, o, f, add_help);
     return d;
 }
 
-template <class Refine>
-void finish_refine_options(Refine& o, const RefineFlags& f) {
+void finish_refine_options(RefineOptions& o, const RefineFlags& f) {
     o.remove = !f.no_remove;
     if (o.add < 0) throw UsageError("--add must not be negative");
     if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
@@ -515,26 +302,14 @@ void finish_refine_options(Refine& o, const RefineFlags& f) {
     if (o.settle_sweeps < 0) throw UsageError("--settle-sweeps must not be negative");
 }
 
-/// A whole input, read into memory: \p input names a file, or stdin for "" or "-".
-struct Input {
-    std::string name;   ///< the file name, or "<stdin>"
-    std::string bytes;
-    bool is_stack() const { return bytes.compare(0, 2, "OM") == 0; }
-    bool is_off() const {
-        const auto first = bytes.find_first_not_of(" \t\r\n");
-        return first != std::string::npos && bytes.compare(first, 3, "OFF") == 0;
-    }
-};
-
-inline Input read_input(const std::string& input) {
+Input read_input(const std::string& input) {
     Input in;
     in.name = input_name(input);
     in.bytes = read_file_bytes(input);
     return in;
 }
 
-/// Fails early, before any work, if the folder of output \p path does not exist.
-inline void check_output_folder(const std::string& path) {
+void check_output_folder(const std::string& path) {
     if (path.empty() || path == "-") return;
     const std::filesystem::path out(path);
     const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
@@ -543,9 +318,7 @@ inline void check_output_folder(const std::string& path) {
         throw IOError(path + ": the folder " + dir.string() + " does not exist");
 }
 
-/// Writes a picture through \p draw, which writes the file itself (Cairo): to a temporary name
-/// beside \p path, renamed when complete, removed on failure.
-inline void write_picture(const std::string& path, const std::function<void(const std::string&)>& draw) {
+void write_picture(const std::string& path, const std::function<void(const std::string&)>& draw) {
     check_output_folder(path);
     const std::filesystem::path out(path);
     const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
@@ -561,16 +334,13 @@ inline void write_picture(const std::string& path, const std::function<void(cons
     }
 }
 
-/// Refuses to write binary data to a terminal.
-inline void check_binary_stdout(const std::string& path, const char* what) {
+void check_binary_stdout(const std::string& path, const char* what) {
     if ((path.empty() || path == "-") && ::isatty(STDOUT_FILENO))
         throw UsageError(std::string("refusing to write ") + what +
                          " to a terminal: give -o FILE or pipe it into another tool");
 }
 
-/// Parses a length: a plain number (returned with absolute = false) or a number followed by a
-/// unit m, cm, mm, in or ft (converted to metres, absolute = true).
-inline std::pair<double, bool> parse_length(const std::string& text, const char* option) {
+std::pair<double, bool> parse_length(const std::string& text, const char* option) {
     std::size_t pos = 0;
     double v = 0.0;
     try {
@@ -586,6 +356,32 @@ inline std::pair<double, bool> parse_length(const std::string& text, const char*
     for (const auto& [name, f] : units)
         if (unit == name) return {v * f, true};
     throw UsageError(std::string(option) + ": unknown unit '" + unit + "' (m, cm, mm, in, ft)");
+}
+
+void add_mesh_options(po::options_description& brief, po::options_description& rest, MeshOptions& o, MeshFlags& f) {
+    po::options_description source("source options (see turbo-source)");
+    add_source_options(brief, source, o.source, f.source);
+    po::options_description refine("node insertion options (see turbo-refine)");
+    add_refine_options(brief, refine, o.refine, f.refine, "vertices to insert in the worst tubes (0: none)");
+    f.method = map_method_name(o.advance.method);
+    po::options_description stages("mapping and advancing options (see turbo-map, turbo-advance)");
+    stages.add_options()
+        ("method", po::value(&f.method)->default_value(f.method), "mapping method: background, patched or harmonic")
+        ("steps", po::value(&o.advance.map_steps)->default_value(o.advance.map_steps), "harmonic mapping: sub-steps per layer");
+    add_advance_options(stages, o.advance, f.advance);
+    rest.add(source).add(stages).add(refine)
+        .add(improve_options(o.improve, f.smooth, "smooth + swap rounds at most (per control layer; after node insertion)"))
+        .add(polish_options(o.improve, f.smooth))
+        .add(relax_options(o.improve, f.smooth));
+}
+
+void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c) {
+    finish_advance_options(o.advance, f.advance);
+    finish_refine_options(o.refine, f.refine);
+    finish_source_options(o.source, f.source);
+    finish_improve_options(o.improve, f.smooth, c);
+    o.advance.method = map_method(f.method);
+    o.threads = c.threads;
 }
 
 }  // namespace turbo::cli
