@@ -5,6 +5,7 @@
 
 #include "cli.h"
 
+#include "turbo/blade_io.h"
 #include "turbo/boundary_surface.h"
 #include "turbo/extrude.h"
 #include "turbo/stack_io.h"
@@ -19,11 +20,7 @@
 #include <optional>
 #include <sstream>
 
-#include <spawn.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-
-extern char** environ;
 
 namespace {
 
@@ -189,8 +186,8 @@ void print_table(std::ostream& out, const Study& s) {
         out << " " << (r.max_volume > 0.0 ? "a" + sci(r.max_volume) : std::string("no bound")) << " -> "
             << count(static_cast<double>(r.nodes)) << " (" << fixed(r.seconds, 2) << " s)";
     out << "\n";
-    out << "peak memory: what generating the mesh needed: turbo mesh's process (when a blade is given) or this process's "
-           "stage above its start; TetGen: its process above what it shared with this one at its start\n";
+    out << "peak memory: what generating the mesh needed: this process's stage (the method, when a blade is given, "
+           "and the extrusion) above its start; TetGen: its process above what it shared with this one at its start\n";
     if (!s.memory_reset) out << "peak memory: this process's peak so far (its high-water mark could not be reset)\n";
 }
 
@@ -245,44 +242,39 @@ void write_json(std::ostream& out, const Study& s) {
     out << "  ]\n}\n";
 }
 
-// `turbo mesh BLADE -o OUT` (the driver beside this program) with its wall time and peak memory.
-struct Child {
+// The hybrid mesh of a blade as `turbo mesh BLADE` makes it (turbo::mesh_blade), with \p args
+// as its options; its wall time and the memory it needed.
+struct Meshed {
     double seconds = 0.0, peak_mb = 0.0;
 };
-Child run_driver(const std::string& blade, const std::string& out, int threads, const std::vector<std::string>& extra) {
-    std::error_code ec;
-    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const std::filesystem::path driver = self.parent_path() / "turbo";
-    if (ec || !std::filesystem::exists(driver, ec))
-        throw turbo::IOError("the driver 'turbo' is not beside turbo-tet (" + driver.string() + "): give a stack instead of a blade");
-    std::vector<std::string> args{driver.string(), "mesh", blade, "-o", out, "--threads", std::to_string(threads), "-q"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const auto t0 = Clock::now();
-    // Its stdout to our stderr: our stdout carries only the table.
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
-    pid_t pid = 0;
-    const int e = ::posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (e != 0) throw turbo::IOError("cannot run " + driver.string() + ": " + std::strerror(e));
-    int status = 0;
-    rusage ru{};
-    while (::wait4(pid, &status, 0, &ru) < 0)
-        if (errno != EINTR) throw turbo::IOError(std::string("waiting for turbo mesh: ") + std::strerror(errno));
-    Child c;
-    c.seconds = seconds_since(t0);
-    c.peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        const std::string msg = "turbo mesh " + blade + " failed (exit " + std::to_string(code) + ", its message above)";
-        if (code == 1) throw turbo::InvalidInputError(msg);
-        throw turbo::MeshingError(msg);
+turbo::LayerStack mesh_blade(const std::string& blade, int threads, const std::vector<std::string>& args, Meshed& m,
+                             const std::function<void(const std::string&)>& say) {
+    turbo::MeshOptions options;
+    turbo::cli::MeshFlags flags;
+    turbo::cli::Common common;
+    po::options_description brief, rest;
+    turbo::cli::add_mesh_options(brief, rest, options, flags);
+    po::options_description all;
+    all.add(brief).add(rest);
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(args).options(all).run(), vm);
+        po::notify(vm);
+    } catch (const po::error& e) {
+        throw turbo::cli::UsageError(std::string("--mesh-option: ") + e.what());
     }
-    return c;
+    common.threads = threads;
+    turbo::cli::finish_mesh_options(options, flags, common);
+    options.volume = false;  // extruded below, timed apart
+    options.paper_rows = false;
+    const turbo::Blade definition = turbo::read_blade(blade);
+    say("meshing " + blade + " as turbo mesh does");
+    PeakMemory mem;
+    const auto t0 = Clock::now();
+    turbo::MeshResult r = turbo::mesh_blade(definition, options);
+    m.seconds = seconds_since(t0);
+    m.peak_mb = mem.megabytes();
+    return std::move(r.stack);
 }
 
 bool is_blade(const std::string& path) {
@@ -360,24 +352,11 @@ int main(int argc, char** argv) {
         Study study;
         study.input = turbo::input_name(input);
         study.growth = growth;
-        // The hybrid mesh: from the blade by the driver (timed), or the stack given.
-        std::optional<Child> driver;
+        // The hybrid mesh: from the blade by the method (timed), or the stack given.
+        std::optional<Meshed> driver;
         auto read_hybrid = [&]() -> turbo::LayerStack {
             if (!is_blade(input)) return turbo::read_stack_file(input);
-            // A private folder for the driver's stack, removed on every path.
-            std::string folder = (std::filesystem::temp_directory_path() / "turbo-tet.XXXXXX").string();
-            if (::mkdtemp(folder.data()) == nullptr) throw turbo::IOError("cannot create a temporary folder: " + std::string(std::strerror(errno)));
-            struct Remove {
-                std::filesystem::path p;
-                ~Remove() {
-                    std::error_code ec;
-                    std::filesystem::remove_all(p, ec);
-                }
-            } remove{folder};
-            const std::filesystem::path tmp = std::filesystem::path(folder) / "hybrid.om";
-            say("meshing " + input + " with turbo mesh");
-            driver = run_driver(input, tmp.string(), threads, mesh_args);
-            return turbo::read_stack_file(tmp.string());
+            return mesh_blade(input, threads, mesh_args, driver.emplace(), say);
         };
         const turbo::LayerStack stack = read_hybrid();
         // The hybrid mesh and its boundary surface (which TetGen keeps: the same passage).

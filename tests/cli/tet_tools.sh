@@ -59,7 +59,7 @@ PY
     drop "$s"
     rm -f "$dir/$b.om"
 done
-# A blade given: the driver meshes it first (timed), with the options passed on.
+# A blade given: meshed first as turbo mesh does (timed), with the options passed on.
 "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=5 --mesh-option=--add --mesh-option=0 \
     --json "$dir/blade.json" >"$dir/blade.table" 2>"$dir/blade.log" || { cat "$dir/blade.log"; fail "turbo-tet --compare BLADE"; }
 grep -q "turbo mesh [0-9.]* s + extrusion" "$dir/blade.table" || fail "the hybrid time does not cover turbo mesh"
@@ -72,9 +72,11 @@ cmp "$dir/c5-stack.msh" "$dir/c5-blade.msh" || fail "a blade and its stack give 
 # --json -: the JSON on stdout instead of the table.
 "$bin/turbo-tet" "$dir/c5.om" --compare --json - -q >"$dir/c5.json" || fail "--json -"
 /usr/bin/python3 -c "import json; d=json.load(open('$dir/c5.json')); assert len(d['meshes']) == 3" || fail "--json - is not JSON"
-# A failing driver: its exit code (1 for bad options), one line of ours after its message.
+# Bad mesh options: exit 1 with one line naming the option; an unknown one likewise.
 rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=1 2>"$dir/err" >/dev/null || rc=$?
-[ $rc -eq 1 ] && grep -q "turbo mesh .* failed" "$dir/err" || { cat "$dir/err"; fail "exit $rc for a failing turbo mesh"; }
+[ $rc -eq 1 ] && [ "$(grep -vc 'turbo-tet: meshing' "$dir/err")" -eq 1 ] && grep -q "^turbo-tet: --layers" "$dir/err" || { cat "$dir/err"; fail "exit $rc for --layers 1"; }
+rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--frobnicate 2>"$dir/err" >/dev/null || rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$dir/err")" -eq 1 ] && grep -q "mesh-option.*frobnicate" "$dir/err" || { cat "$dir/err"; fail "exit $rc for an unknown mesh option"; }
 # A folded stack: exit 2 from the certificate of its hybrid mesh, nothing written; an existing
 # file survives.
 "$make_bad" "$dir"

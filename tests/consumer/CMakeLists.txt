@@ -3,3 +3,8 @@ project(turbo_consumer LANGUAGES CXX)
 find_package(turbo 0.1 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE turbo::turbo turbo::tet)
+# The README's library snippet (its first ```cpp block), as a user would build it.
+if(README_SNIPPET)
+    add_executable(readme_snippet ${README_SNIPPET})
+    target_link_libraries(readme_snippet PRIVATE turbo::turbo)
+endif()
