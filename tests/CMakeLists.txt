@@ -219,3 +219,17 @@ cli_test(blade.random_bad_seed 1 "--random takes a seed 0 .. 1844674407370955161
 cli_test(blade.random_and_preset 1 "exactly one of" ${BLADE} --random 4 --preset rotor88)
 add_test(NAME cli.blade.random
          COMMAND sh -c "'${BLADE}' --random 7 -o '${TMP}/random7.blade' 2>&1 | grep -q '2 layers' && '${BLADE}' --random 7 -q | cmp - '${TMP}/random7.blade' && '${BLADE}' --info '${TMP}/random7.blade' | grep -q 'stagger hub'")
+
+# turbo mesh --help: the main options only (at most 15); --help-all: every one.
+add_test(NAME cli.mesh.help_main_options
+         COMMAND sh -c "n=$('${DRIVER}' mesh --help | grep -c '^  -') && echo \"$n options\" && [ \"$n\" -ge 10 ] && [ \"$n\" -le 15 ] && '${DRIVER}' mesh --help | grep -q -- '--help-all'")
+add_test(NAME cli.mesh.help_all
+         COMMAND sh -c "n=$('${DRIVER}' mesh --help-all | grep -c '^  -') && echo \"$n options\" && [ \"$n\" -ge 50 ] && '${DRIVER}' mesh --help-all | grep -q -- '--relax-drop' && '${DRIVER}' mesh --help-all | grep -q -- '--version'")
+
+# The code's shape: no function in libturbo/src longer than 150 lines; every C++ file formatted
+# by the project's .clang-format.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB TURBO_LIBRARY_SOURCES ${PROJECT_SOURCE_DIR}/libturbo/src/*.cpp)
+add_test(NAME style.function_length
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/function_lengths.py --max 150 ${TURBO_LIBRARY_SOURCES})
+add_test(NAME style.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.sh ${PROJECT_SOURCE_DIR})
