@@ -44,6 +44,7 @@ add_library(turbo
     src/volume_stats.cpp
     src/pipeline.cpp
     src/memory.cpp
+    src/validate.cpp
 )
 add_library(turbo::turbo ALIAS turbo)
 target_include_directories(turbo PUBLIC

@@ -93,7 +93,7 @@ set(SMOOTH $<TARGET_FILE:turbo-smooth>)
 add_test(NAME cli.smooth_tools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/smooth_tools.sh $<TARGET_FILE_DIR:turbo-smooth> ${TURBO_MESHES_DIR} ${TMP}/smooth)
 cli_test(smooth.bad_iterations 1 "--iterations must not be negative" ${SMOOTH} --iterations -1 ${TURBO_MESHES_DIR}/rotor88.blade)
-cli_test(smooth.bad_tolerance 1 "must be non-negative numbers" ${SMOOTH} --tolerance nan ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(smooth.bad_tolerance 1 "--tolerance must be a non-negative number" ${SMOOTH} --tolerance nan ${TURBO_MESHES_DIR}/rotor88.blade)
 cli_test(smooth.missing 1 "nothere.om: cannot open" ${SMOOTH} nothere.om -o ${TMP}/x.om)
 cli_test(smooth.unknown_option 1 "unrecognised option" ${SMOOTH} --untangle)
 cli_test(smooth.missing_folder 1 "does not exist" ${SMOOTH} ${TMP}/stack/direct.om -o /nonexistent/dir/x.om)

@@ -69,11 +69,13 @@ private:
 // stage takes its own copy.
 MeshOptions stage_options(const MeshOptions& in) {
     MeshOptions o = in;
-    if (o.threads < 1) throw InvalidInputError("MeshOptions::threads must be at least 1");
     o.source.threads = o.threads;
     o.improve.smooth.threads = o.threads;
     o.extrude.threads = o.threads;
     o.advance.improve = o.improve;
+    o.refine.improve = o.improve;
+    o.refine.improve.on_round = nullptr;
+    validate(o);
     return o;
 }
 

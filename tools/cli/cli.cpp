@@ -57,10 +57,70 @@ void write_output(const std::string& path, const std::function<void(std::ostream
     write_file_atomically(path, write);
 }
 
+namespace {
+
+// The flag that sets an options field ("SourceOptions::layers": "--layers"); the field itself
+// for one no flag sets.
+std::string flag_of(const std::string& field) {
+    static const std::pair<const char*, const char*> flags[] = {
+        {"SourceOptions::layers", "--layers"},
+        {"SourceOptions::cluster", "--cluster"},
+        {"SourceOptions::source_nodes", "--source-nodes"},
+        {"SourceOptions::source_span", "--source-span"},
+        {"SourceOptions::periodic_angle_limit", "--periodic-angle-limit"},
+        {"SourceOptions::rib_smoothing", "--rib-smoothing"},
+        {"SourceOptions::grading", "--grading"},
+        {"SourceOptions::min_angle", "--min-angle"},
+        {"SourceOptions::threads", "--threads"},
+        {"OGridOptions::ni", "--ogrid: ni"},
+        {"OGridOptions::nj", "--ogrid: nj"},
+        {"OGridOptions::growth", "--growth"},
+        {"OGridOptions::first_cell", "--first-cell"},
+        {"MapOptions::threads", "--threads"},
+        {"MapOptions::steps", "--steps"},
+        {"SmoothOptions::iterations", "--iterations"},
+        {"SmoothOptions::tolerance", "--tolerance"},
+        {"SmoothOptions::tau_tolerance", "--tau-tolerance"},
+        {"SmoothOptions::trials", "--trials"},
+        {"SmoothOptions::threads", "--threads"},
+        {"PolishOptions::min_angle", "--polish-min-angle"},
+        {"PolishOptions::max_angle", "--polish-max-angle"},
+        {"PolishOptions::threads", "--threads"},
+        {"RelaxOptions::power", "--relax-power"},
+        {"RelaxOptions::iterations", "--relax-iterations"},
+        {"RelaxOptions::tolerance", "--relax-tolerance"},
+        {"RelaxOptions::drop", "--relax-drop"},
+        {"RelaxOptions::again", "--relax-again"},
+        {"RelaxOptions::threads", "--threads"},
+        {"SwapOptions::max_passes", "--max-passes"},
+        {"ImproveOptions::max_rounds", "--max-rounds"},
+        {"ImproveOptions::rounds_before_relax", "--rounds-before-relax"},
+        {"AdvanceOptions::step", "--advance"},
+        {"AdvanceOptions::fallback_step", "--fallback-advance"},
+        {"AdvanceOptions::map_steps", "--steps"},
+        {"RefineOptions::add", "--add"},
+        {"RefineOptions::step_fraction", "--step-fraction"},
+        {"RefineOptions::size_tolerance", "--size-tolerance"},
+        {"RefineOptions::size_drop", "--size-drop"},
+        {"RefineOptions::quality_band", "--quality-band"},
+        {"RefineOptions::trial_sweeps", "--trial-sweeps"},
+        {"RefineOptions::settle_sweeps", "--settle-sweeps"},
+        {"MeshOptions::threads", "--threads"},
+    };
+    for (const auto& [f, flag] : flags)
+        if (field == f) return flag;
+    return field;
+}
+
+}  // namespace
+
 int run(const char* tool, const std::function<int()>& body) {
     tune_allocator();
     try {
         return body();
+    } catch (const InvalidOptionError& e) {
+        std::cerr << tool << ": " << flag_of(e.field()) << " " << e.problem() << " (see " << tool << " --help)\n";
+        return bad_input;
     } catch (const po::error& e) {
         std::cerr << tool << ": " << e.what() << " (see " << tool << " --help)\n";
         return bad_input;
@@ -133,6 +193,7 @@ void finish_source_options(SourceOptions& o, const SourceFlags& f) {
     o.ogrid.first_cell_absolute = fc.second;
     if (!f.inlet.empty()) o.inlet = parse_length(f.inlet, "--inlet").first;
     if (!f.outlet.empty()) o.outlet = parse_length(f.outlet, "--outlet").first;
+    validate(o);
 }
 
 std::string shortest(double v) {
@@ -156,13 +217,10 @@ po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, cons
 }
 
 void finish_smoothing_options(SmoothOptions& o, const SmoothFlags& f, const Common& c) {
-    if (o.iterations < 0) throw UsageError("--iterations must not be negative");
-    if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
-        throw UsageError("--tolerance and --tau-tolerance must be non-negative numbers");
-    if (o.trials < 1) throw UsageError("--trials must be at least 1");
     o.periodic = !f.no_periodic;
     o.slide = !f.no_slide;
     o.threads = c.threads;
+    validate(o);
 }
 
 po::options_description improve_options(ImproveOptions& o, SmoothFlags& f, const char* rounds) {
@@ -227,10 +285,9 @@ void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceF
 }
 
 void finish_advance_options(AdvanceOptions& o, const AdvanceFlags& f) {
-    if (!(o.step >= 0.0 && o.step <= 1.0)) throw UsageError("--advance must lie in [0, 1]");
-    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0)) throw UsageError("--fallback-advance must lie in [0, 1]");
     o.repair = !f.no_repair;
     o.warm_start = !f.no_warm;
+    validate(o);
 }
 
 void source_notes(const char* tool, const SourceReport& r) {
@@ -242,22 +299,11 @@ void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOption
 }
 
 void finish_improve_options(ImproveOptions& o, const SmoothFlags& f, const Common& c) {
-    if (o.relaxation.iterations < 0) throw UsageError("--relax-iterations must not be negative");
-    if (o.relaxation.power < 1 || o.relaxation.power > 64) throw UsageError("--relax-power must lie in 1 .. 64");
-    if (!(o.relaxation.tolerance >= 0.0)) throw UsageError("--relax-tolerance must be a non-negative number");
-    if (!(o.relaxation.drop >= 0.0 && o.relaxation.drop < 1.0)) throw UsageError("--relax-drop must lie in [0, 1)");
-    if (!(o.relaxation.again >= 0.0 && o.relaxation.again <= 1.0)) throw UsageError("--relax-again must lie in [0, 1]");
-    if (o.rounds_before_relax < 1) throw UsageError("--rounds-before-relax must be at least 1");
     o.relax = !f.no_relax;
     o.relaxation.precondition = !f.plain_relax;
-    if (o.swap.max_passes < 0) throw UsageError("--max-passes must not be negative");
-    if (o.max_rounds < 1) throw UsageError("--max-rounds must be at least 1");
-    if (!(o.polish.min_angle > 0.0 && o.polish.min_angle < 60.0))
-        throw UsageError("--polish-min-angle must lie in (0, 60) degrees");
-    if (!(o.polish.max_angle > 60.0 && o.polish.max_angle < 180.0))
-        throw UsageError("--polish-max-angle must lie in (60, 180) degrees");
     o.angles = !f.no_polish;
     finish_smoothing_options(o.smooth, f, c);
+    validate(o);
 }
 
 void add_refine_options(po::options_description& main, po::options_description& rest, RefineOptions& o, RefineFlags& f,
@@ -293,13 +339,7 @@ po::options_description refine_options(RefineOptions& o, RefineFlags& f, const c
 
 void finish_refine_options(RefineOptions& o, const RefineFlags& f) {
     o.remove = !f.no_remove;
-    if (o.add < 0) throw UsageError("--add must not be negative");
-    if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0)) throw UsageError("--step-fraction must lie in (0, 1]");
-    if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0)) throw UsageError("--size-tolerance must lie in [1, 100]");
-    if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0)) throw UsageError("--size-drop must lie in [0, 1]");
-    if (!(o.quality_band >= 0.0 && o.quality_band <= 2.0)) throw UsageError("--quality-band must lie in [0, 2]");
-    if (o.trial_sweeps < 1) throw UsageError("--trial-sweeps must be at least 1");
-    if (o.settle_sweeps < 0) throw UsageError("--settle-sweeps must not be negative");
+    validate(o);
 }
 
 Input read_input(const std::string& input) {
@@ -382,6 +422,7 @@ void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c) {
     finish_improve_options(o.improve, f.smooth, c);
     o.advance.method = map_method(f.method);
     o.threads = c.threads;
+    validate(o);
 }
 
 }  // namespace turbo::cli

@@ -90,4 +90,8 @@ std::vector<int> control_layers(const LayerStack& stack, double step);
 /// the source layer is unset; as map_layers otherwise.
 AdvanceReport advance_layers(LayerStack& stack, const AdvanceOptions& options = {});
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const AdvanceOptions& options);
+
 }  // namespace turbo

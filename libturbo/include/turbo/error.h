@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace turbo {
 
@@ -19,6 +20,20 @@ public:
 class InvalidInputError : public Error {
 public:
     using Error::Error;
+};
+
+/// \brief An option is out of range: `field()` names it as "Struct::member" (e.g.
+/// "SourceOptions::layers"), `problem()` says what is wrong ("must be between 2 and 100000 (got
+/// 1)"); the message is the two together. The tools name the option by its flag instead.
+class InvalidOptionError : public InvalidInputError {
+public:
+    InvalidOptionError(std::string field, std::string problem)
+        : InvalidInputError(field + " " + problem), field_(std::move(field)), problem_(std::move(problem)) {}
+    const std::string& field() const { return field_; }
+    const std::string& problem() const { return problem_; }
+
+private:
+    std::string field_, problem_;
 };
 
 /// \brief A file could not be opened, read or written. Tools exit with status 1.

@@ -70,4 +70,8 @@ MapMethod map_method(const std::string& name);
 /// \brief "background", "patched" or "harmonic".
 const char* map_method_name(MapMethod method);
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const MapOptions& options);
+
 }  // namespace turbo

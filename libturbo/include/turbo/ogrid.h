@@ -40,4 +40,8 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
 /// mirrored to be positive for a valid block).
 OGridQuality ogrid_quality(const OGridBlock& block);
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const OGridOptions& options);
+
 }  // namespace turbo

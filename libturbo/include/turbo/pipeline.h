@@ -112,4 +112,8 @@ std::string relaxation_summary(const std::vector<RelaxReport>& reports);
 /// \brief The notes on mapping every layer at once that needed the repair or the fallback.
 std::vector<std::string> advance_notes(const AdvanceReport& report, const AdvanceOptions& options);
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const MeshOptions& options);
+
 }  // namespace turbo

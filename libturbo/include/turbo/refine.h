@@ -143,4 +143,8 @@ double tube_min_tau(const LayerStack& stack, OpenMesh::FaceHandle f);
 /// \throw InvalidInputError if a layer is unset or the options are out of range.
 RefineReport refine(LayerStack& stack, const RefineOptions& options = {});
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const RefineOptions& options);
+
 }  // namespace turbo

@@ -116,4 +116,8 @@ struct RelaxReport {
 /// not exist or is unset.
 std::vector<RelaxReport> relax_layers(LayerStack& stack, const RelaxOptions& options = {});
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const RelaxOptions& options);
+
 }  // namespace turbo

@@ -169,4 +169,12 @@ void check_planar_mesh(const PlanarMesh& mesh);
 /// works. \throw InvalidInputError as check_planar_mesh.
 SmoothReport smooth_planar(PlanarMesh& mesh, const SmoothOptions& options = {});
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const SmoothOptions& options);
+
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const PolishOptions& options);
+
 }  // namespace turbo

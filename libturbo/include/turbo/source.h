@@ -67,4 +67,8 @@ struct SourceReport {
 LayerStack build_source(const BladeSurface& blade, const SourceOptions& options,
                         SourceReport* report = nullptr);
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const SourceOptions& options);
+
 }  // namespace turbo

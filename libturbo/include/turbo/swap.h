@@ -133,4 +133,12 @@ struct ImproveReport {
 /// and the relaxed layers forgotten): the same result.
 ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {}, SmoothMemory* memory = nullptr);
 
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const SwapOptions& options);
+
+/// \brief Checks every field of \p options (and of the options it holds) against its range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const ImproveOptions& options);
+
 }  // namespace turbo

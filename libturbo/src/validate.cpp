@@ -1,0 +1,146 @@
+// The options' range checks: one validate() per options type, each naming the field it
+// refuses ("SourceOptions::layers must be between 2 and 100000 (got 1)"). The stages call them
+// before any work; the tools call them once the command line is parsed.
+
+#include "turbo/advance.h"
+#include "turbo/error.h"
+#include "turbo/map.h"
+#include "turbo/ogrid.h"
+#include "turbo/pipeline.h"
+#include "turbo/refine.h"
+#include "turbo/relax.h"
+#include "turbo/smooth.h"
+#include "turbo/source.h"
+#include "turbo/swap.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace turbo {
+
+namespace {
+
+std::string text(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+// Throws for field \p f of \p type unless \p ok, with \p problem.
+void require(bool ok, const char* type, const char* f, const std::string& problem) {
+    if (!ok) throw InvalidOptionError(std::string(type) + "::" + f, problem);
+}
+
+void at_least_one_thread(const char* type, int threads) {
+    require(threads >= 1, type, "threads", "must be at least 1");
+}
+
+}  // namespace
+
+void validate(const OGridOptions& o) {
+    const char* t = "OGridOptions";
+    require(o.ni >= 16 && o.ni % 2 == 0 && o.ni <= 100000, t, "ni",
+            "must be even and between 16 and 100000 (got " + std::to_string(o.ni) + ")");
+    require(o.nj >= 2 && o.nj <= 1000, t, "nj", "must be between 2 and 1000 (got " + std::to_string(o.nj) + ")");
+    require(o.growth >= 1.0 && o.growth <= 3.0, t, "growth", "must lie in [1, 3]");
+    require(o.first_cell > 0.0 && std::isfinite(o.first_cell), t, "first_cell", "must be positive");
+}
+
+void validate(const SourceOptions& o) {
+    const char* t = "SourceOptions";
+    require(o.layers >= 2 && o.layers <= 100000, t, "layers",
+            "must be between 2 and 100000 (got " + std::to_string(o.layers) + ")");
+    require(o.source_span >= 0.0 && o.source_span <= 1.0, t, "source_span",
+            "must lie in [0, 1] (got " + text(o.source_span) + ")");
+    require(o.source_nodes >= 10 && o.source_nodes <= 100000000, t, "source_nodes",
+            "must be between 10 and 1e8 (got " + std::to_string(o.source_nodes) + ")");
+    require(o.periodic_angle_limit > 0.0 && o.periodic_angle_limit <= 80.0, t, "periodic_angle_limit",
+            "must lie in (0, 80] degrees");
+    require(o.rib_smoothing >= 0.0 && o.rib_smoothing <= 2.0, t, "rib_smoothing", "must lie in [0, 2]");
+    require(o.grading > 0.0 && o.grading <= 2.0, t, "grading", "must lie in (0, 2]");
+    require(o.min_angle > 0.0 && o.min_angle <= 30.0, t, "min_angle", "must lie in (0, 30] degrees");
+    at_least_one_thread(t, o.threads);
+    validate(o.ogrid);
+}
+
+void validate(const MapOptions& o) {
+    const char* t = "MapOptions";
+    at_least_one_thread(t, o.threads);
+    require(o.steps >= 1 && o.steps <= 1000, t, "steps", "must be between 1 and 1000");
+}
+
+void validate(const SmoothOptions& o) {
+    const char* t = "SmoothOptions";
+    require(o.iterations >= 0, t, "iterations", "must not be negative");
+    require(o.tolerance >= 0.0, t, "tolerance", "must be a non-negative number");
+    require(o.tau_tolerance >= 0.0, t, "tau_tolerance", "must be a non-negative number");
+    require(o.trials >= 1, t, "trials", "must be at least 1");
+    at_least_one_thread(t, o.threads);
+}
+
+void validate(const PolishOptions& o) {
+    const char* t = "PolishOptions";
+    require(o.min_angle > 0.0 && o.min_angle < 60.0, t, "min_angle", "must lie in (0, 60) degrees");
+    require(o.max_angle > 60.0 && o.max_angle < 180.0, t, "max_angle", "must lie in (60, 180) degrees");
+    require(o.sweeps >= 0, t, "sweeps", "must not be negative");
+    at_least_one_thread(t, o.threads);
+}
+
+void validate(const RelaxOptions& o) {
+    const char* t = "RelaxOptions";
+    require(o.power >= 1 && o.power <= 64, t, "power", "must lie in 1 .. 64");
+    require(o.iterations >= 0, t, "iterations", "must not be negative");
+    require(o.tolerance >= 0.0, t, "tolerance", "must be a non-negative number");
+    require(o.history >= 1, t, "history", "must be at least 1");
+    require(o.drop >= 0.0 && o.drop < 1.0, t, "drop", "must lie in [0, 1)");
+    require(o.again >= 0.0 && o.again <= 1.0, t, "again", "must lie in [0, 1]");
+    at_least_one_thread(t, o.threads);
+}
+
+void validate(const SwapOptions& o) {
+    const char* t = "SwapOptions";
+    require(o.max_passes >= 0, t, "max_passes", "must not be negative");
+    require(o.margin >= 0.0, t, "margin", "must be a non-negative number");
+}
+
+void validate(const ImproveOptions& o) {
+    const char* t = "ImproveOptions";
+    require(o.max_rounds >= 1, t, "max_rounds", "must be at least 1");
+    require(!o.relax || o.relax_first || o.rounds_before_relax >= 1, t, "rounds_before_relax", "must be at least 1");
+    validate(o.smooth);
+    validate(o.swap);
+    if (o.angles) validate(o.polish);
+    if (o.relax) validate(o.relaxation);
+}
+
+void validate(const AdvanceOptions& o) {
+    const char* t = "AdvanceOptions";
+    require(o.step >= 0.0 && o.step <= 1.0, t, "step", "must lie in [0, 1]");
+    require(o.fallback_step >= 0.0 && o.fallback_step <= 1.0, t, "fallback_step", "must lie in [0, 1]");
+    require(o.map_steps >= 1 && o.map_steps <= 1000, t, "map_steps", "must be between 1 and 1000");
+    validate(o.improve);
+}
+
+void validate(const RefineOptions& o) {
+    const char* t = "RefineOptions";
+    require(o.add >= 0, t, "add", "must not be negative");
+    require(o.step_fraction > 0.0 && o.step_fraction <= 1.0, t, "step_fraction", "must lie in (0, 1]");
+    require(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0, t, "size_tolerance", "must lie in [1, 100]");
+    require(o.size_drop >= 0.0 && o.size_drop <= 1.0, t, "size_drop", "must lie in [0, 1]");
+    require(o.grading > 0.0 && o.grading <= 2.0, t, "grading", "must lie in (0, 2]");
+    require(o.quality_band >= 0.0 && o.quality_band <= 2.0, t, "quality_band", "must lie in [0, 2]");
+    require(o.trial_sweeps >= 1, t, "trial_sweeps", "must be at least 1");
+    require(o.settle_sweeps >= 0, t, "settle_sweeps", "must not be negative");
+    validate(o.improve);
+}
+
+void validate(const MeshOptions& o) {
+    at_least_one_thread("MeshOptions", o.threads);
+    validate(o.source);
+    validate(o.advance);
+    validate(o.improve);
+    validate(o.refine);
+}
+
+}  // namespace turbo
