@@ -250,12 +250,69 @@ private:
     double scale_ = 0.0;
 };
 
-}  // namespace
+// The closest point of an open polyline to \p p, as an arc-length fraction of it.
+double fraction_on(const std::vector<Vec2>& line, const std::vector<double>& s, const Vec2& p) {
+    double best = 1e300, f = 0.0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Vec2 d = line[i + 1] - line[i];
+        const double len2 = d.squaredNorm();
+        const double t = std::clamp((p - line[i]).dot(d) / len2, 0.0, 1.0);
+        const double dist = (line[i] + t * d - p).norm();
+        if (dist < best) {
+            best = dist;
+            f = (s[i] + t * std::sqrt(len2)) / s.back();
+        }
+    }
+    return f;
+}
 
-LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, SourceReport* report) {
-    SourceReport local;
-    SourceReport& rep = report ? *report : local;
-    rep = SourceReport{};
+// A rib's leading- and trailing-edge points as arc-length fractions of it: the ends of its
+// camber part.
+std::pair<double, double> piece_ends(const LayerPlan& p) {
+    const double total = p.lower_s.back();
+    return std::pair{p.lower_s[p.le] / total, p.lower_s[p.te] / total};
+}
+
+// What a point of the planar mesh is, from its index. The outer polygon's layout: [0]
+// inlet-lower corner, [1..np] lower rib, [np+1] outlet-lower corner, outlet nodes,
+// outlet-upper corner, upper rib (reversed), inlet-upper corner, inlet nodes (reversed); then
+// the ring; then points added on outer segments (mesh.segment) or inside.
+struct OuterLayout {
+    enum Kind { k_lower, k_upper, k_inlet, k_outlet, k_corner, k_ring, k_interior };
+    OuterLayout(int n_outer_, int ni_, const Boundary& bnd)
+        : n_outer(n_outer_), ni(ni_), np0(static_cast<int>(bnd.lower_f.size())),
+          nout0(static_cast<int>(bnd.outlet_f.size())), c_out_lo(np0 + 1), c_out_up(np0 + 2 + nout0),
+          c_in_up(c_out_up + np0 + 1) {}
+    Kind kind_of_segment(int seg) const {
+        if (seg <= np0) return k_lower;
+        if (seg < c_out_up) return k_outlet;
+        if (seg < c_in_up) return k_upper;
+        return k_inlet;
+    }
+    Kind kind_of(int i, const std::vector<int>& segment) const {
+        if (i == c_in_lo || i == c_out_lo || i == c_out_up || i == c_in_up) return k_corner;
+        if (i < n_outer) {
+            if (i <= np0) return k_lower;
+            if (i < c_out_up) return k_outlet;
+            if (i < c_in_up) return k_upper;
+            return k_inlet;
+        }
+        if (i < n_outer + ni) return k_ring;
+        const int seg = segment[static_cast<std::size_t>(i)];
+        return seg < 0 ? k_interior : kind_of_segment(seg);
+    }
+    int n_outer, ni, np0, nout0;
+    int c_in_lo = 0, c_out_lo, c_out_up, c_in_up;
+};
+
+// The planar mesh's boundary nodes by side, each with its place along the side (the lower rib's
+// and the upper rib's arc-length fractions, the inlet's and the outlet's fractions of a pitch).
+struct Sides {
+    std::vector<std::pair<double, int>> lower, upper, inlet, outlet;
+};
+
+// The options' ranges, checked before anything is built.
+void check_source_options(const SourceOptions& o) {
     if (o.layers < 2 || o.layers > 100000)
         throw InvalidInputError("--layers must be between 2 and 100000 (got " +
                                 std::to_string(o.layers) + ")");
@@ -273,21 +330,101 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
     if (!(o.min_angle > 0.0 && o.min_angle <= 30.0))
         throw InvalidInputError("--min-angle must lie in (0, 30] degrees");
     if (o.threads < 1) throw InvalidInputError("the source mesh needs at least one thread");
+}
 
-    const std::vector<double> spans = layer_spans(o.layers, o.cluster);
-    const int L = o.layers;
+// build_source's steps: every layer's plan (section, O-grid, ribs), the source mesh on the
+// source layer, then the stack of it. run() is the outline.
+class SourceBuilder {
+public:
+    SourceBuilder(const BladeSurface& blade, const SourceOptions& o, SourceReport& rep);
+    LayerStack run();
+
+private:
+    // Every layer's plan.
+    void choose_source_layer();
+    void plan_layers();
+    void place_inlet_outlet();
+    void plan_ribs();
+    void check_squeeze();
+    // The source mesh.
+    void prepare_size();
+    double size_at(const Vec2& x) const;
+    void find_hole_seed();
+    int build(double hf);
+    void outer_polygon();
+    void pair_ribs(detail::PlanarDomain& dom) const;
+    void add_apexes(detail::PlanarDomain& dom) const;
+    void search_far_size();
+    // The stack.
+    LayerStack make_stack();
+    std::string settings() const;
+    Sides classify(const OuterLayout& layout) const;
+    void add_ribs(LayerStack& stack, std::vector<int>& vmap, const Sides& sides) const;
+    void add_inlet_outlet(LayerStack& stack, std::vector<int>& vmap, const Sides& sides) const;
+    void add_corners(LayerStack& stack, std::vector<int>& vmap, const OuterLayout& layout) const;
+    std::optional<HilbertKey> add_interior(LayerStack& stack, std::vector<int>& vmap, const OuterLayout& layout) const;
+    void add_faces(LayerStack& stack, const std::vector<int>& vmap, const std::optional<HilbertKey>& key) const;
+    void report_source_mesh();
+    const LayerPlan& source_plan() const { return plan[static_cast<std::size_t>(src)]; }
+
+    const BladeSurface& blade;
+    const SourceOptions& o;
+    SourceReport& rep;
+    const std::vector<double> spans;
+    const int L;
     int src = 0;
+    const Blade& b;
+    const double period;
+    std::vector<LayerPlan> plan;
+    double le_axial = 1e300, te_axial = -1e300, axial_chord = 0.0;
+    double z_in = 0.0, z_out = 0.0;
+    // The source mesh and its size function.
+    std::vector<Vec2> ring;
+    const int ni, nj;
+    std::vector<double> spacing;
+    const double grading;
+    double h_far = 0.0;
+    std::vector<int> by_m;
+    double s_min = 0.0, s_max = 0.0;
+    std::function<double(const Vec2&)> size, size_periodic;
+    std::vector<Vec2> inlet_line, outlet_line;
+    Vec2 hole_seed = Vec2(0.0, 0.0);  // a point inside the blade marks the hole
+    Boundary bnd;
+    detail::PlanarMesh mesh;
+    std::vector<Vec2> outer;
+    bool relaxed = false;  // the refinement fell back to the 20.7 deg bound
+};
+
+SourceBuilder::SourceBuilder(const BladeSurface& blade_, const SourceOptions& o_, SourceReport& rep_)
+    : blade(blade_), o(o_), rep(rep_), spans(layer_spans(o_.layers, o_.cluster)), L(o_.layers), b(blade_.blade()),
+      period(blade_.meridional().period()), ni(o_.ogrid.ni), nj(o_.ogrid.nj), grading(o_.grading) {}
+
+LayerStack SourceBuilder::run() {
+    choose_source_layer();
+    plan_layers();
+    place_inlet_outlet();
+    plan_ribs();
+    check_squeeze();
+    prepare_size();
+    find_hole_seed();
+    search_far_size();
+    LayerStack stack = make_stack();
+    report_source_mesh();
+    return stack;
+}
+
+void SourceBuilder::choose_source_layer() {
     for (int k = 1; k < L; ++k)
         if (std::abs(spans[k] - o.source_span) < std::abs(spans[src] - o.source_span)) src = k;
     if (std::abs(spans[src] - o.source_span) > 1e-12)
         rep.notes.push_back("the source mesh is built on the nearest layer, " +
                             on_layer(src, spans[src]));
     rep.source_layer = src;
-    const Blade& b = blade.blade();
-    const double period = blade.meridional().period();
+}
 
-    // Sections and O-grids of every layer, in parallel (a failure is reported for the lowest
-    // layer that fails, as in order); their quality and axial extent gathered in layer order.
+// Sections and O-grids of every layer, in parallel (a failure is reported for the lowest
+// layer that fails, as in order); their quality and axial extent gathered in layer order.
+void SourceBuilder::plan_layers() {
     std::vector<std::optional<LayerPlan>> made(static_cast<std::size_t>(L));
     std::vector<OGridQuality> ogrid_q(static_cast<std::size_t>(L));
     std::vector<std::pair<double, double>> extent(static_cast<std::size_t>(L));  // axial: foremost, aftmost
@@ -308,9 +445,7 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         }
         extent[i] = {lo, hi};
     });
-    std::vector<LayerPlan> plan;
     plan.reserve(static_cast<std::size_t>(L));
-    double le_axial = 1e300, te_axial = -1e300, axial_chord = 0.0;
     for (int k = 0; k < L; ++k) {
         const auto i = static_cast<std::size_t>(k);
         plan.push_back(std::move(*made[i]));
@@ -325,9 +460,12 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         axial_chord = std::max(axial_chord, hi - lo);
     }
     made.clear();
+}
 
-    // Inlet and outlet: half the largest axial chord beyond the blade, within the endwalls.
-    double z_in = le_axial - 0.5 * axial_chord, z_out = te_axial + 0.5 * axial_chord;
+// Inlet and outlet: half the largest axial chord beyond the blade, within the endwalls.
+void SourceBuilder::place_inlet_outlet() {
+    z_in = le_axial - 0.5 * axial_chord;
+    z_out = te_axial + 0.5 * axial_chord;
     if (b.kind == MachineKind::annular) {
         auto first_z = [](const std::vector<Vec2>& c) { return std::min(c.front().x(), c.back().x()); };
         auto last_z = [](const std::vector<Vec2>& c) { return std::max(c.front().x(), c.back().x()); };
@@ -354,10 +492,12 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                 "aftmost point at " + fmt(te_axial) + " m");
     rep.inlet = z_in;
     rep.outlet = z_out;
+}
 
+// Every layer's inlet and outlet lines and lower periodic rib, in parallel (a failure is
+// reported for the lowest layer that fails, as in order).
+void SourceBuilder::plan_ribs() {
     const double limit = o.periodic_angle_limit * pi / 180.0;
-    // Layer by layer, in parallel (a failure is reported for the lowest layer that fails, as in
-    // order).
     detail::parallel_for(L, o.threads, [&](int k) {
         LayerPlan& p = plan[static_cast<std::size_t>(k)];
         const LayerSurface& surf = p.section.surface;
@@ -365,15 +505,15 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         p.m_out = surf.m_at_axial(z_out);
         // The O-grid must lie inside the passage, clear of both periodic ribs: the rib is
         // smoothed less (at last not at all) until it is.
-        const std::vector<Vec2> ring = ring_of(p.ogrid);
+        const std::vector<Vec2> layer_ring = ring_of(p.ogrid);
         auto fits = [&](const std::vector<Vec2>& lower) {
             std::vector<Vec2> upper = lower;
             for (Vec2& q : upper) q.y() += period;
-            std::vector<Vec2> outer = lower;
-            outer.insert(outer.end(), upper.rbegin(), upper.rend());
+            std::vector<Vec2> poly = lower;
+            poly.insert(poly.end(), upper.rbegin(), upper.rend());
             bool inside = true;
-            for (const Vec2& q : ring) inside = inside && point_in_polygon(q, outer);
-            return inside && !polyline_crosses(lower, ring) && !polyline_crosses(upper, ring);
+            for (const Vec2& q : layer_ring) inside = inside && point_in_polygon(q, poly);
+            return inside && !polyline_crosses(lower, layer_ring) && !polyline_crosses(upper, layer_ring);
         };
         bool ok = false;
         for (double s = o.rib_smoothing; !ok; s = s > 0.01 * o.rib_smoothing ? 0.5 * s : 0.0) {
@@ -389,318 +529,312 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                ": the O-grid does not fit in the blade passage (it reaches a "
                                "periodic boundary): reduce --first-cell, --growth or nj");
         p.lower_s = arc_lengths(p.lower);
-        p.gap.resize(ring.size());
-        for (std::size_t i = 0; i < ring.size(); ++i) p.gap[i] = periodic_polyline_distance(ring[i], p.lower, period);
+        p.gap.resize(layer_ring.size());
+        for (std::size_t i = 0; i < layer_ring.size(); ++i)
+            p.gap[i] = periodic_polyline_distance(layer_ring[i], p.lower, period);
     });
-    // The mapping carries the source layer's triangles between the O-grid and the ribs to every
-    // layer: where a layer's gap is a small part of the source layer's, they arrive squeezed
-    // across it by that part, more than smoothing can mend (rotor88 at 120 x 14 and more rings,
-    // or a first cell of 0.006 chord: the gap at the tip about 0.32 of the mid-span's or less,
-    // the final min tau 0.36 and below with angles beyond 140 deg; 0.41 at the defaults).
-    {
-        const auto& own = plan[static_cast<std::size_t>(src)].gap;
-        for (int k = 0; k < L; ++k) {
-            const auto& gap = plan[static_cast<std::size_t>(k)].gap;
-            for (std::size_t i = 0; i < gap.size(); ++i) {
-                if (!(own[i] > 0.0) || !(gap[i] / own[i] < rep.ogrid_squeeze)) continue;
-                rep.ogrid_squeeze = gap[i] / own[i];
-                rep.ogrid_squeeze_layer = k;
-                rep.ogrid_squeeze_gap = gap[i];
-                rep.ogrid_squeeze_node = static_cast<int>(i);
-            }
-        }
-        if (rep.ogrid_squeeze < 1.0 / 3.0) {
-            auto g3 = [](double v) {
-                char b[32];
-                std::snprintf(b, sizeof b, "%.3g", v);
-                return std::string(b);
-            };
-            const int k = rep.ogrid_squeeze_layer;
-            rep.notes.push_back("the O-grid comes within " + g3(rep.ogrid_squeeze_gap) + " (in m', theta) of a periodic boundary at node " +
-                                std::to_string(rep.ogrid_squeeze_node) + " of its outer ring on " + on_layer(k, spans[k]) + ", " +
-                                g3(rep.ogrid_squeeze) + " of that node's room on the source layer: the triangles between arrive "
-                                "squeezed and the mesh may be poor; fewer O-grid rings, a smaller --growth or --first-cell "
-                                "leave more room");
+}
+
+// The mapping carries the source layer's triangles between the O-grid and the ribs to every
+// layer: where a layer's gap is a small part of the source layer's, they arrive squeezed
+// across it by that part, more than smoothing can mend. The smallest part goes to the report,
+// and below a third a note says so.
+void SourceBuilder::check_squeeze() {
+    const auto& own = plan[static_cast<std::size_t>(src)].gap;
+    for (int k = 0; k < L; ++k) {
+        const auto& gap = plan[static_cast<std::size_t>(k)].gap;
+        for (std::size_t i = 0; i < gap.size(); ++i) {
+            if (!(own[i] > 0.0) || !(gap[i] / own[i] < rep.ogrid_squeeze)) continue;
+            rep.ogrid_squeeze = gap[i] / own[i];
+            rep.ogrid_squeeze_layer = k;
+            rep.ogrid_squeeze_gap = gap[i];
+            rep.ogrid_squeeze_node = static_cast<int>(i);
         }
     }
+    if (rep.ogrid_squeeze < 1.0 / 3.0) {
+        auto g3 = [](double v) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.3g", v);
+            return std::string(buf);
+        };
+        const int k = rep.ogrid_squeeze_layer;
+        rep.notes.push_back("the O-grid comes within " + g3(rep.ogrid_squeeze_gap) + " (in m', theta) of a periodic boundary at node " +
+                            std::to_string(rep.ogrid_squeeze_node) + " of its outer ring on " + on_layer(k, spans[k]) + ", " +
+                            g3(rep.ogrid_squeeze) + " of that node's room on the source layer: the triangles between arrive "
+                            "squeezed and the mesh may be poor; fewer O-grid rings, a smaller --growth or --first-cell "
+                            "leave more room");
+    }
+}
 
-    // The source mesh.
-    LayerPlan& sp = plan[static_cast<std::size_t>(src)];
-    const std::vector<Vec2> ring = ring_of(sp.ogrid);
-    const int ni = o.ogrid.ni, nj = o.ogrid.nj;
-    const std::vector<double> spacing = ring_spacing(ring);
-    const double grading = o.grading;
-    double h_far = 0.0;
-    // The size: the O-grid ring's spacing, growing linearly away from it up to h_far.
-    // Graded up from the ring's spacing to h_far; where the ring is coarser than h_far (many
-    // source nodes), graded down from it instead: a triangle on a ring edge can never be smaller
-    // than that edge, and asking for it would keep the refinement going for ever.
-    // The ring nodes are visited outward in m' from x, and a direction ends where neither term
-    // can change any more: from there on s + d >= s_min + grading |dm'| cannot be below h, nor
-    // s - d <= s_max - grading |dm'| above the floor (with a margin for rounding, so the value is
-    // exactly the one over every node).
-    std::vector<int> by_m(static_cast<std::size_t>(ni));
+// The source layer's ring and its spacing, the ring nodes in m' order for the size function,
+// and the inlet and outlet lines.
+void SourceBuilder::prepare_size() {
+    const LayerPlan& sp = source_plan();
+    ring = ring_of(sp.ogrid);
+    spacing = ring_spacing(ring);
+    by_m.resize(static_cast<std::size_t>(ni));
     for (int i = 0; i < ni; ++i) by_m[static_cast<std::size_t>(i)] = i;
-    std::stable_sort(by_m.begin(), by_m.end(), [&](int a, int b) {
-        return ring[static_cast<std::size_t>(a)].x() < ring[static_cast<std::size_t>(b)].x();
+    std::stable_sort(by_m.begin(), by_m.end(), [&](int p, int q) {
+        return ring[static_cast<std::size_t>(p)].x() < ring[static_cast<std::size_t>(q)].x();
     });
-    const double s_min = *std::min_element(spacing.begin(), spacing.end());
-    const double s_max = *std::max_element(spacing.begin(), spacing.end());
-    const std::function<double(const Vec2&)> size = [&](const Vec2& x) {
-        double h = h_far, floor = 0.0;
-        auto visit = [&](int i) {
-            const double s = spacing[static_cast<std::size_t>(i)], d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
-            h = std::min(h, s + d);
-            floor = std::max(floor, s - d);
-        };
-        auto settled = [&](int i) {
-            const double reach = grading * std::abs(x.x() - ring[static_cast<std::size_t>(i)].x()) * (1.0 - 1e-12);
-            return s_min + reach >= h && s_max - reach <= floor;
-        };
-        const auto mid = std::lower_bound(by_m.begin(), by_m.end(), x.x(),
-                                          [&](int i, double v) { return ring[static_cast<std::size_t>(i)].x() < v; });
-        for (auto up = mid; up != by_m.end() && !settled(*up); ++up) visit(*up);
-        for (auto down = mid; down != by_m.begin() && !settled(*(down - 1)); --down) visit(*(down - 1));
-        return std::max(h, floor);
-    };
-    const std::function<double(const Vec2&)> size_periodic = [&](const Vec2& x) {
-        return std::min(size(x), size(Vec2(x.x(), x.y() + period)));
-    };
-    const std::vector<Vec2> inlet_line{sp.lower.front(), sp.lower.front() + Vec2(0.0, period)};
-    const std::vector<Vec2> outlet_line{sp.lower.back(), sp.lower.back() + Vec2(0.0, period)};
+    s_min = *std::min_element(spacing.begin(), spacing.end());
+    s_max = *std::max_element(spacing.begin(), spacing.end());
+    size = [this](const Vec2& x) { return size_at(x); };
+    size_periodic = [this](const Vec2& x) { return std::min(size(x), size(Vec2(x.x(), x.y() + period))); };
+    inlet_line = {sp.lower.front(), sp.lower.front() + Vec2(0.0, period)};
+    outlet_line = {sp.lower.back(), sp.lower.back() + Vec2(0.0, period)};
+}
 
-    // A point inside the blade marks the hole: a camber-line point whose inside is checked.
-    Vec2 hole_seed(0.0, 0.0);
-    {
-        std::vector<Vec2> wall;
-        for (int i = 0; i < ni; ++i) wall.push_back(sp.ogrid.at(i, 0));
-        bool found = false;
-        for (double u : {0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8}) {
-            hole_seed = 0.5 * (sp.section.at(u) + sp.section.at(2.0 - u));
-            if (point_in_polygon(hole_seed, wall)) {
-                found = true;
-                break;
-            }
-        }
-        if (!found)
-            throw MeshingError(on_layer(src, spans[src]) + ": no point found inside the blade section");
-    }
-    Boundary bnd;
-    detail::PlanarMesh mesh;
-    std::vector<Vec2> outer;
-    bool relaxed = false;  // the refinement fell back to the 20.7 deg bound
-    auto build = [&](double hf) {
-        h_far = hf;
-        bnd.lower_f = graded_fractions(sp.lower, size_periodic, 2);
-        bnd.inlet_f = graded_fractions(inlet_line, size, 2);
-        bnd.outlet_f = graded_fractions(outlet_line, size, 2);
-        // Outer polygon, counter-clockwise: lower rib, outlet, upper rib back, inlet down.
-        outer.clear();
-        outer.push_back(sp.lower.front());
-        for (double f : bnd.lower_f) outer.push_back(at_fraction(sp.lower, sp.lower_s, f));
-        outer.push_back(sp.lower.back());
-        for (double f : bnd.outlet_f) outer.push_back(sp.lower.back() + Vec2(0.0, f * period));
-        outer.push_back(sp.lower.back() + Vec2(0.0, period));
-        for (auto it = bnd.lower_f.rbegin(); it != bnd.lower_f.rend(); ++it)
-            outer.push_back(at_fraction(sp.lower, sp.lower_s, *it) + Vec2(0.0, period));
-        outer.push_back(sp.lower.front() + Vec2(0.0, period));
-        for (auto it = bnd.inlet_f.rbegin(); it != bnd.inlet_f.rend(); ++it)
-            outer.push_back(sp.lower.front() + Vec2(0.0, *it * period));
-        detail::PlanarDomain dom{outer, ring, hole_seed, {}, {}, {}};
-        // Lower segment s (lower node s to s + 1, node 0 the inlet corner) and upper segment
-        // c_out_up + np - s are each other's images.
-        {
-            const int npp = static_cast<int>(bnd.lower_f.size());
-            const int cou = npp + 2 + static_cast<int>(bnd.outlet_f.size());
-            dom.partner.assign(outer.size(), -1);
-            dom.shift.assign(outer.size(), Vec2(0.0, 0.0));
-            for (int s = 0; s <= npp; ++s) {
-                dom.partner[static_cast<std::size_t>(s)] = cou + npp - s;
-                dom.shift[static_cast<std::size_t>(s)] = Vec2(0.0, period);
-                dom.partner[static_cast<std::size_t>(cou + npp - s)] = s;
-                dom.shift[static_cast<std::size_t>(cou + npp - s)] = Vec2(0.0, -period);
-            }
-        }
-        // A row of equilateral apexes inside the outer boundary: the triangles on the ribs
-        // start well shaped, so refinement never needs a point that would encroach a rib.
-        const std::size_t no = outer.size();
-        for (std::size_t i = 0; i < no; ++i) {
-            const Vec2 a = outer[i], b = outer[(i + 1) % no];
-            const Vec2 d = b - a;
-            const double len = d.norm();
-            const Vec2 apex = 0.5 * (a + b) + (std::sqrt(3.0) / 2.0) * Vec2(-d.y(), d.x());
-            if (!point_in_polygon(apex, outer) || point_in_polygon(apex, ring)) continue;
-            bool clear = true;
-            for (std::size_t j = 0; j < no && clear; ++j)
-                clear = point_segment_distance(apex, outer[j], outer[(j + 1) % no]) > 0.6 * len;
-            for (std::size_t j = 0; j < ring.size() && clear; ++j)
-                clear = (apex - ring[j]).norm() > len;
-            for (const Vec2& q : dom.extra)
-                if (clear) clear = (apex - q).norm() > 0.7 * len;
-            if (clear) dom.extra.push_back(apex);
-        }
-        const double sine = std::sin(o.min_angle * pi / 180.0);
-        try {
-            mesh = detail::triangulate(dom, size, sine * sine);
-        } catch (const detail::RefinementStuck&) {
-            // Above about 20.7 deg Ruppert's refinement need not end; at that bound it does.
-            if (o.min_angle <= 20.7) throw;
-            mesh = detail::triangulate(dom, size, 0.125);
-            if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.min_angle) +
-                                             " deg; refined with the 20.7 deg bound, which always ends");
-            relaxed = true;
-        }
-        return static_cast<int>(mesh.points.size()) - ni;
+// The size: the O-grid ring's spacing, growing linearly away from it up to h_far.
+// Graded up from the ring's spacing to h_far; where the ring is coarser than h_far (many
+// source nodes), graded down from it instead: a triangle on a ring edge can never be smaller
+// than that edge, and asking for it would keep the refinement going for ever.
+// The ring nodes are visited outward in m' from x, and a direction ends where neither term
+// can change any more: from there on s + d >= s_min + grading |dm'| cannot be below h, nor
+// s - d <= s_max - grading |dm'| above the floor (with a margin for rounding, so the value is
+// exactly the one over every node).
+double SourceBuilder::size_at(const Vec2& x) const {
+    double h = h_far, floor = 0.0;
+    auto visit = [&](int i) {
+        const double s = spacing[static_cast<std::size_t>(i)], d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
+        h = std::min(h, s + d);
+        floor = std::max(floor, s - d);
     };
-    {
-        const double area = std::abs(signed_area([&] {
-            std::vector<Vec2> poly = sp.lower;
-            for (auto it = sp.lower.rbegin(); it != sp.lower.rend(); ++it)
-                poly.push_back(*it + Vec2(0.0, period));
-            return poly;
-        }())) - std::abs(signed_area(ring));
-        const double target = o.source_nodes;
-        const double h_max = period;  // no triangle larger than the pitch
-        double h = std::min(h_max, std::sqrt(2.0 * area / (std::sqrt(3.0) * target)));
-        // Secant steps on log(count) against log(h_far) until the target is bracketed, then
-        // geometric bisection of the bracket (the count jumps where a rib gains a node, so the
-        // secant alone can cycle); keep the closest count.
-        double best_h = h;
-        int best_n = -1;
-        double h_prev = 0.0, n_prev = 0.0;
-        double h_many = 0.0, h_few = 0.0;  // largest h with too many nodes, smallest with too few
-        for (int it = 0; it < 16; ++it) {
-            const int n = build(h);
-            if (best_n < 0 || std::abs(n - target) < std::abs(best_n - target)) {
-                best_n = n;
-                best_h = h;
-            }
-            if (std::abs(n - target) <= std::max(2.0, 0.01 * target)) break;
-            if (n > target) h_many = std::max(h_many, h);
-            else h_few = h_few == 0.0 ? h : std::min(h_few, h);
-            double next;
-            if (h_many > 0.0 && h_few > 0.0) {
-                if (h_few / h_many < 1.0 + 1e-6) break;
-                next = std::sqrt(h_many * h_few);
-            } else {
-                double slope = -2.0;  // count ~ h^-2 for a uniform mesh
-                if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
-                    slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) /
-                            (std::log(h) - std::log(h_prev));
-                    if (!(slope < -0.1)) slope = -0.1;
-                }
-                next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
-                next = std::clamp(next, 0.25 * h, 4.0 * h);
-            }
-            h_prev = h;
-            n_prev = n;
-            if (next > h_max) next = h_max;
-            if (next == h) break;
-            h = next;
-        }
-        if (best_h != h_far) build(best_h);
-        if (std::abs(best_n - target) > std::max(2.0, 0.05 * target))
-            rep.notes.push_back("the source mesh has " + std::to_string(best_n) +
-                                " nodes for the " + std::to_string(o.source_nodes) +
-                                " requested: the O-grid ring's spacing and the grading fix the rest");
-    }
+    auto settled = [&](int i) {
+        const double reach = grading * std::abs(x.x() - ring[static_cast<std::size_t>(i)].x()) * (1.0 - 1e-12);
+        return s_min + reach >= h && s_max - reach <= floor;
+    };
+    const auto mid = std::lower_bound(by_m.begin(), by_m.end(), x.x(),
+                                      [&](int i, double v) { return ring[static_cast<std::size_t>(i)].x() < v; });
+    for (auto up = mid; up != by_m.end() && !settled(*up); ++up) visit(*up);
+    for (auto down = mid; down != by_m.begin() && !settled(*(down - 1)); --down) visit(*(down - 1));
+    return std::max(h, floor);
+}
 
-    // The stack: ring, periodic ribs, inlet, outlet, corners, interior.
+// A point inside the blade marks the hole: a camber-line point whose inside is checked.
+void SourceBuilder::find_hole_seed() {
+    const LayerPlan& sp = source_plan();
+    std::vector<Vec2> wall;
+    for (int i = 0; i < ni; ++i) wall.push_back(sp.ogrid.at(i, 0));
+    bool found = false;
+    for (double u : {0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8}) {
+        hole_seed = 0.5 * (sp.section.at(u) + sp.section.at(2.0 - u));
+        if (point_in_polygon(hole_seed, wall)) {
+            found = true;
+            break;
+        }
+    }
+    if (!found)
+        throw MeshingError(on_layer(src, spans[src]) + ": no point found inside the blade section");
+}
+
+// The source mesh for the far-field size \p hf (into bnd, outer and mesh); its node count, the
+// ring excluded.
+int SourceBuilder::build(double hf) {
+    h_far = hf;
+    const LayerPlan& sp = source_plan();
+    bnd.lower_f = graded_fractions(sp.lower, size_periodic, 2);
+    bnd.inlet_f = graded_fractions(inlet_line, size, 2);
+    bnd.outlet_f = graded_fractions(outlet_line, size, 2);
+    outer_polygon();
+    detail::PlanarDomain dom{outer, ring, hole_seed, {}, {}, {}};
+    pair_ribs(dom);
+    add_apexes(dom);
+    const double sine = std::sin(o.min_angle * pi / 180.0);
+    try {
+        mesh = detail::triangulate(dom, size, sine * sine);
+    } catch (const detail::RefinementStuck&) {
+        // Above about 20.7 deg Ruppert's refinement need not end; at that bound it does.
+        if (o.min_angle <= 20.7) throw;
+        mesh = detail::triangulate(dom, size, 0.125);
+        if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.min_angle) +
+                                         " deg; refined with the 20.7 deg bound, which always ends");
+        relaxed = true;
+    }
+    return static_cast<int>(mesh.points.size()) - ni;
+}
+
+// Outer polygon, counter-clockwise: lower rib, outlet, upper rib back, inlet down.
+void SourceBuilder::outer_polygon() {
+    const LayerPlan& sp = source_plan();
+    outer.clear();
+    outer.push_back(sp.lower.front());
+    for (double f : bnd.lower_f) outer.push_back(at_fraction(sp.lower, sp.lower_s, f));
+    outer.push_back(sp.lower.back());
+    for (double f : bnd.outlet_f) outer.push_back(sp.lower.back() + Vec2(0.0, f * period));
+    outer.push_back(sp.lower.back() + Vec2(0.0, period));
+    for (auto it = bnd.lower_f.rbegin(); it != bnd.lower_f.rend(); ++it)
+        outer.push_back(at_fraction(sp.lower, sp.lower_s, *it) + Vec2(0.0, period));
+    outer.push_back(sp.lower.front() + Vec2(0.0, period));
+    for (auto it = bnd.inlet_f.rbegin(); it != bnd.inlet_f.rend(); ++it)
+        outer.push_back(sp.lower.front() + Vec2(0.0, *it * period));
+}
+
+// Lower segment s (lower node s to s + 1, node 0 the inlet corner) and upper segment
+// c_out_up + np - s are each other's images.
+void SourceBuilder::pair_ribs(detail::PlanarDomain& dom) const {
+    const int npp = static_cast<int>(bnd.lower_f.size());
+    const int cou = npp + 2 + static_cast<int>(bnd.outlet_f.size());
+    dom.partner.assign(outer.size(), -1);
+    dom.shift.assign(outer.size(), Vec2(0.0, 0.0));
+    for (int s = 0; s <= npp; ++s) {
+        dom.partner[static_cast<std::size_t>(s)] = cou + npp - s;
+        dom.shift[static_cast<std::size_t>(s)] = Vec2(0.0, period);
+        dom.partner[static_cast<std::size_t>(cou + npp - s)] = s;
+        dom.shift[static_cast<std::size_t>(cou + npp - s)] = Vec2(0.0, -period);
+    }
+}
+
+// A row of equilateral apexes inside the outer boundary: the triangles on the ribs
+// start well shaped, so refinement never needs a point that would encroach a rib.
+void SourceBuilder::add_apexes(detail::PlanarDomain& dom) const {
+    const std::size_t no = outer.size();
+    for (std::size_t i = 0; i < no; ++i) {
+        const Vec2 a = outer[i], c = outer[(i + 1) % no];
+        const Vec2 d = c - a;
+        const double len = d.norm();
+        const Vec2 apex = 0.5 * (a + c) + (std::sqrt(3.0) / 2.0) * Vec2(-d.y(), d.x());
+        if (!point_in_polygon(apex, outer) || point_in_polygon(apex, ring)) continue;
+        bool clear = true;
+        for (std::size_t j = 0; j < no && clear; ++j)
+            clear = point_segment_distance(apex, outer[j], outer[(j + 1) % no]) > 0.6 * len;
+        for (std::size_t j = 0; j < ring.size() && clear; ++j)
+            clear = (apex - ring[j]).norm() > len;
+        for (const Vec2& q : dom.extra)
+            if (clear) clear = (apex - q).norm() > 0.7 * len;
+        if (clear) dom.extra.push_back(apex);
+    }
+}
+
+// The far-field size whose mesh has about the requested node count; the mesh built with it.
+void SourceBuilder::search_far_size() {
+    const LayerPlan& sp = source_plan();
+    const double area = std::abs(signed_area([&] {
+        std::vector<Vec2> poly = sp.lower;
+        for (auto it = sp.lower.rbegin(); it != sp.lower.rend(); ++it)
+            poly.push_back(*it + Vec2(0.0, period));
+        return poly;
+    }())) - std::abs(signed_area(ring));
+    const double target = o.source_nodes;
+    const double h_max = period;  // no triangle larger than the pitch
+    double h = std::min(h_max, std::sqrt(2.0 * area / (std::sqrt(3.0) * target)));
+    // Secant steps on log(count) against log(h_far) until the target is bracketed, then
+    // geometric bisection of the bracket (the count jumps where a rib gains a node, so the
+    // secant alone can cycle); keep the closest count.
+    double best_h = h;
+    int best_n = -1;
+    double h_prev = 0.0, n_prev = 0.0;
+    double h_many = 0.0, h_few = 0.0;  // largest h with too many nodes, smallest with too few
+    for (int it = 0; it < 16; ++it) {
+        const int n = build(h);
+        if (best_n < 0 || std::abs(n - target) < std::abs(best_n - target)) {
+            best_n = n;
+            best_h = h;
+        }
+        if (std::abs(n - target) <= std::max(2.0, 0.01 * target)) break;
+        if (n > target) h_many = std::max(h_many, h);
+        else h_few = h_few == 0.0 ? h : std::min(h_few, h);
+        double next;
+        if (h_many > 0.0 && h_few > 0.0) {
+            if (h_few / h_many < 1.0 + 1e-6) break;
+            next = std::sqrt(h_many * h_few);
+        } else {
+            double slope = -2.0;  // count ~ h^-2 for a uniform mesh
+            if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
+                slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) /
+                        (std::log(h) - std::log(h_prev));
+                if (!(slope < -0.1)) slope = -0.1;
+            }
+            next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
+            next = std::clamp(next, 0.25 * h, 4.0 * h);
+        }
+        h_prev = h;
+        n_prev = n;
+        if (next > h_max) next = h_max;
+        if (next == h) break;
+        h = next;
+    }
+    if (best_h != h_far) build(best_h);
+    if (std::abs(best_n - target) > std::max(2.0, 0.05 * target))
+        rep.notes.push_back("the source mesh has " + std::to_string(best_n) +
+                            " nodes for the " + std::to_string(o.source_nodes) +
+                            " requested: the O-grid ring's spacing and the grading fix the rest");
+}
+
+// The stack: ring, periodic ribs, inlet, outlet, corners, interior.
+LayerStack SourceBuilder::make_stack() {
     LayerStack stack(b, spans, ni, nj);
     stack.source_layer = src;
     stack.blade_file = b.source;
-    {
-        std::ostringstream os;
-        os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
-           << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
-           << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
-           << " source-span=" << o.source_span << " inlet=" << z_in << " outlet=" << z_out
-           << " periodic-angle-limit=" << o.periodic_angle_limit
-           << " rib-smoothing=" << o.rib_smoothing << " grading=" << o.grading
-           << " min-angle=" << o.min_angle;
-        stack.settings = os.str();
-    }
+    stack.settings = settings();
     for (int k = 0; k < L; ++k) stack.layer(k).ogrid = plan[static_cast<std::size_t>(k)].ogrid;
+    const OuterLayout layout(static_cast<int>(outer.size()), ni, bnd);
+    const Sides sides = classify(layout);
+    std::vector<int> vmap(mesh.points.size(), -1);
+    // Room for every vertex, edge and face at once: a vertex carries one coordinate array per
+    // layer, and growing them vertex by vertex would move them again and again.
+    stack.mesh().reserve(mesh.points.size(), mesh.points.size() + mesh.triangles.size(), mesh.triangles.size());
     std::vector<Vec2> per(static_cast<std::size_t>(L));
-    // Classify the planar mesh's points: outer polygon layout [0] inlet-lower corner,
-    // [1..np] lower rib, [np+1] outlet-lower corner, outlet nodes, outlet-upper corner, upper
-    // rib (reversed), inlet-upper corner, inlet nodes (reversed); then the ring; then points
-    // added on outer segments (mesh.segment) or inside.
-    const int n_outer = static_cast<int>(outer.size());
-    const int np0 = static_cast<int>(bnd.lower_f.size()), nout0 = static_cast<int>(bnd.outlet_f.size());
-    const int c_in_lo = 0, c_out_lo = np0 + 1, c_out_up = np0 + 2 + nout0, c_in_up = c_out_up + np0 + 1;
-    enum Kind { k_lower, k_upper, k_inlet, k_outlet, k_corner, k_ring, k_interior };
-    auto kind_of_segment = [&](int seg) {
-        if (seg <= np0) return k_lower;
-        if (seg < c_out_up) return k_outlet;
-        if (seg < c_in_up) return k_upper;
-        return k_inlet;
-    };
-    auto kind_of = [&](int i) {
-        if (i == c_in_lo || i == c_out_lo || i == c_out_up || i == c_in_up) return k_corner;
-        if (i < n_outer) {
-            if (i <= np0) return k_lower;
-            if (i < c_out_up) return k_outlet;
-            if (i < c_in_up) return k_upper;
-            return k_inlet;
-        }
-        if (i < n_outer + ni) return k_ring;
-        const int seg = mesh.segment[static_cast<std::size_t>(i)];
-        return seg < 0 ? k_interior : kind_of_segment(seg);
-    };
-    auto fraction_on = [](const std::vector<Vec2>& line, const std::vector<double>& s, const Vec2& p) {
-        double best = 1e300, f = 0.0;
-        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-            const Vec2 d = line[i + 1] - line[i];
-            const double len2 = d.squaredNorm();
-            const double t = std::clamp((p - line[i]).dot(d) / len2, 0.0, 1.0);
-            const double dist = (line[i] + t * d - p).norm();
-            if (dist < best) {
-                best = dist;
-                f = (s[i] + t * std::sqrt(len2)) / s.back();
-            }
-        }
-        return f;
-    };
-    std::vector<std::pair<double, int>> lower, upper, inlet, outlet;
+    for (int i = 0; i < ni; ++i) {
+        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
+        vmap[static_cast<std::size_t>(layout.n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
+    }
+    add_ribs(stack, vmap, sides);
+    add_inlet_outlet(stack, vmap, sides);
+    add_corners(stack, vmap, layout);
+    const std::optional<HilbertKey> key = add_interior(stack, vmap, layout);
+    for (std::size_t i = 0; i < vmap.size(); ++i)
+        if (vmap[i] < 0) throw MeshingError("internal: an unmapped source-mesh vertex");
+    add_faces(stack, vmap, key);
+    for (int k = 0; k < L; ++k) stack.layer(k).interior_set = k == src;
+    return stack;
+}
+
+std::string SourceBuilder::settings() const {
+    std::ostringstream os;
+    os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
+       << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
+       << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
+       << " source-span=" << o.source_span << " inlet=" << z_in << " outlet=" << z_out
+       << " periodic-angle-limit=" << o.periodic_angle_limit
+       << " rib-smoothing=" << o.rib_smoothing << " grading=" << o.grading
+       << " min-angle=" << o.min_angle;
+    return os.str();
+}
+
+// The planar mesh's boundary nodes by side, in order along each; the ribs' nodes must pair.
+Sides SourceBuilder::classify(const OuterLayout& layout) const {
+    const LayerPlan& sp = source_plan();
+    Sides sides;
     for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) {
         const Vec2& p = mesh.points[static_cast<std::size_t>(i)];
-        switch (kind_of(i)) {
-            case k_lower: lower.push_back({fraction_on(sp.lower, sp.lower_s, p), i}); break;
-            case k_upper: upper.push_back({fraction_on(sp.lower, sp.lower_s, p - Vec2(0.0, period)), i}); break;
-            case k_inlet: inlet.push_back({(p.y() - sp.lower.front().y()) / period, i}); break;
-            case k_outlet: outlet.push_back({(p.y() - sp.lower.back().y()) / period, i}); break;
+        switch (layout.kind_of(i, mesh.segment)) {
+            case OuterLayout::k_lower: sides.lower.push_back({fraction_on(sp.lower, sp.lower_s, p), i}); break;
+            case OuterLayout::k_upper: sides.upper.push_back({fraction_on(sp.lower, sp.lower_s, p - Vec2(0.0, period)), i}); break;
+            case OuterLayout::k_inlet: sides.inlet.push_back({(p.y() - sp.lower.front().y()) / period, i}); break;
+            case OuterLayout::k_outlet: sides.outlet.push_back({(p.y() - sp.lower.back().y()) / period, i}); break;
             default: break;
         }
     }
-    for (auto* v : {&lower, &upper, &inlet, &outlet}) std::sort(v->begin(), v->end());
-    if (lower.size() != upper.size())
+    for (auto* v : {&sides.lower, &sides.upper, &sides.inlet, &sides.outlet}) std::sort(v->begin(), v->end());
+    if (sides.lower.size() != sides.upper.size())
         throw MeshingError(on_layer(src, spans[src]) + ": the periodic ribs have " +
-                           std::to_string(lower.size()) + " and " + std::to_string(upper.size()) +
+                           std::to_string(sides.lower.size()) + " and " + std::to_string(sides.upper.size()) +
                            " nodes");
-    for (std::size_t r = 0; r < lower.size(); ++r)
-        if (std::abs(lower[r].first - upper[r].first) > 1e-9)
+    for (std::size_t r = 0; r < sides.lower.size(); ++r)
+        if (std::abs(sides.lower[r].first - sides.upper[r].first) > 1e-9)
             throw MeshingError(on_layer(src, spans[src]) + ": unpaired periodic nodes");
-    std::vector<int> vmap(mesh.points.size(), -1);
-    // Room for every vertex, edge and face at once: a vertex carries one coordinate array per
-    // layer, and growing them vertex by vertex moved them again and again (a tenth of this
-    // stage at 201 layers).
-    stack.mesh().reserve(mesh.points.size(), mesh.points.size() + mesh.triangles.size(), mesh.triangles.size());
-    for (int i = 0; i < ni; ++i) {
-        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
-        vmap[static_cast<std::size_t>(n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
-    }
-    // Rib nodes keep their place relative to the blade: a node's arc-length fraction on the
-    // source layer's inlet extension, camber part or outlet extension is kept on the same piece
-    // of every other layer (a single fraction of the whole rib would slide the nodes along the
-    // rib against the blade as the stagger and the extensions change with span).
-    auto piece_ends = [&](const LayerPlan& p) {
-        const double total = p.lower_s.back();
-        return std::pair{p.lower_s[p.le] / total, p.lower_s[p.te] / total};
-    };
+    return sides;
+}
+
+// Rib nodes keep their place relative to the blade: a node's arc-length fraction on the
+// source layer's inlet extension, camber part or outlet extension is kept on the same piece
+// of every other layer (a single fraction of the whole rib would slide the nodes along the
+// rib against the blade as the stagger and the extensions change with span).
+void SourceBuilder::add_ribs(LayerStack& stack, std::vector<int>& vmap, const Sides& sides) const {
     // Plain variables, not a structured binding: lambdas capture those only since C++20, which
     // clang 14 (the sanitizer and fuzzing build) does not implement.
-    const std::pair<double, double> src_ends = piece_ends(sp);
+    const std::pair<double, double> src_ends = piece_ends(source_plan());
     const double src_le = src_ends.first, src_te = src_ends.second;
     auto rib_point = [&](int k, double f) {
         const LayerPlan& p = plan[static_cast<std::size_t>(k)];
@@ -711,20 +845,25 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
         else g = te + (f - src_te) / (1.0 - src_te) * (1.0 - te);
         return at_fraction(p.lower, p.lower_s, g);
     };
-    for (std::size_t r = 0; r < lower.size(); ++r) {
-        const double f = lower[r].first;
+    std::vector<Vec2> per(static_cast<std::size_t>(L));
+    for (std::size_t r = 0; r < sides.lower.size(); ++r) {
+        const double f = sides.lower[r].first;
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = rib_point(k, f);
-        per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(lower[r].second)];
+        per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(sides.lower[r].second)];
         const int lo = stack.add_vertex(VertexRole::periodic_lower, per).idx();
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)].y() += period;
         const int up = stack.add_vertex(VertexRole::periodic_upper, per).idx();
         stack.set_partner(OpenMesh::VertexHandle(lo), up);
         stack.set_partner(OpenMesh::VertexHandle(up), lo);
-        vmap[static_cast<std::size_t>(lower[r].second)] = lo;
-        vmap[static_cast<std::size_t>(upper[r].second)] = up;
+        vmap[static_cast<std::size_t>(sides.lower[r].second)] = lo;
+        vmap[static_cast<std::size_t>(sides.upper[r].second)] = up;
     }
+}
+
+void SourceBuilder::add_inlet_outlet(LayerStack& stack, std::vector<int>& vmap, const Sides& sides) const {
+    std::vector<Vec2> per(static_cast<std::size_t>(L));
     for (const auto& [list, role, at_inlet] :
-         {std::tuple{&inlet, VertexRole::inlet, true}, std::tuple{&outlet, VertexRole::outlet, false}}) {
+         {std::tuple{&sides.inlet, VertexRole::inlet, true}, std::tuple{&sides.outlet, VertexRole::outlet, false}}) {
         for (const auto& [g, i] : *list) {
             for (int k = 0; k < L; ++k) {
                 const LayerPlan& p = plan[static_cast<std::size_t>(k)];
@@ -734,42 +873,54 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
             vmap[static_cast<std::size_t>(i)] = stack.add_vertex(role, per).idx();
         }
     }
-    for (const int corner : {c_in_lo, c_in_up, c_out_lo, c_out_up}) {
-        const bool up = corner == c_in_up || corner == c_out_up;
-        const bool in = corner == c_in_lo || corner == c_in_up;
+}
+
+void SourceBuilder::add_corners(LayerStack& stack, std::vector<int>& vmap, const OuterLayout& layout) const {
+    std::vector<Vec2> per(static_cast<std::size_t>(L));
+    for (const int corner : {layout.c_in_lo, layout.c_in_up, layout.c_out_lo, layout.c_out_up}) {
+        const bool up = corner == layout.c_in_up || corner == layout.c_out_up;
+        const bool in = corner == layout.c_in_lo || corner == layout.c_in_up;
         for (int k = 0; k < L; ++k) {
             const LayerPlan& p = plan[static_cast<std::size_t>(k)];
             per[static_cast<std::size_t>(k)] = (in ? p.lower.front() : p.lower.back()) + Vec2(0.0, up ? period : 0.0);
         }
         vmap[static_cast<std::size_t>(corner)] = stack.add_vertex(VertexRole::corner, per).idx();
     }
-    for (auto [a, c] : {std::pair{c_in_lo, c_in_up}, std::pair{c_out_lo, c_out_up}}) {
+    for (auto [a, c] : {std::pair{layout.c_in_lo, layout.c_in_up}, std::pair{layout.c_out_lo, layout.c_out_up}}) {
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(a)]), vmap[static_cast<std::size_t>(c)]);
         stack.set_partner(OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(c)]), vmap[static_cast<std::size_t>(a)]);
     }
-    // On large layers, interior nodes and triangles in the order of a Hilbert curve through the
-    // source layer: neighbours in the mesh are then mostly near in memory too, so every later
-    // stage (node-by-node smoothing, relaxation, swapping, extrusion) reads a node's ring from
-    // cache; the triangulator's own order follows its refinement and scatters them. Small
-    // layers fit the caches whatever the order and keep the triangulator's: the order of the
-    // node-by-node sweeps changes the result, and at the paper's resolution the Hilbert order
-    // happened to cost rotor88 15 % more time at the defaults (and 0.46 against 0.49 min tau).
+}
+
+// On large layers, interior nodes and triangles in the order of a Hilbert curve through the
+// source layer: neighbours in the mesh are then mostly near in memory too, so every later
+// stage (node-by-node smoothing, relaxation, swapping, extrusion) reads a node's ring from
+// cache; the triangulator's own order follows its refinement and scatters them. Small
+// layers fit the caches whatever the order and keep the triangulator's: the order of the
+// node-by-node sweeps changes the result, and at the paper's resolution the triangulator's
+// order gives the better mesh, in less time. Returns the curve's key if the order is the
+// curve's (the triangles then follow it too).
+std::optional<HilbertKey> SourceBuilder::add_interior(LayerStack& stack, std::vector<int>& vmap,
+                                                      const OuterLayout& layout) const {
     std::vector<std::pair<std::uint64_t, int>> interior;  // (its key on the curve, or 0; its index)
     for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i)
-        if (kind_of(i) == k_interior) interior.emplace_back(0, i);
+        if (layout.kind_of(i, mesh.segment) == OuterLayout::k_interior) interior.emplace_back(0, i);
     std::optional<HilbertKey> key;
     if (interior.size() > hilbert_order_above) {
         key.emplace(mesh.points);
         for (auto& [at, i] : interior) at = (*key)(mesh.points[static_cast<std::size_t>(i)]);
         std::sort(interior.begin(), interior.end());
     }
+    std::vector<Vec2> per(static_cast<std::size_t>(L));
     for (const auto& [unused, i] : interior) {
         for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = Vec2(nan, nan);
         per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
         vmap[static_cast<std::size_t>(i)] = stack.add_vertex(VertexRole::interior, per).idx();
     }
-    for (std::size_t i = 0; i < vmap.size(); ++i)
-        if (vmap[i] < 0) throw MeshingError("internal: an unmapped source-mesh vertex");
+    return key;
+}
+
+void SourceBuilder::add_faces(LayerStack& stack, const std::vector<int>& vmap, const std::optional<HilbertKey>& key) const {
     TriMesh& tm = stack.mesh();
     std::vector<std::pair<std::uint64_t, int>> faces;  // as the interior nodes, by centroid
     faces.reserve(mesh.triangles.size());
@@ -789,9 +940,10 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
                                    OpenMesh::VertexHandle(vmap[static_cast<std::size_t>(t[2])]));
         if (!f.is_valid()) throw MeshingError("the source mesh is not manifold");
     }
-    for (int k = 0; k < L; ++k) stack.layer(k).interior_set = k == src;
+}
 
-    // Verify and report the source mesh.
+// Verify and report the source mesh.
+void SourceBuilder::report_source_mesh() {
     rep.source_nodes = static_cast<int>(mesh.points.size()) - ni;
     rep.triangles = static_cast<int>(mesh.triangles.size());
     rep.min_angle = 180.0;
@@ -810,7 +962,16 @@ LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, Sourc
             throw MeshingError(on_layer(src, spans[src]) + ": the source mesh has an inverted "
                                "triangle near (" + fmt(a.x()) + ", " + fmt(a.y()) + ")");
     }
-    return stack;
+}
+
+}  // namespace
+
+LayerStack build_source(const BladeSurface& blade, const SourceOptions& o, SourceReport* report) {
+    SourceReport local;
+    SourceReport& rep = report ? *report : local;
+    rep = SourceReport{};
+    check_source_options(o);
+    return SourceBuilder(blade, o, rep).run();
 }
 
 }  // namespace turbo
