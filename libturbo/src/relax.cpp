@@ -229,7 +229,25 @@ public:
         rep.min_tau_before = rep.min_tau_after = min_tau(x0_);
         rep.variables = plan_.variables;
         if (!(rep.min_tau_before > 0.0) || plan_.variables == 0) return rep;
-        // Per layer: the periodic offsets and the sliding lines from the points as they are.
+        prepare_lines(n);
+        prepare_scale(n);
+        m0_ = rep.min_tau_before;
+        rep.relaxed = true;
+        y_ = x0_;
+        for (auto& gv : gv_) gv.assign(n, Vec2::Zero());
+        Eigen::VectorXd z = Eigen::VectorXd::Zero(plan_.variables), g(plan_.variables);
+        double e = energy(z, &g);
+        if (!std::isfinite(e)) return rep;
+        if (!shift.empty()) inherit(shift, z, g, e, rep);
+        shift.assign(n, Vec2::Zero());
+        Descent(*this, z, g, e).run(rep);
+        keep_if_better(z, shift, rep);
+        return rep;
+    }
+
+private:
+    // Per layer: the periodic offsets and the sliding lines from the points as they are.
+    void prepare_lines(std::size_t n) {
         offset_.assign(n, Vec2::Zero());
         dir_.assign(n, Vec2::Zero());
         active_.assign(n, 1);
@@ -245,9 +263,12 @@ public:
                 else dir_[i] = (b - a) / len;
             }
         }
-        // Each node's variables are in units of half its mean edge length (every edge of a
-        // triangle adds its length once and counts twice at each end; a diagonal preconditioner:
-        // E's curvature at a node goes as 1 / length^2, and the layer's triangles are graded).
+    }
+
+    // Each node's variables are in units of half its mean edge length (every edge of a
+    // triangle adds its length once and counts twice at each end; a diagonal preconditioner:
+    // E's curvature at a node goes as 1 / length^2, and the layer's triangles are graded).
+    void prepare_scale(std::size_t n) {
         scale_.assign(n, 0.0);
         std::vector<int> count(n, 0);
         for (const auto& t : plan_.tri)
@@ -261,161 +282,29 @@ public:
                 count[b] += 2;
             }
         for (std::size_t i = 0; i < n; ++i) scale_[i] = count[i] > 0 ? scale_[i] / count[i] : 0.0;
-        m0_ = rep.min_tau_before;
-        rep.relaxed = true;
-        y_ = x0_;
-        for (auto& gv : gv_) gv.assign(n, Vec2::Zero());
-        Eigen::VectorXd z = Eigen::VectorXd::Zero(plan_.variables), g(plan_.variables);
-        double e = energy(z, &g);
-        if (!std::isfinite(e)) return rep;
-        if (!shift.empty()) {
-            // The whole shift, else half of it, ... : the first that inverts nothing and lowers E.
-            const Eigen::VectorXd zs = start(shift);
-            Eigen::VectorXd zt, gs(plan_.variables);
-            for (double part = 1.0; part > 0.1; part *= 0.5) {
-                zt = part * zs;
-                const double es = energy(zt, &gs);
-                if (std::isfinite(es) && es < e) {
-                    z.swap(zt);
-                    g.swap(gs);
-                    e = es;
-                    rep.inherited = part;
-                    break;
-                }
+    }
+
+    // The whole shift, else half of it, ... : the first that inverts nothing and lowers E
+    // becomes the start (z, its gradient g and energy e).
+    void inherit(const std::vector<Vec2>& shift, Eigen::VectorXd& z, Eigen::VectorXd& g, double& e, RelaxReport& rep) {
+        const Eigen::VectorXd zs = start(shift);
+        Eigen::VectorXd zt, gs(plan_.variables);
+        for (double part = 1.0; part > 0.1; part *= 0.5) {
+            zt = part * zs;
+            const double es = energy(zt, &gs);
+            if (std::isfinite(es) && es < e) {
+                z.swap(zt);
+                g.swap(gs);
+                e = es;
+                rep.inherited = part;
+                break;
             }
         }
-        shift.assign(n, Vec2::Zero());
-        // A first step of at most a tenth of the unit (a twentieth of an edge) along -g.
-        const double edge = 1.0;
-        // The correction pairs with their products s.y and y.y (computed once, at the push);
-        // with the preconditioner P, also P^-1 y, and y.P^-1 y instead of y.y.
-        struct Pair {
-            Eigen::VectorXd s, y, py;
-            double sy = 0.0, yy = 0.0;
-        };
-        const bool pc = pc_ != nullptr;
-        const Eigen::Index nv = plan_.variables;
-        Eigen::VectorXd h, hn;  // P^-1 g
-        if (pc) {
-            h = g;
-            pc_->apply(h, work_, team_);
-            hn.resize(nv);
-        }
-        std::deque<Pair> pairs;
-        Pair spare;
-        std::vector<double> alpha;
-        std::deque<double> recent{e};
-        Eigen::VectorXd d(nv), hq(pc ? nv : 0), zn(nv), gn(nv);
-        // The vector work below runs in two halves of the variables (on two threads once the
-        // other chain is done; see detail::Assist): elementwise, and dot products as the sum of
-        // the halves' (so the same whether or not they ran apart).
-        auto halves = [&](auto&& f) {
-            team_.both([&](int part) {
-                const Eigen::Index a = part == 0 ? 0 : nv / 2, len = part == 0 ? nv / 2 : nv - nv / 2;
-                f(part, a, len);
-            });
-        };
-        auto dot = [&](const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
-            double sum[2];
-            halves([&](int part, Eigen::Index a, Eigen::Index len) { sum[part] = u.segment(a, len).dot(w.segment(a, len)); });
-            return sum[0] + sum[1];
-        };
-        auto steepest = [&]() {  // d = -P^-1 g (or -g), scaled to the first step; false if g = 0
-            double gmax[2];
-            halves([&](int part, Eigen::Index a, Eigen::Index len) {
-                d.segment(a, len) = pc ? -h.segment(a, len) : -g.segment(a, len);
-                gmax[part] = len > 0 ? d.segment(a, len).cwiseAbs().maxCoeff() : 0.0;
-            });
-            const double m = std::max(gmax[0], gmax[1]);
-            if (!(m > 0.0)) return false;
-            halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) *= 0.1 * edge / m; });
-            return true;
-        };
-        for (int it = 0; it < o_.iterations; ++it) {
-            // L-BFGS two-loop recursion (H0 = gamma P^-1).
-            halves([&](int, Eigen::Index a, Eigen::Index len) {
-                d.segment(a, len) = -g.segment(a, len);
-                if (pc) hq.segment(a, len) = -h.segment(a, len);
-            });
-            alpha.assign(pairs.size(), 0.0);
-            for (std::size_t j = pairs.size(); j-- > 0;) {
-                const Pair& q = pairs[j];
-                alpha[j] = dot(q.s, d) / q.sy;
-                halves([&](int, Eigen::Index a, Eigen::Index len) {
-                    d.segment(a, len) -= alpha[j] * q.y.segment(a, len);
-                    if (pc) hq.segment(a, len) -= alpha[j] * q.py.segment(a, len);
-                });
-            }
-            if (pc) d.swap(hq);
-            bool moving = true;
-            if (pairs.empty()) {
-                if (!steepest()) break;
-            } else {
-                const double gamma = pairs.back().sy / pairs.back().yy;
-                halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) *= gamma; });
-            }
-            for (std::size_t j = 0; j < pairs.size(); ++j) {
-                const Pair& q = pairs[j];
-                const double c = alpha[j] - dot(q.y, d) / q.sy;
-                halves([&](int, Eigen::Index a, Eigen::Index len) { d.segment(a, len) += q.s.segment(a, len) * c; });
-            }
-            double slope = dot(d, g);
-            if (!(slope < 0.0)) {  // not a descent direction: start the memory again
-                pairs.clear();
-                moving = steepest();
-                if (moving) slope = dot(d, g);
-            }
-            if (!moving) break;
-            // Backtracking (Armijo); an inverted triangle makes E infinite.
-            double step = 1.0, en = std::numeric_limits<double>::infinity();
-            for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
-                halves([&](int, Eigen::Index a, Eigen::Index len) { zn.segment(a, len) = z.segment(a, len) + step * d.segment(a, len); });
-                en = energy(zn, &gn);
-                if (std::isfinite(en) && en <= e + 1e-4 * step * slope) break;
-                en = std::numeric_limits<double>::infinity();
-            }
-            if (!std::isfinite(en)) break;
-            if (pc) {
-                halves([&](int, Eigen::Index a, Eigen::Index len) { hn.segment(a, len) = gn.segment(a, len); });
-                pc_->apply(hn, work_, team_);
-            }
-            // The new pair reuses the storage of a dropped one.
-            spare.s.resize(nv);
-            spare.y.resize(nv);
-            if (pc) spare.py.resize(nv);
-            double sy[2], yy[2];
-            halves([&](int part, Eigen::Index a, Eigen::Index len) {
-                auto ds = spare.s.segment(a, len), dy = spare.y.segment(a, len);
-                ds = zn.segment(a, len) - z.segment(a, len);
-                dy = gn.segment(a, len) - g.segment(a, len);
-                sy[part] = ds.dot(dy);
-                if (pc) {
-                    auto dpy = spare.py.segment(a, len);
-                    dpy = hn.segment(a, len) - h.segment(a, len);
-                    yy[part] = dy.dot(dpy);
-                } else {
-                    yy[part] = dy.dot(dy);
-                }
-            });
-            spare.sy = sy[0] + sy[1];
-            if (spare.sy > 0.0) {
-                spare.yy = yy[0] + yy[1];
-                pairs.push_back(std::move(spare));
-                spare = Pair{};
-                if (static_cast<int>(pairs.size()) > o_.history) {
-                    spare = std::move(pairs.front());
-                    pairs.pop_front();
-                }
-            }
-            z.swap(zn);
-            g.swap(gn);
-            if (pc) h.swap(hn);
-            e = en;
-            ++rep.iterations;
-            recent.push_back(e);
-            if (recent.size() > 11) recent.pop_front();
-            if (recent.size() == 11 && recent.front() - e <= o_.tolerance * recent.front()) break;
-        }
+    }
+
+    // The points of variables \p z, kept if they raise the layer's min tau; \p shift is then
+    // their displacement.
+    void keep_if_better(const Eigen::VectorXd& z, std::vector<Vec2>& shift, RelaxReport& rep) {
         std::vector<Vec2> y = x0_;
         place(z, y);
         const double after = min_tau(y);
@@ -425,10 +314,183 @@ public:
             rep.kept = true;
             rep.min_tau_after = after;
         }
-        return rep;
     }
 
-private:
+    // L-BFGS from z (its gradient g, energy e), preconditioned if the relaxer has a
+    // preconditioner: z, g and e end at the last accepted step.
+    class Descent {
+    public:
+        Descent(LayerRelaxer& r, Eigen::VectorXd& z, Eigen::VectorXd& g, double& e)
+            : r_(r), z_(z), g_(g), e_(e), pc_(r.pc_ != nullptr), nv_(r.plan_.variables), recent_{e},
+              d_(nv_), hq_(pc_ ? nv_ : 0), zn_(nv_), gn_(nv_) {
+            if (pc_) {
+                h_ = g_;
+                r_.pc_->apply(h_, r_.work_, r_.team_);
+                hn_.resize(nv_);
+            }
+        }
+
+        void run(RelaxReport& rep) {
+            for (int it = 0; it < r_.o_.iterations; ++it) {
+                double slope = 0.0;
+                if (!direction(slope)) break;
+                if (!line_search(slope)) break;
+                accept();
+                ++rep.iterations;
+                recent_.push_back(e_);
+                if (recent_.size() > 11) recent_.pop_front();
+                if (recent_.size() == 11 && recent_.front() - e_ <= r_.o_.tolerance * recent_.front()) break;
+            }
+        }
+
+    private:
+        // The correction pairs with their products s.y and y.y (computed once, at the push);
+        // with the preconditioner P, also P^-1 y, and y.P^-1 y instead of y.y.
+        struct Pair {
+            Eigen::VectorXd s, y, py;
+            double sy = 0.0, yy = 0.0;
+        };
+
+        // The vector work runs in two halves of the variables (on two threads once the
+        // other chain is done; see detail::Assist): elementwise, and dot products as the sum of
+        // the halves' (so the same whether or not they ran apart).
+        template <class F>
+        void halves(F&& f) {
+            r_.team_.both([&](int part) {
+                const Eigen::Index a = part == 0 ? 0 : nv_ / 2, len = part == 0 ? nv_ / 2 : nv_ - nv_ / 2;
+                f(part, a, len);
+            });
+        }
+
+        double dot(const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
+            double sum[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) { sum[part] = u.segment(a, len).dot(w.segment(a, len)); });
+            return sum[0] + sum[1];
+        }
+
+        // d = -P^-1 g (or -g), scaled to a first step of at most a tenth of the unit (a
+        // twentieth of an edge); false if g = 0.
+        bool steepest() {
+            constexpr double edge = 1.0;
+            double gmax[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) {
+                d_.segment(a, len) = pc_ ? -h_.segment(a, len) : -g_.segment(a, len);
+                gmax[part] = len > 0 ? d_.segment(a, len).cwiseAbs().maxCoeff() : 0.0;
+            });
+            const double m = std::max(gmax[0], gmax[1]);
+            if (!(m > 0.0)) return false;
+            halves([&](int, Eigen::Index a, Eigen::Index len) { d_.segment(a, len) *= 0.1 * edge / m; });
+            return true;
+        }
+
+        // The step's direction d, by the L-BFGS two-loop recursion (H0 = gamma P^-1), and its
+        // \p slope d.g; the steepest descent where that is not downhill (the memory starts
+        // again). False if there is no direction to go.
+        bool direction(double& slope) {
+            halves([&](int, Eigen::Index a, Eigen::Index len) {
+                d_.segment(a, len) = -g_.segment(a, len);
+                if (pc_) hq_.segment(a, len) = -h_.segment(a, len);
+            });
+            alpha_.assign(pairs_.size(), 0.0);
+            for (std::size_t j = pairs_.size(); j-- > 0;) {
+                const Pair& q = pairs_[j];
+                alpha_[j] = dot(q.s, d_) / q.sy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) {
+                    d_.segment(a, len) -= alpha_[j] * q.y.segment(a, len);
+                    if (pc_) hq_.segment(a, len) -= alpha_[j] * q.py.segment(a, len);
+                });
+            }
+            if (pc_) d_.swap(hq_);
+            bool moving = true;
+            if (pairs_.empty()) {
+                if (!steepest()) return false;
+            } else {
+                const double gamma = pairs_.back().sy / pairs_.back().yy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) { d_.segment(a, len) *= gamma; });
+            }
+            for (std::size_t j = 0; j < pairs_.size(); ++j) {
+                const Pair& q = pairs_[j];
+                const double c = alpha_[j] - dot(q.y, d_) / q.sy;
+                halves([&](int, Eigen::Index a, Eigen::Index len) { d_.segment(a, len) += q.s.segment(a, len) * c; });
+            }
+            slope = dot(d_, g_);
+            if (!(slope < 0.0)) {  // not a descent direction: start the memory again
+                pairs_.clear();
+                moving = steepest();
+                if (moving) slope = dot(d_, g_);
+            }
+            return moving;
+        }
+
+        // Backtracking (Armijo) along d into zn, gn, en; an inverted triangle makes E infinite.
+        // False if no step is accepted.
+        bool line_search(double slope) {
+            double step = 1.0;
+            en_ = std::numeric_limits<double>::infinity();
+            for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
+                halves([&](int, Eigen::Index a, Eigen::Index len) { zn_.segment(a, len) = z_.segment(a, len) + step * d_.segment(a, len); });
+                en_ = r_.energy(zn_, &gn_);
+                if (std::isfinite(en_) && en_ <= e_ + 1e-4 * step * slope) break;
+                en_ = std::numeric_limits<double>::infinity();
+            }
+            return std::isfinite(en_);
+        }
+
+        // The step taken: its correction pair into the memory (if curved upward), z, g, e moved on.
+        void accept() {
+            if (pc_) {
+                halves([&](int, Eigen::Index a, Eigen::Index len) { hn_.segment(a, len) = gn_.segment(a, len); });
+                r_.pc_->apply(hn_, r_.work_, r_.team_);
+            }
+            // The new pair reuses the storage of a dropped one.
+            spare_.s.resize(nv_);
+            spare_.y.resize(nv_);
+            if (pc_) spare_.py.resize(nv_);
+            double sy[2], yy[2];
+            halves([&](int part, Eigen::Index a, Eigen::Index len) {
+                auto ds = spare_.s.segment(a, len), dy = spare_.y.segment(a, len);
+                ds = zn_.segment(a, len) - z_.segment(a, len);
+                dy = gn_.segment(a, len) - g_.segment(a, len);
+                sy[part] = ds.dot(dy);
+                if (pc_) {
+                    auto dpy = spare_.py.segment(a, len);
+                    dpy = hn_.segment(a, len) - h_.segment(a, len);
+                    yy[part] = dy.dot(dpy);
+                } else {
+                    yy[part] = dy.dot(dy);
+                }
+            });
+            spare_.sy = sy[0] + sy[1];
+            if (spare_.sy > 0.0) {
+                spare_.yy = yy[0] + yy[1];
+                pairs_.push_back(std::move(spare_));
+                spare_ = Pair{};
+                if (static_cast<int>(pairs_.size()) > r_.o_.history) {
+                    spare_ = std::move(pairs_.front());
+                    pairs_.pop_front();
+                }
+            }
+            z_.swap(zn_);
+            g_.swap(gn_);
+            if (pc_) h_.swap(hn_);
+            e_ = en_;
+        }
+
+        LayerRelaxer& r_;
+        Eigen::VectorXd& z_;
+        Eigen::VectorXd& g_;
+        double& e_;
+        const bool pc_;
+        const Eigen::Index nv_;
+        std::deque<Pair> pairs_;
+        Pair spare_;
+        std::vector<double> alpha_;
+        std::deque<double> recent_;
+        Eigen::VectorXd h_, hn_;  // P^-1 g
+        Eigen::VectorXd d_, hq_, zn_, gn_;
+        double en_ = std::numeric_limits<double>::infinity();
+    };
+
     double min_tau(const std::vector<Vec2>& x) const {
         double t = 1.0;
         for (const auto& f : plan_.tri)
