@@ -326,9 +326,23 @@ std::array<NodeId, 4> side_face(const NodeId* bottom, int n, NodeId u, NodeId v,
     throw MeshingError("internal: a boundary edge is not an edge of its cell");
 }
 
-}  // namespace
+// Bottom polygons (of \p np nodes), positively oriented in 3-D: all reversed (the first node
+// kept) if most of their cells over every slab are negative.
+template <class Polygons>
+void orient_by_majority(Polygons& polys, int np, const Vec3* X, NodeId N, int L) {
+    long long score = 0;
+    for (int k = 0; k + 1 < L; ++k)
+        for (const auto& p : polys) {
+            const NodeId b = k * N;
+            const double s = orient3(X[b + p[0]], X[b + p[1]], X[b + p[np - 1]], X[b + N + p[0]]);
+            score += s > 0.0 ? 1 : (s < 0.0 ? -1 : 0);
+        }
+    if (score < 0)
+        for (auto& p : polys) std::reverse(p.begin() + 1, p.end());
+}
 
-VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
+// The stack's layers, O-grids and ring, checked before anything is built.
+void check_extrusion(const LayerStack& st) {
     const TriMesh& m = st.mesh();
     const int L = st.layer_count();
     const int ni = st.ni(), nj = st.nj();
@@ -348,19 +362,63 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
         if (i >= static_cast<int>(m.n_vertices()) || st.role(OpenMesh::VertexHandle(i)) != VertexRole::interface)
             throw InvalidInputError("vertex " + std::to_string(i) +
                                     " should lie on the O-grid ring (the stack's first ni vertices)");
-    const OuterLoop loop = outer_loop(st);
+}
 
+// extrude's steps on one checked stack; run() is the outline.
+class Extruder {
+public:
+    Extruder(const LayerStack& st, const ExtrudeOptions& o);
+    VolumeMesh run();
+
+private:
+    // The node of O-grid node (i, j) on a layer: the ring is the stack's first ni vertices.
+    NodeId og(int i, int j) const { return j == nj - 1 ? i : n + i + static_cast<NodeId>(ni) * j; }
+    void place_nodes();
+    void bottom_polygons();
+    std::vector<int> representatives() const;
+    void add_hexes_and_prisms();
+    void add_tets(TetSplit& split, std::vector<Vec3>& extra);
+    void add_boundary_faces(const TetSplit& split);
+    void add_quad(const TetSplit& split, Patch patch, const std::array<NodeId, 4>& f, bool side);
+    std::vector<std::array<NodeId, 4>> side_faces(const std::vector<int>& side) const;
+    void add_periodic_pairs();
+
+    const LayerStack& st;
+    const ExtrudeOptions& o;
+    const TriMesh& m;
+    const int L, ni, nj;
+    const OuterLoop loop;
+    const int n;    // the stack's vertices
+    const NodeId N;  // nodes per layer: the vertices, then the O-grid's inner rings
     VolumeMesh vm;
+    std::vector<std::array<NodeId, 3>> tri;   // per face
+    std::vector<std::array<NodeId, 4>> quad;  // per O-grid cell
+};
+
+Extruder::Extruder(const LayerStack& st_, const ExtrudeOptions& o_)
+    : st(st_), o(o_), m(st_.mesh()), L(st_.layer_count()), ni(st_.ni()), nj(st_.nj()), loop(outer_loop(st_)),
+      n(static_cast<int>(st_.mesh().n_vertices())), N(n + static_cast<NodeId>(ni) * (nj - 1)) {}
+
+VolumeMesh Extruder::run() {
     vm.kind = st.meridional().kind();
     vm.period = st.period();
     vm.layers = L;
-    const int n = static_cast<int>(m.n_vertices());
-    const NodeId N = n + static_cast<NodeId>(ni) * (nj - 1);
     vm.nodes_per_layer = N;
     vm.nodes = detail::huge_vector<Vec3>(static_cast<std::size_t>(N * L));
-    auto og = [&](int i, int j) -> NodeId { return j == nj - 1 ? i : n + i + static_cast<NodeId>(ni) * j; };
+    place_nodes();
+    bottom_polygons();
+    std::vector<Vec3> extra;  // centroids added by the tetrahedral split
+    TetSplit split(N, vm.nodes.data(), representatives(), L - 1);
+    if (!o.tets) add_hexes_and_prisms();
+    else add_tets(split, extra);
+    add_boundary_faces(split);
+    add_periodic_pairs();
+    vm.nodes.insert(vm.nodes.end(), extra.begin(), extra.end());
+    return std::move(vm);
+}
 
-    // Nodes, layer by layer; the O-grid ring must be the stack's ring.
+// Nodes, layer by layer; the O-grid ring must be the stack's ring.
+void Extruder::place_nodes() {
     detail::parallel_for(L, o.threads, [&](int k) {
         const LayerSurface surf = st.surface(k);
         const OGridBlock& g = st.layer(k).ogrid;
@@ -380,35 +438,29 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
                 throw InvalidInputError("layer " + std::to_string(k) + ": node " + std::to_string(v) +
                                         " has a coordinate that is not finite");
     });
-    const Vec3* X = vm.nodes.data();
+}
 
-    // Bottom polygons, positively oriented in 3-D: decided by the majority of each kind of cell
-    // (the map from (m', theta, layer) to space has one handedness; a cell against the majority
-    // is an inverted one, reported by the check).
+// Bottom polygons, positively oriented in 3-D: decided by the majority of each kind of cell
+// (the map from (m', theta, layer) to space has one handedness; a cell against the majority
+// is an inverted one, reported by the check).
+void Extruder::bottom_polygons() {
     const std::size_t F = m.n_faces();
-    std::vector<std::array<NodeId, 3>> tri(F);
+    tri.resize(F);
     for (const auto f : m.faces()) {
         int c = 0;
         for (const auto v : m.fv_range(f)) tri[static_cast<std::size_t>(f.idx())][static_cast<std::size_t>(c++)] = v.idx();
     }
-    std::vector<std::array<NodeId, 4>> quad(static_cast<std::size_t>(ni) * (nj - 1));
+    quad.resize(static_cast<std::size_t>(ni) * (nj - 1));
     for (int j = 0; j + 1 < nj; ++j)
         for (int i = 0; i < ni; ++i)
             quad[static_cast<std::size_t>(i + ni * j)] = {og(i, j), og((i + 1) % ni, j), og((i + 1) % ni, j + 1), og(i, j + 1)};
-    auto majority = [&](auto& polys, int np) {
-        long long score = 0;
-        for (int k = 0; k + 1 < L; ++k)
-            for (const auto& p : polys) {
-                const NodeId b = k * N;
-                const double s = orient3(X[b + p[0]], X[b + p[1]], X[b + p[np - 1]], X[b + N + p[0]]);
-                score += s > 0.0 ? 1 : (s < 0.0 ? -1 : 0);
-            }
-        if (score < 0)
-            for (auto& p : polys) std::reverse(p.begin() + 1, p.end());
-    };
-    majority(tri, 3);
-    majority(quad, 4);
+    const Vec3* X = vm.nodes.data();
+    orient_by_majority(tri, 3, X, N, L);
+    orient_by_majority(quad, 4, X, N, L);
+}
 
+// Per node, the lower of it and its periodic partner.
+std::vector<int> Extruder::representatives() const {
     std::vector<int> rep(static_cast<std::size_t>(N));
     for (NodeId v = 0; v < N; ++v) {
         int r = static_cast<int>(v);
@@ -418,86 +470,66 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
         }
         rep[static_cast<std::size_t>(v)] = r;
     }
+    return rep;
+}
 
-    // Cells.
-    const std::size_t Q = quad.size();
-    std::vector<Vec3> extra;  // centroids added by the tetrahedral split
-    TetSplit split(N, X, std::move(rep), L - 1);
-    if (!o.tets) {
-        CellBlock hex{CellType::hex, {}, {}}, prism{CellType::prism, {}, {}};
-        detail::reserve_huge(hex.nodes, 8 * Q * static_cast<std::size_t>(L - 1));
-        detail::reserve_huge(prism.nodes, 6 * F * static_cast<std::size_t>(L - 1));
-        detail::reserve_huge(hex.layer, Q * static_cast<std::size_t>(L - 1));
-        detail::reserve_huge(prism.layer, F * static_cast<std::size_t>(L - 1));
-        for (int k = 0; k + 1 < L; ++k) {
-            const NodeId b = k * N, t = b + N;
-            for (const auto& p : quad) {
-                push(hex.nodes, {b + p[0], b + p[1], b + p[2], b + p[3], t + p[0], t + p[1], t + p[2], t + p[3]});
-                hex.layer.push_back(k);
-            }
-            for (const auto& p : tri) {
-                push(prism.nodes, {b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]});
-                prism.layer.push_back(k);
-            }
+void Extruder::add_hexes_and_prisms() {
+    const std::size_t Q = quad.size(), F = tri.size();
+    CellBlock hex{CellType::hex, {}, {}}, prism{CellType::prism, {}, {}};
+    detail::reserve_huge(hex.nodes, 8 * Q * static_cast<std::size_t>(L - 1));
+    detail::reserve_huge(prism.nodes, 6 * F * static_cast<std::size_t>(L - 1));
+    detail::reserve_huge(hex.layer, Q * static_cast<std::size_t>(L - 1));
+    detail::reserve_huge(prism.layer, F * static_cast<std::size_t>(L - 1));
+    for (int k = 0; k + 1 < L; ++k) {
+        const NodeId b = k * N, t = b + N;
+        for (const auto& p : quad) {
+            push(hex.nodes, {b + p[0], b + p[1], b + p[2], b + p[3], t + p[0], t + p[1], t + p[2], t + p[3]});
+            hex.layer.push_back(k);
         }
-        vm.cells.push_back(std::move(hex));
-        vm.cells.push_back(std::move(prism));
-    } else {
-        for (int k = 0; k + 1 < L; ++k) {
-            const NodeId b = k * N, t = b + N;
-            for (const auto& p : quad) {
-                split.add_prism({b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]}, k);
-                split.add_prism({b + p[0], b + p[2], b + p[3], t + p[0], t + p[2], t + p[3]}, k);
-            }
-            for (const auto& p : tri) split.add_prism({b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]}, k);
+        for (const auto& p : tri) {
+            push(prism.nodes, {b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]});
+            prism.layer.push_back(k);
         }
-        split.decide();
-        CellBlock tet{CellType::tet, {}, {}};
-        detail::reserve_huge(tet.nodes, 4 * (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
-        detail::reserve_huge(tet.layer, (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
-        split.emit(tet, extra, N * L);
-        vm.cells.push_back(std::move(tet));
     }
+    vm.cells.push_back(std::move(hex));
+    vm.cells.push_back(std::move(prism));
+}
 
-    // Boundary faces.
-    auto& P = vm.patches;
-    auto add_quad = [&](Patch patch, const std::array<NodeId, 4>& f, bool side) {
-        PatchFaces& pf = P[static_cast<std::size_t>(patch)];
-        if (!o.tets) {
-            push(pf.quads, {f[0], f[1], f[2], f[3]});
-        } else if (side) {
-            split_side(split, f, pf.triangles);
-        } else {  // hub or shroud face of a hexahedron: its halving diagonal, f[0] - f[2]
-            push(pf.triangles, {f[0], f[1], f[2]});
-            push(pf.triangles, {f[0], f[2], f[3]});
+void Extruder::add_tets(TetSplit& split, std::vector<Vec3>& extra) {
+    const std::size_t Q = quad.size(), F = tri.size();
+    for (int k = 0; k + 1 < L; ++k) {
+        const NodeId b = k * N, t = b + N;
+        for (const auto& p : quad) {
+            split.add_prism({b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]}, k);
+            split.add_prism({b + p[0], b + p[2], b + p[3], t + p[0], t + p[2], t + p[3]}, k);
         }
-    };
+        for (const auto& p : tri) split.add_prism({b + p[0], b + p[1], b + p[2], t + p[0], t + p[1], t + p[2]}, k);
+    }
+    split.decide();
+    CellBlock tet{CellType::tet, {}, {}};
+    detail::reserve_huge(tet.nodes, 4 * (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
+    detail::reserve_huge(tet.layer, (6 * Q + 3 * F) * static_cast<std::size_t>(L - 1));
+    split.emit(tet, extra, N * L);
+    vm.cells.push_back(std::move(tet));
+}
+
+// Boundary faces: hub and shroud, then the blade wall (the O-grid's j = 0 edges) and the outer
+// sides, slab by slab.
+void Extruder::add_boundary_faces(const TetSplit& split) {
+    auto& P = vm.patches;
     {
         const NodeId top = (L - 1) * N;
         for (const auto& p : quad) {
-            add_quad(Patch::hub, {p[0], p[3], p[2], p[1]}, false);
-            add_quad(Patch::shroud, {top + p[0], top + p[1], top + p[2], top + p[3]}, false);
+            add_quad(split, Patch::hub, {p[0], p[3], p[2], p[1]}, false);
+            add_quad(split, Patch::shroud, {top + p[0], top + p[1], top + p[2], top + p[3]}, false);
         }
         for (const auto& p : tri) {
             push(P[static_cast<std::size_t>(Patch::hub)].triangles, {p[0], p[2], p[1]});
             push(P[static_cast<std::size_t>(Patch::shroud)].triangles, {top + p[0], top + p[1], top + p[2]});
         }
     }
-    // The blade wall: the O-grid's j = 0 edges.
     std::vector<std::array<NodeId, 4>> wall;
     for (int i = 0; i < ni; ++i) wall.push_back(side_face(quad[static_cast<std::size_t>(i)].data(), 4, og(i, 0), og((i + 1) % ni, 0), N));
-    // The outer sides: each edge's triangle.
-    auto side_faces = [&](const std::vector<int>& side) {
-        std::vector<std::array<NodeId, 4>> faces;
-        for (std::size_t s = 0; s + 1 < side.size(); ++s) {
-            const auto h = m.find_halfedge(OpenMesh::VertexHandle(side[s]), OpenMesh::VertexHandle(side[s + 1]));
-            if (!h.is_valid()) throw InvalidInputError("internal: the outer boundary loop is broken");
-            auto f = m.face_handle(h);
-            if (!f.is_valid()) f = m.face_handle(m.opposite_halfedge_handle(h));
-            faces.push_back(side_face(tri[static_cast<std::size_t>(f.idx())].data(), 3, side[s], side[s + 1], N));
-        }
-        return faces;
-    };
     const std::pair<Patch, std::vector<std::array<NodeId, 4>>> sides[] = {
         {Patch::blade, wall},
         {Patch::inlet, side_faces(loop.inlet)},
@@ -507,9 +539,37 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
     };
     for (const auto& [patch, faces] : sides)
         for (int k = 0; k + 1 < L; ++k)
-            for (const auto& f : faces) add_quad(patch, {f[0] + k * N, f[1] + k * N, f[2] + k * N, f[3] + k * N}, true);
+            for (const auto& f : faces) add_quad(split, patch, {f[0] + k * N, f[1] + k * N, f[2] + k * N, f[3] + k * N}, true);
+}
 
-    // Periodic pairs: every lower side vertex (corners included) and its partner.
+// A quad boundary face into \p patch: as it is, or (tetrahedra) as two triangles.
+void Extruder::add_quad(const TetSplit& split, Patch patch, const std::array<NodeId, 4>& f, bool side) {
+    PatchFaces& pf = vm.patches[static_cast<std::size_t>(patch)];
+    if (!o.tets) {
+        push(pf.quads, {f[0], f[1], f[2], f[3]});
+    } else if (side) {
+        split_side(split, f, pf.triangles);
+    } else {  // hub or shroud face of a hexahedron: its halving diagonal, f[0] - f[2]
+        push(pf.triangles, {f[0], f[1], f[2]});
+        push(pf.triangles, {f[0], f[2], f[3]});
+    }
+}
+
+// The outer sides: each edge's triangle.
+std::vector<std::array<NodeId, 4>> Extruder::side_faces(const std::vector<int>& side) const {
+    std::vector<std::array<NodeId, 4>> faces;
+    for (std::size_t s = 0; s + 1 < side.size(); ++s) {
+        const auto h = m.find_halfedge(OpenMesh::VertexHandle(side[s]), OpenMesh::VertexHandle(side[s + 1]));
+        if (!h.is_valid()) throw InvalidInputError("internal: the outer boundary loop is broken");
+        auto f = m.face_handle(h);
+        if (!f.is_valid()) f = m.face_handle(m.opposite_halfedge_handle(h));
+        faces.push_back(side_face(tri[static_cast<std::size_t>(f.idx())].data(), 3, side[s], side[s + 1], N));
+    }
+    return faces;
+}
+
+// Periodic pairs: every lower side vertex (corners included) and its partner.
+void Extruder::add_periodic_pairs() {
     std::vector<int> lower = loop.lower;
     std::sort(lower.begin(), lower.end());
     for (int v : lower) {
@@ -525,8 +585,13 @@ VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
                                 std::to_string(loop.upper.size()) + " vertices");
     for (int k = 0; k < L; ++k)
         for (int v : lower) vm.periodic.emplace_back(k * N + v, k * N + st.partner(OpenMesh::VertexHandle(v)));
-    vm.nodes.insert(vm.nodes.end(), extra.begin(), extra.end());
-    return vm;
+}
+
+}  // namespace
+
+VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
+    check_extrusion(st);
+    return Extruder(st, o).run();
 }
 
 }  // namespace turbo
