@@ -112,6 +112,152 @@ double loop_at(const std::vector<double>& us, const std::vector<double>& v, doub
     return v[i] + f * (v1 - v[i]);
 }
 
+// A section's points in the meridional map's (t, s) and in theta, in file order.
+struct SectionCoordinates {
+    std::vector<double> t, s, theta;
+};
+
+// Section \p k's points, checked (finite, off the axis) and mapped; on an annular machine theta
+// is kept on the sheet of the section before (\p previous_theta, updated to this one's mean).
+SectionCoordinates section_coordinates(const Blade& blade, std::size_t k, const MeridionalMap& map,
+                                       double& previous_theta) {
+    const bool annular = blade.kind == MachineKind::annular;
+    const std::vector<Vec3>& pts = blade.sections[k].points;
+    const std::size_t n = pts.size();
+    if (n < 8)
+        throw InvalidInputError(where(blade, k) + " has " + std::to_string(n) +
+                                " points; at least 8 are needed");
+    SectionCoordinates c{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    std::vector<double>&t = c.t, &s = c.s, &theta = c.theta;
+    for (std::size_t j = 0; j < n; ++j) {
+        const Vec3& p = pts[j];
+        if (!p.allFinite())
+            throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 1) +
+                                    " is not finite");
+        Vec2 mer;
+        if (annular) {
+            const double r = std::hypot(p.x(), p.y());
+            if (!(r > 0.0))
+                throw InvalidInputError(where(blade, k) + ": point " +
+                                        std::to_string(j + 1) + " lies on the axis");
+            mer = {p.z(), r};
+            theta[j] = std::atan2(p.y(), p.x());
+            if (j > 0) theta[j] = theta[j - 1] + wrap_pi(theta[j] - theta[j - 1]);
+        } else {
+            mer = {p.x(), p.z()};
+            theta[j] = p.y();
+        }
+        const Vec2 q = map.to_ts(mer);
+        t[j] = q.x();
+        s[j] = q.y();
+    }
+    if (annular) {
+        // Keep neighbouring sections on the same sheet of theta.
+        const double mean = std::accumulate(theta.begin(), theta.end(), 0.0) / n;
+        const double ref = k == 0 ? 0.0 : previous_theta;
+        const double shift = 2.0 * pi * std::round((ref - mean) / (2.0 * pi));
+        for (double& v : theta) v += shift;
+        previous_theta = mean + shift;
+    }
+    return c;
+}
+
+// Section \p k's polygon \p q (in m', theta) must be a closed loop without repeated points
+// that neither intersects itself nor overlaps its neighbour one pitch (\p period) away.
+void check_section_loop(const Blade& blade, std::size_t k, const std::vector<Vec2>& q, double period) {
+    const std::size_t n = q.size();
+    double longest = 0.0;
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+        const double len = (q[j + 1] - q[j]).norm();
+        if (len == 0.0)
+            throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 2) +
+                                    " repeats the point before it");
+        longest = std::max(longest, len);
+    }
+    const double gap = (q.front() - q.back()).norm();
+    if (gap > 2.0 * longest) {
+        std::ostringstream os;
+        os << where(blade, k) << " is open: its last point is " << gap / longest
+           << " times the longest segment away from its first";
+        throw InvalidInputError(os.str());
+    }
+    if (const auto hit = find_self_intersection(q))
+        throw InvalidInputError(where(blade, k) + " intersects itself: the segment from point " +
+                                std::to_string(hit->first + 1) + " crosses the one from point " +
+                                std::to_string(hit->second + 1));
+    std::vector<Vec2> next = q;
+    for (Vec2& v : next) v.y() += period;
+    if (polygons_overlap(q, next))
+        throw InvalidInputError(where(blade, k) + " overlaps its neighbour one pitch "
+                                "away: the blade count or pitch is wrong");
+}
+
+// A section's loop order and parameters.
+struct SectionLoop {
+    std::vector<std::size_t> order;  // loop position -> file index
+    std::vector<double> u;           // per loop position: 0 at the LE, 1 at the TE, up to 2
+};
+
+// Loop order: counter-clockwise, starting at the leading edge (the end of the farthest pair
+// lower in m'); the parameter runs by arc length from 0 there to 1 at the trailing edge and on
+// towards 2.
+SectionLoop loop_order(const std::vector<Vec2>& q) {
+    const std::size_t n = q.size();
+    SectionLoop lp;
+    std::vector<std::size_t>& order = lp.order;
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0);
+    if (signed_area(q) < 0.0) std::reverse(order.begin(), order.end());
+    std::vector<Vec2> qo(n);
+    for (std::size_t j = 0; j < n; ++j) qo[j] = q[order[j]];
+    auto [a, b] = farthest_pair(qo);
+    if (qo[b].x() < qo[a].x()) std::swap(a, b);
+    std::rotate(order.begin(), order.begin() + a, order.end());
+    const std::size_t te = (b + n - a) % n;
+    std::vector<double> len(n + 1, 0.0);
+    for (std::size_t j = 0; j < n; ++j)
+        len[j + 1] = len[j] + (q[order[(j + 1) % n]] - q[order[j]]).norm();
+    lp.u.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        lp.u[j] = j <= te ? len[j] / len[te]
+                          : 1.0 + (len[j] - len[te]) / (len[n] - len[te]);
+    }
+    lp.u[te] = 1.0;
+    return lp;
+}
+
+// Section \p k (k > 0) must lie above the one before it, at its mean span and everywhere.
+void check_above(const Blade& blade, std::size_t k, const std::vector<double>& spans,
+                 const std::vector<double>& smin, const std::vector<double>& smax) {
+    const double sigma = spans[k];
+    if (!(sigma > spans[k - 1]))
+        throw InvalidInputError(where(blade, k) + " lies at " + percent(sigma) +
+                                " span, not above the section before it at " +
+                                percent(spans[k - 1]) +
+                                ": sections must run from hub to shroud");
+    if (smin[k] <= smax[k - 1])
+        throw InvalidInputError(where(blade, k) + " crosses the section before it: it " +
+                                "reaches down to " + percent(smin[k]) +
+                                " span, the other up to " + percent(smax[k - 1]));
+}
+
+// At least two sections, reaching within \p reach of span of the hub and of the shroud.
+void check_reach(const Blade& blade, const std::vector<double>& spans, double reach) {
+    const std::size_t K = spans.size();
+    if (K == 1)
+        throw InvalidInputError(where(blade, 0) +
+                                " is the only section: at least two are needed to define the "
+                                "blade from hub to shroud");
+    if (spans.front() > reach)
+        throw InvalidInputError(where(blade, 0) + " lies at " + percent(spans.front()) +
+                                " span: the blade can be extended by at most " + percent(reach) +
+                                " of span to reach the hub");
+    if (spans.back() < 1.0 - reach)
+        throw InvalidInputError(where(blade, K - 1) + " lies at " + percent(spans.back()) +
+                                " span: the blade can be extended by at most " + percent(reach) +
+                                " of span to reach the shroud");
+}
+
 }  // namespace
 
 Vec2 LayerSection::at(double uu) const {
@@ -146,96 +292,19 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
     input_u_.resize(K);
     double previous_theta = 0.0;
     for (std::size_t k = 0; k < K; ++k) {
-        const std::vector<Vec3>& pts = blade.sections[k].points;
-        const std::size_t n = pts.size();
-        if (n < 8)
-            throw InvalidInputError(where(blade, k) + " has " + std::to_string(n) +
-                                    " points; at least 8 are needed");
-        std::vector<double> t(n), s(n), theta(n);
-        for (std::size_t j = 0; j < n; ++j) {
-            const Vec3& p = pts[j];
-            if (!p.allFinite())
-                throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 1) +
-                                        " is not finite");
-            Vec2 mer;
-            if (annular) {
-                const double r = std::hypot(p.x(), p.y());
-                if (!(r > 0.0))
-                    throw InvalidInputError(where(blade, k) + ": point " +
-                                            std::to_string(j + 1) + " lies on the axis");
-                mer = {p.z(), r};
-                theta[j] = std::atan2(p.y(), p.x());
-                if (j > 0) theta[j] = theta[j - 1] + wrap_pi(theta[j] - theta[j - 1]);
-            } else {
-                mer = {p.x(), p.z()};
-                theta[j] = p.y();
-            }
-            const Vec2 q = map_.to_ts(mer);
-            t[j] = q.x();
-            s[j] = q.y();
-        }
-        if (annular) {
-            // Keep neighbouring sections on the same sheet of theta.
-            const double mean = std::accumulate(theta.begin(), theta.end(), 0.0) / n;
-            const double ref = k == 0 ? 0.0 : previous_theta;
-            const double shift = 2.0 * pi * std::round((ref - mean) / (2.0 * pi));
-            for (double& v : theta) v += shift;
-            previous_theta = mean + shift;
-        }
+        const SectionCoordinates c = section_coordinates(blade, k, map_, previous_theta);
+        const std::vector<double>&t = c.t, &s = c.s, &theta = c.theta;
+        const std::size_t n = t.size();
         const double sigma = std::accumulate(s.begin(), s.end(), 0.0) / n;
         smin[k] = *std::min_element(s.begin(), s.end());
         smax[k] = *std::max_element(s.begin(), s.end());
         const LayerSurface layer(map_, sigma);
         std::vector<Vec2> q(n);
         for (std::size_t j = 0; j < n; ++j) q[j] = {layer.m_of_t(t[j]), theta[j]};
-
-        double longest = 0.0;
-        for (std::size_t j = 0; j + 1 < n; ++j) {
-            const double len = (q[j + 1] - q[j]).norm();
-            if (len == 0.0)
-                throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 2) +
-                                        " repeats the point before it");
-            longest = std::max(longest, len);
-        }
-        const double gap = (q.front() - q.back()).norm();
-        if (gap > 2.0 * longest) {
-            std::ostringstream os;
-            os << where(blade, k) << " is open: its last point is " << gap / longest
-               << " times the longest segment away from its first";
-            throw InvalidInputError(os.str());
-        }
-        if (const auto hit = find_self_intersection(q))
-            throw InvalidInputError(where(blade, k) + " intersects itself: the segment from point " +
-                                    std::to_string(hit->first + 1) + " crosses the one from point " +
-                                    std::to_string(hit->second + 1));
-
-        {
-            std::vector<Vec2> next = q;
-            for (Vec2& v : next) v.y() += map_.period();
-            if (polygons_overlap(q, next))
-                throw InvalidInputError(where(blade, k) + " overlaps its neighbour one pitch "
-                                        "away: the blade count or pitch is wrong");
-        }
-
-        // Loop order: counter-clockwise, starting at the leading edge.
-        std::vector<std::size_t> order(n);
-        std::iota(order.begin(), order.end(), 0);
-        if (signed_area(q) < 0.0) std::reverse(order.begin(), order.end());
-        std::vector<Vec2> qo(n);
-        for (std::size_t j = 0; j < n; ++j) qo[j] = q[order[j]];
-        auto [a, b] = farthest_pair(qo);
-        if (qo[b].x() < qo[a].x()) std::swap(a, b);
-        std::rotate(order.begin(), order.begin() + a, order.end());
-        const std::size_t te = (b + n - a) % n;
-        std::vector<double> len(n + 1, 0.0);
-        for (std::size_t j = 0; j < n; ++j)
-            len[j + 1] = len[j] + (q[order[(j + 1) % n]] - q[order[j]]).norm();
-        us[k].resize(n);
-        for (std::size_t j = 0; j < n; ++j) {
-            us[k][j] = j <= te ? len[j] / len[te]
-                               : 1.0 + (len[j] - len[te]) / (len[n] - len[te]);
-        }
-        us[k][te] = 1.0;
+        check_section_loop(blade, k, q, map_.period());
+        SectionLoop lp = loop_order(q);
+        const std::vector<std::size_t>& order = lp.order;
+        us[k] = std::move(lp.u);
         input_u_[k].resize(n);
         ts[k].resize(n);
         ss[k].resize(n);
@@ -248,32 +317,9 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
             if (std::abs(s[j] - sigma) > 1e-12) flat_ = false;
         }
         spans_.push_back(sigma);
-
-        if (k > 0) {
-            if (!(sigma > spans_[k - 1]))
-                throw InvalidInputError(where(blade, k) + " lies at " + percent(sigma) +
-                                        " span, not above the section before it at " +
-                                        percent(spans_[k - 1]) +
-                                        ": sections must run from hub to shroud");
-            if (smin[k] <= smax[k - 1])
-                throw InvalidInputError(where(blade, k) + " crosses the section before it: it " +
-                                        "reaches down to " + percent(smin[k]) +
-                                        " span, the other up to " + percent(smax[k - 1]));
-        }
+        if (k > 0) check_above(blade, k, spans_, smin, smax);
     }
-    if (K == 1)
-        throw InvalidInputError(where(blade, 0) +
-                                " is the only section: at least two are needed to define the "
-                                "blade from hub to shroud");
-    const double reach = options.max_extrapolation;
-    if (spans_.front() > reach)
-        throw InvalidInputError(where(blade, 0) + " lies at " + percent(spans_.front()) +
-                                " span: the blade can be extended by at most " + percent(reach) +
-                                " of span to reach the hub");
-    if (spans_.back() < 1.0 - reach)
-        throw InvalidInputError(where(blade, K - 1) + " lies at " + percent(spans_.back()) +
-                                " span: the blade can be extended by at most " + percent(reach) +
-                                " of span to reach the shroud");
+    check_reach(blade, spans_, options.max_extrapolation);
 
     // Common parameters: every section's own, so each is reproduced at its vertices.
     std::vector<double> all;
