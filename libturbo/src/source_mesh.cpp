@@ -215,10 +215,9 @@ private:
 
 namespace {
 
-template <class Mesher>
-PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
-               double aspect_bound, bool split_outer, bool& ring_split) {
-    CDT cdt;
+// Inserts the domain's outer polygon and hole, each closed by constraints, then its extra
+// points. The boundary points are numbered from 1 (0 marks a refinement point).
+void insert_domain(CDT& cdt, const PlanarDomain& domain) {
     std::vector<CDT::Vertex_handle> handles;
     int next = 0;
     for (const auto* poly : {&domain.outer, &domain.hole}) {
@@ -235,120 +234,131 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
             cdt.insert_constraint(handles[i], handles[i + 1 < handles.size() ? i + 1 : first]);
     }
     for (const Vec2& p : domain.extra) cdt.insert(Point(p.x(), p.y()));
+}
+
+// The most points a graded mesh of this domain can need: its area filled at the smallest
+// size asked anywhere on its boundary, ten times over.
+std::size_t most_points(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size) {
+    const std::size_t n_input = domain.outer.size() + domain.hole.size();
+    double h_min = 1e300;
+    for (const auto* poly : {&domain.outer, &domain.hole})
+        for (const Vec2& p : *poly) h_min = std::min(h_min, size(p));
+    const double area = std::abs(signed_area(domain.outer)) - std::abs(signed_area(domain.hole));
+    const double fill = area / (std::sqrt(3.0) / 4.0 * h_min * h_min);
+    return static_cast<std::size_t>(std::min(1e9, 10.0 * fill)) + 10 * n_input + 1000;
+}
+
+// Which segment a point lies on (by distance; -1 if none): the outer polygon's (numbered from
+// 0), and unless \p outer_only the hole's after them.
+int segment_of(const PlanarDomain& domain, const Vec2& p, bool outer_only) {
     const std::size_t n_outer = domain.outer.size(), n_input = n_outer + domain.hole.size();
-
-    // The most points a graded mesh of this domain can need: its area filled at the smallest
-    // size asked anywhere on its boundary, ten times over.
-    Progress progress;
-    {
-        double h_min = 1e300;
-        for (const auto* poly : {&domain.outer, &domain.hole})
-            for (const Vec2& p : *poly) h_min = std::min(h_min, size(p));
-        const double area = std::abs(signed_area(domain.outer)) - std::abs(signed_area(domain.hole));
-        const double fill = area / (std::sqrt(3.0) / 4.0 * h_min * h_min);
-        progress.max_vertices = static_cast<std::size_t>(std::min(1e9, 10.0 * fill)) + 10 * n_input + 1000;
+    const std::size_t n = outer_only ? n_outer : n_input;
+    int best = -1;
+    double best_d = 1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool in_outer = i < n_outer;
+        const std::vector<Vec2>& poly = in_outer ? domain.outer : domain.hole;
+        const std::size_t j = in_outer ? i : i - n_outer;
+        const Vec2& a = poly[j];
+        const Vec2& b = poly[(j + 1) % poly.size()];
+        const double d = point_segment_distance(p, a, b);
+        if (d < best_d && d <= 1e-9 * (b - a).norm()) {
+            best_d = d;
+            best = static_cast<int>(i);
+        }
     }
-    const GradedCriteria::SizeFn fn = size;
-    Mesher mesher(cdt, GradedCriteria(aspect_bound, &fn));
-    const std::vector<Point> seeds{Point(domain.hole_seed.x(), domain.hole_seed.y())};
-    mesher.set_seeds(seeds.begin(), seeds.end(), false);  // the seed's component is outside
+    return best;
+}
 
-    // Which outer segment a point lies on (by distance; -1 if none), and the segments' lengths.
-    auto segment_of = [&](const Vec2& p, bool outer_only) {
-        const std::size_t n = outer_only ? n_outer : n_input;
-        int best = -1;
-        double best_d = 1e300;
-        for (std::size_t i = 0; i < n; ++i) {
-            const bool in_outer = i < n_outer;
-            const std::vector<Vec2>& poly = in_outer ? domain.outer : domain.hole;
-            const std::size_t j = in_outer ? i : i - n_outer;
-            const Vec2& a = poly[j];
-            const Vec2& b = poly[(j + 1) % poly.size()];
-            const double d = point_segment_distance(p, a, b);
-            if (d < best_d && d <= 1e-9 * (b - a).norm()) {
-                best_d = d;
-                best = static_cast<int>(i);
-            }
+// Whether \p v is an end of a constrained edge.
+bool on_constraint(const CDT& cdt, CDT::Vertex_handle v) {
+    bool on = false;
+    auto e = cdt.incident_edges(v), done = e;
+    if (e != nullptr) do {
+        if (cdt.is_constrained(*e)) on = true;
+    } while (++e != done);
+    return on;
+}
+
+// Whether a boundary vertex lies at p to round-off (both sides of a pair may have been split
+// by the refinement itself, at positions equal up to the last bits). Boundary points sit on
+// the convex hull, where locate() answers with infinite faces: compare with every vertex on
+// a constraint instead.
+bool has_vertex_near(const CDT& cdt, const Vec2& p, double tol) {
+    for (auto e = cdt.constrained_edges_begin(); e != cdt.constrained_edges_end(); ++e)
+        for (int side : {CDT::cw(e->second), CDT::ccw(e->second)}) {
+            const Point& q = e->first->vertex(side)->point();
+            if ((Vec2(q.x(), q.y()) - p).norm() <= tol) return true;
         }
-        return best;
-    };
-    // Whether a boundary vertex lies at p to round-off (both sides of a pair may have been split
-    // by the refinement itself, at positions equal up to the last bits). Boundary points sit on
-    // the convex hull, where locate() answers with infinite faces: compare with every vertex on
-    // a constraint instead.
-    const double tol = 1e-9 * std::abs(domain.shift.empty() ? 1.0 : domain.shift.front().norm());
-    auto has_vertex_near = [&](const Vec2& p) {
-        for (auto e = cdt.constrained_edges_begin(); e != cdt.constrained_edges_end(); ++e)
-            for (int side : {CDT::cw(e->second), CDT::ccw(e->second)}) {
-                const Point& q = e->first->vertex(side)->point();
-                if ((Vec2(q.x(), q.y()) - p).norm() <= tol) return true;
-            }
-        return false;
-    };
-    ring_split = false;
-    for (int round = 0; round < 50; ++round) {
-        if constexpr (std::is_same_v<Mesher, PassageMesher>) {
-            mesher.refine_mesh(progress);
-        } else {
-            mesher.init();
-            while (!mesher.is_refinement_done()) {
-                mesher.try_one_step_refine_mesh();
-                progress.check(cdt);
-            }
+    return false;
+}
+
+// Refines until no triangle is bad, giving up as \p progress says.
+template <class Mesher>
+void refine(Mesher& mesher, CDT& cdt, Progress& progress) {
+    if constexpr (std::is_same_v<Mesher, PassageMesher>) {
+        mesher.refine_mesh(progress);
+    } else {
+        mesher.init();
+        while (!mesher.is_refinement_done()) {
+            mesher.try_one_step_refine_mesh();
+            progress.check(cdt);
         }
-        if (!split_outer) break;
-        // Points added on constraints: on the hole, give up; on a paired segment, add the image.
-        std::vector<std::pair<Vec2, int>> missing;
-        for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
-            if (v->info().v != 0) continue;
-            bool on_constraint = false;
-            auto e = cdt.incident_edges(v), done = e;
-            if (e != nullptr) do {
-                if (cdt.is_constrained(*e)) on_constraint = true;
-            } while (++e != done);
-            if (!on_constraint) continue;
-            const Vec2 p(v->point().x(), v->point().y());
-            const int seg = segment_of(p, false);
-            if (seg < 0 || seg >= static_cast<int>(n_outer)) {
-                ring_split = true;
-                return {};
-            }
-            const int partner = domain.partner.empty() ? -1 : domain.partner[static_cast<std::size_t>(seg)];
-            if (partner < 0) continue;
-            const Vec2 image = p + domain.shift[static_cast<std::size_t>(seg)];
-            if (!has_vertex_near(image)) missing.push_back({image, partner});
-        }
-        if (missing.empty()) break;
-        for (const auto& [image, partner] : missing) {
-            // Insert the image on its constrained edge itself, splitting the constraint, even
-            // where round-off puts it a hair off the segment.
-            (void)partner;
-            if (has_vertex_near(image)) continue;
-            bool placed = false;
-            for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end() && !placed; ++e) {
-                if (!cdt.is_constrained(*e)) continue;
-                const auto va = e->first->vertex(CDT::cw(e->second));
-                const auto vb = e->first->vertex(CDT::ccw(e->second));
-                const Vec2 pa(va->point().x(), va->point().y()), pb(vb->point().x(), vb->point().y());
-                if (point_segment_distance(image, pa, pb) <= 1e-9 * (pb - pa).norm() &&
-                    (image - pa).norm() > 1e-9 * (pb - pa).norm() && (image - pb).norm() > 1e-9 * (pb - pa).norm()) {
-                    // Replace the constraint by two through the image: robust even where
-                    // round-off puts the image a hair off the segment.
-                    const CDT::Face_handle f = e->first;
-                    const int i = e->second;
-                    cdt.remove_constrained_edge(f, i);
-                    const CDT::Vertex_handle vp = cdt.insert(Point(image.x(), image.y()));
-                    cdt.insert_constraint(va, vp);
-                    cdt.insert_constraint(vp, vb);
-                    placed = true;
-                    break;  // the edge iterator is stale now
-                }
-            }
-            if (!placed) throw MeshingError("a periodic node's image has no boundary segment to lie on");
-        }
-        if (round == 49) throw MeshingError("the periodic boundary refinement did not settle");
     }
+}
 
+// Points the refinement added on constraints: on a paired outer segment, the image each lacks on
+// the partner segment into \p missing (with that segment); false if one lies on the hole.
+bool find_missing_images(const CDT& cdt, const PlanarDomain& domain, double tol,
+                         std::vector<std::pair<Vec2, int>>& missing) {
+    const std::size_t n_outer = domain.outer.size();
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+        if (v->info().v != 0) continue;
+        if (!on_constraint(cdt, v)) continue;
+        const Vec2 p(v->point().x(), v->point().y());
+        const int seg = segment_of(domain, p, false);
+        if (seg < 0 || seg >= static_cast<int>(n_outer)) return false;
+        const int partner = domain.partner.empty() ? -1 : domain.partner[static_cast<std::size_t>(seg)];
+        if (partner < 0) continue;
+        const Vec2 image = p + domain.shift[static_cast<std::size_t>(seg)];
+        if (!has_vertex_near(cdt, image, tol)) missing.push_back({image, partner});
+    }
+    return true;
+}
+
+// Insert each image on its constrained edge itself, splitting the constraint, even
+// where round-off puts it a hair off the segment.
+void insert_images(CDT& cdt, const std::vector<std::pair<Vec2, int>>& missing, double tol) {
+    for (const auto& [image, partner] : missing) {
+        (void)partner;
+        if (has_vertex_near(cdt, image, tol)) continue;
+        bool placed = false;
+        for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end() && !placed; ++e) {
+            if (!cdt.is_constrained(*e)) continue;
+            const auto va = e->first->vertex(CDT::cw(e->second));
+            const auto vb = e->first->vertex(CDT::ccw(e->second));
+            const Vec2 pa(va->point().x(), va->point().y()), pb(vb->point().x(), vb->point().y());
+            if (point_segment_distance(image, pa, pb) <= 1e-9 * (pb - pa).norm() &&
+                (image - pa).norm() > 1e-9 * (pb - pa).norm() && (image - pb).norm() > 1e-9 * (pb - pa).norm()) {
+                // Replace the constraint by two through the image: robust even where
+                // round-off puts the image a hair off the segment.
+                const CDT::Face_handle f = e->first;
+                const int i = e->second;
+                cdt.remove_constrained_edge(f, i);
+                const CDT::Vertex_handle vp = cdt.insert(Point(image.x(), image.y()));
+                cdt.insert_constraint(va, vp);
+                cdt.insert_constraint(vp, vb);
+                placed = true;
+                break;  // the edge iterator is stale now
+            }
+        }
+        if (!placed) throw MeshingError("a periodic node's image has no boundary segment to lie on");
+    }
+}
+
+// The triangulation's domain as a PlanarMesh: the input points, then the refinement points
+// that belong to a triangle of the domain, each with its outer segment (or -1).
+PlanarMesh collect(CDT& cdt, const PlanarDomain& domain) {
     PlanarMesh out;
     out.points.reserve(cdt.number_of_vertices());
     for (const Vec2& p : domain.outer) out.points.push_back(p);
@@ -364,12 +374,7 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
             v->info().v = static_cast<int>(out.points.size()) + 1;
             const Vec2 p(v->point().x(), v->point().y());
             out.points.push_back(p);
-            bool on_constraint = false;
-            auto e = cdt.incident_edges(v), done = e;
-            if (e != nullptr) do {
-                if (cdt.is_constrained(*e)) on_constraint = true;
-            } while (++e != done);
-            out.segment.push_back(on_constraint ? segment_of(p, true) : -1);
+            out.segment.push_back(on_constraint(cdt, v) ? segment_of(domain, p, true) : -1);
         }
     }
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
@@ -378,6 +383,37 @@ PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2
                                  f->vertex(2)->info().v - 1});
     }
     return out;
+}
+
+// The domain triangulated and refined with \p Mesher. With \p split_outer, a refinement point
+// on a paired outer segment gets its image on the partner segment and the refinement goes on,
+// until none is missing; if one lies on the hole, \p ring_split is set and nothing returned.
+template <class Mesher>
+PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
+               double aspect_bound, bool split_outer, bool& ring_split) {
+    CDT cdt;
+    insert_domain(cdt, domain);
+    Progress progress;
+    progress.max_vertices = most_points(domain, size);
+    const GradedCriteria::SizeFn fn = size;
+    Mesher mesher(cdt, GradedCriteria(aspect_bound, &fn));
+    const std::vector<Point> seeds{Point(domain.hole_seed.x(), domain.hole_seed.y())};
+    mesher.set_seeds(seeds.begin(), seeds.end(), false);  // the seed's component is outside
+    const double tol = 1e-9 * std::abs(domain.shift.empty() ? 1.0 : domain.shift.front().norm());
+    ring_split = false;
+    for (int round = 0; round < 50; ++round) {
+        refine(mesher, cdt, progress);
+        if (!split_outer) break;
+        std::vector<std::pair<Vec2, int>> missing;
+        if (!find_missing_images(cdt, domain, tol, missing)) {
+            ring_split = true;
+            return {};
+        }
+        if (missing.empty()) break;
+        insert_images(cdt, missing, tol);
+        if (round == 49) throw MeshingError("the periodic boundary refinement did not settle");
+    }
+    return collect(cdt, domain);
 }
 
 }  // namespace
