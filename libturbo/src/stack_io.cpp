@@ -27,9 +27,8 @@ constexpr const char* kMagic = "libturbo-stack 1";
 
 // The .om bytes pass through memory once each way: OpenMesh reads from a view of the bytes read
 // (std::istringstream would copy them) and writes into a string reserved for them
-// (std::ostringstream grows by doubling, then str() copies). On this machine a fresh page costs
-// a fault, and a stack's bytes are megabytes: each copy was a few milliseconds of every tool in
-// a pipe.
+// (std::ostringstream grows by doubling, then str() copies). A stack's bytes are megabytes and
+// every fresh page of a copy costs a page fault, in every tool of a pipe.
 class ViewBuf : public std::streambuf {
 public:
     explicit ViewBuf(const std::string& bytes) {
@@ -458,164 +457,212 @@ LayerStack read_stack(std::istream& in, const std::string& name) {
     return read_stack_bytes(bytes, name);
 }
 
-LayerStack read_stack_bytes(const std::string& bytes, const std::string& name) {
+namespace {
+
+// The checks on the bytes before OpenMesh reads them: an .om file with a libturbo header whose
+// byte count and checksum match.
+void check_envelope(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InvalidInputError(name + ": empty input, expected a libturbo stack (.om)");
     if (bytes.size() < 4 || bytes[0] != 'O' || bytes[1] != 'M')
         throw InvalidInputError(name + ": not an OpenMesh .om file (a libturbo stack was expected)");
-    {
-        const auto [cv, nv] = header_fields(bytes);
-        if (cv == std::string::npos)
-            throw InvalidInputError(name + ": not a libturbo stack (an .om file without its header), "
-                                    "or truncated");
-        char field[32];
-        std::snprintf(field, sizeof field, "%020zu", bytes.size());
-        if (bytes.compare(nv, kBytesWidth, field) != 0) {
-            const std::string said = bytes.substr(nv, kBytesWidth);
-            const auto digits = said.find_first_not_of('0');
-            throw InvalidInputError(name + ": truncated or padded: the file has " +
-                                    std::to_string(bytes.size()) + " bytes, its header says " +
-                                    (digits == std::string::npos ? "0" : said.substr(digits)));
-        }
-        if (bytes.compare(cv, kChecksumWidth, hex_checksum(bytes, cv)) != 0)
-            throw InvalidInputError(name + ": the stack's checksum does not match: the file is "
-                                    "corrupt");
+    const auto [cv, nv] = header_fields(bytes);
+    if (cv == std::string::npos)
+        throw InvalidInputError(name + ": not a libturbo stack (an .om file without its header), "
+                                "or truncated");
+    char field[32];
+    std::snprintf(field, sizeof field, "%020zu", bytes.size());
+    if (bytes.compare(nv, kBytesWidth, field) != 0) {
+        const std::string said = bytes.substr(nv, kBytesWidth);
+        const auto digits = said.find_first_not_of('0');
+        throw InvalidInputError(name + ": truncated or padded: the file has " +
+                                std::to_string(bytes.size()) + " bytes, its header says " +
+                                (digits == std::string::npos ? "0" : said.substr(digits)));
     }
-    OmPrecheck(bytes, name).run();
-    TriMesh m;
-    {
-        QuietOpenMesh quiet;
-        ViewBuf view(bytes);
-        std::istream is(&view);
-        OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
-        bool ok = false;
-        try {
-            ok = OpenMesh::IO::read_mesh(m, is, ".om", opt);
-        } catch (const std::exception& e) {
-            throw InvalidInputError(name + ": unreadable .om file, truncated or corrupt (" + e.what() + ")");
-        }
-        if (!ok) throw InvalidInputError(name + ": unreadable .om file (truncated or corrupt)");
+    if (bytes.compare(cv, kChecksumWidth, hex_checksum(bytes, cv)) != 0)
+        throw InvalidInputError(name + ": the stack's checksum does not match: the file is "
+                                "corrupt");
+}
+
+// OpenMesh's reading of the .om bytes into \p m, without its messages.
+void read_om(const std::string& bytes, const std::string& name, TriMesh& m) {
+    QuietOpenMesh quiet;
+    ViewBuf view(bytes);
+    std::istream is(&view);
+    OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
+    bool ok = false;
+    try {
+        ok = OpenMesh::IO::read_mesh(m, is, ".om", opt);
+    } catch (const std::exception& e) {
+        throw InvalidInputError(name + ": unreadable .om file, truncated or corrupt (" + e.what() + ")");
     }
-    auto bad = [&](const std::string& why) -> InvalidInputError {
-        return InvalidInputError(name + ": " + why);
-    };
-    OpenMesh::MPropHandleT<std::string> hmeta;
-    if (!m.get_property_handle(hmeta, "turbo:meta"))
-        throw bad("not a libturbo stack (an OpenMesh file without turbo:meta), or truncated");
-    const std::string meta = m.property(hmeta);
-    std::map<std::string, std::string> kv;
+    if (!ok) throw InvalidInputError(name + ": unreadable .om file (truncated or corrupt)");
+}
+
+// A bad stack file \p name: why.
+InvalidInputError stack_error(const std::string& name, const std::string& why) {
+    return InvalidInputError(name + ": " + why);
+}
+
+// The header's integer \p s (\p what), which must lie in [lo, hi].
+long header_integer(const std::string& name, const std::string& s, const char* what, long lo, long hi) {
+    long v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi)
+        throw stack_error(name, std::string("bad ") + what + " '" + s + "' in the stack header");
+    return v;
+}
+
+// The header's finite number \p s (\p what).
+double header_real(const std::string& name, const std::string& s, const char* what) {
+    double v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
+        throw stack_error(name, std::string("bad ") + what + " '" + s + "' in the stack header");
+    return v;
+}
+
+// The stack header (turbo:meta), checked.
+struct StackHeader {
+    std::map<std::string, std::string> kv;  // every line's key and the rest of the line
+    int L = 0, src = 0, ni = 0, nj = 0;
+    Blade endwalls;   // its kind and blade count or pitch and planes
+    std::string set;  // per layer, '1' if its interior is set
+};
+
+// The endwalls' kind and their numbers from the header's machine line.
+void read_machine(const std::string& machine, const std::string& name, Blade& endwalls) {
+    std::istringstream os(machine);
+    std::string kind, a, b, c;
+    os >> kind >> a >> b >> c;
+    if (kind == "annular") {
+        endwalls.kind = MachineKind::annular;
+        endwalls.blade_count = static_cast<int>(header_integer(name, a, "blade count", 1, 1000000));
+    } else if (kind == "cascade") {
+        endwalls.kind = MachineKind::cascade;
+        endwalls.pitch = header_real(name, a, "pitch");
+        endwalls.span_hub = header_real(name, b, "hub plane");
+        endwalls.span_shroud = header_real(name, c, "shroud plane");
+    } else {
+        throw stack_error(name, "unknown machine '" + kind + "' in the stack header");
+    }
+}
+
+StackHeader read_header(const std::string& meta, const std::string& name) {
+    StackHeader h;
+    std::map<std::string, std::string>& kv = h.kv;
     std::istringstream ms(meta);
     std::string line;
     std::getline(ms, line);
-    if (line != kMagic) throw bad("not a libturbo stack, or an unsupported version ('" + line + "')");
+    if (line != kMagic) throw stack_error(name, "not a libturbo stack, or an unsupported version ('" + line + "')");
     while (std::getline(ms, line)) {
         const auto sp = line.find(' ');
         kv[line.substr(0, sp)] = sp == std::string::npos ? "" : line.substr(sp + 1);
     }
     for (const char* key : {"machine", "layers", "source_layer", "ogrid", "set", "checksum", "bytes"})
-        if (!kv.count(key)) throw bad(std::string("the stack header lacks '") + key + "'");
-    auto integer = [&](const std::string& s, const char* what, long lo, long hi) {
-        long v = 0;
-        const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo || v > hi)
-            throw bad(std::string("bad ") + what + " '" + s + "' in the stack header");
-        return v;
-    };
-    auto real = [&](const std::string& s, const char* what) {
-        double v = 0;
-        const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
-            throw bad(std::string("bad ") + what + " '" + s + "' in the stack header");
-        return v;
-    };
-    const int L = static_cast<int>(integer(kv["layers"], "layer count", 2, 100000));
-    const int src = static_cast<int>(integer(kv["source_layer"], "source layer", 0, L - 1));
-    int ni = 0, nj = 0;
+        if (!kv.count(key)) throw stack_error(name, std::string("the stack header lacks '") + key + "'");
+    h.L = static_cast<int>(header_integer(name, kv["layers"], "layer count", 2, 100000));
+    h.src = static_cast<int>(header_integer(name, kv["source_layer"], "source layer", 0, h.L - 1));
     {
         std::istringstream os(kv["ogrid"]);
         std::string a, b;
         os >> a >> b;
-        ni = static_cast<int>(integer(a, "O-grid size", 16, 100000));
-        if (ni % 2 != 0) throw bad("the O-grid size ni must be even");
-        nj = static_cast<int>(integer(b, "O-grid size", 2, 1000));
+        h.ni = static_cast<int>(header_integer(name, a, "O-grid size", 16, 100000));
+        if (h.ni % 2 != 0) throw stack_error(name, "the O-grid size ni must be even");
+        h.nj = static_cast<int>(header_integer(name, b, "O-grid size", 2, 1000));
     }
-    Blade endwalls;
-    {
-        std::istringstream os(kv["machine"]);
-        std::string kind, a, b, c;
-        os >> kind >> a >> b >> c;
-        if (kind == "annular") {
-            endwalls.kind = MachineKind::annular;
-            endwalls.blade_count = static_cast<int>(integer(a, "blade count", 1, 1000000));
-        } else if (kind == "cascade") {
-            endwalls.kind = MachineKind::cascade;
-            endwalls.pitch = real(a, "pitch");
-            endwalls.span_hub = real(b, "hub plane");
-            endwalls.span_shroud = real(c, "shroud plane");
-        } else {
-            throw bad("unknown machine '" + kind + "' in the stack header");
-        }
-    }
-    const std::string set = kv["set"];
-    if (static_cast<int>(set.size()) != L || set.find_first_not_of("01") != std::string::npos)
-        throw bad("bad layer flags in the stack header");
+    read_machine(kv["machine"], name, h.endwalls);
+    h.set = kv["set"];
+    if (static_cast<int>(h.set.size()) != h.L || h.set.find_first_not_of("01") != std::string::npos)
+        throw stack_error(name, "bad layer flags in the stack header");
+    return h;
+}
 
-    OpenMesh::MPropHandleT<std::vector<double>> hspans, hhub, hshroud;
-    if (!m.get_property_handle(hspans, "turbo:spans") || !m.get_property_handle(hhub, "turbo:hub") ||
-        !m.get_property_handle(hshroud, "turbo:shroud"))
-        throw bad("the stack lacks its span or endwall data (truncated?)");
-    const std::vector<double> spans = m.property(hspans);
-    if (static_cast<int>(spans.size()) != L) throw bad("the span list does not match the layer count");
-    endwalls.hub = unflatten(m.property(hhub));
-    endwalls.shroud = unflatten(m.property(hshroud));
-    endwalls.source = name;
-    LayerStack stack = [&] {
-        try {
-            return LayerStack(endwalls, spans, ni, nj);
-        } catch (const InvalidInputError& e) {
-            throw bad(std::string("bad endwalls: ") + e.what());
-        }
-    }();
-    stack.source_layer = src;
-    stack.blade_file = kv["blade_file"];
-    stack.settings = kv["settings"];
-    for (int k = 0; k < L; ++k) {
-        Layer& layer = stack.layer(k);
-        layer.interior_set = set[static_cast<std::size_t>(k)] == '1';
-        OpenMesh::MPropHandleT<std::vector<double>> h;
-        if (!m.get_property_handle(h, ogrid_name(k))) throw bad("layer " + std::to_string(k) + " has no O-grid (truncated?)");
-        if (m.property(h).size() != static_cast<std::size_t>(2 * ni * nj))
-            throw bad("layer " + std::to_string(k) + "'s O-grid has the wrong size");
-        layer.ogrid.nodes = unflatten(m.property(h));
-        m.remove_property(h);
+// The stack of \p endwalls and \p spans, an error in the endwalls reported as the file's.
+LayerStack new_stack(const Blade& endwalls, const std::vector<double>& spans, const StackHeader& h,
+                     const std::string& name) {
+    try {
+        return LayerStack(endwalls, spans, h.ni, h.nj);
+    } catch (const InvalidInputError& e) {
+        throw stack_error(name, std::string("bad endwalls: ") + e.what());
     }
+}
+
+// Every layer's flag and O-grid, the O-grid's property taken off \p m.
+void read_layers(TriMesh& m, const StackHeader& h, const std::string& name, LayerStack& stack) {
+    for (int k = 0; k < h.L; ++k) {
+        Layer& layer = stack.layer(k);
+        layer.interior_set = h.set[static_cast<std::size_t>(k)] == '1';
+        OpenMesh::MPropHandleT<std::vector<double>> p;
+        if (!m.get_property_handle(p, ogrid_name(k))) throw stack_error(name, "layer " + std::to_string(k) + " has no O-grid (truncated?)");
+        if (m.property(p).size() != static_cast<std::size_t>(2 * h.ni * h.nj))
+            throw stack_error(name, "layer " + std::to_string(k) + "'s O-grid has the wrong size");
+        layer.ogrid.nodes = unflatten(m.property(p));
+        m.remove_property(p);
+    }
+}
+
+// The vertex properties a stack needs: roles, partners and every layer's coordinates.
+void check_vertex_properties(const TriMesh& m, int L, const std::string& name) {
     OpenMesh::VPropHandleT<int> hrole, hpartner;
     if (!m.get_property_handle(hrole, "turbo:role") || !m.get_property_handle(hpartner, "turbo:partner"))
-        throw bad("the stack lacks vertex roles (truncated?)");
+        throw stack_error(name, "the stack lacks vertex roles (truncated?)");
     for (int k = 0; k < L; ++k) {
         OpenMesh::VPropHandleT<OpenMesh::Vec2d> h;
         if (!m.get_property_handle(h, layer_property_name(k)))
-            throw bad("layer " + std::to_string(k) + " has no coordinates (truncated?)");
+            throw stack_error(name, "layer " + std::to_string(k) + " has no coordinates (truncated?)");
     }
+}
+
+// Structure: the ring first, roles known, partners paired.
+void check_structure(const LayerStack& stack, int ni, const std::string& name) {
+    const TriMesh& tm = stack.mesh();
+    if (tm.n_vertices() < static_cast<std::size_t>(ni))
+        throw stack_error(name, "fewer vertices than the O-grid ring");
+    for (const auto v : tm.vertices()) {
+        const int r = static_cast<int>(stack.role(v));
+        if (r < 0 || r > 6) throw stack_error(name, "vertex " + std::to_string(v.idx()) + " has an unknown role");
+        if ((v.idx() < ni) != (stack.role(v) == VertexRole::interface))
+            throw stack_error(name, "vertex " + std::to_string(v.idx()) + ": the O-grid ring must come first");
+        const int p = stack.partner(v);
+        if (p >= static_cast<int>(tm.n_vertices()) || p < -1 ||
+            (p >= 0 && stack.partner(OpenMesh::VertexHandle(p)) != v.idx()))
+            throw stack_error(name, "vertex " + std::to_string(v.idx()) + " has an inconsistent periodic partner");
+    }
+}
+
+}  // namespace
+
+LayerStack read_stack_bytes(const std::string& bytes, const std::string& name) {
+    check_envelope(bytes, name);
+    OmPrecheck(bytes, name).run();
+    TriMesh m;
+    read_om(bytes, name, m);
+    OpenMesh::MPropHandleT<std::string> hmeta;
+    if (!m.get_property_handle(hmeta, "turbo:meta"))
+        throw stack_error(name, "not a libturbo stack (an OpenMesh file without turbo:meta), or truncated");
+    StackHeader h = read_header(m.property(hmeta), name);
+    OpenMesh::MPropHandleT<std::vector<double>> hspans, hhub, hshroud;
+    if (!m.get_property_handle(hspans, "turbo:spans") || !m.get_property_handle(hhub, "turbo:hub") ||
+        !m.get_property_handle(hshroud, "turbo:shroud"))
+        throw stack_error(name, "the stack lacks its span or endwall data (truncated?)");
+    const std::vector<double> spans = m.property(hspans);
+    if (static_cast<int>(spans.size()) != h.L) throw stack_error(name, "the span list does not match the layer count");
+    h.endwalls.hub = unflatten(m.property(hhub));
+    h.endwalls.shroud = unflatten(m.property(hshroud));
+    h.endwalls.source = name;
+    LayerStack stack = new_stack(h.endwalls, spans, h, name);
+    stack.source_layer = h.src;
+    stack.blade_file = h.kv["blade_file"];
+    stack.settings = h.kv["settings"];
+    read_layers(m, h, name, stack);
+    check_vertex_properties(m, h.L, name);
     m.remove_property(hmeta);
     m.remove_property(hspans);
     m.remove_property(hhub);
     m.remove_property(hshroud);
     // Adopt the read mesh: its vertex properties are the stack's, in the file's order.
     stack.adopt_mesh(std::move(m));
-    // Structure: the ring first, roles known, partners paired.
-    const TriMesh& tm = stack.mesh();
-    if (tm.n_vertices() < static_cast<std::size_t>(ni))
-        throw bad("fewer vertices than the O-grid ring");
-    for (const auto v : tm.vertices()) {
-        const int r = static_cast<int>(stack.role(v));
-        if (r < 0 || r > 6) throw bad("vertex " + std::to_string(v.idx()) + " has an unknown role");
-        if ((v.idx() < ni) != (stack.role(v) == VertexRole::interface))
-            throw bad("vertex " + std::to_string(v.idx()) + ": the O-grid ring must come first");
-        const int p = stack.partner(v);
-        if (p >= static_cast<int>(tm.n_vertices()) || p < -1 ||
-            (p >= 0 && stack.partner(OpenMesh::VertexHandle(p)) != v.idx()))
-            throw bad("vertex " + std::to_string(v.idx()) + " has an inconsistent periodic partner");
-    }
+    check_structure(stack, h.ni, name);
     return stack;
 }
 
