@@ -297,7 +297,7 @@ private:
     const int L;
     TriMesh& m;  // the mesh of st: assignments to st keep this reference valid
     RefineReport rep;
-    const int batch;
+    const int batch_size;  // vertices per batch with --add: step_fraction of add, at least one
     SwapOptions local_swap;
     SmoothOptions local_smooth;
     bool changed = false;
@@ -332,7 +332,7 @@ private:
 
 Refiner::Refiner(LayerStack& st_, const RefineOptions& o_)
     : st(st_), o(o_), L(st_.layer_count()), m(st_.mesh()),
-      batch(std::max(1, static_cast<int>(std::ceil(o_.step_fraction * o_.add)))), local_swap(o_.improve.swap),
+      batch_size(std::max(1, static_cast<int>(std::ceil(o_.step_fraction * o_.add)))), local_swap(o_.improve.swap),
       local_smooth(o_.improve.smooth), size(st_, o_.grading), version(st_.mesh().n_vertices(), 0),
       pending(st_.mesh().n_vertices(), 0), max_batches(16 * static_cast<int>(std::ceil(1.0 / o_.step_fraction))) {
     rep.converged = o.add == 0 && !o.until_size;
@@ -454,7 +454,7 @@ bool Refiner::run_batch() {
     const auto big = oversize(faces, o.until_size ? o.size_tolerance : 0.0);
     if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) return false;
     want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
-                        : std::min(batch, o.add - (rep.inserted - rep.removed));
+                        : std::min(batch_size, o.add - (rep.inserted - rep.removed));
     const Candidates tubes = worst_first(faces);
     rep.seconds_scoring += since(t_scoring);
     step = RefineStep();
