@@ -197,8 +197,7 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
 }  // namespace
 
 AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
-    if (!(o.fallback_step >= 0.0 && o.fallback_step <= 1.0))
-        throw InvalidInputError("advancing: the fallback step must lie in [0, 1]");
+    validate(o);
     if (o.step > 0.0 || o.fallback_step == 0.0) return advance_once(st, o);
     const LayerStack source = st;
     AdvanceReport first = advance_once(st, o);

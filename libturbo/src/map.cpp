@@ -349,8 +349,7 @@ int nodes_outside_domain(const LayerStack& st, int k) { return outside(st, k, ou
 void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
     const int L = st.layer_count();
     const int from = o.from_layer < 0 ? st.source_layer : o.from_layer;
-    if (o.threads < 1) throw InvalidInputError("--threads must be at least 1");
-    if (o.steps < 1 || o.steps > 1000) throw InvalidInputError("--steps must be between 1 and 1000");
+    validate(o);
     check_mappable(st, from);
     std::vector<int> mapped(static_cast<std::size_t>(L), 0);
     if (o.layers.empty()) {

@@ -97,16 +97,7 @@ double corner_cross(const Vec2 p[4], int c) {
 
 OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& o,
                        int layer_index) {
-    if (o.ni < 16 || o.ni % 2 != 0 || o.ni > 100000)
-        throw InvalidInputError("--ogrid: ni must be even and between 16 and 100000 (got " +
-                                std::to_string(o.ni) + ")");
-    if (o.nj < 2 || o.nj > 1000)
-        throw InvalidInputError("--ogrid: nj must be between 2 and 1000 (got " +
-                                std::to_string(o.nj) + ")");
-    if (!(o.growth >= 1.0 && o.growth <= 3.0))
-        throw InvalidInputError("--growth must lie in [1, 3]");
-    if (!(o.first_cell > 0.0) || !std::isfinite(o.first_cell))
-        throw InvalidInputError("--first-cell must be positive");
+    validate(o);
     const LayerSurface& layer = section.surface;
     const double h1 = o.first_cell_absolute ? o.first_cell : o.first_cell * chord;
 

@@ -274,10 +274,7 @@ private:
 }  // namespace
 
 PolishReport polish_angles(LayerStack& st, const PolishOptions& o) {
-    if (!(o.min_angle > 0.0 && o.min_angle < 60.0 && o.max_angle > 60.0 && o.max_angle < 180.0))
-        throw InvalidInputError("angle polishing: the bounds must satisfy 0 < min < 60 < max < 180 degrees");
-    if (o.sweeps < 0) throw InvalidInputError("angle polishing: the sweep limit must not be negative");
-    if (o.threads < 1) throw InvalidInputError("angle polishing: at least one thread is needed");
+    validate(o);
     const TriMesh& m = st.mesh();
     std::vector<std::array<int, 3>> tri;
     std::vector<std::vector<int>> faces_of(m.n_vertices());

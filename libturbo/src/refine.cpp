@@ -214,19 +214,7 @@ bool compaction_moves_near(int count, std::vector<int> holes, CornersSeen&& corn
 
 // The options' ranges and the stack's layers, checked before anything changes.
 void check_refine_options(const LayerStack& st, const RefineOptions& o) {
-    if (o.add < 0) throw InvalidInputError("node insertion: the count to add must not be negative");
-    if (!(o.step_fraction > 0.0 && o.step_fraction <= 1.0))
-        throw InvalidInputError("node insertion: the step fraction must lie in (0, 1]");
-    if (!(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0))
-        throw InvalidInputError("node insertion: the size tolerance must lie in [1, 100]");
-    if (!(o.size_drop >= 0.0 && o.size_drop <= 1.0))
-        throw InvalidInputError("node insertion: the size drop must lie in [0, 1]");
-    if (!(o.grading > 0.0 && o.grading <= 2.0))
-        throw InvalidInputError("node insertion: the length scale's grading must lie in (0, 2]");
-    if (!(o.quality_band >= 0.0 && o.quality_band <= 2.0))
-        throw InvalidInputError("node insertion: the quality band must lie in [0, 2]");
-    if (o.trial_sweeps < 1) throw InvalidInputError("node insertion: a trial needs at least one smoothing sweep");
-    if (o.settle_sweeps < 0) throw InvalidInputError("node insertion: the settling's sweeps must not be negative");
+    validate(o);
     for (int k = 0; k < st.layer_count(); ++k)
         if (!st.layer(k).interior_set)
             throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset: map the stack first");

@@ -649,13 +649,7 @@ private:
 }  // namespace
 
 std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
-    if (o.power < 1 || o.power > 64) throw InvalidInputError("relaxation: the power must lie in 1 .. 64");
-    if (o.iterations < 0) throw InvalidInputError("relaxation: the iteration limit must not be negative");
-    if (!(o.tolerance >= 0.0)) throw InvalidInputError("relaxation: the tolerance must be a non-negative number");
-    if (o.history < 1) throw InvalidInputError("relaxation: at least one correction pair must be kept");
-    if (!(o.drop >= 0.0 && o.drop < 1.0)) throw InvalidInputError("relaxation: the preconditioner's drop threshold must lie in [0, 1)");
-    if (o.threads < 1) throw InvalidInputError("relaxation: at least one thread is needed");
-    if (!(o.again >= 0.0 && o.again <= 1.0)) throw InvalidInputError("relaxation: the part of the layers relaxed again must lie in [0, 1]");
+    validate(o);
     const int L = st.layer_count();
     if (L == 0) return {};
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);

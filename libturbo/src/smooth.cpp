@@ -548,13 +548,7 @@ private:
     std::size_t first_ = 0;  // beats(): where the last rejection was
 };
 
-void check_options(const SmoothOptions& o) {
-    if (o.iterations < 0) throw InvalidInputError("smoothing: the iteration limit must not be negative");
-    if (!(o.tolerance >= 0.0) || !(o.tau_tolerance >= 0.0))
-        throw InvalidInputError("smoothing: tolerances must be non-negative numbers");
-    if (o.trials < 1) throw InvalidInputError("smoothing: at least one step trial is needed");
-    if (o.threads < 1) throw InvalidInputError("smoothing: at least one thread is needed");
-}
+void check_options(const SmoothOptions& o) { validate(o); }
 
 Plan stack_plan(const LayerStack& st, const SmoothOptions& o) {
     const TriMesh& m = st.mesh();

@@ -312,25 +312,7 @@ struct Sides {
 };
 
 // The options' ranges, checked before anything is built.
-void check_source_options(const SourceOptions& o) {
-    if (o.layers < 2 || o.layers > 100000)
-        throw InvalidInputError("--layers must be between 2 and 100000 (got " +
-                                std::to_string(o.layers) + ")");
-    if (!(o.source_span >= 0.0 && o.source_span <= 1.0))
-        throw InvalidInputError("--source-span must lie in [0, 1] (got " + fmt(o.source_span) + ")");
-    if (o.source_nodes < 10 || o.source_nodes > 100000000)
-        throw InvalidInputError("--source-nodes must be between 10 and 1e8 (got " +
-                                std::to_string(o.source_nodes) + ")");
-    if (!(o.periodic_angle_limit > 0.0 && o.periodic_angle_limit <= 80.0))
-        throw InvalidInputError("--periodic-angle-limit must lie in (0, 80] degrees");
-    if (!(o.rib_smoothing >= 0.0 && o.rib_smoothing <= 2.0))
-        throw InvalidInputError("--rib-smoothing must lie in [0, 2]");
-    if (!(o.grading > 0.0 && o.grading <= 2.0))
-        throw InvalidInputError("--grading must lie in (0, 2]");
-    if (!(o.min_angle > 0.0 && o.min_angle <= 30.0))
-        throw InvalidInputError("--min-angle must lie in (0, 30] degrees");
-    if (o.threads < 1) throw InvalidInputError("the source mesh needs at least one thread");
-}
+void check_source_options(const SourceOptions& o) { validate(o); }
 
 // build_source's steps: every layer's plan (section, O-grid, ribs), the source mesh on the
 // source layer, then the stack of it. run() is the outline.
@@ -485,11 +467,11 @@ void SourceBuilder::place_inlet_outlet() {
     if (o.inlet) z_in = *o.inlet;
     if (o.outlet) z_out = *o.outlet;
     if (!(z_in < le_axial))
-        throw InvalidInputError("--inlet " + fmt(z_in) + " m must lie upstream of the blade's "
-                                "foremost point at " + fmt(le_axial) + " m");
+        throw InvalidOptionError("SourceOptions::inlet", fmt(z_in) + " m must lie upstream of the blade's foremost point at " +
+                                                             fmt(le_axial) + " m");
     if (!(z_out > te_axial))
-        throw InvalidInputError("--outlet " + fmt(z_out) + " m must lie downstream of the blade's "
-                                "aftmost point at " + fmt(te_axial) + " m");
+        throw InvalidOptionError("SourceOptions::outlet", fmt(z_out) + " m must lie downstream of the blade's aftmost point at " +
+                                                              fmt(te_axial) + " m");
     rep.inlet = z_in;
     rep.outlet = z_out;
 }

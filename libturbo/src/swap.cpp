@@ -146,8 +146,7 @@ TubeQuality tube_quality(const LayerStack& st, OpenMesh::EdgeHandle e, const std
 }
 
 SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
-    if (o.max_passes < 0) throw InvalidInputError("swapping: the pass limit must not be negative");
-    if (!(o.margin >= 0.0)) throw InvalidInputError("swapping: the margin must be a non-negative number");
+    validate(o);
     const std::vector<int> layers = tube_layers(st, o.layers);
     SwapReport rep;
     if (o.measure) layers_quality(st, layers, rep.min_tau_before, rep.inverted_before);
@@ -216,9 +215,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
 }
 
 ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMemory* carried) {
-    if (o.max_rounds < 1) throw InvalidInputError("smoothing and swapping: at least one round is needed");
-    if (o.relax && !o.relax_first && o.rounds_before_relax < 1)
-        throw InvalidInputError("smoothing and swapping: at least one round is needed before the relaxation");
+    validate(o);
     const std::vector<int> layers = tube_layers(st, o.swap.layers);
     SmoothOptions so = o.smooth;
     SwapOptions wo = o.swap;

@@ -72,6 +72,8 @@ std::string flag_of(const std::string& field) {
         {"SourceOptions::grading", "--grading"},
         {"SourceOptions::min_angle", "--min-angle"},
         {"SourceOptions::threads", "--threads"},
+        {"SourceOptions::inlet", "--inlet"},
+        {"SourceOptions::outlet", "--outlet"},
         {"OGridOptions::ni", "--ogrid: ni"},
         {"OGridOptions::nj", "--ogrid: nj"},
         {"OGridOptions::growth", "--growth"},
