@@ -2,10 +2,10 @@
 // rotor88 stacks built in code for the tests: the source mesh on every layer by the default
 // mapping, then smoothed and swapped with the given options.
 
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/source.h"
-#include "turbo/swap.h"
 
 namespace turbo::test {
 

@@ -6,6 +6,7 @@
 #include "turbo/preset.h"
 #include "turbo/source.h"
 #include "turbo/volume_io.h"
+#include "turbo/volume_mesh.h"
 
 #include <boost/multiprecision/cpp_int.hpp>
 #include <gtest/gtest.h>

@@ -1,12 +1,14 @@
 // Angle polishing (polish_angles), the layer-by-layer NodeSmoother, and the size field's search.
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
+#include "turbo/polish.h"
 #include "turbo/preset.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
+#include "turbo/size_field.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
-#include "turbo/swap.h"
 
 #include <gtest/gtest.h>
 

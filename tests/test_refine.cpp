@@ -1,8 +1,10 @@
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
+#include "turbo/size_field.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
 

@@ -1,12 +1,12 @@
 // Global relaxation (relax_layers) and its place in smooth_and_swap.
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/quality.h"
 #include "turbo/relax.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
-#include "turbo/swap.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/quality.h"
 #include "turbo/smooth.h"
 #include "turbo/source.h"
-#include "turbo/swap.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,6 @@
 #include "turbo/advance.h"
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/preset.h"
 #include "turbo/quality.h"

@@ -8,6 +8,7 @@
 #include "turbo/preset.h"
 #include "turbo/source.h"
 #include "turbo/tet.h"
+#include "turbo/volume_mesh.h"
 #include "turbo/volume_stats.h"
 
 #include <gtest/gtest.h>

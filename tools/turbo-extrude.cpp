@@ -6,6 +6,7 @@
 #include "turbo/extrude.h"
 #include "turbo/stack_io.h"
 #include "turbo/volume_io.h"
+#include "turbo/volume_mesh.h"
 
 #include <chrono>
 #include <cstdio>

@@ -3,6 +3,7 @@
 
 #include "cli.h"
 
+#include "turbo/improve.h"
 #include "turbo/stack_io.h"
 #include "turbo/swap.h"
 

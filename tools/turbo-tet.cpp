@@ -10,6 +10,7 @@
 #include "turbo/stack_io.h"
 #include "turbo/tet.h"
 #include "turbo/volume_io.h"
+#include "turbo/volume_mesh.h"
 #include "turbo/volume_stats.h"
 
 #include <chrono>

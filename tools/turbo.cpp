@@ -8,12 +8,15 @@
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
 #include "turbo/extrude.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
+#include "turbo/smooth.h"
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
 #include "turbo/volume_io.h"
+#include "turbo/volume_mesh.h"
 
 #include <chrono>
 #include <cstdio>

@@ -1,7 +1,9 @@
 #include "turbo/advance.h"
 
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/quality.h"
+#include "turbo/smooth.h"
 
 #include "parallel.h"
 

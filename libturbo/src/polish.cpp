@@ -1,4 +1,4 @@
-#include "turbo/smooth.h"
+#include "turbo/polish.h"
 
 #include "turbo/error.h"
 #include "turbo/quality.h"
@@ -7,6 +7,7 @@
 #include "parallel.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 

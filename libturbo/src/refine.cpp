@@ -1,7 +1,12 @@
 #include "turbo/refine.h"
 
 #include "turbo/error.h"
+#include "turbo/improve.h"
+#include "turbo/polish.h"
 #include "turbo/quality.h"
+#include "turbo/size_field.h"
+#include "turbo/smooth.h"
+#include "turbo/swap.h"
 
 #include "parallel.h"
 

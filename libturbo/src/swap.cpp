@@ -1,7 +1,11 @@
 #include "turbo/swap.h"
 
 #include "turbo/error.h"
+#include "turbo/improve.h"
+#include "turbo/polish.h"
 #include "turbo/quality.h"
+#include "turbo/relax.h"
+#include "turbo/smooth.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // decided in doubles where that is certain and else by CGAL's filtered exact predicate, and the
 // twist along every vertical edge (the second and last file that includes CGAL).
 
-#include "turbo/extrude.h"
+#include "turbo/volume_mesh.h"
 
 #include "parallel.h"
 #include "turbo/error.h"

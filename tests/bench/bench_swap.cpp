@@ -7,6 +7,7 @@
 // Run: build/tests/bench/bench_swap
 #include "turbo/advance.h"
 #include "turbo/blade_io.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/refine.h"
 #include "turbo/smooth.h"

@@ -11,6 +11,7 @@
 #include <turbo/tet.h>
 #include <turbo/version.h>
 #include <turbo/volume_io.h>
+#include <turbo/volume_mesh.h>
 
 #include <cmath>
 #include <iostream>

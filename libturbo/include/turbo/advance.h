@@ -5,9 +5,9 @@
 /// layer and smoothed, and the connectivity swapped on all control layers so far; then every
 /// other layer is mapped from its nearest control layer and smoothed.
 
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/quality.h"
-#include "turbo/swap.h"
 
 #include <functional>
 #include <string>

@@ -5,7 +5,7 @@
 /// quad split into two triangles, the periodic surfaces matching node for node and face for
 /// face. The input of a tetrahedral mesher (turbo/tet.h) for the same passage as ours.
 
-#include "turbo/extrude.h"
+#include "turbo/volume_mesh.h"
 
 #include <array>
 #include <string>

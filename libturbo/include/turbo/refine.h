@@ -6,7 +6,10 @@
 /// around it (swaps, local smoothing) and kept only if it helps; after the last batch the
 /// changes' neighbourhoods are smoothed and swapped until they settle, then polished.
 
-#include "turbo/swap.h"
+#include "turbo/improve.h"
+#include "turbo/polish.h"
+#include "turbo/relax.h"
+#include "turbo/stack.h"
 
 #include <functional>
 #include <vector>
@@ -84,39 +87,6 @@ struct RefineReport {
     int candidates = 0;  ///< changes tried (kept or undone)
     PolishReport polish;  ///< the angle polishing at the end (ImproveOptions::angles)
     std::vector<RelaxReport> relaxation;  ///< the settling's relaxation (ImproveOptions::relax)
-};
-
-/// \brief The target length scale of every layer: the source mesh's size field, each layer
-/// with its own O-grid ring: at x, the smallest over the ring nodes i (and their images one
-/// pitch up and down) of spacing_i + grading |x - ring_i|, so that it follows the ring's spacing
-/// next to the O-grid (finer toward the tip of a rotor, where the ring is shorter) and grows
-/// away from it as the source mesh does.
-class SizeField {
-public:
-    /// \brief From the ring of every layer of \p stack; \p grading as the source mesh's.
-    /// \throw InvalidInputError if \p grading is not a positive number.
-    explicit SizeField(const LayerStack& stack, double grading = 0.8);
-    /// \brief The length scale at \p x on layer \p k.
-    double at(int k, const Vec2& x) const;
-    /// \brief The tube's size against the length scale: over the layers, the largest ratio of
-    /// the triangle's equilateral side (the side of the equilateral triangle of its area) to the
-    /// length scale at its centroid.
-    double ratio(const LayerStack& stack, OpenMesh::FaceHandle f) const;
-
-private:
-    /// A ring node and its spacing.
-    struct Site {
-        Vec2 r;
-        double h;
-    };
-    /// A box of the sites [begin, end) (a k-d tree node); children, if any, at `left` and `left + 1`.
-    struct Box {
-        double lo_x, hi_x, lo_y, hi_y, min_h;
-        int begin, end, left;
-    };
-    double grading_, period_;
-    std::vector<std::vector<Site>> sites_;  ///< per layer, in the tree's order
-    std::vector<std::vector<Box>> boxes_;   ///< per layer, the root first
 };
 
 /// \brief The min tau of face \p f over every layer: its tube's worst.

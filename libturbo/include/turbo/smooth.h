@@ -121,37 +121,6 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// \brief Options of polish_angles.
-struct PolishOptions {
-    /// Degrees: triangles with a smaller angle are polished ... (the defaults lie 1 deg inside
-    /// the 15 .. 135 deg that issue 7 asks of rotor88: measured, they end there with margin and
-    /// a better min tau than 15 .. 135 as the bounds)
-    double min_angle = 16.0;
-    double max_angle = 134.0;  ///< ... or with a larger one
-    int sweeps = 30;           ///< over the nodes of such triangles, at most
-    int threads = 1;           ///< layers in parallel (the result does not depend on it)
-    std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
-};
-
-/// \brief What polish_angles did, over every set layer.
-struct PolishReport {
-    int outside_before = 0, outside_after = 0;  ///< triangles with an angle out of the bounds
-    int moves = 0;
-    double min_angle_before = 180.0, max_angle_before = 0.0;
-    double min_angle_after = 180.0, max_angle_after = 0.0;
-};
-
-/// \brief Angle polishing, after smoothing: the interior corners of every triangle with an
-/// angle out of [min_angle, max_angle] (and their interior neighbours) move, one at a time, by
-/// a compass search that raises the smallest angle score of the triangles around them, where
-/// a triangle scores min(its smallest angle / min_angle, (180 - its largest) / (180 -
-/// max_angle)) (1 = just within the bounds). A move is kept only if that smallest score rises
-/// and no triangle around the node falls below min(their min tau, the layer's min tau) in tau,
-/// so a layer's min tau never falls and no triangle inverts. Layers are independent.
-/// \throw InvalidInputError if the bounds are not 0 < min_angle < 60 < max_angle < 180 or an
-/// option is out of range.
-PolishReport polish_angles(LayerStack& stack, const PolishOptions& options = {});
-
 /// \brief A planar triangle mesh: points in the plane, counter-clockwise triangles.
 struct PlanarMesh {
     std::vector<Vec2> points;

@@ -8,7 +8,7 @@
 /// bound by TetGen's licence.
 
 #include "turbo/boundary_surface.h"
-#include "turbo/extrude.h"
+#include "turbo/volume_mesh.h"
 
 #include <cstddef>
 #include <string>
@@ -40,7 +40,7 @@ struct TetReport {
 /// \brief Tetrahedralizes the passage bounded by \p surface with TetGen, the surface preserved
 /// (-Y: no Steiner node on it), so the mesh's first nodes are the surface's, in order, and its
 /// boundary faces are the surface's triangles with their patches; the periodic pairs carry over.
-/// Tetrahedra in extrude.h's node order (orient(p0, p1, p2, p3) > 0), cell layer -1. TetGen runs
+/// Tetrahedra in volume_mesh.h's node order (orient(p0, p1, p2, p3) > 0), cell layer -1. TetGen runs
 /// in a child process (fork): its printing goes to a temporary file (the caller's stdout is
 /// untouched) and is quoted on failure, and neither its known double free on failure (TetGen
 /// 1.5.0) nor any crash of it can take the caller down. Call it while no other thread of the

@@ -1,10 +1,10 @@
 #pragma once
 /// \file volume_io.h
 /// \brief Writers of volume meshes in the formats CFD solvers read. Lengths in metres. Every
-/// writer names the patches (extrude.h's Patch order) and the volume "fluid" where the format
+/// writer names the patches (volume_mesh.h's Patch order) and the volume "fluid" where the format
 /// has names, and records the periodic pair where it can.
 
-#include "turbo/extrude.h"
+#include "turbo/volume_mesh.h"
 
 #include <iosfwd>
 #include <string>

@@ -3,7 +3,7 @@
 /// \brief Size and shape figures of a volume mesh, defined alike for tetrahedra, prisms and
 /// hexahedra, for comparing meshes of the same passage (turbo-tet --compare).
 
-#include "turbo/extrude.h"
+#include "turbo/volume_mesh.h"
 
 #include <cstddef>
 
