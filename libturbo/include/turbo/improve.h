@@ -25,38 +25,28 @@ struct ImproveRound {
 
 /// \brief Options of the smoothing-swapping coupling.
 struct ImproveOptions {
-    SmoothOptions smooth;
-    SwapOptions swap;
-    int max_rounds = 50;  ///< smooth + swap rounds at most
-    /// After the rounds, polish the angles (polish_angles on the same layers, `smooth.threads`
-    /// at a time): the triangles' angles toward [polish.min_angle, polish.max_angle], no
-    /// layer's min tau lower.
-    bool angles = true;
-    PolishOptions polish;
-    /// After the rounds, relax every layer (relax_layers with `smooth.threads` and the same
-    /// periodic and sliding switches; all the layers' nodes, whatever `smooth.nodes` lists):
-    /// node-by-node smoothing and swapping leave stretched regions that only a move of all
-    /// their nodes at once improves. Then one more swapping, on the relaxed points (a round
-    /// without smoothing: the relaxation moved every node), and the polish. (Rounds of
-    /// smoothing and swapping again after the relaxation were measured on rotor88 at 730,836
-    /// nodes: 0.4147 against 0.4087, for 1.3 s more, and at 10 million nodes twice the stage's
-    /// time: not done.)
+    int max_rounds = 50;  ///< smooth + swap rounds at most, >= 1
+    /// Relax every layer (relax_layers on all its nodes, with smooth's threads, periodic and slide)
+    /// after `rounds_before_relax` rounds, then swap once more (see `relax_first`): it improves
+    /// the stretched regions that node-by-node smoothing and swapping leave.
     bool relax = true;
-    /// With `relax` (and not `relax_first`): the rounds before the relaxation at most (more, up
-    /// to `max_rounds`, while the swapping counts an inverted triangle: the relaxation leaves a
-    /// layer with one alone). The
-    /// relaxation moves every node from where the rounds left them, so later rounds' node-by-node
-    /// smoothing is undone, and the swaps it leads to are chosen for points that then move.
-    /// Measured on rotor88 (`--add 0`; one round against rounds until settled): 730,836 nodes
-    /// 0.5289 against 0.5147, the stage 1.8 s against 3.4 s; 2.5 million nodes 0.4949 against
-    /// 0.4700, 9.8 s against 24.5 s.
+    /// After the rounds, polish the angles toward [polish.min_angle, polish.max_angle]
+    /// (polish_angles on the same layers, `smooth.threads` at a time), no layer's min tau lower.
+    bool angles = true;
+    SmoothOptions smooth;     ///< each round's smoothing (its threads serve every stage)
+    SwapOptions swap;         ///< each round's swapping (and the swapping after the relaxation)
+    RelaxOptions relaxation;  ///< with `relax`
+    PolishOptions polish;     ///< with `angles`
+    /// Called after each round (progress reports); must not throw.
+    std::function<void(const ImproveRound&)> on_round;
+    // Tuning:
+    /// With `relax`, not `relax_first`: rounds before the relaxation at most, >= 1 (more, up to
+    /// `max_rounds`, while the swapping counts an inverted triangle: relaxation skips such a
+    /// layer). The relaxation moves every node, so more rounds before it are slower, no better.
     int rounds_before_relax = 1;
     /// With `relax`: relax before the rounds instead (node insertion's settling, whose rounds
     /// then settle its changes and the relaxed positions together: as good there, and cheaper).
     bool relax_first = false;
-    RelaxOptions relaxation;
-    /// Called after each round (progress reports); must not throw.
-    std::function<void(const ImproveRound&)> on_round;
 };
 
 /// \brief What smooth_and_swap did.
@@ -81,10 +71,10 @@ struct ImproveReport {
 /// point of both) or `max_rounds`; then (ImproveOptions::relax) every layer is relaxed
 /// (relax.h; before the rounds with `relax_first`; after at most `rounds_before_relax` rounds
 /// otherwise, followed by one round of swapping alone, reported as a round of no sweeps); then
-/// (ImproveOptions::angles) the angles are polished. Smoothing, relaxation and polishing use the same layers as swapping. With
-/// \p memory (see SmoothMemory), smoothing starts from what earlier calls with the same
-/// smoothing options learned, and leaves what this one learned (the swapped quads' corners
-/// and the relaxed layers forgotten): the same result.
+/// (ImproveOptions::angles) the angles are polished. Smoothing, relaxation and polishing use the
+/// same layers as swapping. With \p memory (see SmoothMemory), smoothing starts from what
+/// earlier calls with the same smoothing options learned, and leaves what this one learned (the
+/// swapped quads' corners and the relaxed layers forgotten): the same result.
 ImproveReport smooth_and_swap(LayerStack& stack, const ImproveOptions& options = {}, SmoothMemory* memory = nullptr);
 
 }  // namespace turbo

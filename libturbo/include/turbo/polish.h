@@ -13,14 +13,14 @@ namespace turbo {
 
 /// \brief Options of polish_angles.
 struct PolishOptions {
-    /// Degrees: triangles with a smaller angle are polished ... (the defaults lie 1 deg inside
-    /// the 15 .. 135 deg that issue 7 asks of rotor88: measured, they end there with margin and
-    /// a better min tau than 15 .. 135 as the bounds)
+    /// Degrees, (0, 60): triangles with a smaller angle are polished. The defaults lie 1 deg
+    /// inside the 15 .. 135 deg a mesh is asked to meet, so that it ends there with a margin.
     double min_angle = 16.0;
-    double max_angle = 134.0;  ///< ... or with a larger one
-    int sweeps = 30;           ///< over the nodes of such triangles, at most
-    int threads = 1;           ///< layers in parallel (the result does not depend on it)
+    double max_angle = 134.0;  ///< degrees, (60, 180): ... or with a larger one
+    int threads = 1;           ///< layers in parallel, >= 1 (the result does not depend on it)
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
+    // Tuning:
+    int sweeps = 30;           ///< sweeps over the nodes of such triangles at most, >= 0
 };
 
 /// \brief What polish_angles did, over every set layer.

@@ -25,17 +25,18 @@ namespace turbo {
 
 /// \brief Options of the smoother.
 struct SmoothOptions {
-    int iterations = 100;         ///< sweeps at most
-    double tolerance = 1e-6;      ///< node movement: largest move / submesh breadth in a sweep
-    double tau_tolerance = 1e-6;  ///< change of the layer's min tau in a sweep
-    int trials = 10;              ///< step halvings per node and sweep
-    bool periodic = true;         ///< move periodic pairs (else they stay)
-    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
-    int threads = 1;              ///< layers smoothed in parallel (the result does not depend on it)
+    int iterations = 100;         ///< sweeps per layer at most, >= 0
+    double tolerance = 1e-6;      ///< stop when a sweep's largest move / submesh breadth is at most this
+    double tau_tolerance = 1e-6;  ///< ... and the layer's min tau changed by at most this (both >= 0)
+    int threads = 1;              ///< layers in parallel, >= 1 (the result does not depend on it)
     std::vector<int> layers;      ///< smooth_layers: these layers (set); empty: every set layer
     /// Only these vertices may move (a periodic pair if either is listed); empty: every vertex.
     /// The report's min tau and inverted counts then cover the triangles they touch only.
     std::vector<int> nodes;
+    bool periodic = true;         ///< move periodic pairs (else they stay)
+    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
+    // Tuning:
+    int trials = 10;              ///< step halvings per node and sweep, >= 1
 };
 
 /// \brief What smoothing did on one layer. Sweeps stop when the largest move is within
@@ -93,8 +94,8 @@ std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& 
 /// tau. The layers an even number of layers from the source go outward in two chains, each from
 /// the one two layers nearer the source (the source layer from its own points); every other
 /// layer from the mean of its two neighbours' (or the one it has). Neighbouring layers are
-/// nearly alike, so the start is close: on rotor88 at 730,000 nodes mapping and smoothing take
-/// 1.43 s against 3.07 s, and no layer is left inverted (34 triangles on 3 layers otherwise). Up to two threads take whatever layer is ready; the
+/// nearly alike, so the start is close: smoothing takes fewer sweeps, and leaves fewer layers
+/// inverted, than from the mapped points. Up to two threads take whatever layer is ready; the
 /// result does not depend on the thread count or the order.
 /// A report's "before" figures are those of the layer's start (its warm-started points).
 /// \throw InvalidInputError as smooth_layers.

@@ -13,20 +13,20 @@ namespace turbo {
 
 /// \brief Options of swap_edges.
 struct SwapOptions {
-    int max_passes = 20;      ///< passes over every edge at most (each pass runs its queue dry)
+    int max_passes = 20;      ///< passes over every edge at most, >= 0 (each runs its queue dry)
     std::vector<int> layers;  ///< the layers the tube spans; empty: every layer whose interior is set
-    /// A swap must raise the tube's min tau by more than this (so that rounding cannot cycle).
-    double margin = 1e-12;
-    /// The edges queued first; empty: every edge. Flips re-queue their neighbours as always,
-    /// so swapping spreads from here as far as it improves. Passes after the first take every
-    /// edge only when this is empty.
+    /// The edges queued first; empty: every edge. Flips re-queue their neighbours as always, so
+    /// swapping spreads from here as far as it improves. Later passes take every edge only if
+    /// this is empty.
     std::vector<int> seed;
-    /// Measure the stack's min tau and inverted count before and after (the report's fields; two
-    /// passes over every tube). Callers that need only the swaps turn it off.
+    /// Measure min tau and the inverted count before and after (the report's fields; two passes
+    /// over every tube). Callers that need only the swaps turn it off.
     bool measure = true;
     /// Rebuild the halfedge structure after swapping (the layout a file copy would have).
     /// Callers that make further changes and rebuild once at the end turn it off.
     bool rebuild = true;
+    // Tuning:
+    double margin = 1e-12;    ///< >= 0: a swap must raise its tube's min tau by more (no cycling)
 };
 
 /// \brief The quad-tube of one edge: its min tau now and after a flip, over the tube's layers.
