@@ -17,37 +17,31 @@ namespace turbo {
 
 /// \brief Options of advance_layers.
 struct AdvanceOptions {
-    /// Span fraction between control layers; 0 (the default): every layer mapped from the source
-    /// at once, the paper's way. Since smoothing and swapping end with the angle polish
-    /// (ImproveOptions::angles), 0 gives rotor88 the better MS + ES stack (min tau 0.3523
-    /// against 0.2891 with 0.1) and the same end after node insertion, three times faster.
+    /// Span fraction between control layers, [0, 1]; 0: every layer mapped from the source at
+    /// once, the paper's way (with the angle polish after it, better and faster than a step).
     double step = 0.0;
-    /// With step 0: if mapping every layer from the source leaves a coordinate that is not
-    /// finite, an inverted triangle after smoothing or periodic pairs off (a strongly twisted
-    /// or sheared blade row), start again from the source advancing this span fraction at a
-    /// time (AdvanceReport::fell_back says why); 0: never.
-    double fallback_step = 0.1;
-    /// With step 0: before falling back, map each unusable layer again from its neighbour toward
-    /// the source (usable by then: outward from the source, one layer at a time) and smooth it;
-    /// fall back only if one stays unusable. The neighbours share the topology and nearly the
-    /// shape, so this fixes the few layers a strong twist spoils without redoing the others.
-    /// Only where falling back is allowed (fallback_step > 0).
-    bool repair = true;
-    /// With step 0: smooth the layers as smooth_layers_outward does (turbo-smooth --warm-start):
-    /// each layer starting from its mapped points moved by the smoothing displacement of its
-    /// neighbours toward the source or of its two neighbours. On rotor88 at 730,000 nodes this
-    /// stage takes 1.43 s against 3.07 s and leaves no layer to repair (3 otherwise). false:
-    /// every layer smoothed from its mapped points, the paper's way (turbo-map | turbo-smooth).
-    bool warm_start = true;
-    MapMethod method = MapMethod::patched;
-    int map_steps = 1;       ///< harmonic mapping: sub-steps per layer (MapOptions::steps)
-    /// Smoothing and swapping of the control layers (threads: smooth.threads), without the angle
-    /// polish (`improve.angles` is not used: on rotor88, polished control layers gave about the
-    /// same end in twice the time; the caller polishes the whole stack after advancing).
+    MapMethod method = MapMethod::patched;  ///< how a layer is mapped from another (map.h)
+    /// Smoothing and swapping of the control layers (threads: smooth.threads). `improve.angles`
+    /// is not used: the caller polishes the whole stack after advancing, and polishing control
+    /// layers costs time for no better end.
     ImproveOptions improve;
     /// Called after each control layer is added, with its number (1-based) and the count of
     /// control layers after the source (progress reports); must not throw.
     std::function<void(int done, int total)> on_step;
+    // Tuning:
+    /// With step 0: if mapping every layer at once leaves a coordinate that is not finite, an
+    /// inverted triangle after smoothing or periodic pairs off, start again from the source
+    /// advancing this span fraction at a time, [0, 1] (AdvanceReport::fell_back says why); 0: never.
+    double fallback_step = 0.1;
+    /// With step 0, before falling back (fallback_step > 0): map each unusable layer again from
+    /// its neighbour toward the source and smooth it; fall back only if one stays unusable. A
+    /// strong twist spoils a few layers, whose neighbours share the topology and nearly the shape.
+    bool repair = true;
+    /// With step 0: smooth as smooth_layers_outward does (turbo-smooth --warm-start), each layer
+    /// starting from its mapped points moved by its neighbours' smoothing displacement: faster,
+    /// fewer layers to repair. false: from the mapped points, the paper's way.
+    bool warm_start = true;
+    int map_steps = 1;       ///< harmonic mapping: sub-steps per layer, 1 .. 1000 (MapOptions::steps)
 };
 
 /// \brief One control layer added.

@@ -18,40 +18,33 @@ namespace turbo {
 
 /// \brief Options of refine.
 struct RefineOptions {
-    int add = 400;               ///< vertices to add, net of removals (the paper: 400 inserted)
-    double step_fraction = 0.25; ///< per batch, this fraction of `add` (at least one vertex)
+    int add = 400;                ///< vertices to add net of removals, >= 0 (the paper: 400)
     /// Insert until no tube is larger than `size_tolerance` times the length scale (SizeField),
     /// ignoring `add`; each batch is `step_fraction` of the tubes still too large.
     bool until_size = false;
-    double size_tolerance = 1.5; ///< a tube meets the length scale up to this ratio
-    /// A split for size is kept if the min tau around it falls by at most this (and the whole
-    /// stack's not below the batch's start): resolution may cost a region a little quality.
-    double size_drop = 0.05;
-    double grading = 0.8;        ///< the length scale's growth away from the O-grid (as the source's)
+    double size_tolerance = 1.5;  ///< a tube meets the length scale up to this ratio; [1, 100]
     /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
     /// the triangle's shortest edge on its worst layer).
     bool remove = true;
-    /// The quality candidates: the tubes whose min tau lies within this of the worst tube's
-    /// (those that bound the stack's minimum; the worst `add` x `step_fraction` of them per
-    /// batch). Lifting a tube far above the worst does not lift the minimum, and most such
-    /// trials fail; the size candidates make up the count.
-    /// (0.02 since the settling relaxes: 0.05 before, which the BladeGen import's max angle
-    /// needed then; with the relaxation 0.02 gives it 132.90 deg and rotor88 0.4544, in a
-    /// tenth of a second less than 0.05. Without the relaxation (improve.relax off, --no-relax)
-    /// 0.05 is still the measured choice.)
-    double quality_band = 0.02;
-    /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must
-    /// clear): enough to decide whether the change helps; the settling smooths on.
-    int trial_sweeps = 2;
-    /// Smoothing sweeps per layer in each round of the settling after the last batch (at most
-    /// improve.smooth.iterations): the changes' neighbourhoods settle within a few. Measured at
-    /// the defaults with the relaxation's tolerance of 3e-3 (final min tau, 3 against 2):
-    /// rotor88 0.4860 / 0.4860, the BladeGen import 0.4809 / 0.4809, flared 0.6877 / 0.6873,
-    /// cascade 0.8385 / 0.8385, about 0.01 s less.
-    int settle_sweeps = 2;
-    ImproveOptions improve;      ///< the smoothing and swapping after the last batch, and the polish
+    ImproveOptions improve;       ///< the settling after the last batch (smoothing, swapping, polish)
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
+    // Tuning:
+    double step_fraction = 0.25;  ///< per batch this fraction of `add` (at least one vertex); (0, 1]
+    /// A split for size is kept if the min tau around it falls by at most this (and the whole
+    /// stack's not below the batch's start), [0, 1]: resolution may cost a region a little quality.
+    double size_drop = 0.05;
+    double grading = 0.8;         ///< the length scale's growth off the O-grid, (0, 2] (the source's)
+    /// Quality candidates: the tubes within this of the worst tube's min tau, [0, 2] (the worst
+    /// `add` x `step_fraction` a batch; size candidates make up the count): lifting a tube far
+    /// above the worst does not lift the minimum. Without the relaxation 0.05 does better.
+    double quality_band = 0.02;
+    /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must clear),
+    /// >= 1: enough to decide whether the change helps; the settling smooths on.
+    int trial_sweeps = 2;
+    /// Smoothing sweeps per layer in each settling round after the last batch, >= 0 (at most
+    /// improve.smooth.iterations): the changes' neighbourhoods settle within a few.
+    int settle_sweeps = 2;
 };
 
 /// \brief One batch of insertions.
