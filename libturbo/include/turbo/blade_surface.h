@@ -34,7 +34,7 @@ struct LayerSection {
 /// \brief Options of the blade surface.
 struct BladeSurfaceOptions {
     /// How far (span fraction) the surface may be extrapolated beyond the lowest and highest
-    /// sections to reach the endwalls.
+    /// sections to reach the endwalls; farther is an error.
     double max_extrapolation = 0.05;
 };
 

@@ -31,14 +31,14 @@ enum class MapMethod {
 
 /// \brief Options of map_layers.
 struct MapOptions {
-    MapMethod method = MapMethod::background;
-    int from_layer = -1;  ///< the layer to map from (-1: the stack's source layer); must be set
-    int threads = 1;      ///< worker threads; the result does not depend on it
-    /// Harmonic: sub-steps per layer (the boundary moves a fraction of the way each time).
-    int steps = 1;
+    MapMethod method = MapMethod::background;  ///< how interior nodes are placed (MapMethod)
     /// The layers to map (set or not); empty: every layer whose interior is unset. Layers not
     /// listed keep what they have.
     std::vector<int> layers;
+    int threads = 1;      ///< worker threads, >= 1; the result does not depend on it
+    int from_layer = -1;  ///< the layer to map from (-1: the stack's source layer); must be set
+    // Tuning:
+    int steps = 1;        ///< harmonic: sub-steps per layer, 1 .. 1000 (the boundary moves by parts)
 };
 
 /// \brief What map_layers did, per layer (index = layer).

@@ -9,11 +9,12 @@ namespace turbo {
 
 /// \brief O-grid parameters.
 struct OGridOptions {
-    int ni = 120;                 ///< nodes around the blade (>= 16, even)
-    int nj = 10;                  ///< nodes off the wall, wall and ring included (>= 2)
-    double first_cell = 0.002;    ///< first cell height: fraction of the local chord, or metres
+    int ni = 120;                 ///< nodes around the blade, even, 16 .. 100000
+    int nj = 10;                  ///< nodes off the wall, wall and ring included, 2 .. 1000
+    double first_cell = 0.002;    ///< first cell height, > 0: fraction of the chord, or metres
     bool first_cell_absolute = false;  ///< first_cell is in metres
-    double growth = 1.2;          ///< height ratio of consecutive cells (1 <= growth <= 3)
+    double growth = 1.2;          ///< height ratio of consecutive cells, [1, 3]
+    // Tuning:
     double clustering = 1.0;      ///< strength of the curvature clustering of wall nodes (0: uniform)
     int smoothing = 20;           ///< normal-smoothing passes per marching step
 };

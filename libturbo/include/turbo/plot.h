@@ -54,13 +54,13 @@ private:
 
 /// \brief Options of plot_layers.
 struct PlotOptions {
-    int width = 1600, height = 900;
-    bool two_pitches = false;   ///< draw the passage twice, one period apart
+    int width = 1600, height = 900;  ///< picture size in pixels, 16 .. 20000 each
+    std::string title;          ///< drawn at the top; empty: none
     bool histogram = false;     ///< draw tau histograms instead of the layers (the paper's Fig. 10)
+    bool two_pitches = false;   ///< draw the passage twice, one period apart
     bool ribs_only = false;     ///< only the boundary ribs and the O-grid ring
     bool background = false;    ///< overlay the mapping's background blocks (background.h)
     int background_reference = -1;  ///< their reference layer (-1: the source layer)
-    std::string title;
 };
 
 /// \brief Draws the given layers side by side: O-grid quads, triangles filled by tau on the

@@ -56,7 +56,7 @@ std::vector<std::string> preset_names();
 /// \brief The design of a bundled preset. \throw InvalidInputError for an unknown name.
 BladeDesign preset(const std::string& name);
 
-/// \brief A random blade row for stress runs (issue 11), and the layer count to mesh it with.
+/// \brief A random blade row for stress runs, and the layer count to mesh it with.
 ///
 /// Drawn from a fixed seed by a portable generator (splitmix64; the same seed gives the same
 /// blade on every platform). The ranges, each uniform:

@@ -14,6 +14,8 @@
 /// together by the same displacement, optimised on the ghost submesh made of the triangles of
 /// both (the partner's shifted by one pitch, the paper's Fig. 2c). An inlet or outlet node
 /// slides along its line, optimised on its submesh mirrored across the line.
+///
+/// smooth_planar applies the same smoother to a plain planar triangle mesh (PlanarMesh).
 
 #include "turbo/stack.h"
 
