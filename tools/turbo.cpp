@@ -9,6 +9,7 @@
 #include "turbo/quality.h"
 #include "turbo/stack_io.h"
 #include "turbo/volume_io.h"
+#include "turbo/volume_mesh.h"
 
 #include <chrono>
 #include <cstdio>

@@ -4,9 +4,11 @@
 
 #include "turbo/advance.h"
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/ogrid.h"
 #include "turbo/pipeline.h"
+#include "turbo/polish.h"
 #include "turbo/refine.h"
 #include "turbo/relax.h"
 #include "turbo/smooth.h"

@@ -19,6 +19,7 @@
 #include <turbo/tet.h>
 #include <turbo/version.h>
 #include <turbo/volume_io.h>
+#include <turbo/volume_mesh.h>
 
 #include <cmath>
 #include <fstream>

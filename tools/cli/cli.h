@@ -8,6 +8,7 @@
 #include "turbo/advance.h"
 #include "turbo/atomic_file.h"
 #include "turbo/error.h"
+#include "turbo/improve.h"
 #include "turbo/pipeline.h"
 #include "turbo/refine.h"
 #include "turbo/relax.h"

@@ -5,7 +5,7 @@
 ///
 /// The stages: the source stack (O-grids, ribs and the Delaunay source mesh, source.h), the
 /// mapping to every layer with layer advancing and smoothing (advance.h), rounds of smoothing
-/// and edge swapping on the quad-tubes with the angle polish (swap.h), node insertion in the
+/// and edge swapping on the quad-tubes with the angle polish (improve.h), node insertion in the
 /// worst triangle tubes (refine.h), and extrusion into hexahedra and prisms with the exact
 /// validity certificate (extrude.h). The global relaxation (relax.h) runs once, in the last of
 /// those stages that smooths and swaps: node insertion's if vertices are inserted (its trials
@@ -16,11 +16,12 @@
 #include "turbo/blade.h"
 #include "turbo/blade_surface.h"
 #include "turbo/extrude.h"
+#include "turbo/improve.h"
 #include "turbo/quality.h"
 #include "turbo/refine.h"
 #include "turbo/source.h"
 #include "turbo/stack.h"
-#include "turbo/swap.h"
+#include "turbo/volume_mesh.h"
 
 #include <array>
 #include <functional>

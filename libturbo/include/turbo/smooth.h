@@ -14,6 +14,8 @@
 /// together by the same displacement, optimised on the ghost submesh made of the triangles of
 /// both (the partner's shifted by one pitch, the paper's Fig. 2c). An inlet or outlet node
 /// slides along its line, optimised on its submesh mirrored across the line.
+///
+/// smooth_planar applies the same smoother to a plain planar triangle mesh (PlanarMesh).
 
 #include "turbo/stack.h"
 
@@ -25,17 +27,18 @@ namespace turbo {
 
 /// \brief Options of the smoother.
 struct SmoothOptions {
-    int iterations = 100;         ///< sweeps at most
-    double tolerance = 1e-6;      ///< node movement: largest move / submesh breadth in a sweep
-    double tau_tolerance = 1e-6;  ///< change of the layer's min tau in a sweep
-    int trials = 10;              ///< step halvings per node and sweep
-    bool periodic = true;         ///< move periodic pairs (else they stay)
-    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
-    int threads = 1;              ///< layers smoothed in parallel (the result does not depend on it)
+    int iterations = 100;         ///< sweeps per layer at most, >= 0
+    double tolerance = 1e-6;      ///< stop when a sweep's largest move / submesh breadth is at most this
+    double tau_tolerance = 1e-6;  ///< ... and the layer's min tau changed by at most this (both >= 0)
+    int threads = 1;              ///< layers in parallel, >= 1 (the result does not depend on it)
     std::vector<int> layers;      ///< smooth_layers: these layers (set); empty: every set layer
     /// Only these vertices may move (a periodic pair if either is listed); empty: every vertex.
     /// The report's min tau and inverted counts then cover the triangles they touch only.
     std::vector<int> nodes;
+    bool periodic = true;         ///< move periodic pairs (else they stay)
+    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
+    // Tuning:
+    int trials = 10;              ///< step halvings per node and sweep, >= 1
 };
 
 /// \brief What smoothing did on one layer. Sweeps stop when the largest move is within
@@ -93,8 +96,8 @@ std::vector<SmoothReport> smooth_layers(LayerStack& stack, const SmoothOptions& 
 /// tau. The layers an even number of layers from the source go outward in two chains, each from
 /// the one two layers nearer the source (the source layer from its own points); every other
 /// layer from the mean of its two neighbours' (or the one it has). Neighbouring layers are
-/// nearly alike, so the start is close: on rotor88 at 730,000 nodes mapping and smoothing take
-/// 1.43 s against 3.07 s, and no layer is left inverted (34 triangles on 3 layers otherwise). Up to two threads take whatever layer is ready; the
+/// nearly alike, so the start is close: smoothing takes fewer sweeps, and leaves fewer layers
+/// inverted, than from the mapped points. Up to two threads take whatever layer is ready; the
 /// result does not depend on the thread count or the order.
 /// A report's "before" figures are those of the layer's start (its warm-started points).
 /// \throw InvalidInputError as smooth_layers.
@@ -121,37 +124,6 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-/// \brief Options of polish_angles.
-struct PolishOptions {
-    /// Degrees: triangles with a smaller angle are polished ... (the defaults lie 1 deg inside
-    /// the 15 .. 135 deg that issue 7 asks of rotor88: measured, they end there with margin and
-    /// a better min tau than 15 .. 135 as the bounds)
-    double min_angle = 16.0;
-    double max_angle = 134.0;  ///< ... or with a larger one
-    int sweeps = 30;           ///< over the nodes of such triangles, at most
-    int threads = 1;           ///< layers in parallel (the result does not depend on it)
-    std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
-};
-
-/// \brief What polish_angles did, over every set layer.
-struct PolishReport {
-    int outside_before = 0, outside_after = 0;  ///< triangles with an angle out of the bounds
-    int moves = 0;
-    double min_angle_before = 180.0, max_angle_before = 0.0;
-    double min_angle_after = 180.0, max_angle_after = 0.0;
-};
-
-/// \brief Angle polishing, after smoothing: the interior corners of every triangle with an
-/// angle out of [min_angle, max_angle] (and their interior neighbours) move, one at a time, by
-/// a compass search that raises the smallest angle score of the triangles around them, where
-/// a triangle scores min(its smallest angle / min_angle, (180 - its largest) / (180 -
-/// max_angle)) (1 = just within the bounds). A move is kept only if that smallest score rises
-/// and no triangle around the node falls below min(their min tau, the layer's min tau) in tau,
-/// so a layer's min tau never falls and no triangle inverts. Layers are independent.
-/// \throw InvalidInputError if the bounds are not 0 < min_angle < 60 < max_angle < 180 or an
-/// option is out of range.
-PolishReport polish_angles(LayerStack& stack, const PolishOptions& options = {});
-
 /// \brief A planar triangle mesh: points in the plane, counter-clockwise triangles.
 struct PlanarMesh {
     std::vector<Vec2> points;
@@ -172,9 +144,5 @@ SmoothReport smooth_planar(PlanarMesh& mesh, const SmoothOptions& options = {});
 /// \brief Checks every field of \p options (and of the options it holds) against its range.
 /// \throw InvalidOptionError naming the first field out of range.
 void validate(const SmoothOptions& options);
-
-/// \brief Checks every field of \p options (and of the options it holds) against its range.
-/// \throw InvalidOptionError naming the first field out of range.
-void validate(const PolishOptions& options);
 
 }  // namespace turbo
