@@ -40,7 +40,7 @@ cli_test(blade.threads_zero 1 "--threads must be at least 1" ${BLADE} --threads 
 cli_test(blade.bad_layers 1 "--layers" ${BLADE} --info ${TURBO_MESHES_DIR}/rotor88.blade --layers 1)
 cli_test(blade.bad_cluster 1 "first layer spacing" ${BLADE} --info ${TURBO_MESHES_DIR}/rotor88.blade --layers 11 --cluster 0.5)
 # Malformed input for every reader (.blade, BladeGen .inf and its curves, .off, .om), through
-# the real tools: exit 1, one line naming the file and line (issue 11).
+# the real tools: exit 1, one line naming the file and line.
 add_test(NAME cli.bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE_DIR:turbo-blade> ${TURBO_MESHES_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/bad-input ${TMP}/bad-input)
@@ -197,7 +197,7 @@ set_tests_properties(cli.tet.no_output cli.tet.bad_format cli.tet.missing_folder
                      cli.tet.bad_volume cli.tet.two_bounds cli.tet.json_alone cli.tet.mesh_option_for_stack cli.tet.bad_growth
                      cli.tet.unset_layers cli.tet.surface_format PROPERTIES DEPENDS cli.stack_tools)
 
-# Stress (issue 11): random blade rows from fixed seeds through the driver; each gives a certified
+# Stress: random blade rows from fixed seeds through the driver; each gives a certified
 # mesh or exits 2 with one line. CI runs 20 (TURBO_STRESS_COUNT; 2 in the sanitizer build, where
 # a blade takes minutes); the full run is
 #   build/tests/random_blades --bin build/tools --work /tmp/stress --count 200
@@ -209,7 +209,7 @@ add_test(NAME stress.random_blades
 set_tests_properties(stress.random_blades PROPERTIES TIMEOUT 1800)
 add_subdirectory(fuzz)
 
-# Determinism (issue 11): byte-identical output run to run, for 1 and 2 threads, driver and pipe.
+# Determinism: byte-identical output run to run, for 1 and 2 threads, driver and pipe.
 add_test(NAME cli.determinism
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh $<TARGET_FILE_DIR:turbo-driver> ${TURBO_MESHES_DIR} ${TMP}/determinism)
 set_tests_properties(cli.determinism PROPERTIES TIMEOUT 900)

@@ -155,7 +155,7 @@ TEST(Source, Deterministic) {
 
 // The room the O-grid leaves to the periodic ribs on each layer, against the source layer's:
 // at rotor88's defaults 0.41 of it at the tip; with 14 rings instead of 10 less than a third
-// there (the mesh then misses issue 7's angle targets), which a note says. A cascade's layers
+// there (the mesh then misses the angle targets), which a note says. A cascade's layers
 // are all alike.
 TEST(Source, LittleRoomToTheRibsIsNoted) {
     auto noted = [](const SourceReport& r) {

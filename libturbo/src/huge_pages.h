@@ -2,8 +2,7 @@
 // Internal: asking the kernel for transparent huge pages under the large arrays of a big mesh
 // (the volume mesh, the writers' buffers, a stack file's bytes). Each 4 KB page of fresh memory
 // costs a page fault when first written; at 10 million nodes these arrays are gigabytes, and on
-// a virtual machine a fault is dear (this machine: `turbo-extrude` of a 10M stack 15.0 s with
-// 4 KB pages, 9.2 s with glibc's own huge-page tunable). madvise(MADV_HUGEPAGE) on the array's
+// a virtual machine a fault is dear. madvise(MADV_HUGEPAGE) on the array's
 // whole 2 MB pages before they are first written lets each fault map 2 MB (where the system's
 // transparent_hugepage setting is "madvise" or "always"). A hint only: where it is refused or
 // unknown nothing changes, and the arrays' contents never depend on it.

@@ -6,8 +6,8 @@
 # --curves), and prints a Markdown table: nodes, wall, per node, peak memory, stage seconds.
 # SIZES: how many of the sizes below to run, smallest first (default all four; the last, 10
 # million nodes, takes one to two minutes and 2 GB). REPEATS: runs per size, the fastest
-# reported (default 1; this machine has slow spells of a minute or more, in which every stage
-# takes up to 1.4 times as long).
+# reported (default 1; on a shared or virtual machine take 3 or more, since its speed varies
+# from minute to minute).
 #   tests/bench/scaling.sh build/tools meshes /tmp/scaling 4 3
 set -eu
 bin=$1; meshes=$2; dir=$3; count=${4:-4}; repeats=${5:-1}

@@ -1,6 +1,6 @@
 #!/bin/sh
 # determinism.sh BINDIR MESHES TMPDIR: the same input gives byte-identical output, run to run and
-# for --threads 1 vs 2 (issue 11), for the bundled blades, the BladeGen import and a random blade:
+# for --threads 1 vs 2, for the bundled blades, the BladeGen import and a random blade:
 # the stack from the driver four times (1, 2, the default and 3 threads), then its volume mesh in every format
 # from turbo-extrude (1 and 2 threads) and from the driver. CGNS files are compared by content
 # (cgnsdiff): HDF5 stamps every object with the time it was written, and the CGNS library

@@ -1,4 +1,4 @@
-# Fuzz targets for every reader (issue 11). In every build each target is linked with replay.cpp
+# Fuzz targets for every reader. In every build each target is linked with replay.cpp
 # and replays its seed corpus (tests/fuzz/corpus/NAME) as a test. With TURBO_FUZZ (clang) each
 # is also a libFuzzer binary, run for 30 s by ctest (fuzz.NAME); run longer by hand:
 #   build-asan/tests/fuzz/fuzz_blade -max_total_time=600 /tmp/corpus tests/fuzz/corpus/blade

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the libFuzzer targets (issue 11). Each target feeds the bytes to one reader as a
+// Shared by the libFuzzer targets. Each target feeds the bytes to one reader as a
 // user's file would reach it. A reader may refuse the input with a turbo::Error (the tools
 // turn it into exit 1 or 2 and one line); anything else is a finding: a crash, a hang, a leak,
 // a sanitizer report, another exception type (std::terminate), or a broken property, which

@@ -1,4 +1,4 @@
-// random_blades: the stress run of issue 11. Random blade rows from fixed seeds
+// random_blades: the stress run. Random blade rows from fixed seeds
 // (turbo::random_blade: the ranges are documented in turbo/preset.h), each meshed by the real
 // driver `turbo mesh BLADE --layers L -o MESH.cgns` as a user runs it, --jobs at a time.
 //
