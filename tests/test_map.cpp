@@ -19,9 +19,9 @@ namespace {
 LayerStack make_stack(const std::string& name, int layers) {
     SourceOptions o;
     o.layers = layers;
-    o.source_span = 0.0;
-    o.periodic_angle_limit = 60.0;
-    o.rib_smoothing = 0.0;
+    o.tuning.source_span = 0.0;
+    o.tuning.periodic_angle_limit = 60.0;
+    o.tuning.rib_smoothing = 0.0;
     return build_source(BladeSurface(generate_blade(preset(name))), o);
 }
 

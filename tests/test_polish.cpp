@@ -132,7 +132,7 @@ TEST(Polish, RejectsBadOptions) {
     bad([](PolishOptions& o) { o.max_angle = 60.0; });
     bad([](PolishOptions& o) { o.max_angle = 180.0; });
     bad([](PolishOptions& o) { o.min_angle = std::numeric_limits<double>::quiet_NaN(); });
-    bad([](PolishOptions& o) { o.sweeps = -1; });
+    bad([](PolishOptions& o) { o.tuning.sweeps = -1; });
     bad([](PolishOptions& o) { o.threads = 0; });
     bad([](PolishOptions& o) { o.layers = {7}; });
 }

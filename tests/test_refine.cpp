@@ -31,7 +31,7 @@ TEST(Refine, InsertedVerticesAreCompleteAndNothingInverts) {
     const LayerStack before = st;
     RefineOptions o;
     o.add = 24;
-    o.step_fraction = 0.5;
+    o.tuning.step_fraction = 0.5;
     o.remove = false;  // insertion alone: vertex indices stay (RemovalKeepsTheBoundaryAndThePairs)
     o.improve.smooth.threads = 2;
     const RefineReport r = refine(st, o);
@@ -84,7 +84,7 @@ TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
     const LayerStack before = st;
     RefineOptions o;
     o.add = 40;
-    o.step_fraction = 0.5;
+    o.tuning.step_fraction = 0.5;
     o.improve.smooth.threads = 2;
     const RefineReport r = refine(st, o);
     EXPECT_GT(r.removed, 0);  // the case this test is for
@@ -145,7 +145,7 @@ TEST(Refine, RejectsUnsetLayersAndBadOptions) {
     EXPECT_THROW(refine(st), InvalidInputError);
     map_layers(st, MapOptions{});
     RefineOptions o;
-    o.step_fraction = 0.0;
+    o.tuning.step_fraction = 0.0;
     EXPECT_THROW(refine(st, o), InvalidInputError);
     o = {};
     o.add = -1;
@@ -154,14 +154,14 @@ TEST(Refine, RejectsUnsetLayersAndBadOptions) {
     o.size_tolerance = 0.5;
     EXPECT_THROW(refine(st, o), InvalidInputError);
     o.size_tolerance = 1.5;
-    o.grading = 0.0;
+    o.tuning.grading = 0.0;
     EXPECT_THROW(refine(st, o), InvalidInputError);
-    o.grading = 0.8;
-    o.size_drop = -0.1;
+    o.tuning.grading = 0.8;
+    o.tuning.size_drop = -0.1;
     EXPECT_THROW(refine(st, o), InvalidInputError);
-    o.size_drop = 1.5;
+    o.tuning.size_drop = 1.5;
     EXPECT_THROW(refine(st, o), InvalidInputError);
-    o.size_drop = 0.05;
+    o.tuning.size_drop = 0.05;
     const RefineReport r = refine(st, o);
     EXPECT_EQ(r.inserted, 0);
     EXPECT_TRUE(r.steps.empty());
@@ -204,7 +204,7 @@ TEST(Refine, UntilSizeSplitsTheTubesTooLarge) {
     RefineOptions o;
     o.until_size = true;
     o.size_tolerance = 1.0;
-    o.step_fraction = 0.5;
+    o.tuning.step_fraction = 0.5;
     o.improve.smooth.threads = 2;
     const RefineReport r = refine(st, o);
     ASSERT_GT(r.oversize_before, 0);

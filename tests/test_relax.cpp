@@ -57,7 +57,7 @@ TwoRelaxations relax_twice(const LayerStack& settled, int iterations, First firs
     RelaxOptions o;
     o.threads = 2;
     o.iterations = iterations;
-    o.again = 0.0;
+    o.tuning.again = 0.0;
     RelaxOptions p = o;
     first(o);
     second(p);
@@ -143,7 +143,7 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
 // pairs exact, nothing inverted).
 TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
     const LayerStack settled = rotor_settled(11);
-    const TwoRelaxations t = relax_twice(settled, 20, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.precondition = false; });
+    const TwoRelaxations t = relax_twice(settled, 20, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.precondition = false; });
     const LayerStack& pc = t.a;
     const std::vector<RelaxReport>&rp = t.ra, &rq = t.rb;
     double min_pc = 1.0, min_plain = 1.0;
@@ -165,8 +165,8 @@ TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
 // factor, from the same settled stack at the same iterations: every layer still kept, the
 // stack's min tau within 0.01 of the exact factor's, nothing inverted, pairs exact.
 TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
-    ASSERT_GT(RelaxOptions{}.drop, 0.0);
-    const TwoRelaxations t = relax_twice(rotor_settled(11), 40, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.drop = 0.0; });
+    ASSERT_GT(RelaxOptions{}.tuning.drop, 0.0);
+    const TwoRelaxations t = relax_twice(rotor_settled(11), 40, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.drop = 0.0; });
     const LayerStack &dropped = t.a, &exact = t.b;
     const std::vector<RelaxReport>&rd = t.ra, &re = t.rb;
     double min_d = 1.0, min_e = 1.0, before = 1.0;
@@ -185,7 +185,7 @@ TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
     expect_valid(dropped);
 }
 
-// The second pass (RelaxOptions::again) against none, from the same settled stack: the first
+// The second pass (RelaxOptions::tuning.again) against none, from the same settled stack: the first
 // pass is the same (it runs after each chain), so a layer not relaxed again has the same points;
 // the layers relaxed again are the worst of their chain among those at the iteration limit, at
 // most the asked part of each chain; none falls in min tau, the stack's worst rises, nothing
@@ -195,7 +195,7 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
     // (rounded up). At 40 iterations the middle layers stop before the limit.
     const int limit = 40;
     const LayerStack settled = rotor_settled(11);
-    const TwoRelaxations t = relax_twice(settled, limit, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.again = 0.2; });
+    const TwoRelaxations t = relax_twice(settled, limit, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.again = 0.2; });
     const LayerStack &once = t.a, &twice = t.b;
     const std::vector<RelaxReport>&r1 = t.ra, &r2 = t.rb;
     const int L = once.layer_count(), src = once.source_layer;
@@ -246,7 +246,7 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
     RelaxOptions o;
     o.threads = 2;
     o.iterations = limit;
-    o.again = 1.0;
+    o.tuning.again = 1.0;
     const std::vector<RelaxReport> r3 = relax_layers(all, o);
     int early = 0;
     for (int k = 0; k < L; ++k) {
@@ -280,10 +280,10 @@ TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
     o.layers = {2, 3, 4, 5, 6};
     relax_layers(one, o);
     o.threads = 2;
-    o.help_from = 0;
+    o.tuning.help_from = 0;
     relax_layers(helped, o);
     for (int k = 0; k < a.layer_count(); ++k) EXPECT_EQ(one.coordinates(k), helped.coordinates(k)) << "layer " << k;
-    o.help_from = RelaxOptions{}.help_from;
+    o.tuning.help_from = RelaxOptions{}.tuning.help_from;
     o.layers = {0, 6};
     relax_layers(c, o);
     for (int k = 0; k < c.layer_count(); ++k) {
@@ -333,18 +333,18 @@ TEST(Relax, RejectsBadOptions) {
         change(o);
         EXPECT_THROW(relax_layers(st, o), InvalidInputError);
     };
-    bad([](RelaxOptions& o) { o.power = 0; });
-    bad([](RelaxOptions& o) { o.power = 65; });
+    bad([](RelaxOptions& o) { o.tuning.power = 0; });
+    bad([](RelaxOptions& o) { o.tuning.power = 65; });
     bad([](RelaxOptions& o) { o.iterations = -1; });
     bad([](RelaxOptions& o) { o.tolerance = std::numeric_limits<double>::quiet_NaN(); });
-    bad([](RelaxOptions& o) { o.history = 0; });
-    bad([](RelaxOptions& o) { o.drop = -1e-3; });
-    bad([](RelaxOptions& o) { o.drop = 1.0; });
-    bad([](RelaxOptions& o) { o.drop = std::numeric_limits<double>::quiet_NaN(); });
+    bad([](RelaxOptions& o) { o.tuning.history = 0; });
+    bad([](RelaxOptions& o) { o.tuning.drop = -1e-3; });
+    bad([](RelaxOptions& o) { o.tuning.drop = 1.0; });
+    bad([](RelaxOptions& o) { o.tuning.drop = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.threads = 0; });
-    bad([](RelaxOptions& o) { o.again = -0.1; });
-    bad([](RelaxOptions& o) { o.again = 1.5; });
-    bad([](RelaxOptions& o) { o.again = std::numeric_limits<double>::quiet_NaN(); });
+    bad([](RelaxOptions& o) { o.tuning.again = -0.1; });
+    bad([](RelaxOptions& o) { o.tuning.again = 1.5; });
+    bad([](RelaxOptions& o) { o.tuning.again = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.layers = {3}; });
 }
 
@@ -362,7 +362,7 @@ TEST(Relax, SmoothingAndSwappingRelaxAfterTheFirstRound) {
     io.smooth.threads = 2;
     io.angles = false;
     const ImproveReport with = smooth_and_swap(a, io);
-    io.rounds_before_relax = 50;
+    io.tuning.rounds_before_relax = 50;
     const ImproveReport settled = smooth_and_swap(d, io);
     io.relax = false;
     const ImproveReport without = smooth_and_swap(b, io);
@@ -384,13 +384,13 @@ TEST(Relax, SmoothingAndSwappingRelaxAfterTheFirstRound) {
     LayerStack c = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     map_layers(c, MapOptions{});
     smooth_layers(c, io.smooth);  // relaxation needs untangled layers
-    io.relax = io.relax_first = true;
+    io.relax = io.tuning.relax_first = true;
     const ImproveReport first = smooth_and_swap(c, io);
     EXPECT_EQ(first.relaxation.size(), 7u);
     EXPECT_GT(first.min_tau_after, without.min_tau_after);
     EXPECT_EQ(first.inverted_after, 0);
-    io.relax_first = false;
-    io.rounds_before_relax = 0;
+    io.tuning.relax_first = false;
+    io.tuning.rounds_before_relax = 0;
     EXPECT_THROW(smooth_and_swap(c, io), InvalidInputError);
 }
 

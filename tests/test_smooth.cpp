@@ -18,7 +18,7 @@ namespace {
 LayerStack mapped_rotor(int layers) {
     SourceOptions so;
     so.layers = layers;
-    so.source_span = 0.0;  // the hub: the paper's source layer
+    so.tuning.source_span = 0.0;  // the hub: the paper's source layer
     LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     MapOptions mo;
     mo.method = MapMethod::background;  // the paper's mapping, which leaves inverted cells
@@ -134,14 +134,14 @@ TEST(Smooth, NoPeriodicAndNoSlideKeepThoseNodes) {
 TEST(Smooth, RejectsMissingOrUnsetLayersAndBadOptions) {
     SourceOptions so;
     so.layers = 5;
-    so.source_span = 0.0;  // the hub: the paper's source layer
+    so.tuning.source_span = 0.0;  // the hub: the paper's source layer
     LayerStack st = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     EXPECT_THROW(smooth_layer(st, 42), InvalidInputError);
     EXPECT_THROW(smooth_layer(st, 3), InvalidInputError);  // only the source layer is set
     const auto reps = smooth_layers(st);
     for (const auto& r : reps) EXPECT_EQ(r.smoothed, r.layer == st.source_layer);
     SmoothOptions o;
-    o.trials = 0;
+    o.tuning.trials = 0;
     EXPECT_THROW(smooth_layers(st, o), InvalidInputError);
     o = {};
     o.tolerance = std::numeric_limits<double>::quiet_NaN();

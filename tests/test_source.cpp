@@ -114,7 +114,7 @@ TEST(Source, Rotor88At101LayersWithAMidSpanSource) {
     const BladeSurface blade(generate_blade(preset("rotor88")));
     SourceOptions o;
     o.layers = 101;
-    o.source_span = 0.5;
+    o.tuning.source_span = 0.5;
     SourceReport rep;
     const LayerStack st = build_source(blade, o, &rep);
     EXPECT_EQ(st.source_layer, 50);
@@ -288,7 +288,7 @@ TEST(Source, NeighboursAreNearInTheNumbering) {
 TEST(Source, BadOptions) {
     const BladeSurface blade(generate_blade(preset("rotor88")));
     SourceOptions o;
-    o.source_span = 1.5;
+    o.tuning.source_span = 1.5;
     EXPECT_THROW(build_source(blade, o), InvalidInputError);
     o = {};
     o.ogrid.ni = 8;

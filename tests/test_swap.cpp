@@ -24,7 +24,7 @@ namespace {
 LayerStack source_rotor(int layers) {
     SourceOptions so;
     so.layers = layers;
-    so.source_span = 0.0;  // the hub: the paper's source layer
+    so.tuning.source_span = 0.0;  // the hub: the paper's source layer
     return build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
 }
 
@@ -247,7 +247,7 @@ TEST(Swap, SmoothingAndSwappingSettle) {
             EXPECT_EQ(r.rounds.back().swaps, 0);
         }
         for (const auto e : st.mesh().edges())
-            ASSERT_FALSE(tube_quality(st, e, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).improves(o.swap.margin)) << "edge " << e.idx();
+            ASSERT_FALSE(tube_quality(st, e, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).improves(o.swap.tuning.margin)) << "edge " << e.idx();
         EXPECT_GT(r.min_tau_after, r.min_tau_before);
         EXPECT_EQ(r.inverted_after, 0);
         for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
@@ -320,7 +320,7 @@ TEST(Advance, ControlLayersOneStepApartBothWays) {
     EXPECT_THROW(control_layers(st, 1.5), InvalidInputError);
     SourceOptions so;
     so.layers = 21;
-    so.source_span = 0.5;
+    so.tuning.source_span = 0.5;
     const LayerStack mid = build_source(BladeSurface(generate_blade(preset("rotor88"))), so);
     EXPECT_EQ(control_layers(mid, 0.25), (std::vector<int>{10, 15, 20, 5, 0}));
 }
@@ -336,10 +336,10 @@ TEST(Advance, UnusableLayersAreMappedAgainFromTheirNeighbours) {
     const LayerStack source = build_source(BladeSurface(generate_blade(random_blade(74).design)), so);
     AdvanceOptions o;
     o.improve.smooth.threads = 2;
-    o.warm_start = false;  // smoothing from the neighbour's displacement leaves no layer unusable here
+    o.tuning.warm_start = false;  // smoothing from the neighbour's displacement leaves no layer unusable here
     LayerStack at_once = source;
     AdvanceOptions never = o;
-    never.fallback_step = 0.0;  // mapping at once, kept whatever it gives
+    never.tuning.fallback_step = 0.0;  // mapping at once, kept whatever it gives
     const AdvanceReport a = advance_layers(at_once, never);
     ASSERT_GT(a.inverted, 0);
     LayerStack repaired = source;
@@ -361,7 +361,7 @@ TEST(Advance, UnusableLayersAreMappedAgainFromTheirNeighbours) {
     }
     LayerStack advanced = source;
     AdvanceOptions no_repair = o;
-    no_repair.repair = false;
+    no_repair.tuning.repair = false;
     const AdvanceReport f = advance_layers(advanced, no_repair);
     EXPECT_FALSE(f.fell_back.empty());
     EXPECT_TRUE(f.repaired.empty());
@@ -388,7 +388,7 @@ TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
     for (const bool warm : {true, false}) {
         LayerStack zero = source, piped = source;
         o.step = 0.0;
-        o.warm_start = warm;
+        o.tuning.warm_start = warm;
         const AdvanceReport z = advance_layers(zero, o);
         EXPECT_EQ(z.swaps, 0);
         MapOptions mo;

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
         turbo::cli::add_advance_options(opts, o, advance_flags);
         opts.add_options()
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
-            ("steps", po::value(&o.map_steps)->default_value(o.map_steps), "harmonic mapping: sub-steps per layer");
+            ("steps", po::value(&o.tuning.map_steps)->default_value(o.tuning.map_steps), "harmonic mapping: sub-steps per layer");
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
              "outward from the source layer")
             ("from-layer", po::value(&o.from_layer)->default_value(-1),
              "layer to map from (-1: the source layer)")
-            ("steps", po::value(&o.steps)->default_value(o.steps),
+            ("steps", po::value(&o.tuning.steps)->default_value(o.tuning.steps),
              "harmonic: sub-steps per layer");
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;

@@ -43,7 +43,7 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
     rep.control_layers = controls;
     MapOptions mo;
     mo.method = o.method;
-    mo.steps = o.map_steps;
+    mo.tuning.steps = o.tuning.map_steps;
     mo.threads = o.improve.smooth.threads;
     SmoothOptions so = o.improve.smooth;
     for (int k = 0; k < L; ++k)
@@ -114,7 +114,7 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
         rep.mapped_set = true;
     }
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
-    if (o.step == 0.0 && o.warm_start) smooth_layers_outward(st, so);
+    if (o.step == 0.0 && o.tuning.warm_start) smooth_layers_outward(st, so);
     else if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
     const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     rep.min_tau = q.min_tau;
@@ -160,7 +160,7 @@ std::string layer_unusable(const LayerStack& st, int k) {
     return "";
 }
 
-// AdvanceOptions::repair: maps every unusable layer again from its neighbour toward the source,
+// AdvanceOptions::tuning.repair: maps every unusable layer again from its neighbour toward the source,
 // outward from the source, and smooths it; true if every layer is usable then (the repaired
 // layers and what was wrong in \p r).
 bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
@@ -170,7 +170,7 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
     if (!why[static_cast<std::size_t>(src)].empty()) return false;
     MapOptions mo;
     mo.method = o.method;
-    mo.steps = o.map_steps;
+    mo.tuning.steps = o.tuning.map_steps;
     mo.threads = o.improve.smooth.threads;
     SmoothOptions so = o.improve.smooth;
     for (const int dir : {1, -1})
@@ -200,19 +200,19 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
 
 AdvanceReport advance_layers(LayerStack& st, const AdvanceOptions& o) {
     validate(o);
-    if (o.step > 0.0 || o.fallback_step == 0.0) return advance_once(st, o);
+    if (o.step > 0.0 || o.tuning.fallback_step == 0.0) return advance_once(st, o);
     const LayerStack source = st;
     AdvanceReport first = advance_once(st, o);
     const std::string why = unusable(st, first, o.improve.smooth.threads);
     if (why.empty()) return first;
-    if (o.repair && repair_layers(st, o, first)) return first;
+    if (o.tuning.repair && repair_layers(st, o, first)) return first;
     first.repaired.clear();
     first.repaired_why.clear();
     // Mapped at once, the stack is unusable: advance from the source instead (the first two
     // rows of the paper's tables stay those of the mapping at once).
     st = source;
     AdvanceOptions again = o;
-    again.step = o.fallback_step;
+    again.step = o.tuning.fallback_step;
     AdvanceReport rep = advance_once(st, again);
     rep.mapped = first.mapped;
     rep.smoothed = first.smoothed;

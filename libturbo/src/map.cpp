@@ -377,7 +377,7 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
         auto sweep = [&](int dir) {
             int last = from;
             for (int k = from + dir; k >= 0 && k < L; k += dir) {
-                if (mapped[static_cast<std::size_t>(k)]) mapper.map(last, k, o.steps);
+                if (mapped[static_cast<std::size_t>(k)]) mapper.map(last, k, o.tuning.steps);
                 if (mapped[static_cast<std::size_t>(k)] || st.layer(k).interior_set) last = k;
             }
         };

@@ -108,8 +108,8 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
     for (std::size_t i = 0; i <= te; ++i) side0.push_back(section.points[i]);
     for (std::size_t i = te; i < section.points.size(); ++i) side1.push_back(section.points[i]);
     side1.push_back(section.points.front());
-    const std::vector<Vec2> w0 = resample_side(side0, half, o.clustering);
-    const std::vector<Vec2> w1 = resample_side(side1, o.ni - half, o.clustering);
+    const std::vector<Vec2> w0 = resample_side(side0, half, o.tuning.clustering);
+    const std::vector<Vec2> w1 = resample_side(side1, o.ni - half, o.tuning.clustering);
 
     OGridBlock g{o.ni, o.nj, std::vector<Vec2>(static_cast<std::size_t>(o.ni * o.nj))};
     for (int i = 0; i < half; ++i) g.at(i, 0) = w0[static_cast<std::size_t>(i)];
@@ -128,7 +128,7 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
             const Vec2 d = g.at((i + 1) % n, j - 1) - g.at((i + n - 1) % n, j - 1);
             normal[static_cast<std::size_t>(i)] = Vec2(d.y(), -d.x()).normalized();
         }
-        const int passes = std::min(o.smoothing, 2 * j);
+        const int passes = std::min(o.tuning.smoothing, 2 * j);
         for (int pass = 0; pass < passes; ++pass) {
             for (int i = 0; i < n; ++i)
                 tmp[static_cast<std::size_t>(i)] =

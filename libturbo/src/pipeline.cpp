@@ -85,7 +85,7 @@ void measure_paper_rows(const LayerStack& stack, const MeshOptions& o, MeshRepor
     LayerStack copy = stack;
     MapOptions mo;
     mo.method = o.advance.method;
-    mo.steps = o.advance.map_steps;
+    mo.tuning.steps = o.advance.tuning.map_steps;
     mo.threads = o.improve.smooth.threads;
     map_layers(copy, mo);
     fill(r.paper[0], overall_quality(copy, o.threads));
@@ -230,7 +230,7 @@ std::vector<std::string> advance_notes(const AdvanceReport& r, const AdvanceOpti
                         "); mapped them again from their neighbours");
     if (!r.fell_back.empty()) {
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", o.fallback_step);
+        std::snprintf(buf, sizeof buf, "%g", o.tuning.fallback_step);
         notes.push_back("mapping every layer from the source failed (" + r.fell_back + "); advanced " + buf +
                         " of the span at a time instead");
     }

@@ -175,7 +175,7 @@ public:
         int last_outside = static_cast<int>(tri_.size()) + 1;
         double last_worst = -2.0;
         std::vector<char> near(x_.size(), 0);
-        for (int sweep = 0; sweep < o_.sweeps; ++sweep) {
+        for (int sweep = 0; sweep < o_.tuning.sweeps; ++sweep) {
             // The corners of the triangles out of bounds and their neighbours, in index order.
             nodes.clear();
             for (std::size_t f = 0; f < tri_.size(); ++f) {

@@ -325,14 +325,14 @@ private:
 
 Refiner::Refiner(LayerStack& st_, const RefineOptions& o_)
     : st(st_), o(o_), L(st_.layer_count()), m(st_.mesh()),
-      batch_size(std::max(1, static_cast<int>(std::ceil(o_.step_fraction * o_.add)))), local_swap(o_.improve.swap),
-      local_smooth(o_.improve.smooth), size(st_, o_.grading), version(st_.mesh().n_vertices(), 0),
-      pending(st_.mesh().n_vertices(), 0), max_batches(16 * static_cast<int>(std::ceil(1.0 / o_.step_fraction))) {
+      batch_size(std::max(1, static_cast<int>(std::ceil(o_.tuning.step_fraction * o_.add)))), local_swap(o_.improve.swap),
+      local_smooth(o_.improve.smooth), size(st_, o_.tuning.grading), version(st_.mesh().n_vertices(), 0),
+      pending(st_.mesh().n_vertices(), 0), max_batches(16 * static_cast<int>(std::ceil(1.0 / o_.tuning.step_fraction))) {
     rep.converged = o.add == 0 && !o.until_size;
     rep.min_tau_before = faces_min(st);
     local_swap.measure = false;  // only the count is used
     local_swap.rebuild = false;  // refine rebuilds once at its end
-    local_smooth.iterations = std::min(local_smooth.iterations, o.trial_sweeps);
+    local_smooth.iterations = std::min(local_smooth.iterations, o.tuning.trial_sweeps);
 }
 
 RefineReport Refiner::run() {
@@ -446,7 +446,7 @@ bool Refiner::run_batch() {
     first_batch = false;
     const auto big = oversize(faces, o.until_size ? o.size_tolerance : 0.0);
     if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) return false;
-    want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.step_fraction * static_cast<double>(big.size()))))
+    want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.tuning.step_fraction * static_cast<double>(big.size()))))
                         : std::min(batch_size, o.add - (rep.inserted - rep.removed));
     const Candidates tubes = worst_first(faces);
     rep.seconds_scoring += since(t_scoring);
@@ -471,7 +471,7 @@ void Refiner::try_candidates(const Candidates& tubes, const Candidates& big) {
     // Quality: the worst tubes within the band, as many as vertices are wanted.
     Candidates worst_tubes;
     for (const auto& t : tubes)
-        if (t.first <= step.worst + o.quality_band) worst_tubes.push_back(t);
+        if (t.first <= step.worst + o.tuning.quality_band) worst_tubes.push_back(t);
     pass(worst_tubes, false, want);
     pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
     rep.seconds_candidates += since(t_candidates);
@@ -652,7 +652,7 @@ bool Refiner::attempt(OpenMesh::FaceHandle f, const std::array<int, 3>& tri, boo
     else m.split(f, v);
     // A size split may cost its region a little (size_drop), never the batch's minimum.
     auto fails = [&](double t) {
-        return !((for_size ? t >= before - o.size_drop : t > before + 1e-12) && t >= global);
+        return !((for_size ? t >= before - o.tuning.size_drop : t > before + 1e-12) && t >= global);
     };
     if (!fails(settle(v, region, before, fails))) {
         ++step.inserted;
@@ -870,8 +870,8 @@ void Refiner::undo_collapse(const Collapse& c, OpenMesh::VertexHandle at) {
 void Refiner::settle_changes() {
     ImproveOptions settle_improve = o.improve;
     settle_improve.angles = false;  // polished below
-    settle_improve.relax_first = true;
-    settle_improve.smooth.iterations = std::min(settle_improve.smooth.iterations, o.settle_sweeps);
+    settle_improve.tuning.relax_first = true;
+    settle_improve.smooth.iterations = std::min(settle_improve.smooth.iterations, o.tuning.settle_sweeps);
     pending.resize(m.n_vertices(), 0);
     std::vector<char> near = pending;
     for (const auto v : m.vertices())

@@ -465,7 +465,7 @@ private:
                 spare_.yy = yy[0] + yy[1];
                 pairs_.push_back(std::move(spare_));
                 spare_ = Pair{};
-                if (static_cast<int>(pairs_.size()) > r_.o_.history) {
+                if (static_cast<int>(pairs_.size()) > r_.o_.tuning.history) {
                     spare_ = std::move(pairs_.front());
                     pairs_.pop_front();
                 }
@@ -576,7 +576,7 @@ private:
     double triangles(std::size_t from, std::size_t to, std::vector<Vec2>& gv, bool& ok) const {
         std::fill(gv.begin(), gv.end(), Vec2::Zero());
         const double k = m0_ / (2.0 * std::numbers::sqrt3);  // r = m0 / tau = k S / cross
-        const int p = o_.power;
+        const int p = o_.tuning.power;
         double e = 0.0;
         ok = false;
         for (std::size_t q = from; q < to; ++q) {
@@ -655,7 +655,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::optional<Preconditioner> pc;
-    if (o.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh(), o.drop);
+    if (o.tuning.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh(), o.tuning.drop);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each
@@ -678,7 +678,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
         if (r.kept)
             for (std::size_t i = 0; i < x.size(); ++i) xy[i] = OpenMesh::Vec2d(x[i].x(), x[i].y());
     };
-    // A chain's worst layers among those that reached the iteration limit (RelaxOptions::again
+    // A chain's worst layers among those that reached the iteration limit (RelaxOptions::tuning.again
     // of its layers), once more from their relaxed points; after the chain, so no other layer's
     // start changes.
     auto again = [&](const std::vector<int>& chain, detail::Assist& team) {
@@ -691,7 +691,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
         std::stable_sort(capped.begin(), capped.end(), [&](int a, int b) {
             return reps[static_cast<std::size_t>(a)].min_tau_after < reps[static_cast<std::size_t>(b)].min_tau_after;
         });
-        const auto want = static_cast<std::size_t>(std::ceil(o.again * static_cast<double>(chain.size())));
+        const auto want = static_cast<std::size_t>(std::ceil(o.tuning.again * static_cast<double>(chain.size())));
         if (capped.size() > want) capped.resize(want);
         for (int k : capped) {
             const RelaxReport first = reps[static_cast<std::size_t>(k)];
@@ -718,7 +718,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     }
     // The chain done first lends its thread to the other (the layers' vector work, energy and
     // preconditioner in halves; the results are the same with or without the help), on layers
-    // of RelaxOptions::help_from variables or more.
+    // of RelaxOptions::tuning.help_from variables or more.
     std::array<detail::Assist, 2> team;
     detail::parallel_for(2, o.threads, [&](int c) {
         auto& mine = team[static_cast<std::size_t>(c)];
@@ -728,7 +728,7 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
             for (int k : chains[static_cast<std::size_t>(c)]) relax(k, shift, mine);
             again(whole[static_cast<std::size_t>(c)], mine);
         }
-        if (plan.variables >= o.help_from) team[static_cast<std::size_t>(1 - c)].help();
+        if (plan.variables >= o.tuning.help_from) team[static_cast<std::size_t>(1 - c)].help();
     });
     return reps;
 }

@@ -483,7 +483,7 @@ private:
                         const double sign = g > 0.0 ? 1.0 : -1.0;
                         double step = 0.1 * (sign > 0.0 ? hi - s0 : s0 - lo);
                         const Vec2 from = best;
-                        for (int t = 0; t < o_.trials && step > 0.0; ++t, step *= 0.5)
+                        for (int t = 0; t < o_.tuning.trials && step > 0.0; ++t, step *= 0.5)
                             if (consider(from + sign * step * d)) break;
                     }
                 }
@@ -499,7 +499,7 @@ private:
                         const Vec2 u = g.normalized();
                         double step = 0.1 * distance_to_exit(kernel_, best, u);
                         const Vec2 from = best;
-                        for (int t = 0; t < o_.trials && step > 0.0; ++t, step *= 0.5)
+                        for (int t = 0; t < o_.tuning.trials && step > 0.0; ++t, step *= 0.5)
                             if (consider(from + step * u)) break;
                     }
                 }
@@ -522,7 +522,7 @@ private:
             lo -= margin;
             hi += margin;
             auto inside = [&](const Vec2& y) { return (y.array() >= lo.array()).all() && (y.array() <= hi.array()).all(); };
-            for (int t = 0; t < o_.trials && gamma > 0.0; ++t, gamma *= 0.5)
+            for (int t = 0; t < o_.tuning.trials && gamma > 0.0; ++t, gamma *= 0.5)
                 if (inside(x + gamma * G) && consider(x + gamma * G)) break;
         }
         if (!(best_tau > now)) return 0.0;

@@ -379,7 +379,7 @@ private:
 
 SourceBuilder::SourceBuilder(const BladeSurface& blade_, const SourceOptions& o_, SourceReport& rep_)
     : blade(blade_), o(o_), rep(rep_), spans(layer_spans(o_.layers, o_.cluster)), L(o_.layers), b(blade_.blade()),
-      period(blade_.meridional().period()), ni(o_.ogrid.ni), nj(o_.ogrid.nj), grading(o_.grading) {}
+      period(blade_.meridional().period()), ni(o_.ogrid.ni), nj(o_.ogrid.nj), grading(o_.tuning.grading) {}
 
 LayerStack SourceBuilder::run() {
     choose_source_layer();
@@ -397,8 +397,8 @@ LayerStack SourceBuilder::run() {
 
 void SourceBuilder::choose_source_layer() {
     for (int k = 1; k < L; ++k)
-        if (std::abs(spans[k] - o.source_span) < std::abs(spans[src] - o.source_span)) src = k;
-    if (std::abs(spans[src] - o.source_span) > 1e-12)
+        if (std::abs(spans[k] - o.tuning.source_span) < std::abs(spans[src] - o.tuning.source_span)) src = k;
+    if (std::abs(spans[src] - o.tuning.source_span) > 1e-12)
         rep.notes.push_back("the source mesh is built on the nearest layer, " +
                             on_layer(src, spans[src]));
     rep.source_layer = src;
@@ -479,7 +479,7 @@ void SourceBuilder::place_inlet_outlet() {
 // Every layer's inlet and outlet lines and lower periodic rib, in parallel (a failure is
 // reported for the lowest layer that fails, as in order).
 void SourceBuilder::plan_ribs() {
-    const double limit = o.periodic_angle_limit * pi / 180.0;
+    const double limit = o.tuning.periodic_angle_limit * pi / 180.0;
     detail::parallel_for(L, o.threads, [&](int k) {
         LayerPlan& p = plan[static_cast<std::size_t>(k)];
         const LayerSurface& surf = p.section.surface;
@@ -498,7 +498,7 @@ void SourceBuilder::plan_ribs() {
             return inside && !polyline_crosses(lower, layer_ring) && !polyline_crosses(upper, layer_ring);
         };
         bool ok = false;
-        for (double s = o.rib_smoothing; !ok; s = s > 0.01 * o.rib_smoothing ? 0.5 * s : 0.0) {
+        for (double s = o.tuning.rib_smoothing; !ok; s = s > 0.01 * o.tuning.rib_smoothing ? 0.5 * s : 0.0) {
             Rib rib = periodic_rib(p.section, p.m_in, p.m_out, period, limit, s, k);
             p.lower = std::move(rib.points);
             p.le = rib.le;
@@ -622,14 +622,14 @@ int SourceBuilder::build(double hf) {
     detail::PlanarDomain dom{outer, ring, hole_seed, {}, {}, {}};
     pair_ribs(dom);
     add_apexes(dom);
-    const double sine = std::sin(o.min_angle * pi / 180.0);
+    const double sine = std::sin(o.tuning.min_angle * pi / 180.0);
     try {
         mesh = detail::triangulate(dom, size, sine * sine);
     } catch (const detail::RefinementStuck&) {
         // Above about 20.7 deg Ruppert's refinement need not end; at that bound it does.
-        if (o.min_angle <= 20.7) throw;
+        if (o.tuning.min_angle <= 20.7) throw;
         mesh = detail::triangulate(dom, size, 0.125);
-        if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.min_angle) +
+        if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.tuning.min_angle) +
                                          " deg; refined with the 20.7 deg bound, which always ends");
         relaxed = true;
     }
@@ -777,10 +777,10 @@ std::string SourceBuilder::settings() const {
     os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
        << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
        << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
-       << " source-span=" << o.source_span << " inlet=" << z_in << " outlet=" << z_out
-       << " periodic-angle-limit=" << o.periodic_angle_limit
-       << " rib-smoothing=" << o.rib_smoothing << " grading=" << o.grading
-       << " min-angle=" << o.min_angle;
+       << " source-span=" << o.tuning.source_span << " inlet=" << z_in << " outlet=" << z_out
+       << " periodic-angle-limit=" << o.tuning.periodic_angle_limit
+       << " rib-smoothing=" << o.tuning.rib_smoothing << " grading=" << o.tuning.grading
+       << " min-angle=" << o.tuning.min_angle;
     return os.str();
 }
 

@@ -160,7 +160,7 @@ SwapReport swap_edges(LayerStack& st, const SwapOptions& o) {
     using Entry = std::tuple<double, int, unsigned>;  // tube min tau, edge, stamp
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
     std::vector<unsigned> stamp(ne, 0);
-    SwapJudge judge(st, layers, o.margin);
+    SwapJudge judge(st, layers, o.tuning.margin);
     double before = 0.0;
     auto push = [&](OpenMesh::EdgeHandle e) {
         const auto i = static_cast<std::size_t>(e.idx());
@@ -277,8 +277,8 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
             if (r.kept) memory.forget_layer(r.layer);
         lap(rep.seconds_relaxation);
     };
-    if (o.relax && !o.relax_first) {
-        rounds(std::min(o.max_rounds, o.rounds_before_relax));
+    if (o.relax && !o.tuning.relax_first) {
+        rounds(std::min(o.max_rounds, o.tuning.rounds_before_relax));
         relax();
         // The relaxed points: swapping alone (a round of no sweeps).
         const SwapReport w = swap_edges(st, wo);

@@ -53,15 +53,15 @@ void validate(const SourceOptions& o) {
     const char* t = "SourceOptions";
     require(o.layers >= 2 && o.layers <= 100000, t, "layers",
             "must be between 2 and 100000 (got " + std::to_string(o.layers) + ")");
-    require(o.source_span >= 0.0 && o.source_span <= 1.0, t, "source_span",
-            "must lie in [0, 1] (got " + text(o.source_span) + ")");
+    require(o.tuning.source_span >= 0.0 && o.tuning.source_span <= 1.0, t, "tuning.source_span",
+            "must lie in [0, 1] (got " + text(o.tuning.source_span) + ")");
     require(o.source_nodes >= 10 && o.source_nodes <= 100000000, t, "source_nodes",
             "must be between 10 and 1e8 (got " + std::to_string(o.source_nodes) + ")");
-    require(o.periodic_angle_limit > 0.0 && o.periodic_angle_limit <= 80.0, t, "periodic_angle_limit",
+    require(o.tuning.periodic_angle_limit > 0.0 && o.tuning.periodic_angle_limit <= 80.0, t, "tuning.periodic_angle_limit",
             "must lie in (0, 80] degrees");
-    require(o.rib_smoothing >= 0.0 && o.rib_smoothing <= 2.0, t, "rib_smoothing", "must lie in [0, 2]");
-    require(o.grading > 0.0 && o.grading <= 2.0, t, "grading", "must lie in (0, 2]");
-    require(o.min_angle > 0.0 && o.min_angle <= 30.0, t, "min_angle", "must lie in (0, 30] degrees");
+    require(o.tuning.rib_smoothing >= 0.0 && o.tuning.rib_smoothing <= 2.0, t, "tuning.rib_smoothing", "must lie in [0, 2]");
+    require(o.tuning.grading > 0.0 && o.tuning.grading <= 2.0, t, "tuning.grading", "must lie in (0, 2]");
+    require(o.tuning.min_angle > 0.0 && o.tuning.min_angle <= 30.0, t, "tuning.min_angle", "must lie in (0, 30] degrees");
     at_least_one_thread(t, o.threads);
     validate(o.ogrid);
 }
@@ -69,7 +69,7 @@ void validate(const SourceOptions& o) {
 void validate(const MapOptions& o) {
     const char* t = "MapOptions";
     at_least_one_thread(t, o.threads);
-    require(o.steps >= 1 && o.steps <= 1000, t, "steps", "must be between 1 and 1000");
+    require(o.tuning.steps >= 1 && o.tuning.steps <= 1000, t, "tuning.steps", "must be between 1 and 1000");
 }
 
 void validate(const SmoothOptions& o) {
@@ -77,7 +77,7 @@ void validate(const SmoothOptions& o) {
     require(o.iterations >= 0, t, "iterations", "must not be negative");
     require(o.tolerance >= 0.0, t, "tolerance", "must be a non-negative number");
     require(o.tau_tolerance >= 0.0, t, "tau_tolerance", "must be a non-negative number");
-    require(o.trials >= 1, t, "trials", "must be at least 1");
+    require(o.tuning.trials >= 1, t, "tuning.trials", "must be at least 1");
     at_least_one_thread(t, o.threads);
 }
 
@@ -85,31 +85,31 @@ void validate(const PolishOptions& o) {
     const char* t = "PolishOptions";
     require(o.min_angle > 0.0 && o.min_angle < 60.0, t, "min_angle", "must lie in (0, 60) degrees");
     require(o.max_angle > 60.0 && o.max_angle < 180.0, t, "max_angle", "must lie in (60, 180) degrees");
-    require(o.sweeps >= 0, t, "sweeps", "must not be negative");
+    require(o.tuning.sweeps >= 0, t, "tuning.sweeps", "must not be negative");
     at_least_one_thread(t, o.threads);
 }
 
 void validate(const RelaxOptions& o) {
     const char* t = "RelaxOptions";
-    require(o.power >= 1 && o.power <= 64, t, "power", "must lie in 1 .. 64");
+    require(o.tuning.power >= 1 && o.tuning.power <= 64, t, "tuning.power", "must lie in 1 .. 64");
     require(o.iterations >= 0, t, "iterations", "must not be negative");
     require(o.tolerance >= 0.0, t, "tolerance", "must be a non-negative number");
-    require(o.history >= 1, t, "history", "must be at least 1");
-    require(o.drop >= 0.0 && o.drop < 1.0, t, "drop", "must lie in [0, 1)");
-    require(o.again >= 0.0 && o.again <= 1.0, t, "again", "must lie in [0, 1]");
+    require(o.tuning.history >= 1, t, "tuning.history", "must be at least 1");
+    require(o.tuning.drop >= 0.0 && o.tuning.drop < 1.0, t, "tuning.drop", "must lie in [0, 1)");
+    require(o.tuning.again >= 0.0 && o.tuning.again <= 1.0, t, "tuning.again", "must lie in [0, 1]");
     at_least_one_thread(t, o.threads);
 }
 
 void validate(const SwapOptions& o) {
     const char* t = "SwapOptions";
     require(o.max_passes >= 0, t, "max_passes", "must not be negative");
-    require(o.margin >= 0.0, t, "margin", "must be a non-negative number");
+    require(o.tuning.margin >= 0.0, t, "tuning.margin", "must be a non-negative number");
 }
 
 void validate(const ImproveOptions& o) {
     const char* t = "ImproveOptions";
     require(o.max_rounds >= 1, t, "max_rounds", "must be at least 1");
-    require(!o.relax || o.relax_first || o.rounds_before_relax >= 1, t, "rounds_before_relax", "must be at least 1");
+    require(!o.relax || o.tuning.relax_first || o.tuning.rounds_before_relax >= 1, t, "tuning.rounds_before_relax", "must be at least 1");
     validate(o.smooth);
     validate(o.swap);
     if (o.angles) validate(o.polish);
@@ -119,21 +119,21 @@ void validate(const ImproveOptions& o) {
 void validate(const AdvanceOptions& o) {
     const char* t = "AdvanceOptions";
     require(o.step >= 0.0 && o.step <= 1.0, t, "step", "must lie in [0, 1]");
-    require(o.fallback_step >= 0.0 && o.fallback_step <= 1.0, t, "fallback_step", "must lie in [0, 1]");
-    require(o.map_steps >= 1 && o.map_steps <= 1000, t, "map_steps", "must be between 1 and 1000");
+    require(o.tuning.fallback_step >= 0.0 && o.tuning.fallback_step <= 1.0, t, "tuning.fallback_step", "must lie in [0, 1]");
+    require(o.tuning.map_steps >= 1 && o.tuning.map_steps <= 1000, t, "tuning.map_steps", "must be between 1 and 1000");
     validate(o.improve);
 }
 
 void validate(const RefineOptions& o) {
     const char* t = "RefineOptions";
     require(o.add >= 0, t, "add", "must not be negative");
-    require(o.step_fraction > 0.0 && o.step_fraction <= 1.0, t, "step_fraction", "must lie in (0, 1]");
+    require(o.tuning.step_fraction > 0.0 && o.tuning.step_fraction <= 1.0, t, "tuning.step_fraction", "must lie in (0, 1]");
     require(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0, t, "size_tolerance", "must lie in [1, 100]");
-    require(o.size_drop >= 0.0 && o.size_drop <= 1.0, t, "size_drop", "must lie in [0, 1]");
-    require(o.grading > 0.0 && o.grading <= 2.0, t, "grading", "must lie in (0, 2]");
-    require(o.quality_band >= 0.0 && o.quality_band <= 2.0, t, "quality_band", "must lie in [0, 2]");
-    require(o.trial_sweeps >= 1, t, "trial_sweeps", "must be at least 1");
-    require(o.settle_sweeps >= 0, t, "settle_sweeps", "must not be negative");
+    require(o.tuning.size_drop >= 0.0 && o.tuning.size_drop <= 1.0, t, "tuning.size_drop", "must lie in [0, 1]");
+    require(o.tuning.grading > 0.0 && o.tuning.grading <= 2.0, t, "tuning.grading", "must lie in (0, 2]");
+    require(o.tuning.quality_band >= 0.0 && o.tuning.quality_band <= 2.0, t, "tuning.quality_band", "must lie in [0, 2]");
+    require(o.tuning.trial_sweeps >= 1, t, "tuning.trial_sweeps", "must be at least 1");
+    require(o.tuning.settle_sweeps >= 0, t, "tuning.settle_sweeps", "must not be negative");
     validate(o.improve);
 }
 

@@ -48,7 +48,7 @@ void Preconditioner(benchmark::State& state) {
     const turbo::LayerStack& st = large_layers();
     const turbo::RelaxOptions o;
     const turbo::detail::Plan plan = turbo::detail::make_plan(st, o);
-    const turbo::detail::Preconditioner pc(plan, st.mesh(), o.drop);
+    const turbo::detail::Preconditioner pc(plan, st.mesh(), o.tuning.drop);
     std::mt19937 gen(1);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Eigen::VectorXd d0(plan.variables);
@@ -69,7 +69,7 @@ void RelaxLayer(benchmark::State& state) {
     turbo::RelaxOptions o;
     o.iterations = static_cast<int>(state.range(0));
     o.tolerance = 0.0;
-    o.again = 0.0;
+    o.tuning.again = 0.0;
     o.layers = {base.layer_count() - 1};
     int iterations = 0;
     double after = 0.0;

@@ -66,11 +66,11 @@ std::string flag_of(const std::string& field) {
         {"SourceOptions::layers", "--layers"},
         {"SourceOptions::cluster", "--cluster"},
         {"SourceOptions::source_nodes", "--source-nodes"},
-        {"SourceOptions::source_span", "--source-span"},
-        {"SourceOptions::periodic_angle_limit", "--periodic-angle-limit"},
-        {"SourceOptions::rib_smoothing", "--rib-smoothing"},
-        {"SourceOptions::grading", "--grading"},
-        {"SourceOptions::min_angle", "--min-angle"},
+        {"SourceOptions::tuning.source_span", "--source-span"},
+        {"SourceOptions::tuning.periodic_angle_limit", "--periodic-angle-limit"},
+        {"SourceOptions::tuning.rib_smoothing", "--rib-smoothing"},
+        {"SourceOptions::tuning.grading", "--grading"},
+        {"SourceOptions::tuning.min_angle", "--min-angle"},
         {"SourceOptions::threads", "--threads"},
         {"SourceOptions::inlet", "--inlet"},
         {"SourceOptions::outlet", "--outlet"},
@@ -79,34 +79,34 @@ std::string flag_of(const std::string& field) {
         {"OGridOptions::growth", "--growth"},
         {"OGridOptions::first_cell", "--first-cell"},
         {"MapOptions::threads", "--threads"},
-        {"MapOptions::steps", "--steps"},
+        {"MapOptions::tuning.steps", "--steps"},
         {"SmoothOptions::iterations", "--iterations"},
         {"SmoothOptions::tolerance", "--tolerance"},
         {"SmoothOptions::tau_tolerance", "--tau-tolerance"},
-        {"SmoothOptions::trials", "--trials"},
+        {"SmoothOptions::tuning.trials", "--trials"},
         {"SmoothOptions::threads", "--threads"},
         {"PolishOptions::min_angle", "--polish-min-angle"},
         {"PolishOptions::max_angle", "--polish-max-angle"},
         {"PolishOptions::threads", "--threads"},
-        {"RelaxOptions::power", "--relax-power"},
+        {"RelaxOptions::tuning.power", "--relax-power"},
         {"RelaxOptions::iterations", "--relax-iterations"},
         {"RelaxOptions::tolerance", "--relax-tolerance"},
-        {"RelaxOptions::drop", "--relax-drop"},
-        {"RelaxOptions::again", "--relax-again"},
+        {"RelaxOptions::tuning.drop", "--relax-drop"},
+        {"RelaxOptions::tuning.again", "--relax-again"},
         {"RelaxOptions::threads", "--threads"},
         {"SwapOptions::max_passes", "--max-passes"},
         {"ImproveOptions::max_rounds", "--max-rounds"},
-        {"ImproveOptions::rounds_before_relax", "--rounds-before-relax"},
+        {"ImproveOptions::tuning.rounds_before_relax", "--rounds-before-relax"},
         {"AdvanceOptions::step", "--advance"},
-        {"AdvanceOptions::fallback_step", "--fallback-advance"},
-        {"AdvanceOptions::map_steps", "--steps"},
+        {"AdvanceOptions::tuning.fallback_step", "--fallback-advance"},
+        {"AdvanceOptions::tuning.map_steps", "--steps"},
         {"RefineOptions::add", "--add"},
-        {"RefineOptions::step_fraction", "--step-fraction"},
+        {"RefineOptions::tuning.step_fraction", "--step-fraction"},
         {"RefineOptions::size_tolerance", "--size-tolerance"},
-        {"RefineOptions::size_drop", "--size-drop"},
-        {"RefineOptions::quality_band", "--quality-band"},
-        {"RefineOptions::trial_sweeps", "--trial-sweeps"},
-        {"RefineOptions::settle_sweeps", "--settle-sweeps"},
+        {"RefineOptions::tuning.size_drop", "--size-drop"},
+        {"RefineOptions::tuning.quality_band", "--quality-band"},
+        {"RefineOptions::tuning.trial_sweeps", "--trial-sweeps"},
+        {"RefineOptions::tuning.settle_sweeps", "--settle-sweeps"},
         {"MeshOptions::threads", "--threads"},
     };
     for (const auto& [f, flag] : flags)
@@ -161,19 +161,19 @@ void add_source_options(po::options_description& main, po::options_description& 
     rest.add_options()
         ("cluster", po::value(&o.cluster)->default_value(o.cluster),
          "first layer spacing at both endwalls as a span fraction (0: uniform)")
-        ("source-span", po::value(&o.source_span)->default_value(o.source_span),
+        ("source-span", po::value(&o.tuning.source_span)->default_value(o.tuning.source_span),
          "span fraction of the source layer (the nearest layer is used)")
         ("inlet", po::value(&f.inlet), "axial position of the inlet (metres, or with a unit); "
          "default half the largest axial chord upstream of the blade")
         ("outlet", po::value(&f.outlet), "axial position of the outlet; default likewise downstream")
-        ("periodic-angle-limit", po::value(&o.periodic_angle_limit)->default_value(o.periodic_angle_limit),
+        ("periodic-angle-limit", po::value(&o.tuning.periodic_angle_limit)->default_value(o.tuning.periodic_angle_limit),
          "largest angle (deg) from the axial direction of the periodic ribs' straight parts")
-        ("rib-smoothing", po::value(&o.rib_smoothing)->default_value(o.rib_smoothing),
+        ("rib-smoothing", po::value(&o.tuning.rib_smoothing)->default_value(o.tuning.rib_smoothing),
          "width of the Gaussian smoothing the periodic ribs, times the blade's meridional extent "
          "(0: the camber line and straight parts as they are)")
-        ("grading", po::value(&o.grading)->default_value(o.grading),
+        ("grading", po::value(&o.tuning.grading)->default_value(o.tuning.grading),
          "growth rate of the source triangles' size away from the O-grid")
-        ("min-angle", po::value(&o.min_angle)->default_value(o.min_angle),
+        ("min-angle", po::value(&o.tuning.min_angle)->default_value(o.tuning.min_angle),
          "refinement bound on the source triangles' smallest angle (deg)");
 }
 
@@ -212,7 +212,7 @@ po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, cons
          "stop when no node moves more than this fraction of its submesh's breadth in a sweep ...")
         ("tau-tolerance", po::value(&o.tau_tolerance)->default_value(o.tau_tolerance, shortest(o.tau_tolerance)),
          "... and the layer's min tau changed by at most this")
-        ("trials", po::value(&o.trials)->default_value(o.trials), "step halvings per node and sweep")
+        ("trials", po::value(&o.tuning.trials)->default_value(o.tuning.trials), "step halvings per node and sweep")
         ("no-periodic", po::bool_switch(&f.no_periodic), "keep periodic nodes where they are")
         ("no-slide", po::bool_switch(&f.no_slide), "keep inlet and outlet nodes where they are");
     return d;
@@ -255,16 +255,16 @@ po::options_description relax_options(ImproveOptions& o, SmoothFlags& f) {
          "--with-smoothing, turbo mesh --add 0), before node insertion's settling (turbo-refine, turbo mesh)")
         ("relax-tolerance", po::value(&o.relaxation.tolerance)->default_value(o.relaxation.tolerance, shortest(o.relaxation.tolerance)),
          "stop a layer's relaxation when the sum fell by less than this fraction over 10 iterations")
-        ("rounds-before-relax", po::value(&o.rounds_before_relax)->default_value(o.rounds_before_relax),
+        ("rounds-before-relax", po::value(&o.tuning.rounds_before_relax)->default_value(o.tuning.rounds_before_relax),
          "when the relaxation follows the smoothing and swapping rounds: this many rounds at most before it "
          "(then one round of swapping alone on the relaxed points)")
-        ("relax-drop", po::value(&o.relaxation.drop)->default_value(o.relaxation.drop, shortest(o.relaxation.drop)),
+        ("relax-drop", po::value(&o.relaxation.tuning.drop)->default_value(o.relaxation.tuning.drop, shortest(o.relaxation.tuning.drop)),
          "leave the preconditioner's factor entries below this magnitude out (0: the exact factor; "
          "smaller factor, faster iterations on large layers)")
-        ("relax-again", po::value(&o.relaxation.again)->default_value(o.relaxation.again, shortest(o.relaxation.again)),
+        ("relax-again", po::value(&o.relaxation.tuning.again)->default_value(o.relaxation.tuning.again, shortest(o.relaxation.tuning.again)),
          "relax this part of each chain's layers once more: the worst in min tau among those that reached the "
          "iteration limit (0 .. 1; 0: none)")
-        ("relax-power", po::value(&o.relaxation.power)->default_value(o.relaxation.power),
+        ("relax-power", po::value(&o.relaxation.tuning.power)->default_value(o.relaxation.tuning.power),
          "p of the relaxation (1 .. 64; larger: more weight on the worst triangles)")
         ("relax-plain", po::bool_switch(&f.plain_relax),
          "relax without the Laplacian preconditioner (plain L-BFGS: slower to move a large region at fine resolutions)")
@@ -276,7 +276,7 @@ void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceF
     d.add_options()
         ("advance", po::value(&o.step)->default_value(o.step, shortest(o.step)),
          "span fraction between control layers; 0: map every layer from the source at once and smooth")
-        ("fallback-advance", po::value(&o.fallback_step)->default_value(o.fallback_step, shortest(o.fallback_step)),
+        ("fallback-advance", po::value(&o.tuning.fallback_step)->default_value(o.tuning.fallback_step, shortest(o.tuning.fallback_step)),
          "with --advance 0: if that leaves an inverted triangle, a non-finite coordinate or periodic pairs off, "
          "advance this span fraction at a time instead (0: never)")
         ("no-repair", po::bool_switch(&f.no_repair),
@@ -287,8 +287,8 @@ void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceF
 }
 
 void finish_advance_options(AdvanceOptions& o, const AdvanceFlags& f) {
-    o.repair = !f.no_repair;
-    o.warm_start = !f.no_warm;
+    o.tuning.repair = !f.no_repair;
+    o.tuning.warm_start = !f.no_warm;
     validate(o);
 }
 
@@ -302,7 +302,7 @@ void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOption
 
 void finish_improve_options(ImproveOptions& o, const SmoothFlags& f, const Common& c) {
     o.relax = !f.no_relax;
-    o.relaxation.precondition = !f.plain_relax;
+    o.relaxation.tuning.precondition = !f.plain_relax;
     o.angles = !f.no_polish;
     finish_smoothing_options(o.smooth, f, c);
     validate(o);
@@ -312,21 +312,21 @@ void add_refine_options(po::options_description& main, po::options_description& 
                         const char* add_help) {
     main.add_options()("add", po::value(&o.add)->default_value(o.add), add_help);
     rest.add_options()
-        ("step-fraction", po::value(&o.step_fraction)->default_value(o.step_fraction, shortest(o.step_fraction)),
+        ("step-fraction", po::value(&o.tuning.step_fraction)->default_value(o.tuning.step_fraction, shortest(o.tuning.step_fraction)),
          "fraction of --add (with --until-size: of the tubes too large) inserted per batch before smoothing and swapping")
         ("until-size", po::bool_switch(&o.until_size),
          "insert until every triangle tube meets the length scale (the source mesh's size field on each layer's own "
          "O-grid ring), instead of --add vertices")
         ("size-tolerance", po::value(&o.size_tolerance)->default_value(o.size_tolerance, shortest(o.size_tolerance)),
          "a tube meets the length scale while its triangles' equilateral side is at most this many times it")
-        ("size-drop", po::value(&o.size_drop)->default_value(o.size_drop, shortest(o.size_drop)),
+        ("size-drop", po::value(&o.tuning.size_drop)->default_value(o.tuning.size_drop, shortest(o.tuning.size_drop)),
          "a split for size is kept if the min tau around it falls by at most this (never below the stack's)")
-        ("quality-band", po::value(&o.quality_band)->default_value(o.quality_band, shortest(o.quality_band)),
+        ("quality-band", po::value(&o.tuning.quality_band)->default_value(o.tuning.quality_band, shortest(o.tuning.quality_band)),
          "quality candidates: the worst tubes whose min tau is within this of the worst one's (those that bound the "
          "minimum; 2: any)")
-        ("trial-sweeps", po::value(&o.trial_sweeps)->default_value(o.trial_sweeps),
+        ("trial-sweeps", po::value(&o.tuning.trial_sweeps)->default_value(o.tuning.trial_sweeps),
          "smoothing sweeps per layer when a candidate change is tried (its ring): enough to decide whether it helps")
-        ("settle-sweeps", po::value(&o.settle_sweeps)->default_value(o.settle_sweeps),
+        ("settle-sweeps", po::value(&o.tuning.settle_sweeps)->default_value(o.tuning.settle_sweeps),
          "smoothing sweeps per layer in each round of smoothing and swapping after the last batch")
         ("no-remove", po::bool_switch(&f.no_remove),
          "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
@@ -409,7 +409,7 @@ void add_mesh_options(po::options_description& brief, po::options_description& r
     po::options_description stages("mapping and advancing options (see turbo-map, turbo-advance)");
     stages.add_options()
         ("method", po::value(&f.method)->default_value(f.method), "mapping method: background, patched or harmonic")
-        ("steps", po::value(&o.advance.map_steps)->default_value(o.advance.map_steps), "harmonic mapping: sub-steps per layer");
+        ("steps", po::value(&o.advance.tuning.map_steps)->default_value(o.advance.tuning.map_steps), "harmonic mapping: sub-steps per layer");
     add_advance_options(stages, o.advance, f.advance);
     rest.add(source).add(stages).add(refine)
         .add(improve_options(o.improve, f.smooth, "smooth + swap rounds at most (per control layer; after node insertion)"))

@@ -28,20 +28,23 @@ struct AdvanceOptions {
     /// Called after each control layer is added, with its number (1-based) and the count of
     /// control layers after the source (progress reports); must not throw.
     std::function<void(int done, int total)> on_step;
-    // Tuning:
-    /// With step 0: if mapping every layer at once leaves a coordinate that is not finite, an
-    /// inverted triangle after smoothing or periodic pairs off, start again from the source
-    /// advancing this span fraction at a time, [0, 1] (AdvanceReport::fell_back says why); 0: never.
-    double fallback_step = 0.1;
-    /// With step 0, before falling back (fallback_step > 0): map each unusable layer again from
-    /// its neighbour toward the source and smooth it; fall back only if one stays unusable. A
-    /// strong twist spoils a few layers, whose neighbours share the topology and nearly the shape.
-    bool repair = true;
-    /// With step 0: smooth as smooth_layers_outward does (turbo-smooth --warm-start), each layer
-    /// starting from its mapped points moved by its neighbours' smoothing displacement: faster,
-    /// fewer layers to repair. false: from the mapped points, the paper's way.
-    bool warm_start = true;
-    int map_steps = 1;       ///< harmonic mapping: sub-steps per layer, 1 .. 1000 (MapOptions::steps)
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        /// With step 0: if mapping every layer at once leaves a coordinate that is not finite, an
+        /// inverted triangle after smoothing or periodic pairs off, start again from the source
+        /// advancing this span fraction at a time, [0, 1] (AdvanceReport::fell_back says why); 0: never.
+        double fallback_step = 0.1;
+        /// With step 0, before falling back (fallback_step > 0): map each unusable layer again from
+        /// its neighbour toward the source and smooth it; fall back only if one stays unusable. A
+        /// strong twist spoils a few layers, whose neighbours share the topology and nearly the shape.
+        bool repair = true;
+        /// With step 0: smooth as smooth_layers_outward does (turbo-smooth --warm-start), each layer
+        /// starting from its mapped points moved by its neighbours' smoothing displacement: faster,
+        /// fewer layers to repair. false: from the mapped points, the paper's way.
+        bool warm_start = true;
+        int map_steps = 1;       ///< harmonic mapping: sub-steps per layer, 1 .. 1000 (MapOptions::tuning.steps)
+    };
+    Tuning tuning;
 };
 
 /// \brief One control layer added.
@@ -68,7 +71,7 @@ struct AdvanceReport {
     bool mapped_set = false;
     std::string fell_back;  ///< why mapping at once was given up for advancing ("" if it was not)
     /// With step 0: the layers that mapping at once left unusable and that were mapped again
-    /// from their neighbour toward the source, then smoothed (AdvanceOptions::repair); `why`
+    /// from their neighbour toward the source, then smoothed (AdvanceOptions::tuning.repair); `why`
     /// says what was wrong. Empty if none (or if it fell back).
     std::vector<int> repaired;
     std::string repaired_why;

@@ -39,14 +39,17 @@ struct ImproveOptions {
     PolishOptions polish;     ///< with `angles`
     /// Called after each round (progress reports); must not throw.
     std::function<void(const ImproveRound&)> on_round;
-    // Tuning:
-    /// With `relax`, not `relax_first`: rounds before the relaxation at most, >= 1 (more, up to
-    /// `max_rounds`, while the swapping counts an inverted triangle: relaxation skips such a
-    /// layer). The relaxation moves every node, so more rounds before it are slower, no better.
-    int rounds_before_relax = 1;
-    /// With `relax`: relax before the rounds instead (node insertion's settling, whose rounds
-    /// then settle its changes and the relaxed positions together: as good there, and cheaper).
-    bool relax_first = false;
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        /// With `relax`, not `relax_first`: rounds before the relaxation at most, >= 1 (more, up to
+        /// `max_rounds`, while the swapping counts an inverted triangle: relaxation skips such a
+        /// layer). The relaxation moves every node, so more rounds before it are slower, no better.
+        int rounds_before_relax = 1;
+        /// With `relax`: relax before the rounds instead (node insertion's settling, whose rounds
+        /// then settle its changes and the relaxed positions together: as good there, and cheaper).
+        bool relax_first = false;
+    };
+    Tuning tuning;
 };
 
 /// \brief What smooth_and_swap did.

@@ -37,8 +37,11 @@ struct MapOptions {
     std::vector<int> layers;
     int threads = 1;      ///< worker threads, >= 1; the result does not depend on it
     int from_layer = -1;  ///< the layer to map from (-1: the stack's source layer); must be set
-    // Tuning:
-    int steps = 1;        ///< harmonic: sub-steps per layer, 1 .. 1000 (the boundary moves by parts)
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        int steps = 1;        ///< harmonic: sub-steps per layer, 1 .. 1000 (the boundary moves by parts)
+    };
+    Tuning tuning;
 };
 
 /// \brief What map_layers did, per layer (index = layer).

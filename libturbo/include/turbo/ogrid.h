@@ -14,9 +14,12 @@ struct OGridOptions {
     double first_cell = 0.002;    ///< first cell height, > 0: fraction of the chord, or metres
     bool first_cell_absolute = false;  ///< first_cell is in metres
     double growth = 1.2;          ///< height ratio of consecutive cells, [1, 3]
-    // Tuning:
-    double clustering = 1.0;      ///< strength of the curvature clustering of wall nodes (0: uniform)
-    int smoothing = 20;           ///< normal-smoothing passes per marching step
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        double clustering = 1.0;      ///< strength of the curvature clustering of wall nodes (0: uniform)
+        int smoothing = 20;           ///< normal-smoothing passes per marching step
+    };
+    Tuning tuning;
 };
 
 /// \brief Quality of an O-grid block: corner Jacobians and angles of its quads.

@@ -19,8 +19,11 @@ struct PolishOptions {
     double max_angle = 134.0;  ///< degrees, (60, 180): ... or with a larger one
     int threads = 1;           ///< layers in parallel, >= 1 (the result does not depend on it)
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
-    // Tuning:
-    int sweeps = 30;           ///< sweeps over the nodes of such triangles at most, >= 0
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        int sweeps = 30;           ///< sweeps over the nodes of such triangles at most, >= 0
+    };
+    Tuning tuning;
 };
 
 /// \brief What polish_angles did, over every set layer.

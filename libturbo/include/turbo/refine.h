@@ -29,22 +29,25 @@ struct RefineOptions {
     ImproveOptions improve;       ///< the settling after the last batch (smoothing, swapping, polish)
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
-    // Tuning:
-    double step_fraction = 0.25;  ///< per batch this fraction of `add` (at least one vertex); (0, 1]
-    /// A split for size is kept if the min tau around it falls by at most this (and the whole
-    /// stack's not below the batch's start), [0, 1]: resolution may cost a region a little quality.
-    double size_drop = 0.05;
-    double grading = 0.8;         ///< the length scale's growth off the O-grid, (0, 2] (the source's)
-    /// Quality candidates: the tubes within this of the worst tube's min tau, [0, 2] (the worst
-    /// `add` x `step_fraction` a batch; size candidates make up the count): lifting a tube far
-    /// above the worst does not lift the minimum. Without the relaxation 0.05 does better.
-    double quality_band = 0.02;
-    /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must clear),
-    /// >= 1: enough to decide whether the change helps; the settling smooths on.
-    int trial_sweeps = 2;
-    /// Smoothing sweeps per layer in each settling round after the last batch, >= 0 (at most
-    /// improve.smooth.iterations): the changes' neighbourhoods settle within a few.
-    int settle_sweeps = 2;
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        double step_fraction = 0.25;  ///< per batch this fraction of `add` (at least one vertex); (0, 1]
+        /// A split for size is kept if the min tau around it falls by at most this (and the whole
+        /// stack's not below the batch's start), [0, 1]: resolution may cost a region a little quality.
+        double size_drop = 0.05;
+        double grading = 0.8;         ///< the length scale's growth off the O-grid, (0, 2] (the source's)
+        /// Quality candidates: the tubes within this of the worst tube's min tau, [0, 2] (the worst
+        /// `add` x `step_fraction` a batch; size candidates make up the count): lifting a tube far
+        /// above the worst does not lift the minimum. Without the relaxation 0.05 does better.
+        double quality_band = 0.02;
+        /// Smoothing sweeps per layer in a candidate's trial (its ring, on the layers it must clear),
+        /// >= 1: enough to decide whether the change helps; the settling smooths on.
+        int trial_sweeps = 2;
+        /// Smoothing sweeps per layer in each settling round after the last batch, >= 0 (at most
+        /// improve.smooth.iterations): the changes' neighbourhoods settle within a few.
+        int settle_sweeps = 2;
+    };
+    Tuning tuning;
 };
 
 /// \brief One batch of insertions.

@@ -10,7 +10,7 @@
 /// own submesh, and the region's min tau can rise only if many nodes move together. A large
 /// power p makes E dominated by the worst triangles while staying smooth, so a gradient method
 /// (L-BFGS) moves the whole region at once. Its first inverse Hessian is the inverse of the
-/// layer's graph Laplacian (RelaxOptions::precondition), so one step spreads a node's pull over
+/// layer's graph Laplacian (RelaxOptions::tuning.precondition), so one step spreads a node's pull over
 /// the region around it: plain L-BFGS moves a region by about one ring of nodes per iteration,
 /// so the iterations it needs grow with the resolution. E is infinite for an inverted triangle,
 /// so the line search never inverts one; a layer is kept relaxed only if its min tau rose.
@@ -38,26 +38,29 @@ struct RelaxOptions {
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
     bool periodic = true;      ///< move periodic pairs (else they stay)
     bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
-    // Tuning:
-    int power = 16;            ///< p of E, 1 .. 64: the larger, the more E is the worst triangles
-    /// L-BFGS correction pairs kept, >= 1: each is three vectors read twice an iteration, so fewer
-    /// is less work per iteration; fewer than 5 lose quality, more gain little for the time.
-    int history = 5;
-    /// Precondition L-BFGS with the layer's graph Laplacian (see relax.cpp), so that a step
-    /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
-    bool precondition = true;
-    /// Drop entries of the preconditioner's factor (the unit lower triangle of L D L^T) below this
-    /// in magnitude; [0, 1), 0: the exact factor. Applying it is most of the time on large layers
-    /// and small entries carry little: larger is faster, with a slightly worse minimum.
-    double drop = 1e-3;
-    /// This part of each chain's layers (rounded up) is relaxed once more after the chain: the
-    /// worst in min tau of those that reached the iteration limit (still improving); [0, 1], 0:
-    /// none. It lifts the worst layer, whose min tau is the stack's, at little cost.
-    double again = 0.03;
-    /// The chain done first helps the other only on layers of this many variables or more: on
-    /// small layers handing a half's work over costs more than it saves. The result does not
-    /// depend on it.
-    int help_from = 20000;
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        int power = 16;            ///< p of E, 1 .. 64: the larger, the more E is the worst triangles
+        /// L-BFGS correction pairs kept, >= 1: each is three vectors read twice an iteration, so fewer
+        /// is less work per iteration; fewer than 5 lose quality, more gain little for the time.
+        int history = 5;
+        /// Precondition L-BFGS with the layer's graph Laplacian (see relax.cpp), so that a step
+        /// moves a whole region; false: plain L-BFGS (a diagonal scaling only).
+        bool precondition = true;
+        /// Drop entries of the preconditioner's factor (the unit lower triangle of L D L^T) below this
+        /// in magnitude; [0, 1), 0: the exact factor. Applying it is most of the time on large layers
+        /// and small entries carry little: larger is faster, with a slightly worse minimum.
+        double drop = 1e-3;
+        /// This part of each chain's layers (rounded up) is relaxed once more after the chain: the
+        /// worst in min tau of those that reached the iteration limit (still improving); [0, 1], 0:
+        /// none. It lifts the worst layer, whose min tau is the stack's, at little cost.
+        double again = 0.03;
+        /// The chain done first helps the other only on layers of this many variables or more: on
+        /// small layers handing a half's work over costs more than it saves. The result does not
+        /// depend on it.
+        int help_from = 20000;
+    };
+    Tuning tuning;
 };
 
 /// \brief What relaxation did on one layer.
@@ -66,7 +69,7 @@ struct RelaxReport {
     bool relaxed = false;      ///< false if left alone: unset, an inverted triangle, or nothing moves
     bool kept = false;         ///< the relaxed positions were kept (the min tau rose)
     int iterations = 0;        ///< in all, both passes if it was relaxed again
-    bool again = false;        ///< relaxed a second time (RelaxOptions::again)
+    bool again = false;        ///< relaxed a second time (RelaxOptions::tuning.again)
     /// The part of the previous layer's displacement it started from (1, 1/2, 1/4 or 1/8; 0:
     /// from its own points: the first layer of a chain, where no part lowered E, or after a
     /// layer that was relaxed but not kept; a layer left alone passes the displacement before

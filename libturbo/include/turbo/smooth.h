@@ -37,8 +37,11 @@ struct SmoothOptions {
     std::vector<int> nodes;
     bool periodic = true;         ///< move periodic pairs (else they stay)
     bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
-    // Tuning:
-    int trials = 10;              ///< step halvings per node and sweep, >= 1
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        int trials = 10;              ///< step halvings per node and sweep, >= 1
+    };
+    Tuning tuning;
 };
 
 /// \brief What smoothing did on one layer. Sweeps stop when the largest move is within

@@ -22,20 +22,23 @@ struct SourceOptions {
     std::optional<double> outlet; ///< axial position of the outlet, metres
     double cluster = 0.0;         ///< first layer spacing at both endwalls (0: uniform)
     int threads = 1;              ///< layers prepared in parallel, >= 1 (the result is the same)
-    // Tuning:
-    /// Span fraction of the source layer (the nearest layer), [0, 1]: mid-span by default, whose
-    /// topology is the compromise between the hub's and the tip's shapes of the passage.
-    double source_span = 0.5;
-    /// The periodic ribs leave the leading and trailing edges along the camber-line angles,
-    /// limited to this many degrees from the axial direction, (0, 80], so that they meet the
-    /// inlet and outlet at no less than 90 minus this angle.
-    double periodic_angle_limit = 10.0;
-    /// The ribs' theta(m') is smoothed by a Gaussian this many times the blade's extent in m'
-    /// wide, [0, 2] (rounding the kinks where the camber line meets the straight parts; less where
-    /// the O-grid would reach a rib); 0: the camber line itself.
-    double rib_smoothing = 0.4;
-    double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid, (0, 2]
-    double min_angle = 25.0;      ///< source triangles' refinement angle bound, degrees, (0, 30]
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        /// Span fraction of the source layer (the nearest layer), [0, 1]: mid-span by default, whose
+        /// topology is the compromise between the hub's and the tip's shapes of the passage.
+        double source_span = 0.5;
+        /// The periodic ribs leave the leading and trailing edges along the camber-line angles,
+        /// limited to this many degrees from the axial direction, (0, 80], so that they meet the
+        /// inlet and outlet at no less than 90 minus this angle.
+        double periodic_angle_limit = 10.0;
+        /// The ribs' theta(m') is smoothed by a Gaussian this many times the blade's extent in m'
+        /// wide, [0, 2] (rounding the kinks where the camber line meets the straight parts; less where
+        /// the O-grid would reach a rib); 0: the camber line itself.
+        double rib_smoothing = 0.4;
+        double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid, (0, 2]
+        double min_angle = 25.0;      ///< source triangles' refinement angle bound, degrees, (0, 30]
+    };
+    Tuning tuning;
 };
 
 /// \brief What build_source decided and measured, for the tool to report.

@@ -25,8 +25,11 @@ struct SwapOptions {
     /// Rebuild the halfedge structure after swapping (the layout a file copy would have).
     /// Callers that make further changes and rebuild once at the end turn it off.
     bool rebuild = true;
-    // Tuning:
-    double margin = 1e-12;    ///< >= 0: a swap must raise its tube's min tau by more (no cycling)
+    /// \brief Expert tuning: the defaults suit every blade row we mesh.
+    struct Tuning {
+        double margin = 1e-12;    ///< >= 0: a swap must raise its tube's min tau by more (no cycling)
+    };
+    Tuning tuning;
 };
 
 /// \brief The quad-tube of one edge: its min tau now and after a flip, over the tube's layers.
