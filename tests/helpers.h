@@ -30,9 +30,8 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
 /// An elliptical section on the cylinder of radius r: semi-axes a (along the chord, at angle
 /// `stagger` from the axis) and b, centred at z = 0, theta = theta0; counter-clockwise in
 /// (m', theta) unless `clockwise`.
-inline std::vector<Vec3> ellipse_section(double r, int n, double a = 0.05, double b = 0.01,
-                                         double stagger = 0.0, double theta0 = 0.0,
-                                         bool clockwise = false) {
+inline std::vector<Vec3> ellipse_section(double r, int n, double a = 0.05, double b = 0.01, double stagger = 0.0,
+                                         double theta0 = 0.0, bool clockwise = false) {
     std::vector<Vec3> pts;
     for (int i = 0; i < n; ++i) {
         const double t = 2.0 * pi * (clockwise ? -i : i) / n;
@@ -58,8 +57,7 @@ struct TextBlade {
     static TextBlade simple(std::vector<double> radii = {1.0, 1.25, 1.5}, double twist = 0.6) {
         TextBlade t;
         for (std::size_t k = 0; k < radii.size(); ++k)
-            t.sections.push_back(
-                ellipse_section(radii[k], 40, 0.05, 0.01, twist * k / (radii.size() - 1)));
+            t.sections.push_back(ellipse_section(radii[k], 40, 0.05, 0.01, twist * k / (radii.size() - 1)));
         return t;
     }
 
@@ -90,8 +88,11 @@ struct ExportOptions {
 /// Writes \p blade (annular) as a BladeGen .inf with hub, shroud and profile curve files.
 inline std::filesystem::path write_bladegen(const std::filesystem::path& dir, const Blade& blade,
                                             const ExportOptions& o = {}) {
-    const double f = o.units == "MM" ? 1000.0 : o.units == "CM" ? 100.0
-                   : o.units == "IN" ? 1.0 / 0.0254 : o.units == "FT" ? 1.0 / 0.3048 : 1.0;
+    const double f = o.units == "MM"   ? 1000.0
+                     : o.units == "CM" ? 100.0
+                     : o.units == "IN" ? 1.0 / 0.0254
+                     : o.units == "FT" ? 1.0 / 0.3048
+                                       : 1.0;
     // Inverse of the reader's permutation taking the axis to z.
     auto out = [&](std::ostream& os, const Vec3& p) {
         Vec3 q = p * f;

@@ -87,8 +87,7 @@ TEST(NativeFormat, ClockwiseSectionsAreAccepted) {
     const BladeSurface a(parse(ccw.str())), b(parse(cw.str()));
     const LayerSection sa = a.section(0.5), sb = b.section(0.5);
     EXPECT_GT(signed_area(sb.points), 0.0);
-    for (double u : {0.0, 0.25, 0.5, 1.0, 1.5})
-        EXPECT_NEAR((sa.at(u) - sb.at(u)).norm(), 0.0, 1e-9) << u;
+    for (double u : {0.0, 0.25, 0.5, 1.0, 1.5}) EXPECT_NEAR((sa.at(u) - sb.at(u)).norm(), 0.0, 1e-9) << u;
 }
 
 TEST(NativeFormat, Cascade) {
@@ -122,16 +121,13 @@ TEST(NativeFormat, ValidationErrors) {
         {"hub missing", [](TextBlade& t) { t.hub.clear(); }, ""},
         {"nan", [](TextBlade& t) { t.sections[1][3].x() = NAN; }, "not a finite number"},
         {"inf", [](TextBlade& t) { t.hub[0].y() = INFINITY; }, "not a finite number"},
-        {"too few points",
-         [](TextBlade& t) { t.sections[1] = ellipse_section(1.25, 7); }, "at least 8"},
-        {"duplicate point",
-         [](TextBlade& t) { t.sections[0][5] = t.sections[0][4]; }, "repeats the point"},
-        {"open section",
-         [](TextBlade& t) { t.sections[2].resize(25); }, "is open"},
-        {"self-intersecting",
-         [](TextBlade& t) { std::swap(t.sections[1][10], t.sections[1][30]); }, "intersects itself"},
-        {"out of span order",
-         [](TextBlade& t) { std::swap(t.sections[0], t.sections[2]); }, "not above the section before"},
+        {"too few points", [](TextBlade& t) { t.sections[1] = ellipse_section(1.25, 7); }, "at least 8"},
+        {"duplicate point", [](TextBlade& t) { t.sections[0][5] = t.sections[0][4]; }, "repeats the point"},
+        {"open section", [](TextBlade& t) { t.sections[2].resize(25); }, "is open"},
+        {"self-intersecting", [](TextBlade& t) { std::swap(t.sections[1][10], t.sections[1][30]); },
+         "intersects itself"},
+        {"out of span order", [](TextBlade& t) { std::swap(t.sections[0], t.sections[2]); },
+         "not above the section before"},
         {"crossing sections",
          [](TextBlade& t) {
              // A section tilted in span so that it reaches into the next one's span range.
@@ -145,10 +141,8 @@ TEST(NativeFormat, ValidationErrors) {
          },
          "crosses the section before it"},
         {"hub above shroud", [](TextBlade& t) { std::swap(t.hub, t.shroud); }, "above the shroud"},
-        {"beyond extrapolation",
-         [](TextBlade& t) { t.sections[0] = ellipse_section(1.1, 40); }, "at most 5 %"},
-        {"single section",
-         [](TextBlade& t) { t.sections.resize(1); }, "at least two"},
+        {"beyond extrapolation", [](TextBlade& t) { t.sections[0] = ellipse_section(1.1, 40); }, "at most 5 %"},
+        {"single section", [](TextBlade& t) { t.sections.resize(1); }, "at least two"},
         {"truncated", [](TextBlade& t) { t.sections[2].resize(30); }, ""},
     };
     for (const BadCase& c : cases) {
@@ -171,8 +165,7 @@ TEST(NativeFormat, MessagesNameTheLine) {
     EXPECT_NE(error_of(t.str()).find("t.blade:56:"), std::string::npos) << error_of(t.str());
     t = TextBlade::simple();
     t.sections[1] = ellipse_section(1.25, 7);
-    EXPECT_NE(error_of(t.str()).find("t.blade:53: section 2"), std::string::npos)
-        << error_of(t.str());
+    EXPECT_NE(error_of(t.str()).find("t.blade:53: section 2"), std::string::npos) << error_of(t.str());
 }
 
 TEST(NativeFormat, HugeCountIsTruncationNotAllocation) {
@@ -204,8 +197,7 @@ TEST_F(BladeGen, ReadsExportWithStalePathsAndUnits) {
             for (std::size_t k = 0; k < b.sections.size(); ++k) {
                 ASSERT_EQ(b.sections[k].points.size(), reference.sections[k].points.size());
                 for (std::size_t j = 0; j < b.sections[k].points.size(); j += 17)
-                    EXPECT_NEAR((b.sections[k].points[j] - reference.sections[k].points[j]).norm(),
-                                0.0, 1e-12);
+                    EXPECT_NEAR((b.sections[k].points[j] - reference.sections[k].points[j]).norm(), 0.0, 1e-12);
             }
             // The same surface as the native file's.
             const BladeSurface s(b), r(reference);
@@ -270,12 +262,9 @@ TEST_F(BladeGen, Errors) {
         }
         return std::string();
     };
-    EXPECT_NE(with("Geometry Units: MM", "Geometry Units: YD").find("unknown length unit"),
-              std::string::npos);
-    EXPECT_NE(with("Geometry Units: MM\n", "").find("'Geometry Units:' is missing"),
-              std::string::npos);
-    EXPECT_NE(with("Number of Blade Sets: 50", "Number of Blade Sets: 0").find("blade sets"),
-              std::string::npos);
+    EXPECT_NE(with("Geometry Units: MM", "Geometry Units: YD").find("unknown length unit"), std::string::npos);
+    EXPECT_NE(with("Geometry Units: MM\n", "").find("'Geometry Units:' is missing"), std::string::npos);
+    EXPECT_NE(with("Number of Blade Sets: 50", "Number of Blade Sets: 0").find("blade sets"), std::string::npos);
     EXPECT_NE(with("Blades Per Set: 1", "Blades Per Set: 2").find("splitter"), std::string::npos);
     EXPECT_NE(with("hub.curve", "nothere.curve").find("not found"), std::string::npos);
     EXPECT_NE(with("Axis of Rotation: Z", "Axis of Rotation: W").find("axis"), std::string::npos);
@@ -293,6 +282,8 @@ TEST(ReadBlade, RefusesDirectoriesAndMissingFiles) {
     EXPECT_THROW(read_blade((dir / "missing.blade").string()), IOError);
     write_text(dir / "empty.blade", "");
     EXPECT_THROW(read_blade((dir / "empty.blade").string()), InvalidInputError);
-    write_text(dir / "garbage.blade", std::string("\x7f" "ELF\0\0\x01", 7));
+    write_text(dir / "garbage.blade", std::string("\x7f"
+                                                  "ELF\0\0\x01",
+                                                  7));
     EXPECT_THROW(read_blade((dir / "garbage.blade").string()), InvalidInputError);
 }

@@ -41,8 +41,7 @@ void expect_reproduces_sections(const Blade& blade, double tolerance_of_chord) {
 }  // namespace
 
 TEST(BladeSurface, ReproducesInputSectionsOfPresets) {
-    for (const std::string& name : preset_names())
-        expect_reproduces_sections(generate_blade(preset(name)), 1e-9);
+    for (const std::string& name : preset_names()) expect_reproduces_sections(generate_blade(preset(name)), 1e-9);
 }
 
 TEST(BladeSurface, ParametersStartAtLeadingEdge) {
@@ -86,8 +85,7 @@ TEST(BladeSurface, SectionsNotOnLayerSurfaces) {
             const Vec3& p = blade.sections[k].points[j];
             const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
             const LayerSection sec = surface.section(s);
-            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9)
-                << "section " << k + 1 << " point " << j + 1;
+            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9) << "section " << k + 1 << " point " << j + 1;
         }
     }
     // The hub section (extrapolated a little below the first section) is a valid loop.

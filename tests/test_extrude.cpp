@@ -8,8 +8,8 @@
 #include "turbo/volume_io.h"
 #include "turbo/volume_mesh.h"
 
-#include <boost/multiprecision/cpp_int.hpp>
 #include <gtest/gtest.h>
+#include <boost/multiprecision/cpp_int.hpp>
 
 #include <algorithm>
 #include <array>
@@ -56,14 +56,14 @@ TEST_P(Extrude, CellsAreLayersMinusOneTimesTrianglesAndQuads) {
     EXPECT_EQ(vm.cells[0].size(), L1 * quads(st));
     EXPECT_EQ(vm.cells[1].type, CellType::prism);
     EXPECT_EQ(vm.cells[1].size(), L1 * triangles(st));
-    EXPECT_EQ(vm.nodes.size(), static_cast<std::size_t>(st.layer_count()) *
-                                   (st.mesh().n_vertices() + quads(st)));
+    EXPECT_EQ(vm.nodes.size(), static_cast<std::size_t>(st.layer_count()) * (st.mesh().n_vertices() + quads(st)));
     // Layer by layer: every cell joins layer k to layer k + 1.
     for (const CellBlock& b : vm.cells)
         for (std::size_t c = 0; c < b.size(); ++c) {
             const int half = b.nodes_per_cell() / 2;
             for (int i = 0; i < b.nodes_per_cell(); ++i)
-                ASSERT_EQ(b.nodes[c * static_cast<std::size_t>(b.nodes_per_cell()) + static_cast<std::size_t>(i)] / vm.nodes_per_layer,
+                ASSERT_EQ(b.nodes[c * static_cast<std::size_t>(b.nodes_per_cell()) + static_cast<std::size_t>(i)] /
+                              vm.nodes_per_layer,
                           b.layer[c] + (i < half ? 0 : 1));
         }
 }
@@ -87,7 +87,8 @@ TEST_P(Extrude, PeriodicSurfacesMatchNodeForNode) {
     double scale = 0.0;
     for (const Vec3& p : vm.nodes) scale = std::max(scale, p.norm());
     for (const auto& [lo, up] : vm.periodic) {
-        const Vec3 d = vm.periodic_image(vm.nodes[static_cast<std::size_t>(lo)]) - vm.nodes[static_cast<std::size_t>(up)];
+        const Vec3 d =
+            vm.periodic_image(vm.nodes[static_cast<std::size_t>(lo)]) - vm.nodes[static_cast<std::size_t>(up)];
         ASSERT_LE(d.norm(), 1e-12 * scale) << lo << " -> " << up;
     }
     // The lower patch's faces map onto the upper patch's faces.
@@ -95,7 +96,8 @@ TEST_P(Extrude, PeriodicSurfacesMatchNodeForNode) {
     std::set<std::vector<NodeId>> upper;
     const PatchFaces& U = vm.patch(Patch::periodic_upper);
     for (std::size_t f = 0; f < U.quads.size(); f += 4) {
-        std::vector<NodeId> q(U.quads.begin() + static_cast<std::ptrdiff_t>(f), U.quads.begin() + static_cast<std::ptrdiff_t>(f + 4));
+        std::vector<NodeId> q(U.quads.begin() + static_cast<std::ptrdiff_t>(f),
+                              U.quads.begin() + static_cast<std::ptrdiff_t>(f + 4));
         std::sort(q.begin(), q.end());
         upper.insert(q);
     }
@@ -161,7 +163,8 @@ TEST_P(Extrude, PatchFaceCountsAndOutwardNormals) {
         for (int nv : {3, 4}) {
             const auto& ids = nv == 3 ? pf.triangles : pf.quads;
             for (std::size_t f = 0; f < ids.size(); f += static_cast<std::size_t>(nv)) {
-                std::vector<NodeId> key(ids.begin() + static_cast<std::ptrdiff_t>(f), ids.begin() + static_cast<std::ptrdiff_t>(f) + nv);
+                std::vector<NodeId> key(ids.begin() + static_cast<std::ptrdiff_t>(f),
+                                        ids.begin() + static_cast<std::ptrdiff_t>(f) + nv);
                 Vec3 c = Vec3::Zero(), normal = Vec3::Zero();
                 for (int i = 0; i < nv; ++i) {
                     const Vec3& a = vm.nodes[static_cast<std::size_t>(key[static_cast<std::size_t>(i)])];
@@ -170,8 +173,10 @@ TEST_P(Extrude, PatchFaceCountsAndOutwardNormals) {
                     c += a / nv;
                 }
                 std::sort(key.begin(), key.end());
-                ASSERT_TRUE(centroid.count(key)) << patch_name(static_cast<Patch>(p)) << " face " << f / static_cast<std::size_t>(nv) << " is no cell's face";
-                ASSERT_GT(normal.dot(c - centroid[key]), 0.0) << patch_name(static_cast<Patch>(p)) << " face " << f / static_cast<std::size_t>(nv);
+                ASSERT_TRUE(centroid.count(key)) << patch_name(static_cast<Patch>(p)) << " face "
+                                                 << f / static_cast<std::size_t>(nv) << " is no cell's face";
+                ASSERT_GT(normal.dot(c - centroid[key]), 0.0)
+                    << patch_name(static_cast<Patch>(p)) << " face " << f / static_cast<std::size_t>(nv);
             }
         }
     }
@@ -186,7 +191,8 @@ TEST_P(Extrude, TetsAreConforming) {
     const std::size_t L1 = static_cast<std::size_t>(st.layer_count() - 1);
     // 3 per prism (a hexahedron is two), 8 for a prism split about its centroid (a node added
     // after the layers' nodes).
-    const std::size_t layer_nodes = static_cast<std::size_t>(st.layer_count()) * static_cast<std::size_t>(vm.nodes_per_layer);
+    const std::size_t layer_nodes =
+        static_cast<std::size_t>(st.layer_count()) * static_cast<std::size_t>(vm.nodes_per_layer);
     ASSERT_GE(vm.nodes.size(), layer_nodes);
     const std::size_t centroids = vm.nodes.size() - layer_nodes;
     EXPECT_LE(centroids, L1 * (triangles(st) + 2 * quads(st)) / 100) << "more than 1 % of the prisms need a centroid";
@@ -225,7 +231,8 @@ TEST_P(Extrude, TetsAreConforming) {
     double flux = 0.0, volume = 0.0;
     for (const PatchFaces& p : vm.patches)
         for (std::size_t f = 0; f < p.triangles.size(); f += 3) {
-            const Vec3 &A = vm.nodes[static_cast<std::size_t>(p.triangles[f])], &B = vm.nodes[static_cast<std::size_t>(p.triangles[f + 1])],
+            const Vec3 &A = vm.nodes[static_cast<std::size_t>(p.triangles[f])],
+                       &B = vm.nodes[static_cast<std::size_t>(p.triangles[f + 1])],
                        &C = vm.nodes[static_cast<std::size_t>(p.triangles[f + 2])];
             flux += A.dot((B - A).cross(C - A)) / 2.0;
         }
@@ -237,7 +244,8 @@ TEST_P(Extrude, TetsAreConforming) {
     const auto& U = vm.patch(Patch::periodic_upper).triangles;
     for (std::size_t f = 0; f < U.size(); f += 3) upper.insert(key(U[f], U[f + 1], U[f + 2]));
     const auto& D = vm.patch(Patch::periodic_lower).triangles;
-    for (std::size_t f = 0; f < D.size(); f += 3) EXPECT_TRUE(upper.count(key(image[D[f]], image[D[f + 1]], image[D[f + 2]])));
+    for (std::size_t f = 0; f < D.size(); f += 3)
+        EXPECT_TRUE(upper.count(key(image[D[f]], image[D[f + 1]], image[D[f + 2]])));
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, Extrude, ::testing::Values("rotor88", "flared", "cascade"));
@@ -280,7 +288,8 @@ VolumeMesh turned_prism(double degrees, double h = 0.05) {
     for (const Vec3& p : bottom) vm.nodes.push_back(p);
     for (const Vec3& p : bottom) {
         const Vec3 d = p - c;
-        vm.nodes.push_back(c + Vec3(std::cos(t) * d.x() - std::sin(t) * d.y(), std::sin(t) * d.x() + std::cos(t) * d.y(), h));
+        vm.nodes.push_back(
+            c + Vec3(std::cos(t) * d.x() - std::sin(t) * d.y(), std::sin(t) * d.x() + std::cos(t) * d.y(), h));
     }
     vm.cells.push_back({CellType::prism, {0, 1, 2, 3, 4, 5}, {0}});
     return vm;
@@ -329,7 +338,8 @@ std::vector<I3> exact_points(const std::vector<Vec3>& P) {
         if (v == 0.0) return cpp_int(0);
         int e = 0;
         const double m = std::frexp(v, &e);  // v = m 2^e, 0.5 <= |m| < 1
-        return cpp_int(std::llround(std::ldexp(m, 53))) * boost::multiprecision::pow(cpp_int(2), static_cast<unsigned>(e - 53 - low));
+        return cpp_int(std::llround(std::ldexp(m, 53))) *
+               boost::multiprecision::pow(cpp_int(2), static_cast<unsigned>(e - 53 - low));
     };
     std::vector<I3> X;
     for (const Vec3& p : P) X.push_back({exact(p.x()), exact(p.y()), exact(p.z())});
@@ -432,7 +442,12 @@ TEST(ExtrudeCheck, NearlyFlatTetrahedraAreJudgedExactly) {
 TEST(ExtrudeCheck, ATwistedPrismWhoseProductsUnderflowIsInvalid) {
     VolumeMesh vm = turned_prism(0.0);
     const double X = std::ldexp(1.0, 340), Y = std::ldexp(1.0, -545);
-    vm.nodes = {{0, 0, 0}, {0.5 * X, Y, 0}, {X, 0, Y}, {-3.875 * X, 0, -4 * Y}, {-3.875 * X, -Y, -3.5 * Y}, {-4.625 * X, 0.5 * Y, -5 * Y}};
+    vm.nodes = {{0, 0, 0},
+                {0.5 * X, Y, 0},
+                {X, 0, Y},
+                {-3.875 * X, 0, -4 * Y},
+                {-3.875 * X, -Y, -3.5 * Y},
+                {-4.625 * X, 0.5 * Y, -5 * Y}};
     ASSERT_FALSE(prism_valid_exactly(vm.nodes));
     const VolumeCheck r = check_volume(vm);
     EXPECT_EQ(r.invalid_cells, 1u);
@@ -446,7 +461,8 @@ TEST(ExtrudeCheck, TwistedPrismFailsEvenWithPositiveCorners) {
     const Vec3 lift[3] = {{0.8028549152229671, -0.9388200339328929, 0.005089172198692163},
                           {0.08282494558699316, 0.8782983255570211, 0.07624084753764249},
                           {-0.5668012057387732, -0.15576684883456537, 0.005808157514973586}};
-    for (int i = 0; i < 3; ++i) vm.nodes[static_cast<std::size_t>(i + 3)] = vm.nodes[static_cast<std::size_t>(i)] + lift[i];
+    for (int i = 0; i < 3; ++i)
+        vm.nodes[static_cast<std::size_t>(i + 3)] = vm.nodes[static_cast<std::size_t>(i)] + lift[i];
     const auto& X = vm.nodes;
     auto orient = [&](int p, int q, int r, int s) { return (X[q] - X[p]).cross(X[r] - X[p]).dot(X[s] - X[p]); };
     for (int i = 0; i < 3; ++i) {

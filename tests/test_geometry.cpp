@@ -51,8 +51,7 @@ TEST(Geometry, SelfIntersection) {
     EXPECT_EQ(hit->second, 2u);
     // A long loop with a fold far from its start.
     std::vector<Vec2> circle;
-    for (int i = 0; i < 500; ++i)
-        circle.emplace_back(std::cos(2 * M_PI * i / 500), std::sin(2 * M_PI * i / 500));
+    for (int i = 0; i < 500; ++i) circle.emplace_back(std::cos(2 * M_PI * i / 500), std::sin(2 * M_PI * i / 500));
     EXPECT_FALSE(find_self_intersection(circle));
     std::swap(circle[300], circle[302]);
     EXPECT_TRUE(find_self_intersection(circle));
@@ -77,7 +76,8 @@ TEST(Geometry, SelfIntersectionSweepEqualsEveryPair) {
         std::optional<std::pair<std::size_t, std::size_t>> all;
         for (std::size_t i = 0; i < n && !all; ++i)
             for (std::size_t j = i + 2; j < n && !all; ++j)
-                if (!(i == 0 && j == n - 1) && segments_intersect(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]))
+                if (!(i == 0 && j == n - 1) &&
+                    segments_intersect(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]))
                     all = std::pair<std::size_t, std::size_t>{i, j};
         ASSERT_EQ(find_self_intersection(ring), all) << "trial " << trial;
         hits += all ? 1 : 0;
@@ -108,8 +108,9 @@ TEST(Geometry, PeriodicPolylineDistanceIsTheNearestSegments) {
             const Vec2 p(-1.5 + 3.0 * u(rng), -1.0 + 2.5 * u(rng));
             double brute = std::numeric_limits<double>::infinity();
             for (std::size_t j = 0; j + 1 < line.size(); ++j)
-                brute = std::min({brute, point_segment_distance(p, line[j], line[j + 1]),
-                                  point_segment_distance(p, line[j] + Vec2(0.0, period), line[j + 1] + Vec2(0.0, period))});
+                brute =
+                    std::min({brute, point_segment_distance(p, line[j], line[j + 1]),
+                              point_segment_distance(p, line[j] + Vec2(0.0, period), line[j + 1] + Vec2(0.0, period))});
             const double d = periodic_polyline_distance(p, line, period);
             ASSERT_NEAR(d, brute, 1e-12 * (1.0 + brute)) << "trial " << trial << ", point " << k;
             ++checked;

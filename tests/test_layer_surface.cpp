@@ -168,8 +168,7 @@ TEST(LayerSpans, ClusteredGeometric) {
         EXPECT_NEAR(1.0 - s[count - 2], first, 1e-12);
         const double q = (s[2] - s[1]) / s[1];
         EXPECT_GT(q, 1.0);
-        for (int i = 1; i + 1 < count / 2; ++i)
-            EXPECT_NEAR((s[i + 1] - s[i]) / (s[i] - s[i - 1]), q, 1e-9);
+        for (int i = 1; i + 1 < count / 2; ++i) EXPECT_NEAR((s[i + 1] - s[i]) / (s[i] - s[i - 1]), q, 1e-9);
         for (int i = 0; i < count; ++i) EXPECT_NEAR(s[i], 1.0 - s[count - 1 - i], 1e-12);
     }
 }

@@ -61,8 +61,7 @@ TEST(Bilinear, InverseOnSkewedCellsIsExact) {
         M << 3.0 * U(rng) + 0.1, 4.0 * U(rng) - 2.0, 0.0, 0.2 + U(rng);
         for (Vec2& p : c) p = M * p + Vec2(100.0, -50.0);
         bool convex = true;
-        for (int r = 0; r < 4; ++r)
-            convex = convex && cross(c[(r + 1) % 4] - c[r], c[(r + 3) % 4] - c[r]) > 0.0;
+        for (int r = 0; r < 4; ++r) convex = convex && cross(c[(r + 1) % 4] - c[r], c[(r + 3) % 4] - c[r]) > 0.0;
         if (!convex) continue;
         ++cells;
         for (int s = 0; s < 5; ++s) {
@@ -75,9 +74,8 @@ TEST(Bilinear, InverseOnSkewedCellsIsExact) {
     }
     EXPECT_GT(cells, 500);
     // A parallelogram (the quadratic term vanishes) and a trapezoid.
-    for (const std::array<Vec2, 4>& c :
-         {std::array<Vec2, 4>{Vec2(0, 0), Vec2(2, 0), Vec2(3, 1), Vec2(1, 1)},
-          std::array<Vec2, 4>{Vec2(0, 0), Vec2(4, 0), Vec2(3, 1), Vec2(1, 1)}}) {
+    for (const std::array<Vec2, 4>& c : {std::array<Vec2, 4>{Vec2(0, 0), Vec2(2, 0), Vec2(3, 1), Vec2(1, 1)},
+                                         std::array<Vec2, 4>{Vec2(0, 0), Vec2(4, 0), Vec2(3, 1), Vec2(1, 1)}}) {
         const auto uv = invert_bilinear(c, bilinear(c, 0.3, 0.8));
         ASSERT_TRUE(uv.has_value());
         EXPECT_NEAR(uv->x(), 0.3, 1e-14);
@@ -119,7 +117,8 @@ TEST(Background, SharedBlockEdgesMapTheSameFromBothSides) {
     auto cell = [](const BackgroundMesh::Block& bl, const std::vector<Vec2>& g, int i, int j) {
         const int w = bl.ni + 1;
         return std::array<Vec2, 4>{g[static_cast<std::size_t>(i + w * j)], g[static_cast<std::size_t>(i + 1 + w * j)],
-                                   g[static_cast<std::size_t>(i + 1 + w * (j + 1))], g[static_cast<std::size_t>(i + w * (j + 1))]};
+                                   g[static_cast<std::size_t>(i + 1 + w * (j + 1))],
+                                   g[static_cast<std::size_t>(i + w * (j + 1))]};
     };
     auto mapped = [&](int b, int i, int j, const Vec2& x) {
         const auto uv = invert_bilinear(cell(bg.block(b), src[static_cast<std::size_t>(b)], i, j), x);
@@ -131,7 +130,8 @@ TEST(Background, SharedBlockEdgesMapTheSameFromBothSides) {
     ASSERT_EQ(b0.ni, b1.ni);
     for (int i = 0; i < b0.ni; ++i) {
         const int w0 = b0.ni + 1;
-        const Vec2 a = src[0][static_cast<std::size_t>(i + w0 * b0.nj)], c = src[0][static_cast<std::size_t>(i + 1 + w0 * b0.nj)];
+        const Vec2 a = src[0][static_cast<std::size_t>(i + w0 * b0.nj)],
+                   c = src[0][static_cast<std::size_t>(i + 1 + w0 * b0.nj)];
         ASSERT_EQ(a, src[1][static_cast<std::size_t>(i)]);
         const Vec2 x = a + 0.37 * (c - a);
         const Vec2 p = mapped(0, i, b0.nj - 1, x), q = mapped(1, i, 0, x);
@@ -143,7 +143,8 @@ TEST(Background, SharedBlockEdgesMapTheSameFromBothSides) {
     ASSERT_EQ(b2.sides[3].front().cells, C);
     for (int j = 0; j < C; ++j) {
         const int w0 = b0.ni + 1, w2 = b2.ni + 1;
-        const Vec2 a = src[0][static_cast<std::size_t>(b0.ni + w0 * j)], c = src[0][static_cast<std::size_t>(b0.ni + w0 * (j + 1))];
+        const Vec2 a = src[0][static_cast<std::size_t>(b0.ni + w0 * j)],
+                   c = src[0][static_cast<std::size_t>(b0.ni + w0 * (j + 1))];
         ASSERT_EQ(a, src[2][static_cast<std::size_t>(w2 * j)]);
         const Vec2 x = a + 0.61 * (c - a);
         const Vec2 p = mapped(0, b0.ni - 1, j, x), q = mapped(2, 0, j, x);
@@ -205,8 +206,7 @@ TEST(Map, RotorAtThePapersResolutionKeepsEveryNodeInsideItsLayer) {
             EXPECT_EQ(rep.outside[static_cast<std::size_t>(k)], 0);
         }
         // The source layer is kept as it was.
-        for (const auto v : st.mesh().vertices())
-            EXPECT_EQ(st.point(0, v), rotor_stack().point(0, v));
+        for (const auto v : st.mesh().vertices()) EXPECT_EQ(st.point(0, v), rotor_stack().point(0, v));
         EXPECT_EQ(rep.mapped[0], 0);
         EXPECT_EQ(rep.mapped[50], 1);
     }

@@ -51,9 +51,7 @@ TEST(Assist, HelpReturnsAtOnceWithoutARunningOwner) {
     not_started.help();
     EXPECT_FALSE(not_started.helped());
     Assist finished;
-    {
-        const Assist::Owner owner(finished);
-    }
+    { const Assist::Owner owner(finished); }
     finished.help();
     EXPECT_FALSE(finished.helped());
 }
@@ -79,8 +77,7 @@ TEST(Assist, AFailingPartIsRethrownAndTheHelperLeavesOnAnException) {
         a.both([&](int) { ++parts; });
         EXPECT_EQ(parts.load(), 4);
         throw std::logic_error("the owner's own failure");
-    } catch (const std::logic_error&) {
-    }
+    } catch (const std::logic_error&) {}
     helper.join();  // finished by the guard: the helper left
     EXPECT_FALSE(a.helped());
 }
@@ -107,7 +104,8 @@ TEST(HugePages, ReserveKeepsTheContentsAndTheHintChangesNothing) {
     EXPECT_TRUE(std::all_of(w.begin(), w.end(), [](int x) { return x == 0; }));
     advise_huge_pages(nullptr, 0);
     advise_huge_pages(v.data(), 1);
-    advise_huge_pages(reinterpret_cast<const void*>(std::uintptr_t{1} << 40), std::size_t{64} << 20);  // nothing mapped there
+    advise_huge_pages(reinterpret_cast<const void*>(std::uintptr_t{1} << 40),
+                      std::size_t{64} << 20);  // nothing mapped there
     EXPECT_EQ(v[0], 1.0);
 }
 

@@ -233,10 +233,12 @@ TEST(Refine, SizeFieldSearchEqualsBruteForce) {
             for (const double shift : {0.0, st.period(), -st.period()}) {
                 const Vec2 r = st.point(k, OpenMesh::VertexHandle(i)) + Vec2(0.0, shift);
                 for (const Vec2& x : {r, Vec2(r + Vec2(tiny(rng), tiny(rng)))})
-                    ASSERT_EQ(field.at(k, x), brute_force(x)) << "layer " << k << " near node " << i << " at " << x.transpose();
+                    ASSERT_EQ(field.at(k, x), brute_force(x))
+                        << "layer " << k << " near node " << i << " at " << x.transpose();
             }
     }
-    for (const double bad : {0.0, -0.8, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    for (const double bad :
+         {0.0, -0.8, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
         EXPECT_THROW(SizeField(st, bad), InvalidInputError) << bad;
     }
 }

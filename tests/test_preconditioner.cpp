@@ -202,7 +202,8 @@ TEST(Preconditioner, TwoThreadsGiveTheSameBytes) {
         const Eigen::VectorXd d = random_vector(p.variables, 7);
         const Eigen::VectorXd one = solve(pc, d), two = solve_helped(pc, d);
         ASSERT_EQ(one.size(), two.size());
-        EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(double) * static_cast<std::size_t>(one.size())), 0) << "drop " << drop;
+        EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(double) * static_cast<std::size_t>(one.size())), 0)
+            << "drop " << drop;
         EXPECT_GT((one - d).norm(), 0.0);  // it did something
     }
 }

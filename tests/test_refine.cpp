@@ -89,8 +89,10 @@ TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
     const RefineReport r = refine(st, o);
     EXPECT_GT(r.removed, 0);  // the case this test is for
     const TriMesh& m = st.mesh();
-    EXPECT_EQ(m.n_vertices() + static_cast<std::size_t>(r.removed), before.mesh().n_vertices() + static_cast<std::size_t>(r.inserted));
-    EXPECT_EQ(m.n_faces() + 2 * static_cast<std::size_t>(r.removed), before.mesh().n_faces() + 2 * static_cast<std::size_t>(r.inserted));
+    EXPECT_EQ(m.n_vertices() + static_cast<std::size_t>(r.removed),
+              before.mesh().n_vertices() + static_cast<std::size_t>(r.inserted));
+    EXPECT_EQ(m.n_faces() + 2 * static_cast<std::size_t>(r.removed),
+              before.mesh().n_faces() + 2 * static_cast<std::size_t>(r.inserted));
     EXPECT_GE(r.min_tau_after, r.min_tau_before);
     auto census = [](const LayerStack& s) {
         std::array<int, 7> n{};
@@ -105,7 +107,8 @@ TEST(Refine, RemovalKeepsTheBoundaryAndThePairs) {
     for (const auto v : m.vertices()) {
         EXPECT_TRUE(m.is_manifold(v));
         const VertexRole role = st.role(v);
-        const bool paired = role == VertexRole::periodic_lower || role == VertexRole::periodic_upper || role == VertexRole::corner;
+        const bool paired =
+            role == VertexRole::periodic_lower || role == VertexRole::periodic_upper || role == VertexRole::corner;
         if (!paired) {
             if (role != VertexRole::inlet && role != VertexRole::outlet) {
                 EXPECT_EQ(st.partner(v), -1);

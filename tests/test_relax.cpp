@@ -80,7 +80,8 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
         so.threads = 2;
         smooth_layers(again, so);
         for (int k = 0; k < st.layer_count(); ++k)
-            ASSERT_NEAR(layer_min_tau(again, k), layer_min_tau(st, k), 1e-6) << "node-by-node smoothing had not settled";
+            ASSERT_NEAR(layer_min_tau(again, k), layer_min_tau(st, k), 1e-6)
+                << "node-by-node smoothing had not settled";
     }
     const LayerStack before = st;
     RelaxOptions o;
@@ -143,7 +144,8 @@ TEST(Relax, RaisesTheMinTauWhereNodeByNodeSmoothingIsStuck) {
 // pairs exact, nothing inverted).
 TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
     const LayerStack settled = rotor_settled(11);
-    const TwoRelaxations t = relax_twice(settled, 20, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.precondition = false; });
+    const TwoRelaxations t = relax_twice(
+        settled, 20, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.precondition = false; });
     const LayerStack& pc = t.a;
     const std::vector<RelaxReport>&rp = t.ra, &rq = t.rb;
     double min_pc = 1.0, min_plain = 1.0;
@@ -166,7 +168,8 @@ TEST(Relax, ThePreconditionerGetsFurtherInTheSameIterations) {
 // stack's min tau within 0.01 of the exact factor's, nothing inverted, pairs exact.
 TEST(Relax, TheDroppedFactorRelaxesAsFarAsTheExactOne) {
     ASSERT_GT(RelaxOptions{}.tuning.drop, 0.0);
-    const TwoRelaxations t = relax_twice(rotor_settled(11), 40, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.drop = 0.0; });
+    const TwoRelaxations t = relax_twice(
+        rotor_settled(11), 40, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.drop = 0.0; });
     const LayerStack &dropped = t.a, &exact = t.b;
     const std::vector<RelaxReport>&rd = t.ra, &re = t.rb;
     double min_d = 1.0, min_e = 1.0, before = 1.0;
@@ -195,7 +198,8 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
     // (rounded up). At 40 iterations the middle layers stop before the limit.
     const int limit = 40;
     const LayerStack settled = rotor_settled(11);
-    const TwoRelaxations t = relax_twice(settled, limit, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.again = 0.2; });
+    const TwoRelaxations t = relax_twice(
+        settled, limit, [](RelaxOptions&) {}, [](RelaxOptions& o) { o.tuning.again = 0.2; });
     const LayerStack &once = t.a, &twice = t.b;
     const std::vector<RelaxReport>&r1 = t.ra, &r2 = t.rb;
     const int L = once.layer_count(), src = once.source_layer;

@@ -246,6 +246,7 @@ TEST(Smooth, TangledLayersKeepTheirNodesNearTheirRings) {
     ASSERT_GT(overall_quality(st).inverted, 0) << "the test needs tangled layers";
     smooth_and_swap(st, io);
     for (int k = 0; k < st.layer_count(); ++k)
-        for (const auto& p : st.coordinates(k)) ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1])) << "layer " << k;
+        for (const auto& p : st.coordinates(k))
+            ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1])) << "layer " << k;
     for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period()) << "layer " << q.layer;
 }

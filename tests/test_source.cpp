@@ -2,13 +2,13 @@
 
 #include "turbo/blade_io.h"
 #include "turbo/error.h"
-#include "turbo/quality.h"
 #include "turbo/preset.h"
+#include "turbo/quality.h"
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <limits>
@@ -22,8 +22,7 @@ using namespace turbo::test;
 namespace {
 
 // Checks every acceptance property of a freshly built stack.
-void check_stack(const LayerStack& st, const SourceReport& rep, const std::string& what,
-                 int target_nodes) {
+void check_stack(const LayerStack& st, const SourceReport& rep, const std::string& what, int target_nodes) {
     const TriMesh& m = st.mesh();
     const int L = st.layer_count();
     const int src = st.source_layer;
@@ -89,8 +88,7 @@ void check_stack(const LayerStack& st, const SourceReport& rep, const std::strin
         // d must not lie strictly inside the circumcircle of (a, b, c) (ccw).
         Eigen::Matrix3d M;
         const Vec2 pa = a - d, pb = b - d, pc = c - d;
-        M << pa.x(), pa.y(), pa.squaredNorm(), pb.x(), pb.y(), pb.squaredNorm(), pc.x(), pc.y(),
-            pc.squaredNorm();
+        M << pa.x(), pa.y(), pa.squaredNorm(), pb.x(), pb.y(), pb.squaredNorm(), pc.x(), pc.y(), pc.squaredNorm();
         const double scale = pa.squaredNorm() * pb.norm() * pc.norm() + 1e-300;
         EXPECT_LE(M.determinant() / scale, 1e-9) << what << ": edge " << e.idx() << " is not Delaunay";
         ++checked;
@@ -175,7 +173,8 @@ TEST(Source, LittleRoomToTheRibsIsNoted) {
         int on_ribs = 0;
         for (const auto v : st.mesh().vertices()) {
             const VertexRole role = st.role(v);
-            if (role != VertexRole::periodic_lower && role != VertexRole::periodic_upper && role != VertexRole::corner) continue;
+            if (role != VertexRole::periodic_lower && role != VertexRole::periodic_upper && role != VertexRole::corner)
+                continue;
             nearest = std::min(nearest, (st.point(r.ogrid_squeeze_layer, v) - q).norm());
             ++on_ribs;
         }

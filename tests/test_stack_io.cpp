@@ -3,8 +3,8 @@
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
 
-#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <gtest/gtest.h>
+#include <OpenMesh/Core/IO/MeshIO.hh>
 
 #include <cstdio>
 #include <fstream>
@@ -55,8 +55,10 @@ TEST(StackIO, RoundTripIsByteIdentical) {
         EXPECT_EQ(back.layer(k).ogrid.nodes, st.layer(k).ogrid.nodes);
         for (const auto v : st.mesh().vertices()) {
             const Vec2 p = st.point(k, v), q = back.point(k, v);
-            if (std::isnan(p.x())) EXPECT_TRUE(std::isnan(q.x()));
-            else EXPECT_EQ(p, q);
+            if (std::isnan(p.x()))
+                EXPECT_TRUE(std::isnan(q.x()));
+            else
+                EXPECT_EQ(p, q);
         }
     }
     for (const auto v : st.mesh().vertices()) {
@@ -99,12 +101,13 @@ TEST(StackIO, ReadingLeavesTheStreamAtItsEndUnfailed) {
     EXPECT_TRUE(bytes_of(read_stack_file(path)) == a);
     std::remove(path.c_str());
     EXPECT_THROW(read_stack_file(::testing::TempDir()), IOError);  // a directory
-    EXPECT_THROW(read_stack_file(path), IOError);                   // gone
+    EXPECT_THROW(read_stack_file(path), IOError);                  // gone
 }
 
 TEST(StackIO, TruncatedFilesAreRefused) {
     const std::string a = bytes_of(rotor_stack());
-    for (std::size_t cut : {a.size() - 1, a.size() - 100, a.size() / 2, a.size() / 10, std::size_t(40), std::size_t(3)}) {
+    for (std::size_t cut :
+         {a.size() - 1, a.size() - 100, a.size() / 2, a.size() / 10, std::size_t(40), std::size_t(3)}) {
         EXPECT_THROW(parse(a.substr(0, cut)), InvalidInputError) << "cut at " << cut;
     }
 }

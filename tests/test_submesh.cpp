@@ -64,8 +64,8 @@ TEST(Submesh, StarBoundaryWithAKernel) {
 TEST(Submesh, EmptyKernelLikeFigure5b) {
     // A U: two concave corners whose shadows do not meet; no position of the common node
     // makes every triangle positive.
-    const std::vector<Vec2> ring{Vec2(0, 0), Vec2(3, 0), Vec2(3, 3), Vec2(2, 3), Vec2(2, 1), Vec2(1, 1),
-                                 Vec2(1, 3), Vec2(0, 3)};
+    const std::vector<Vec2> ring{Vec2(0, 0), Vec2(3, 0), Vec2(3, 3), Vec2(2, 3),
+                                 Vec2(2, 1), Vec2(1, 1), Vec2(1, 3), Vec2(0, 3)};
     EXPECT_EQ(classify_boundary(ring), BoundaryType::star);
     EXPECT_TRUE(kernel(ring).empty());
     std::mt19937 rng(3);
@@ -118,8 +118,8 @@ TEST(Submesh, KernelIsExactlyWhereEveryTriangleIsPositive) {
 TEST(Submesh, DivergenceGradientIsExactForALinearField) {
     // Eq. 6 on the dual path of a real submesh, with a linear field sampled at the centroids,
     // against the field's gradient (what finite differences of a linear field give exactly).
-    const std::vector<Vec2> ring{Vec2(1, 0.1), Vec2(0.6, 0.9), Vec2(-0.5, 0.8), Vec2(-1.1, -0.2), Vec2(-0.3, -0.9),
-                                 Vec2(0.8, -0.7)};
+    const std::vector<Vec2> ring{Vec2(1, 0.1),     Vec2(0.6, 0.9),   Vec2(-0.5, 0.8),
+                                 Vec2(-1.1, -0.2), Vec2(-0.3, -0.9), Vec2(0.8, -0.7)};
     const Vec2 node(0.05, -0.02), a(0.7, -1.3);
     const double b = 0.25;
     std::vector<Vec2> c;

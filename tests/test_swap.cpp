@@ -14,8 +14,8 @@
 #include <map>
 #include <numeric>
 #include <queue>
-#include <tuple>
 #include <set>
+#include <tuple>
 
 using namespace turbo;
 
@@ -52,7 +52,8 @@ std::vector<std::array<int, 3>> faces(const LayerStack& st) {
 ::testing::AssertionResult same_stack(const LayerStack& a, const LayerStack& b) {
     if (faces(a) != faces(b)) return ::testing::AssertionFailure() << "the faces differ";
     for (int k = 0; k < a.layer_count(); ++k)
-        if (a.coordinates(k) != b.coordinates(k)) return ::testing::AssertionFailure() << "layer " << k << "'s points differ";
+        if (a.coordinates(k) != b.coordinates(k))
+            return ::testing::AssertionFailure() << "layer " << k << "'s points differ";
     return ::testing::AssertionSuccess();
 }
 
@@ -247,7 +248,8 @@ TEST(Swap, SmoothingAndSwappingSettle) {
             EXPECT_EQ(r.rounds.back().swaps, 0);
         }
         for (const auto e : st.mesh().edges())
-            ASSERT_FALSE(tube_quality(st, e, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).improves(o.swap.tuning.margin)) << "edge " << e.idx();
+            ASSERT_FALSE(tube_quality(st, e, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10}).improves(o.swap.tuning.margin))
+                << "edge " << e.idx();
         EXPECT_GT(r.min_tau_after, r.min_tau_before);
         EXPECT_EQ(r.inverted_after, 0);
         for (const auto& q : stack_quality(st)) EXPECT_LE(q.periodic_error, 1e-12 * st.period());
@@ -394,8 +396,10 @@ TEST(Advance, EveryLayerSetValidAndStepZeroIsMapThenSmooth) {
         MapOptions mo;
         mo.method = o.method;
         map_layers(piped, mo);
-        if (warm) smooth_layers_outward(piped, o.improve.smooth);
-        else smooth_layers(piped, o.improve.smooth);
+        if (warm)
+            smooth_layers_outward(piped, o.improve.smooth);
+        else
+            smooth_layers(piped, o.improve.smooth);
         EXPECT_EQ(faces(zero), faces(piped));
         for (int k = 0; k < zero.layer_count(); ++k) EXPECT_EQ(zero.coordinates(k), piped.coordinates(k)) << k;
     }
@@ -436,7 +440,8 @@ TEST(Smooth, OutwardFromTheSourceStartsFromTheNeighbour) {
         const VertexRole r = one.role(v);
         if (r != VertexRole::interface && r != VertexRole::corner) continue;
         for (int k = 0; k < one.layer_count(); ++k)
-            EXPECT_EQ(one.coordinates(k)[static_cast<std::size_t>(v.idx())], mapped.coordinates(k)[static_cast<std::size_t>(v.idx())]);
+            EXPECT_EQ(one.coordinates(k)[static_cast<std::size_t>(v.idx())],
+                      mapped.coordinates(k)[static_cast<std::size_t>(v.idx())]);
     }
     const int src = mapped.source_layer;
     EXPECT_EQ(one.coordinates(src), plain.coordinates(src));

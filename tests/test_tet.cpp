@@ -50,7 +50,8 @@ std::map<std::string, TetReport>& reports() {
 const VolumeMesh& tetgen_of(const std::string& name) {
     static std::map<std::string, VolumeMesh> cache;
     auto it = cache.find(name);
-    if (it == cache.end()) it = cache.emplace(name, tetrahedralize(boundary_surface(hybrid_of(name)), {}, &reports()[name])).first;
+    if (it == cache.end())
+        it = cache.emplace(name, tetrahedralize(boundary_surface(hybrid_of(name)), {}, &reports()[name])).first;
     return it->second;
 }
 const TetReport& tetgen_report(const std::string& name) {
@@ -96,7 +97,9 @@ TEST_P(Tet, BoundarySurfaceIsClosedManifoldOutwardAndPeriodic) {
         ASSERT_EQ(s.nodes[i], vm.nodes[static_cast<std::size_t>(s.volume_node[i])]);
     EXPECT_EQ(s.periodic.size(), vm.periodic.size());
     for (const auto& [a, b] : s.periodic)
-        ASSERT_LE((s.periodic_image(s.nodes[static_cast<std::size_t>(a)]) - s.nodes[static_cast<std::size_t>(b)]).norm(), 1e-12);
+        ASSERT_LE(
+            (s.periodic_image(s.nodes[static_cast<std::size_t>(a)]) - s.nodes[static_cast<std::size_t>(b)]).norm(),
+            1e-12);
 }
 
 TEST_P(Tet, TetGenMeshIsValidPeriodicAndKeepsTheSurface) {
@@ -354,8 +357,8 @@ VolumeMesh one_cell(CellType type, std::vector<Vec3> nodes) {
 TEST(VolumeStats, RegularCellsScoreOne) {
     {
         const double h = std::sqrt(2.0 / 3.0);
-        const VolumeMesh m = one_cell(CellType::tet, {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0},
-                                                     {0.5, std::sqrt(3.0) / 6, h}});
+        const VolumeMesh m =
+            one_cell(CellType::tet, {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}, {0.5, std::sqrt(3.0) / 6, h}});
         const VolumeStats s = volume_stats(m);
         const double dihedral = std::acos(1.0 / 3.0) * 180.0 / std::numbers::pi;  // 70.53 deg
         EXPECT_NEAR(s.min_dihedral, dihedral, 1e-9);
@@ -366,16 +369,17 @@ TEST(VolumeStats, RegularCellsScoreOne) {
         EXPECT_EQ(s.triangle_faces, 2u);  // (4 + no boundary faces listed) / 2
     }
     {
-        const VolumeMesh m = one_cell(CellType::prism, {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0},
-                                                       {0, 0, 1}, {1, 0, 1}, {0.5, std::sqrt(3.0) / 2, 1}});
+        const VolumeMesh m = one_cell(
+            CellType::prism,
+            {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}, {0, 0, 1}, {1, 0, 1}, {0.5, std::sqrt(3.0) / 2, 1}});
         const VolumeStats s = volume_stats(m);
         EXPECT_NEAR(s.min_dihedral, 60.0, 1e-9);
         EXPECT_NEAR(s.max_dihedral, 90.0, 1e-9);
         EXPECT_NEAR(s.min_scaled_jacobian, 1.0, 1e-12);
     }
     {
-        VolumeMesh m = one_cell(CellType::hex, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}});
+        VolumeMesh m = one_cell(
+            CellType::hex, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}});
         // Its bottom face as the blade: the first cell height is the cube's edge.
         m.patches[static_cast<std::size_t>(Patch::blade)].quads = {0, 3, 2, 1};
         const VolumeStats s = volume_stats(m);
@@ -390,8 +394,9 @@ TEST(VolumeStats, RegularCellsScoreOne) {
     {
         // A sheared hexahedron: its scaled Jacobian is cos of the shear angle's complement.
         const double t = 0.5;
-        const VolumeMesh m = one_cell(CellType::hex, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                                      {t, 0, 1}, {1 + t, 0, 1}, {1 + t, 1, 1}, {t, 1, 1}});
+        const VolumeMesh m =
+            one_cell(CellType::hex,
+                     {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {t, 0, 1}, {1 + t, 0, 1}, {1 + t, 1, 1}, {t, 1, 1}});
         const VolumeStats s = volume_stats(m);
         EXPECT_NEAR(s.min_scaled_jacobian, 1.0 / std::sqrt(1 + t * t), 1e-12);
         EXPECT_NEAR(s.min_dihedral, std::atan2(1.0, t) * 180.0 / std::numbers::pi, 1e-9);

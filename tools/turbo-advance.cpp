@@ -20,19 +20,23 @@ int main(int argc, char** argv) {
         turbo::cli::AdvanceFlags advance_flags;
         turbo::AdvanceOptions o;
         po::options_description opts("turbo-advance options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)");
+        // clang-format on
         turbo::cli::add_advance_options(opts, o, advance_flags);
+        // clang-format off
         opts.add_options()
             ("method", po::value(&method)->default_value(method), "mapping method (see turbo-map)")
             ("steps", po::value(&o.tuning.map_steps)->default_value(o.tuning.map_steps), "harmonic mapping: sub-steps per layer");
+        // clang-format on
         opts.add(turbo::cli::improve_options(o.improve, flags, "smooth + swap rounds per control layer at most"))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0] [--method patched]",
-                               argc, argv, opts, common, pos))
+        if (!turbo::cli::parse("turbo-advance", "[stack.om] [-o OUT.om] [--advance 0] [--method patched]", argc, argv,
+                               opts, common, pos))
             return 0;
         turbo::cli::finish_advance_options(o, advance_flags);
         o.method = turbo::map_method(method);
@@ -46,12 +50,15 @@ int main(int argc, char** argv) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         turbo::cli::advance_notes("turbo-advance", r, o);
         if (r.inverted > 0)
-            std::cerr << "turbo-advance: note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau << "\n";
+            std::cerr << "turbo-advance: note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau
+                      << "\n";
         if (common.verbose) {
             std::fprintf(stderr, "turbo-advance: %zu control layers, %d swaps, min tau %.4f over every layer; %.3f s\n",
                          r.control_layers.size(), r.swaps, r.min_tau, seconds);
             for (const auto& s : r.steps)
-                std::fprintf(stderr, "turbo-advance: control layer %3d (from %3d): %2d rounds, %5d sweeps, %4d swaps, min tau %.4f over the control layers\n",
+                std::fprintf(stderr,
+                             "turbo-advance: control layer %3d (from %3d): %2d rounds, %5d sweeps, %4d swaps, min tau "
+                             "%.4f over the control layers\n",
                              s.layer, s.from, s.rounds, s.sweeps, s.swaps, s.min_tau);
         }
         return 0;

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
         bool check_only = false, msh22 = false;
         turbo::ExtrudeOptions o;
         po::options_description opts("turbo-extrude options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output),
@@ -26,11 +27,12 @@ int main(int argc, char** argv) {
             ("tets", po::bool_switch(&o.tets), "split every cell into tetrahedra (conformingly)")
             ("msh2", po::bool_switch(&msh22), ".msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam, which misreads 4.1)")
             ("check", po::bool_switch(&check_only), "only extrude and certify; write nothing");
+        // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-extrude", "[stack.om] -o MESH.{vtu,msh,cgns,su2} [--tets] | --check", argc,
-                               argv, opts, common, pos))
+        if (!turbo::cli::parse("turbo-extrude", "[stack.om] -o MESH.{vtu,msh,cgns,su2} [--tets] | --check", argc, argv,
+                               opts, common, pos))
             return 0;
         if (output.empty() && !check_only)
             throw turbo::cli::UsageError("give -o MESH.vtu, .msh, .cgns or .su2 (or --check)");
@@ -57,18 +59,23 @@ int main(int argc, char** argv) {
             std::string cells;
             for (const turbo::CellBlock& b : mesh.cells)
                 cells += (cells.empty() ? "" : ", ") + std::to_string(b.size()) +
-                         (b.type == turbo::CellType::hex ? " hexahedra" : b.type == turbo::CellType::prism ? " prisms" : " tetrahedra");
-            std::fprintf(stderr, "turbo-extrude: %zu nodes, %s; %zu boundary faces; valid (%zu exact tests), volumes %.3e .. %.3e, periodic pairs %zu off by %.1e at most\n",
+                         (b.type == turbo::CellType::hex     ? " hexahedra"
+                          : b.type == turbo::CellType::prism ? " prisms"
+                                                             : " tetrahedra");
+            std::fprintf(stderr,
+                         "turbo-extrude: %zu nodes, %s; %zu boundary faces; valid (%zu exact tests), volumes %.3e .. "
+                         "%.3e, periodic pairs %zu off by %.1e at most\n",
                          mesh.nodes.size(), cells.c_str(), mesh.face_count(), c.predicates, c.min_volume, c.max_volume,
                          c.periodic_pairs, c.max_periodic_error);
             for (const std::string& f : files) std::fprintf(stderr, "turbo-extrude: wrote %s\n", f.c_str());
         }
         if (common.verbose) {
             for (int p = 0; p < turbo::patch_count; ++p)
-                std::fprintf(stderr, "turbo-extrude: patch %-15s %zu faces\n", turbo::patch_name(static_cast<turbo::Patch>(p)),
+                std::fprintf(stderr, "turbo-extrude: patch %-15s %zu faces\n",
+                             turbo::patch_name(static_cast<turbo::Patch>(p)),
                              mesh.patches[static_cast<std::size_t>(p)].size());
-            std::fprintf(stderr, "turbo-extrude: read %.3f s, extrude %.3f s, check %.3f s, write %.3f s\n", sec(t0, t1),
-                         sec(t1, t2), sec(t2, t3), sec(t3, t4));
+            std::fprintf(stderr, "turbo-extrude: read %.3f s, extrude %.3f s, check %.3f s, write %.3f s\n",
+                         sec(t0, t1), sec(t1, t2), sec(t2, t3), sec(t3, t4));
         }
         return 0;
     });

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
         std::string input, output, method = "background";
         turbo::MapOptions o;
         po::options_description opts("turbo-map options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack file (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack file (.om; default stdout)")
@@ -29,11 +30,12 @@ int main(int argc, char** argv) {
              "layer to map from (-1: the source layer)")
             ("steps", po::value(&o.tuning.steps)->default_value(o.tuning.steps),
              "harmonic: sub-steps per layer");
+        // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-map", "[stack.om] [--method background|patched|harmonic] > mapped.om",
-                               argc, argv, opts, common, pos))
+        if (!turbo::cli::parse("turbo-map", "[stack.om] [--method background|patched|harmonic] > mapped.om", argc, argv,
+                               opts, common, pos))
             return 0;
         o.method = turbo::map_method(method);
         o.threads = common.threads;
@@ -63,15 +65,15 @@ int main(int argc, char** argv) {
             std::cerr << "turbo-map: note: " << inverted << " inverted triangles on " << inverted_layers
                       << " layers after mapping (smoothing repairs them); min tau " << min_tau << "\n";
         if (common.verbose) {
-            std::fprintf(stderr, "turbo-map: %s mapping of %d layers from layer %d: min tau %.4f, "
+            std::fprintf(stderr,
+                         "turbo-map: %s mapping of %d layers from layer %d: min tau %.4f, "
                          "%d inverted triangles, %d folded background cells; %.3f s\n",
-                         method.c_str(), stack.layer_count(),
-                         o.from_layer < 0 ? stack.source_layer : o.from_layer, min_tau, inverted,
-                         folded, seconds);
+                         method.c_str(), stack.layer_count(), o.from_layer < 0 ? stack.source_layer : o.from_layer,
+                         min_tau, inverted, folded, seconds);
             for (std::size_t k = 0; k < report.inverted.size(); ++k)
-                std::fprintf(stderr, "turbo-map: layer %3zu%s: min tau %8.4f, %4d inverted, %d folded background cells\n",
-                             k, report.mapped[k] ? "" : " (kept)", report.min_tau[k], report.inverted[k],
-                             report.folded[k]);
+                std::fprintf(
+                    stderr, "turbo-map: layer %3zu%s: min tau %8.4f, %4d inverted, %d folded background cells\n", k,
+                    report.mapped[k] ? "" : " (kept)", report.min_tau[k], report.inverted[k], report.folded[k]);
         }
         return 0;
     });

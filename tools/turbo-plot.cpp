@@ -42,7 +42,8 @@ std::vector<turbo::Curve> read_curves(const std::string& path) {
         if (words.empty() || words.front().front() == '#') continue;
         const std::string at = path + ":" + std::to_string(number) + ": ";
         if (!header) {
-            if (words.size() < 2) throw turbo::InvalidInputError(at + "the header needs an x column and at least one curve");
+            if (words.size() < 2)
+                throw turbo::InvalidInputError(at + "the header needs an x column and at least one curve");
             bool numbers = true;
             double d = 0.0;
             for (const std::string& w : words) numbers = numbers && parse_number(w, d);
@@ -83,6 +84,7 @@ int main(int argc, char** argv) {
         turbo::CurveAxes axes;
         turbo::PlotOptions o;
         po::options_description opts("turbo-plot options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&inputs), "stack file (.om; default stdin); --profile: one or more")
             ("output,o", po::value(&output), "picture file: .png, .svg or .pdf (required)")
@@ -106,17 +108,21 @@ int main(int argc, char** argv) {
             ("y-label", po::value(&axes.y_label), "--curves: the y axis' label")
             ("log-x", po::bool_switch(&axes.log_x), "--curves: x in decades")
             ("log-y", po::bool_switch(&axes.log_y), "--curves: y in decades");
+        // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", -1);
-        if (!turbo::cli::parse("turbo-plot", "[-i stack.om] -o picture.png [--layers 0,25,50] | --profile A.om B.om ... -o p.png | --curves T.tsv -o p.png",
+        if (!turbo::cli::parse("turbo-plot",
+                               "[-i stack.om] -o picture.png [--layers 0,25,50] | --profile A.om B.om ... -o p.png | "
+                               "--curves T.tsv -o p.png",
                                argc, argv, opts, common, pos))
             return 0;
         if (output.empty()) throw turbo::cli::UsageError("-o PICTURE is required");
         if (!table.empty()) {
             if (!inputs.empty() || profile) throw turbo::cli::UsageError("--curves takes no stack");
             const std::vector<turbo::Curve> curves = read_curves(table);
-            turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_curves(curves, axes, tmp, o); });
+            turbo::cli::write_picture(output,
+                                      [&](const std::string& tmp) { turbo::plot_curves(curves, axes, tmp, o); });
             return 0;
         }
         if (profile) {
@@ -134,7 +140,8 @@ int main(int argc, char** argv) {
                     throw turbo::cli::UsageError("--reference: expected VALUE:LABEL, got '" + r + "'");
                 refs.push_back({v, colon == std::string::npos ? "" : r.substr(colon + 1)});
             }
-            turbo::cli::write_picture(output, [&](const std::string& tmp) { turbo::plot_profiles(profiles, refs, tmp, o); });
+            turbo::cli::write_picture(output,
+                                      [&](const std::string& tmp) { turbo::plot_profiles(profiles, refs, tmp, o); });
             return 0;
         }
         if (inputs.size() > 1) throw turbo::cli::UsageError("one input stack (several only with --profile)");
@@ -144,10 +151,14 @@ int main(int argc, char** argv) {
         std::string item;
         const int last = stack.layer_count() - 1;
         while (std::getline(ss, item, ',')) {
-            if (item == "hub") list.push_back(0);
-            else if (item == "mid") list.push_back(last / 2);
-            else if (item == "tip") list.push_back(last);
-            else if (item == "all") for (int k = 0; k <= last; ++k) list.push_back(k);
+            if (item == "hub")
+                list.push_back(0);
+            else if (item == "mid")
+                list.push_back(last / 2);
+            else if (item == "tip")
+                list.push_back(last);
+            else if (item == "all")
+                for (int k = 0; k <= last; ++k) list.push_back(k);
             else {
                 try {
                     std::size_t pos = 0;

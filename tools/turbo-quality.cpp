@@ -59,19 +59,23 @@ void report_stack(const LayerStack& st, bool json) {
             if (l.set)
                 os << ", \"min_tau\": " << json_number(l.min_tau) << ", \"mean_tau\": " << json_number(l.mean_tau)
                    << ", \"p1_tau\": " << json_number(l.p1_tau) << ", \"inverted\": " << l.inverted
-                   << ", \"min_angle\": " << json_number(l.min_angle) << ", \"max_angle\": " << json_number(l.max_angle);
+                   << ", \"min_angle\": " << json_number(l.min_angle)
+                   << ", \"max_angle\": " << json_number(l.max_angle);
             os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(l.ogrid.min_jacobian_ratio)
-               << ", \"min_angle\": " << json_number(l.ogrid.min_angle) << ", \"max_angle\": "
-               << json_number(l.ogrid.max_angle) << ", \"invalid_quads\": " << l.ogrid.invalid_quads
+               << ", \"min_angle\": " << json_number(l.ogrid.min_angle)
+               << ", \"max_angle\": " << json_number(l.ogrid.max_angle)
+               << ", \"invalid_quads\": " << l.ogrid.invalid_quads
                << "}, \"periodic_error\": " << json_number(l.periodic_error) << "}";
         }
         os << "\n],\n\"overall\": {\"layers\": " << q.size() << ", \"set_layers\": " << set;
         if (set)
             os << ", \"min_tau\": " << json_number(all.min_tau) << ", \"inverted\": " << all.inverted
-               << ", \"min_angle\": " << json_number(all.min_angle) << ", \"max_angle\": " << json_number(all.max_angle);
+               << ", \"min_angle\": " << json_number(all.min_angle)
+               << ", \"max_angle\": " << json_number(all.max_angle);
         os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(all.ogrid.min_jacobian_ratio)
-           << ", \"min_angle\": " << json_number(all.ogrid.min_angle) << ", \"max_angle\": "
-           << json_number(all.ogrid.max_angle) << ", \"invalid_quads\": " << all.ogrid.invalid_quads
+           << ", \"min_angle\": " << json_number(all.ogrid.min_angle)
+           << ", \"max_angle\": " << json_number(all.ogrid.max_angle)
+           << ", \"invalid_quads\": " << all.ogrid.invalid_quads
            << "}, \"periodic_error\": " << json_number(all.periodic_error) << "}}\n";
     } else {
         char buf[256];
@@ -80,11 +84,11 @@ void report_stack(const LayerStack& st, bool json) {
         for (const LayerQuality& l : q) {
             if (l.set)
                 std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9.4f %9.4f %9.4f %4d %8.2f %8.2f", l.layer,
-                              100 * l.span, l.nodes, l.triangles, l.min_tau, l.mean_tau, l.p1_tau,
-                              l.inverted, l.min_angle, l.max_angle);
+                              100 * l.span, l.nodes, l.triangles, l.min_tau, l.mean_tau, l.p1_tau, l.inverted,
+                              l.min_angle, l.max_angle);
             else
-                std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9s %9s %9s %4s %8s %8s", l.layer,
-                              100 * l.span, l.nodes, l.triangles, "unset", "-", "-", "-", "-", "-");
+                std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9s %9s %9s %4s %8s %8s", l.layer, 100 * l.span,
+                              l.nodes, l.triangles, "unset", "-", "-", "-", "-", "-");
             os << buf;
             std::snprintf(buf, sizeof buf, " | %8.4f %10.2f %10.2f %3d | %.3g\n", l.ogrid.min_jacobian_ratio,
                           l.ogrid.min_angle, l.ogrid.max_angle, l.ogrid.invalid_quads, l.periodic_error);
@@ -100,8 +104,8 @@ void report_stack(const LayerStack& st, bool json) {
         std::snprintf(buf, sizeof buf,
                       "O-grid min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads; "
                       "periodic error %.3g\n",
-                      all.ogrid.min_jacobian_ratio, all.ogrid.min_angle, all.ogrid.max_angle,
-                      all.ogrid.invalid_quads, all.periodic_error);
+                      all.ogrid.min_jacobian_ratio, all.ogrid.min_angle, all.ogrid.max_angle, all.ogrid.invalid_quads,
+                      all.periodic_error);
         os << buf;
     }
     std::cout << os.str();
@@ -111,7 +115,9 @@ void report_off(const PolyMesh& m, const std::string& name, bool json) {
     // Signed quality of 3-D triangles: sign from the mean normal.
     Vec3 mean(0, 0, 0);
     for (const auto& f : m.faces) {
-        if (f.size() != 3) throw InvalidInputError(name + ": face with " + std::to_string(f.size()) + " vertices: only triangles are scored");
+        if (f.size() != 3)
+            throw InvalidInputError(name + ": face with " + std::to_string(f.size()) +
+                                    " vertices: only triangles are scored");
         mean += (m.points[f[1]] - m.points[f[0]]).cross(m.points[f[2]] - m.points[f[0]]);
     }
     double mn = 1e300, sum = 0, amin = 1e300, amax = -1e300;
@@ -132,11 +138,14 @@ void report_off(const PolyMesh& m, const std::string& name, bool json) {
     const double mean_tau = m.faces.empty() ? 0 : sum / m.faces.size();
     char buf[256];
     if (json)
-        std::snprintf(buf, sizeof buf, "{\"nodes\": %zu, \"triangles\": %zu, \"min_tau\": %s, \"mean_tau\": %s, \"inverted\": %d, \"min_angle\": %s, \"max_angle\": %s}\n",
+        std::snprintf(buf, sizeof buf,
+                      "{\"nodes\": %zu, \"triangles\": %zu, \"min_tau\": %s, \"mean_tau\": %s, \"inverted\": %d, "
+                      "\"min_angle\": %s, \"max_angle\": %s}\n",
                       m.points.size(), m.faces.size(), json_number(mn).c_str(), json_number(mean_tau).c_str(), inverted,
                       json_number(amin).c_str(), json_number(amax).c_str());
     else
-        std::snprintf(buf, sizeof buf, "%zu nodes, %zu triangles: min tau %.4f, mean tau %.4f, %d inverted, angles %.2f .. %.2f deg\n",
+        std::snprintf(buf, sizeof buf,
+                      "%zu nodes, %zu triangles: min tau %.4f, mean tau %.4f, %d inverted, angles %.2f .. %.2f deg\n",
                       m.points.size(), m.faces.size(), mn, mean_tau, inverted, amin, amax);
     std::cout << buf;
 }
@@ -150,9 +159,11 @@ int main(int argc, char** argv) {
         std::string input;
         bool json = false;
         po::options_description opts("turbo-quality options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om) or OFF mesh; default stdin; also the first argument")
             ("json", po::bool_switch(&json), "machine-readable output");
+        // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);

@@ -31,7 +31,8 @@ turbo::PlanarMesh planar(const turbo::PolyMesh& poly, const std::string& name) {
         const auto& face = poly.faces[f];
         if (face.size() != 3)
             throw turbo::InvalidInputError(name + ": face " + std::to_string(f) + " has " +
-                                           std::to_string(face.size()) + " vertices: turbo-smooth takes triangle meshes");
+                                           std::to_string(face.size()) +
+                                           " vertices: turbo-smooth takes triangle meshes");
         m.triangles.push_back({face[0], face[1], face[2]});
     }
     try {
@@ -66,17 +67,20 @@ int main(int argc, char** argv) {
         turbo::cli::SmoothFlags flags;
         turbo::SmoothOptions o;
         po::options_description opts("turbo-smooth options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om) or planar OFF triangle mesh; default stdin; also the first argument")
             ("output,o", po::value(&output), "output in the input's format (default stdout)")
             ("warm-start", po::bool_switch(&warm),
              "a stack just mapped: smooth outward from the source layer, each layer starting from its points moved "
              "by its neighbour's smoothing displacement (what turbo-advance --advance 0 does)");
+        // clang-format on
         opts.add(turbo::cli::smoothing_options(o, flags, "smoothing options"));
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-smooth", "[stack.om | mesh.off] [-o OUT] [--iterations N] [--tolerance T] "
+        if (!turbo::cli::parse("turbo-smooth",
+                               "[stack.om | mesh.off] [-o OUT] [--iterations N] [--tolerance T] "
                                "[--no-periodic] [--no-slide] [--threads N]",
                                argc, argv, opts, common, pos))
             return 0;
@@ -100,7 +104,8 @@ int main(int argc, char** argv) {
                 std::cerr << "turbo-smooth: note: " << data.name << ": " << r.inverted_after
                           << " inverted triangles remain after smoothing; min tau " << r.min_tau_after << "\n";
             if (common.verbose) {
-                std::fprintf(stderr, "turbo-smooth: %s: %d interior nodes, %d sweeps, %d moves, min tau %.4f -> %.4f, "
+                std::fprintf(stderr,
+                             "turbo-smooth: %s: %d interior nodes, %d sweeps, %d moves, min tau %.4f -> %.4f, "
                              "inverted %d -> %d, %d empty kernels; %.3f s\n",
                              data.name.c_str(), r.movable, r.sweeps, r.moves, r.min_tau_before, r.min_tau_after,
                              r.inverted_before, r.inverted_after, r.empty_kernels, seconds());
@@ -111,7 +116,8 @@ int main(int argc, char** argv) {
             throw turbo::InvalidInputError(data.name + ": neither a libturbo stack (.om) nor an OFF mesh");
         turbo::cli::check_binary_stdout(output, "a stack");
         turbo::LayerStack stack = turbo::read_stack_bytes(data.bytes, data.name);
-        const std::vector<turbo::SmoothReport> reps = warm ? turbo::smooth_layers_outward(stack, o) : turbo::smooth_layers(stack, o);
+        const std::vector<turbo::SmoothReport> reps =
+            warm ? turbo::smooth_layers_outward(stack, o) : turbo::smooth_layers(stack, o);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
         int inverted = 0, inverted_layers = 0, unset = 0, sweeps = 0, moves = 0;
         double before = 1.0, after = 1.0;
@@ -129,7 +135,8 @@ int main(int argc, char** argv) {
         }
         // What is wrong with the result is said even with -q.
         if (unset > 0)
-            std::cerr << "turbo-smooth: note: " << unset << " layers have no interior nodes (map them first: turbo-map)\n";
+            std::cerr << "turbo-smooth: note: " << unset
+                      << " layers have no interior nodes (map them first: turbo-map)\n";
         if (inverted > 0)
             std::cerr << "turbo-smooth: note: " << inverted << " inverted triangles remain on " << inverted_layers
                       << " layers after smoothing; min tau " << after << "\n";

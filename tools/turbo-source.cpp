@@ -19,16 +19,16 @@ int main(int argc, char** argv) {
         std::string input, output;
         turbo::cli::SourceFlags flags;
         po::options_description opts("turbo-source options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
             ("output,o", po::value(&output), "stack file (.om; default stdout)");
+        // clang-format on
         opts.add(turbo::cli::source_options(o, flags, "source options"));
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-source", "BLADE [options] > stack.om", argc, argv, opts,
-                               common, pos))
-            return 0;
+        if (!turbo::cli::parse("turbo-source", "BLADE [options] > stack.om", argc, argv, opts, common, pos)) return 0;
         if (input.empty()) throw turbo::cli::UsageError("no blade file given");
         turbo::cli::finish_source_options(o, flags);
         turbo::cli::check_binary_stdout(output, "a stack");
@@ -39,8 +39,7 @@ int main(int argc, char** argv) {
         o.threads = common.threads;
         const turbo::LayerStack stack = turbo::build_source(blade, o, &report);
         turbo::cli::write_output(output, [&](std::ostream& out) { turbo::write_stack(out, stack); });
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (!common.quiet) turbo::cli::source_notes("turbo-source", report);
         if (common.verbose) {
             std::fprintf(stderr,
@@ -48,11 +47,12 @@ int main(int argc, char** argv) {
                          "(ring excluded), %d triangles, angles %.2f..%.2f deg, min tau %.4f; "
                          "O-grid quads %.2f..%.2f deg, min Jacobian ratio %.3f, room to the ribs %.3f "
                          "of the source layer's%s; inlet z = %g m, outlet z = %g m; %.3f s\n",
-                         o.layers, o.ogrid.ni, o.ogrid.nj, report.source_layer, report.source_nodes,
-                         report.triangles, report.min_angle, report.max_angle, report.min_tau,
-                         report.ogrid_min_angle, report.ogrid_max_angle,
-                         report.ogrid_min_jacobian_ratio, report.ogrid_squeeze,
-                         report.ogrid_squeeze_layer >= 0 ? (" (layer " + std::to_string(report.ogrid_squeeze_layer) + ")").c_str() : "",
+                         o.layers, o.ogrid.ni, o.ogrid.nj, report.source_layer, report.source_nodes, report.triangles,
+                         report.min_angle, report.max_angle, report.min_tau, report.ogrid_min_angle,
+                         report.ogrid_max_angle, report.ogrid_min_jacobian_ratio, report.ogrid_squeeze,
+                         report.ogrid_squeeze_layer >= 0
+                             ? (" (layer " + std::to_string(report.ogrid_squeeze_layer) + ")").c_str()
+                             : "",
                          report.inlet, report.outlet, seconds);
         }
         return 0;

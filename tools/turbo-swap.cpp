@@ -19,20 +19,22 @@ int main(int argc, char** argv) {
         turbo::cli::SmoothFlags flags;
         turbo::ImproveOptions o;
         po::options_description opts("turbo-swap options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin); also the first argument")
             ("output,o", po::value(&output), "stack (.om; default stdout)")
             ("with-smoothing", po::bool_switch(&with_smoothing),
              "alternate smoothing and swapping until a round swaps nothing (with the relaxation: "
              "--rounds-before-relax rounds, the relaxation, then swapping alone)");
+        // clang-format on
         opts.add(turbo::cli::improve_options(o, flags, "--with-smoothing: smooth + swap rounds at most"))
             .add(turbo::cli::polish_options(o, flags))
             .add(turbo::cli::relax_options(o, flags))
             .add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-swap", "[stack.om] [-o OUT.om] [--max-passes N] [--with-smoothing]",
-                               argc, argv, opts, common, pos))
+        if (!turbo::cli::parse("turbo-swap", "[stack.om] [-o OUT.om] [--max-passes N] [--with-smoothing]", argc, argv,
+                               opts, common, pos))
             return 0;
         turbo::cli::finish_improve_options(o, flags, common);
         turbo::cli::check_binary_stdout(output, "a stack");

@@ -65,9 +65,9 @@ struct Column {
     turbo::VolumeStats stats;
     turbo::VolumeCheck check;
     turbo::TetEstimate needed;
-    double seconds = 0.0;       // to generate this mesh from the blade (or the stack: see `from`)
+    double seconds = 0.0;  // to generate this mesh from the blade (or the stack: see `from`)
     double peak_mb = 0.0;
-    std::string from;           // what `seconds` covers
+    std::string from;  // what `seconds` covers
 };
 
 struct Study {
@@ -143,16 +143,19 @@ void print_table(std::ostream& out, const Study& s) {
     row("prisms", [](const Column& c) { return count(static_cast<double>(c.stats.prisms)); });
     row("tetrahedra", [](const Column& c) { return count(static_cast<double>(c.stats.tets)); });
     row("faces (triangles + quads)", [](const Column& c) {
-        return count(static_cast<double>(c.stats.triangle_faces)) + " + " + count(static_cast<double>(c.stats.quad_faces));
+        return count(static_cast<double>(c.stats.triangle_faces)) + " + " +
+               count(static_cast<double>(c.stats.quad_faces));
     });
     row("boundary faces", [](const Column& c) { return count(static_cast<double>(c.stats.boundary_faces)); });
     row("min dihedral angle (deg)", [](const Column& c) { return fixed(c.stats.min_dihedral, 2); });
     row("max dihedral angle (deg)", [](const Column& c) { return fixed(c.stats.max_dihedral, 2); });
     row("min scaled Jacobian", [](const Column& c) { return fixed(c.stats.min_scaled_jacobian, 4); });
     row("wall spacing at the blade, mean (m)", [](const Column& c) { return sci(c.stats.wall_mean); });
-    row("wall spacing at the blade, min .. max (m)", [](const Column& c) { return sci(c.stats.wall_min) + " .. " + sci(c.stats.wall_max); });
+    row("wall spacing at the blade, min .. max (m)",
+        [](const Column& c) { return sci(c.stats.wall_min) + " .. " + sci(c.stats.wall_max); });
     row("tets for this wall spacing, uniform", [](const Column& c) { return count(c.needed.uniform); });
-    row("tets for this wall spacing, graded " + fixed(s.growth, 2), [](const Column& c) { return count(c.needed.graded); });
+    row("tets for this wall spacing, graded " + fixed(s.growth, 2),
+        [](const Column& c) { return count(c.needed.graded); });
     row("valid (exact), periodic error", [](const Column& c) {
         return std::string(c.check.valid() ? "yes" : "NO") + ", " + sci(c.check.max_periodic_error);
     });
@@ -167,7 +170,8 @@ void print_table(std::ostream& out, const Study& s) {
     }
     auto line = [&](const std::string& label, const std::vector<std::string>& cells) {
         out << "| " << label << std::string(w0 - label.size(), ' ');
-        for (std::size_t k = 0; k < cells.size(); ++k) out << " | " << std::string(w[k] - cells[k].size(), ' ') << cells[k];
+        for (std::size_t k = 0; k < cells.size(); ++k)
+            out << " | " << std::string(w[k] - cells[k].size(), ' ') << cells[k];
         out << " |\n";
     };
     std::vector<std::string> names;
@@ -178,11 +182,12 @@ void print_table(std::ostream& out, const Study& s) {
     out << " |\n";
     for (const auto& [label, cells] : rows) line(label, cells);
     out << "\ntime to generate: ";
-    for (std::size_t k = 0; k < s.columns.size(); ++k) out << (k ? "; " : "") << s.columns[k].name << ": " << s.columns[k].from;
+    for (std::size_t k = 0; k < s.columns.size(); ++k)
+        out << (k ? "; " : "") << s.columns[k].name << ": " << s.columns[k].from;
     out << "\nhybrid time / TetGen time: " << fixed(time_ratio(s), 2);
-    out << "\nTetGen: switches " << s.tetgen_switches << " on the hybrid mesh's boundary surface (" << count(static_cast<double>(s.surface_nodes))
-        << " nodes, " << count(static_cast<double>(s.surface_triangles)) << " triangles); runs to match "
-        << count(static_cast<double>(s.hybrid_nodes)) << " nodes:";
+    out << "\nTetGen: switches " << s.tetgen_switches << " on the hybrid mesh's boundary surface ("
+        << count(static_cast<double>(s.surface_nodes)) << " nodes, " << count(static_cast<double>(s.surface_triangles))
+        << " triangles); runs to match " << count(static_cast<double>(s.hybrid_nodes)) << " nodes:";
     for (const turbo::TetRun& r : s.runs)
         out << " " << (r.max_volume > 0.0 ? "a" + sci(r.max_volume) : std::string("no bound")) << " -> "
             << count(static_cast<double>(r.nodes)) << " (" << fixed(r.seconds, 2) << " s)";
@@ -220,25 +225,30 @@ void write_json(std::ostream& out, const Study& s) {
         << ",\n  \"surface\": {\"nodes\": " << s.surface_nodes << ", \"triangles\": " << s.surface_triangles << "},\n"
         << "  \"tetgen_runs\": [";
     for (std::size_t k = 0; k < s.runs.size(); ++k)
-        out << (k ? ", " : "") << "{\"max_volume\": " << json_number(s.runs[k].max_volume) << ", \"nodes\": " << s.runs[k].nodes
-            << ", \"seconds\": " << json_number(s.runs[k].seconds) << "}";
-    out << "],\n  \"growth\": " << json_number(s.growth) << ",\n  \"hybrid_over_tetgen_time\": " << json_number(time_ratio(s))
-        << ",\n  \"meshes\": [\n";
+        out << (k ? ", " : "") << "{\"max_volume\": " << json_number(s.runs[k].max_volume)
+            << ", \"nodes\": " << s.runs[k].nodes << ", \"seconds\": " << json_number(s.runs[k].seconds) << "}";
+    out << "],\n  \"growth\": " << json_number(s.growth)
+        << ",\n  \"hybrid_over_tetgen_time\": " << json_number(time_ratio(s)) << ",\n  \"meshes\": [\n";
     for (std::size_t k = 0; k < s.columns.size(); ++k) {
         const Column& c = s.columns[k];
         const turbo::VolumeStats& t = c.stats;
         out << "    {\"name\": " << json_string(c.name) << ", \"nodes\": " << t.nodes << ", \"hexahedra\": " << t.hexes
-            << ", \"prisms\": " << t.prisms << ", \"tetrahedra\": " << t.tets << ", \"triangle_faces\": " << t.triangle_faces
-            << ", \"quad_faces\": " << t.quad_faces << ", \"boundary_faces\": " << t.boundary_faces
-            << ", \"min_dihedral_deg\": " << json_number(t.min_dihedral) << ", \"max_dihedral_deg\": " << json_number(t.max_dihedral)
-            << ", \"min_scaled_jacobian\": " << json_number(t.min_scaled_jacobian) << ", \"wall_spacing_min\": " << json_number(t.wall_min)
-            << ", \"wall_spacing_mean\": " << json_number(t.wall_mean) << ", \"wall_spacing_max\": " << json_number(t.wall_max)
+            << ", \"prisms\": " << t.prisms << ", \"tetrahedra\": " << t.tets
+            << ", \"triangle_faces\": " << t.triangle_faces << ", \"quad_faces\": " << t.quad_faces
+            << ", \"boundary_faces\": " << t.boundary_faces << ", \"min_dihedral_deg\": " << json_number(t.min_dihedral)
+            << ", \"max_dihedral_deg\": " << json_number(t.max_dihedral)
+            << ", \"min_scaled_jacobian\": " << json_number(t.min_scaled_jacobian)
+            << ", \"wall_spacing_min\": " << json_number(t.wall_min)
+            << ", \"wall_spacing_mean\": " << json_number(t.wall_mean)
+            << ", \"wall_spacing_max\": " << json_number(t.wall_max)
             << ", \"blade_area\": " << json_number(t.blade_area) << ", \"volume\": " << json_number(t.volume)
             << ", \"tets_for_wall_spacing_uniform\": " << json_number(c.needed.uniform)
-            << ", \"tets_for_wall_spacing_graded\": " << json_number(c.needed.graded) << ", \"valid\": " << (c.check.valid() ? "true" : "false")
-            << ", \"max_periodic_error\": " << json_number(c.check.max_periodic_error) << ", \"seconds\": " << json_number(c.seconds)
-            << ", \"time_covers\": " << json_string(c.from) << ", \"peak_memory_mb\": " << json_number(c.peak_mb) << "}"
-            << (k + 1 < s.columns.size() ? "," : "") << "\n";
+            << ", \"tets_for_wall_spacing_graded\": " << json_number(c.needed.graded)
+            << ", \"valid\": " << (c.check.valid() ? "true" : "false")
+            << ", \"max_periodic_error\": " << json_number(c.check.max_periodic_error)
+            << ", \"seconds\": " << json_number(c.seconds) << ", \"time_covers\": " << json_string(c.from)
+            << ", \"peak_memory_mb\": " << json_number(c.peak_mb) << "}" << (k + 1 < s.columns.size() ? "," : "")
+            << "\n";
     }
     out << "  ]\n}\n";
 }
@@ -296,6 +306,7 @@ int main(int argc, char** argv) {
         std::vector<std::string> mesh_args;
         turbo::TetOptions o;
         po::options_description opts("turbo-tet options");
+        // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om; default stdin), or a blade (.blade, .inf) meshed by "
                                            "`turbo mesh` first (see --mesh-option); also the first argument")
@@ -318,17 +329,21 @@ int main(int argc, char** argv) {
             ("surface", po::value(&surface_out), "also write the boundary surface TetGen meshes (.vtp, patches as cell data)")
             ("mesh-option", po::value(&mesh_args)->composing(), "with a blade: an option for `turbo mesh`, repeatable "
                                                                  "(e.g. --mesh-option=--add --mesh-option=0)");
+        // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-tet", "[STACK.om | BLADE] -o MESH.{vtu,msh,cgns,su2} [options] | --compare [--json FILE]",
+        if (!turbo::cli::parse("turbo-tet",
+                               "[STACK.om | BLADE] -o MESH.{vtu,msh,cgns,su2} [options] | --compare [--json FILE]",
                                argc, argv, opts, common, pos))
             return 0;
         o.quality = !no_quality;
         const bool bounded = o.max_volume > 0.0;
-        if (output.empty() && !compare) throw turbo::cli::UsageError("give -o MESH.vtu, .msh, .cgns or .su2, or --compare");
+        if (output.empty() && !compare)
+            throw turbo::cli::UsageError("give -o MESH.vtu, .msh, .cgns or .su2, or --compare");
         if (!json.empty() && !compare) throw turbo::cli::UsageError("--json goes with --compare");
-        if (!mesh_args.empty() && !is_blade(input)) throw turbo::cli::UsageError("--mesh-option goes with a blade input");
+        if (!mesh_args.empty() && !is_blade(input))
+            throw turbo::cli::UsageError("--mesh-option goes with a blade input");
         if (nodes == 0 || nodes < -1) throw turbo::cli::UsageError("--nodes must be positive");
         if ((bounded ? 1 : 0) + (nodes > 0 ? 1 : 0) + (match ? 1 : 0) > 1)
             throw turbo::cli::UsageError("give one of --max-volume, --nodes and --match-nodes");
@@ -341,7 +356,8 @@ int main(int argc, char** argv) {
             turbo::cli::check_output_folder(output);
         }
         if (!surface_out.empty()) {
-            if (std::filesystem::path(surface_out).extension() != ".vtp") throw turbo::cli::UsageError("--surface writes .vtp");
+            if (std::filesystem::path(surface_out).extension() != ".vtp")
+                throw turbo::cli::UsageError("--surface writes .vtp");
             turbo::cli::check_output_folder(surface_out);
         }
         if (!json.empty() && json != "-") turbo::cli::check_output_folder(json);
@@ -375,9 +391,10 @@ int main(int argc, char** argv) {
             if (compare) {
                 const double secs = s + (driver ? driver->seconds : 0.0);
                 const double peak = std::max(mem.megabytes(), driver ? driver->peak_mb : 0.0);
-                hybrid = measure("hybrid (hex + prism)", m, threads, secs, peak,
-                                 driver ? "turbo mesh " + fixed(driver->seconds, 3) + " s + extrusion " + fixed(s, 3) + " s"
-                                        : "extrusion " + fixed(s, 3) + " s (the stack was given)");
+                hybrid =
+                    measure("hybrid (hex + prism)", m, threads, secs, peak,
+                            driver ? "turbo mesh " + fixed(driver->seconds, 3) + " s + extrusion " + fixed(s, 3) + " s"
+                                   : "extrusion " + fixed(s, 3) + " s (the stack was given)");
             }
         }
         if (compare) {
@@ -388,14 +405,16 @@ int main(int argc, char** argv) {
             const double s = seconds_since(t0);
             split = measure("hybrid --tets", m, threads, s + (driver ? driver->seconds : 0.0),
                             std::max(mem.megabytes(), driver ? driver->peak_mb : 0.0),
-                            driver ? "turbo mesh + split " + fixed(s, 3) + " s" : "split " + fixed(s, 3) + " s (the stack was given)");
+                            driver ? "turbo mesh + split " + fixed(s, 3) + " s"
+                                   : "split " + fixed(s, 3) + " s (the stack was given)");
         }
         const turbo::SurfaceCheck sc = turbo::check_surface(surface);
-        if (!sc.valid()) throw turbo::MeshingError("the passage's boundary surface is not closed and outward: " + sc.describe());
+        if (!sc.valid())
+            throw turbo::MeshingError("the passage's boundary surface is not closed and outward: " + sc.describe());
         study.surface_nodes = surface.nodes.size();
         study.surface_triangles = surface.triangles.size();
-        say("boundary surface: " + std::to_string(surface.nodes.size()) + " nodes, " + std::to_string(surface.triangles.size()) +
-            " triangles, closed and outward");
+        say("boundary surface: " + std::to_string(surface.nodes.size()) + " nodes, " +
+            std::to_string(surface.triangles.size()) + " triangles, closed and outward");
         // TetGen.
         PeakMemory mem;
         study.memory_reset = study.memory_reset && mem.was_reset();
@@ -403,14 +422,18 @@ int main(int argc, char** argv) {
         turbo::TetReport rep;
         const std::size_t target = nodes > 0 ? static_cast<std::size_t>(nodes) : study.hybrid_nodes;
         const bool to_nodes = nodes > 0 || match || (compare && !bounded);
-        const turbo::VolumeMesh tet = to_nodes ? turbo::tetrahedralize_to_nodes(surface, o, target, 0.03, 6, &study.runs, &rep)
-                                               : turbo::tetrahedralize(surface, o, &rep);
+        const turbo::VolumeMesh tet =
+            to_nodes ? turbo::tetrahedralize_to_nodes(surface, o, target, 0.03, 6, &study.runs, &rep)
+                     : turbo::tetrahedralize(surface, o, &rep);
         const double all = seconds_since(t0);
-        if (to_nodes && std::abs(static_cast<double>(tet.nodes.size()) - static_cast<double>(target)) > 0.03 * static_cast<double>(target))
-            std::fprintf(stderr, "turbo-tet: note: TetGen's mesh has %zu nodes, not about %zu (the surface alone has %zu): the closest "
-                                 "of %zu runs is kept (with -Y TetGen cannot add a node on the kept surface, and its refinement "
-                                 "stalls near it)\n",
-                         tet.nodes.size(), target, surface.nodes.size(), study.runs.size());
+        if (to_nodes && std::abs(static_cast<double>(tet.nodes.size()) - static_cast<double>(target)) >
+                            0.03 * static_cast<double>(target))
+            std::fprintf(
+                stderr,
+                "turbo-tet: note: TetGen's mesh has %zu nodes, not about %zu (the surface alone has %zu): the closest "
+                "of %zu runs is kept (with -Y TetGen cannot add a node on the kept surface, and its refinement "
+                "stalls near it)\n",
+                tet.nodes.size(), target, surface.nodes.size(), study.runs.size());
         if (!to_nodes) study.runs.push_back({o.max_volume, tet.nodes.size(), rep.seconds});
         study.tetgen_switches = rep.switches;
         const auto tc = Clock::now();
@@ -418,16 +441,17 @@ int main(int argc, char** argv) {
         // The mesh's time: its TetGen run (not the runs that only found its volume bound) and its
         // certificate, as for ours; its memory: TetGen's process's own.
         const double tet_seconds = rep.seconds + seconds_since(tc);
-        say("TetGen (" + rep.switches + "): " + std::to_string(tet.nodes.size()) + " nodes (" + std::to_string(rep.steiner_nodes) +
-            " inside), " + std::to_string(tet.cell_count()) + " tetrahedra, valid (" + std::to_string(c.predicates) +
-            " exact tests), periodic pairs " + std::to_string(c.periodic_pairs) + " off by " + sci(c.max_periodic_error) +
-            " at most; " + fixed(all, 3) + " s in " + std::to_string(study.runs.size()) + " run(s)");
+        say("TetGen (" + rep.switches + "): " + std::to_string(tet.nodes.size()) + " nodes (" +
+            std::to_string(rep.steiner_nodes) + " inside), " + std::to_string(tet.cell_count()) +
+            " tetrahedra, valid (" + std::to_string(c.predicates) + " exact tests), periodic pairs " +
+            std::to_string(c.periodic_pairs) + " off by " + sci(c.max_periodic_error) + " at most; " + fixed(all, 3) +
+            " s in " + std::to_string(study.runs.size()) + " run(s)");
         if (compare) {
             study.columns = {hybrid, split,
                              measure("TetGen", tet, threads, tet_seconds, std::max(rep.peak_mb, mem.megabytes()),
-                                     "TetGen's run + certificate " + fixed(tet_seconds, 3) + " s (all " + std::to_string(study.runs.size()) +
-                                         " runs to match the node count: " + fixed(all, 3) + " s)" +
-                                         (driver ? ", after turbo mesh" : ""))};
+                                     "TetGen's run + certificate " + fixed(tet_seconds, 3) + " s (all " +
+                                         std::to_string(study.runs.size()) + " runs to match the node count: " +
+                                         fixed(all, 3) + " s)" + (driver ? ", after turbo mesh" : ""))};
             add_estimates(study);
         }
         // Everything computed: now the files, then the table.
@@ -450,7 +474,8 @@ int main(int argc, char** argv) {
             if (json == "-") {
                 turbo::cli::write_output("-", [&](std::ostream& out) { write_json(out, study); });
             } else {
-                if (!json.empty()) turbo::write_file_atomically(json, [&](std::ostream& out) { write_json(out, study); });
+                if (!json.empty())
+                    turbo::write_file_atomically(json, [&](std::ostream& out) { write_json(out, study); });
                 turbo::cli::write_output("-", [&](std::ostream& out) { print_table(out, study); });
             }
         }

@@ -11,11 +11,11 @@
 #include "turbo/volume_io.h"
 #include "turbo/volume_mesh.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <optional>
-#include <sys/resource.h>
-#include <unistd.h>
 
 namespace {
 
@@ -35,8 +35,8 @@ public:
     void bar(int done, int total, const char* what) const {
         if (quiet_ || !tty_ || total <= 0) return;
         const int width = 30, fill = done * width / total;
-        std::fprintf(stderr, "\rturbo mesh: %-10s [%.*s%*s] %d/%d %s", stage_, fill,
-                     "##############################", width - fill, "", done, total, what);
+        std::fprintf(stderr, "\rturbo mesh: %-10s [%.*s%*s] %d/%d %s", stage_, fill, "##############################",
+                     width - fill, "", done, total, what);
         std::fflush(stderr);
     }
     // Clears a bar left on the terminal (before an error line).
@@ -95,7 +95,8 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
                  bad_quads, per);
     std::fprintf(stderr, "  min tau by span:");
     for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))
-        std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span, q[static_cast<std::size_t>(k)].min_tau);
+        std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span,
+                     q[static_cast<std::size_t>(k)].min_tau);
     std::fprintf(stderr, "\n  time:");
     double total = 0.0;
     auto time = [&](const char* stage, double s) {
@@ -112,8 +113,8 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
         if (!r.measured) continue;
         char ours[40];
         std::snprintf(ours, sizeof ours, "%.2f .. %.2f", r.ours.min_angle, r.ours.max_angle);
-        std::fprintf(stderr, "  %-34s %9.4f %15s | %9.4f %17s %8d\n", r.name, r.paper_tau, r.paper_angles, r.ours.min_tau,
-                     ours, r.ours.inverted);
+        std::fprintf(stderr, "  %-34s %9.4f %15s | %9.4f %17s %8d\n", r.name, r.paper_tau, r.paper_angles,
+                     r.ours.min_tau, ours, r.ours.inverted);
     }
 }
 
@@ -160,16 +161,20 @@ int mesh(int argc, char** argv) {
     bool msh22 = false, timings = false;
     po::options_description brief("turbo mesh options (--help-all: every option)");
     po::options_description rest;
+    // clang-format off
     brief.add_options()
         ("output,o", po::value(&output),
          "output file; its extension decides the format: .om (the stack), or the volume mesh as "
          ".vtu, .msh, .cgns or .su2 (see turbo-extrude)");
+    // clang-format on
     rest.add_options()("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument");
     turbo::cli::add_mesh_options(brief, rest, options, flags);
+    // clang-format off
     brief.add_options()
         ("tets", po::bool_switch(&options.extrude.tets), "volume mesh: split every cell into tetrahedra")
         ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)")
         ("timings", po::bool_switch(&timings), "print where the time went, stage by stage (also with -q), and the peak memory");
+    // clang-format on
     po::options_description common_rest("other options");
     turbo::cli::add_common_options(brief, common_rest, common, true);
     po::options_description all;
@@ -189,8 +194,10 @@ int mesh(int argc, char** argv) {
                                          "' (give .om for the stack, or .vtu, .msh, .cgns, .su2 for the volume mesh)");
         }
     }
-    if ((options.extrude.tets || msh22) && !volume) throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
-    if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh) throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
+    if ((options.extrude.tets || msh22) && !volume)
+        throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
+    if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh)
+        throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
     turbo::cli::finish_mesh_options(options, flags, common);
     options.volume = volume;
@@ -222,10 +229,11 @@ int mesh(int argc, char** argv) {
     progress.done("write", output, write_seconds);
     const turbo::MeshReport& report = result.report;
     if (report.inverted > 0)
-        std::cerr << "turbo mesh: note: " << report.inverted << " inverted triangles remain; min tau " << report.min_tau << "\n";
+        std::cerr << "turbo mesh: note: " << report.inverted << " inverted triangles remain; min tau " << report.min_tau
+                  << "\n";
     if (!report.settled)
-        std::cerr << "turbo mesh: note: smoothing and swapping did not settle within --max-rounds " << options.improve.max_rounds
-                  << " and --max-passes " << options.improve.swap.max_passes << "\n";
+        std::cerr << "turbo mesh: note: smoothing and swapping did not settle within --max-rounds "
+                  << options.improve.max_rounds << " and --max-passes " << options.improve.swap.max_passes << "\n";
     if (!common.quiet) summary(result.stack, report, write_seconds, common.threads);
     if (timings) print_timings(report, write_seconds);
     return 0;

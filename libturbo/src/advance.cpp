@@ -114,8 +114,10 @@ AdvanceReport advance_once(LayerStack& st, const AdvanceOptions& o) {
         rep.mapped_set = true;
     }
     so.layers = o.step > 0.0 ? rest : std::vector<int>{};
-    if (o.step == 0.0 && o.tuning.warm_start) smooth_layers_outward(st, so);
-    else if (o.step == 0.0 || !rest.empty()) smooth_layers(st, so);
+    if (o.step == 0.0 && o.tuning.warm_start)
+        smooth_layers_outward(st, so);
+    else if (o.step == 0.0 || !rest.empty())
+        smooth_layers(st, so);
     const OverallQuality q = overall_quality(st, o.improve.smooth.threads);
     rep.min_tau = q.min_tau;
     rep.inverted = q.inverted;
@@ -133,7 +135,8 @@ std::string unusable(const LayerStack& st, const AdvanceReport& r, int threads) 
     if (r.inverted > 0) return std::to_string(r.inverted) + " triangles stayed inverted after smoothing";
     for (const auto& q : stack_quality(st, threads))
         if (q.set && !(q.periodic_error <= 1e-9 * st.period()))
-            return "layer " + std::to_string(q.layer) + "'s periodic pairs are off by " + std::to_string(q.periodic_error);
+            return "layer " + std::to_string(q.layer) + "'s periodic pairs are off by " +
+                   std::to_string(q.periodic_error);
     return "";
 }
 
@@ -166,7 +169,8 @@ std::string layer_unusable(const LayerStack& st, int k) {
 bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
     const int L = st.layer_count(), src = st.source_layer;
     std::vector<std::string> why(static_cast<std::size_t>(L));
-    detail::parallel_for(L, o.improve.smooth.threads, [&](int k) { why[static_cast<std::size_t>(k)] = layer_unusable(st, k); });
+    detail::parallel_for(L, o.improve.smooth.threads,
+                         [&](int k) { why[static_cast<std::size_t>(k)] = layer_unusable(st, k); });
     if (!why[static_cast<std::size_t>(src)].empty()) return false;
     MapOptions mo;
     mo.method = o.method;
@@ -176,7 +180,8 @@ bool repair_layers(LayerStack& st, const AdvanceOptions& o, AdvanceReport& r) {
     for (const int dir : {1, -1})
         for (int k = src + dir; k >= 0 && k < L; k += dir) {
             if (why[static_cast<std::size_t>(k)].empty()) continue;
-            if (r.repaired_why.empty()) r.repaired_why = "layer " + std::to_string(k) + ": " + why[static_cast<std::size_t>(k)];
+            if (r.repaired_why.empty())
+                r.repaired_why = "layer " + std::to_string(k) + ": " + why[static_cast<std::size_t>(k)];
             mo.from_layer = k - dir;
             mo.layers = {k};
             try {

@@ -69,7 +69,8 @@ public:
     // Near 180 deg the cotangent is taken from the supplement (180 - deg is exact there), so
     // that it keeps its relative accuracy however close the bound comes to 180.
     explicit AngleBound(double deg)
-        : deg_(deg), cot_(deg <= 90.0 ? 1.0 / std::tan(deg / rad_to_deg) : -1.0 / std::tan((180.0 - deg) / rad_to_deg)) {}
+        : deg_(deg),
+          cot_(deg <= 90.0 ? 1.0 / std::tan(deg / rad_to_deg) : -1.0 / std::tan((180.0 - deg) / rad_to_deg)) {}
     bool below(double x, double d) const {  // angle_deg(x, d) < the bound
         const double cot = d / std::abs(x);
         if (cot > cot_ + cot_slack(cot_)) return true;

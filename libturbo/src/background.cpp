@@ -67,8 +67,8 @@ std::string layer_name(int k) { return "layer " + std::to_string(k); }
 // The stack's boundary as seen by the block construction, with positions on every layer.
 struct Frame {
     int ni = 0, L = 0;
-    std::vector<int> loop;  // outer boundary vertices, counter-clockwise, loop[0] = inlet lower corner
-    int c2 = 0, c3 = 0, c4 = 0;  // loop positions of the other corners (outlet lower, outlet upper, inlet upper)
+    std::vector<int> loop;        // outer boundary vertices, counter-clockwise, loop[0] = inlet lower corner
+    int c2 = 0, c3 = 0, c4 = 0;   // loop positions of the other corners (outlet lower, outlet upper, inlet upper)
     int in_mid = 0, out_mid = 0;  // loop positions of the inlet and outlet middle nodes
     std::vector<std::vector<Vec2>> ring, outer;  // per layer
 };
@@ -103,8 +103,8 @@ Frame make_frame(const LayerStack& st) {
     std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(first), loop.end());
     // The roles in loop order must read: corner, lower rib, corner, outlet, corner, upper rib,
     // corner, inlet.
-    const VertexRole expect[4] = {VertexRole::periodic_lower, VertexRole::outlet,
-                                  VertexRole::periodic_upper, VertexRole::inlet};
+    const VertexRole expect[4] = {VertexRole::periodic_lower, VertexRole::outlet, VertexRole::periodic_upper,
+                                  VertexRole::inlet};
     const char* names[4] = {"lower periodic rib", "outlet", "upper periodic rib", "inlet"};
     int corner_pos[4] = {0, 0, 0, 0};
     int side = 0;
@@ -113,7 +113,8 @@ Frame make_frame(const LayerStack& st) {
         const VertexRole r = i == loop.size() ? VertexRole::corner : st.role(OpenMesh::VertexHandle(loop[i]));
         if (r == VertexRole::corner) {
             if (count[static_cast<std::size_t>(side)] == 0)
-                throw InvalidInputError(std::string("the stack's ") + names[side] + " has no nodes between its corners");
+                throw InvalidInputError(std::string("the stack's ") + names[side] +
+                                        " has no nodes between its corners");
             ++side;
             if (side > 4 || (side == 4 && i != loop.size()))
                 throw InvalidInputError("the stack's outer boundary has more than four corners");
@@ -147,7 +148,8 @@ Frame make_frame(const LayerStack& st) {
     // The inlet and outlet nodes nearest the middle of their lines (reference layer).
     auto middle = [&](int from, int to) {
         const Vec2 a = f.outer[static_cast<std::size_t>(R)][static_cast<std::size_t>(from)];
-        const Vec2 b = f.outer[static_cast<std::size_t>(R)][static_cast<std::size_t>(to % static_cast<int>(loop.size()))];
+        const Vec2 b =
+            f.outer[static_cast<std::size_t>(R)][static_cast<std::size_t>(to % static_cast<int>(loop.size()))];
         const Vec2 mid = 0.5 * (a + b);
         int best = from + 1;
         for (int i = from + 1; i < to; ++i)
@@ -183,9 +185,11 @@ public:
             const double len = dir.norm();
             if (!(len > 0.0)) return -1.0;
             const Vec2 tr = (ring[static_cast<std::size_t>((d.ring + 1) % ni)] -
-                             ring[static_cast<std::size_t>((d.ring + ni - 1) % ni)]).normalized();
+                             ring[static_cast<std::size_t>((d.ring + ni - 1) % ni)])
+                                .normalized();
             const Vec2 tb = (outer[static_cast<std::size_t>((d.loop + 1) % no)] -
-                             outer[static_cast<std::size_t>((d.loop + no - 1) % no)]).normalized();
+                             outer[static_cast<std::size_t>((d.loop + no - 1) % no)])
+                                .normalized();
             s = std::min({s, -cross(tr, dir / len), cross(tb, -dir / len)});
         }
         return s;
@@ -201,16 +205,19 @@ public:
             for (int i = 0; i < ni; ++i) {
                 const int j = (i + 1) % ni;
                 if (i == d.ring || j == d.ring) continue;
-                if (segments_intersect(p, q, ring[static_cast<std::size_t>(i)], ring[static_cast<std::size_t>(j)])) return false;
+                if (segments_intersect(p, q, ring[static_cast<std::size_t>(i)], ring[static_cast<std::size_t>(j)]))
+                    return false;
             }
             for (int i = 0; i < no; ++i) {
                 const int j = (i + 1) % no;
                 if (i == d.loop || j == d.loop) continue;
-                if (segments_intersect(p, q, outer[static_cast<std::size_t>(i)], outer[static_cast<std::size_t>(j)])) return false;
+                if (segments_intersect(p, q, outer[static_cast<std::size_t>(i)], outer[static_cast<std::size_t>(j)]))
+                    return false;
             }
             for (const Divider& c : chosen) {
                 if (c.ring == d.ring || c.loop == d.loop) return false;  // corners must be distinct
-                if (segments_intersect(p, q, ring[static_cast<std::size_t>(c.ring)], outer[static_cast<std::size_t>(c.loop)]))
+                if (segments_intersect(p, q, ring[static_cast<std::size_t>(c.ring)],
+                                       outer[static_cast<std::size_t>(c.loop)]))
                     return false;
             }
         }
@@ -220,8 +227,8 @@ public:
     // The best divider over ring offsets [r0, r1] from ring index `base` and loop positions
     // [b0, b1]: the highest score; among those within 80 % of it, the one whose ring node is
     // nearest `prefer` (an offset).
-    Divider best(int base, int r0, int r1, int b0, int b1, int prefer,
-                 const std::vector<Divider>& chosen, const char* what) const {
+    Divider best(int base, int r0, int r1, int b0, int b1, int prefer, const std::vector<Divider>& chosen,
+                 const char* what) const {
         // Scores are cheap, crossing checks are not. Per ring node, the boundary nodes in
         // order of decreasing score; the best score of a ring node is that of its first
         // candidate that crosses nothing.
@@ -307,9 +314,9 @@ BackgroundMesh::BackgroundMesh(const LayerStack& st, int reference, double spaci
                                    "from the ring's lower side near the leading edge to the lower rib");
     chosen.push_back(d3);
     const int off3 = ((d3.ring - d1.ring) % ni + ni) % ni;
-    const Divider d5 = search.best(d1.ring, std::max(off3 + 1, lower_len / 2), lower_len - 1, d3.loop + 1,
-                                   f.c2 - 1, lower_len - 1, chosen,
-                                   "from the ring's lower side near the trailing edge to the lower rib");
+    const Divider d5 =
+        search.best(d1.ring, std::max(off3 + 1, lower_len / 2), lower_len - 1, d3.loop + 1, f.c2 - 1, lower_len - 1,
+                    chosen, "from the ring's lower side near the trailing edge to the lower rib");
     chosen.push_back(d5);
     // D6 (upper side near the trailing edge) and D4 (near the leading edge), to the upper rib,
     // which the loop runs from the outlet to the inlet.
@@ -317,11 +324,12 @@ BackgroundMesh::BackgroundMesh(const LayerStack& st, int reference, double spaci
                                    "from the ring's upper side near the trailing edge to the upper rib");
     chosen.push_back(d6);
     const int off6 = ((d6.ring - d2.ring) % ni + ni) % ni;
-    const Divider d4 = search.best(d2.ring, std::max(off6 + 1, upper_len / 2), upper_len - 1, d6.loop + 1,
-                                   f.c4 - 1, upper_len - 1, chosen,
-                                   "from the ring's upper side near the leading edge to the upper rib");
+    const Divider d4 =
+        search.best(d2.ring, std::max(off6 + 1, upper_len / 2), upper_len - 1, d6.loop + 1, f.c4 - 1, upper_len - 1,
+                    chosen, "from the ring's upper side near the leading edge to the upper rib");
     const Divider all[6] = {d1, d2, d3, d4, d5, d6};
-    for (int i = 0; i < 6; ++i) dividers_[static_cast<std::size_t>(i)] = {all[i].ring, f.loop[static_cast<std::size_t>(all[i].loop)]};
+    for (int i = 0; i < 6; ++i)
+        dividers_[static_cast<std::size_t>(i)] = {all[i].ring, f.loop[static_cast<std::size_t>(all[i].loop)]};
 
     // Chains of stack vertices.
     auto arc = [&](int from, int to) {  // ring, increasing index (cyclic), from -> to
@@ -346,17 +354,16 @@ BackgroundMesh::BackgroundMesh(const LayerStack& st, int reference, double spaci
     };
     auto seg = [&](const Divider& d) { return std::vector<int>{d.ring, f.loop[static_cast<std::size_t>(d.loop)]}; };
     // Divider legs run ring -> boundary; the blocks use them in either direction.
-    const std::vector<int> D1 = rev(seg(d1)), D2 = seg(d2), D3 = rev(seg(d3)), D4 = seg(d4),
-                           D5 = rev(seg(d5)), D6 = seg(d6);  // as the blocks use them
+    const std::vector<int> D1 = rev(seg(d1)), D2 = seg(d2), D3 = rev(seg(d3)), D4 = seg(d4), D5 = rev(seg(d5)),
+                           D6 = seg(d6);  // as the blocks use them
     const std::vector<int> rib_lo1 = outer(0, d3.loop), rib_lo2 = outer(d3.loop, d5.loop),
                            rib_lo3 = outer(d5.loop, f.c2);
     const std::vector<int> rib_up3 = rev(outer(f.c3, d6.loop)), rib_up2 = rev(outer(d6.loop, d4.loop)),
                            rib_up1 = rev(outer(d4.loop, f.c4));  // each upstream to downstream
     const std::vector<int> in_lo = rev(outer(f.in_mid, 0)), in_up = rev(outer(f.c4, f.in_mid));
     const std::vector<int> out_lo = outer(f.c2, f.out_mid), out_up = outer(f.out_mid, f.c3);
-    const std::vector<int> arc13 = arc(d1.ring, d3.ring), arc35 = arc(d3.ring, d5.ring),
-                           arc52 = arc(d5.ring, d2.ring), arc26 = arc(d2.ring, d6.ring),
-                           arc64 = arc(d6.ring, d4.ring), arc41 = arc(d4.ring, d1.ring);
+    const std::vector<int> arc13 = arc(d1.ring, d3.ring), arc35 = arc(d3.ring, d5.ring), arc52 = arc(d5.ring, d2.ring),
+                           arc26 = arc(d2.ring, d6.ring), arc64 = arc(d6.ring, d4.ring), arc41 = arc(d4.ring, d1.ring);
 
     // Counts: cells of about `spacing` on the reference layer, equal on opposite sides.
     if (spacing <= 0.0) {
@@ -385,16 +392,12 @@ BackgroundMesh::BackgroundMesh(const LayerStack& st, int reference, double spaci
         b.sides = {std::move(bottom), std::move(right), std::move(top), std::move(left)};
         blocks_.push_back(std::move(b));
     };
-    block("upstream lower", {leg(rib_lo1, A)}, {leg(D3, C), leg(rev(arc13), G)}, {leg(D1, A)},
-          {leg(in_lo, C + G)});
-    block("upstream upper", {leg(D1, A)}, {leg(rev(arc41), H), leg(D4, D)}, {leg(rib_up1, A)},
-          {leg(in_up, D + H)});
+    block("upstream lower", {leg(rib_lo1, A)}, {leg(D3, C), leg(rev(arc13), G)}, {leg(D1, A)}, {leg(in_lo, C + G)});
+    block("upstream upper", {leg(D1, A)}, {leg(rev(arc41), H), leg(D4, D)}, {leg(rib_up1, A)}, {leg(in_up, D + H)});
     block("passage lower", {leg(rib_lo2, E)}, {leg(D5, C)}, {leg(arc35, E)}, {leg(D3, C)});
     block("passage upper", {leg(rev(arc64), F)}, {leg(D6, D)}, {leg(rib_up2, F)}, {leg(D4, D)});
-    block("downstream lower", {leg(rib_lo3, B)}, {leg(out_lo, C + I)}, {leg(D2, B)},
-          {leg(D5, C), leg(arc52, I)});
-    block("downstream upper", {leg(D2, B)}, {leg(out_up, D + J)}, {leg(rib_up3, B)},
-          {leg(arc26, J), leg(D6, D)});
+    block("downstream lower", {leg(rib_lo3, B)}, {leg(out_lo, C + I)}, {leg(D2, B)}, {leg(D5, C), leg(arc52, I)});
+    block("downstream upper", {leg(D2, B)}, {leg(out_up, D + J)}, {leg(rib_up3, B)}, {leg(arc26, J), leg(D6, D)});
     plans_.resize(blocks_.size());
     for (std::size_t b = 0; b < blocks_.size(); ++b) plan_block(st, blocks_[b], plans_[b]);
 }
@@ -435,8 +438,8 @@ void BackgroundMesh::plan_block(const LayerStack& st, Block& block, Plan& plan) 
         for (double& x : f) x /= f.back();
         return f;
     };
-    const std::vector<double> fb = fractions(plan.side[0]), fr = fractions(plan.side[1]),
-                              ft = fractions(plan.side[2]), fl = fractions(plan.side[3]);
+    const std::vector<double> fb = fractions(plan.side[0]), fr = fractions(plan.side[1]), ft = fractions(plan.side[2]),
+                              fl = fractions(plan.side[3]);
     plan.xi_eta.resize(static_cast<std::size_t>((block.ni + 1) * (block.nj + 1)));
     for (int j = 0; j <= block.nj; ++j)
         for (int i = 0; i <= block.ni; ++i) {
@@ -458,7 +461,8 @@ std::vector<Vec2> BackgroundMesh::grid(int k, int b) const {
         return Vec2((1.0 - p.w) * a[0] + p.w * c[0], (1.0 - p.w) * a[1] + p.w * c[1]);
     };
     const int ni = block.ni, nj = block.nj;
-    std::vector<Vec2> B(static_cast<std::size_t>(ni + 1)), T(B.size()), Lf(static_cast<std::size_t>(nj + 1)), Rt(Lf.size());
+    std::vector<Vec2> B(static_cast<std::size_t>(ni + 1)), T(B.size()), Lf(static_cast<std::size_t>(nj + 1)),
+        Rt(Lf.size());
     for (int i = 0; i <= ni; ++i) {
         B[static_cast<std::size_t>(i)] = at(plan.side[0][static_cast<std::size_t>(i)]);
         T[static_cast<std::size_t>(i)] = at(plan.side[2][static_cast<std::size_t>(i)]);
@@ -472,16 +476,20 @@ std::vector<Vec2> BackgroundMesh::grid(int k, int b) const {
     for (int j = 0; j <= nj; ++j)
         for (int i = 0; i <= ni; ++i) {
             Vec2& out = g[static_cast<std::size_t>(i + (ni + 1) * j)];
-            if (j == 0) out = B[static_cast<std::size_t>(i)];
-            else if (j == nj) out = T[static_cast<std::size_t>(i)];
-            else if (i == 0) out = Lf[static_cast<std::size_t>(j)];
-            else if (i == ni) out = Rt[static_cast<std::size_t>(j)];
+            if (j == 0)
+                out = B[static_cast<std::size_t>(i)];
+            else if (j == nj)
+                out = T[static_cast<std::size_t>(i)];
+            else if (i == 0)
+                out = Lf[static_cast<std::size_t>(j)];
+            else if (i == ni)
+                out = Rt[static_cast<std::size_t>(j)];
             else {
                 const auto [xi, eta] = plan.xi_eta[static_cast<std::size_t>(i + (ni + 1) * j)];
-                out = (1.0 - eta) * B[static_cast<std::size_t>(i)] + eta * T[static_cast<std::size_t>(i)] +
-                      (1.0 - xi) * Lf[static_cast<std::size_t>(j)] + xi * Rt[static_cast<std::size_t>(j)] -
-                      ((1.0 - xi) * (1.0 - eta) * p00 + xi * (1.0 - eta) * p10 + xi * eta * p11 +
-                       (1.0 - xi) * eta * p01);
+                out =
+                    (1.0 - eta) * B[static_cast<std::size_t>(i)] + eta * T[static_cast<std::size_t>(i)] +
+                    (1.0 - xi) * Lf[static_cast<std::size_t>(j)] + xi * Rt[static_cast<std::size_t>(j)] -
+                    ((1.0 - xi) * (1.0 - eta) * p00 + xi * (1.0 - eta) * p10 + xi * eta * p11 + (1.0 - xi) * eta * p01);
             }
         }
     return g;

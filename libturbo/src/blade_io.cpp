@@ -20,8 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
 }
 
@@ -55,9 +54,7 @@ public:
     int number() const { return number_; }
     const std::string& name() const { return name_; }
     std::string here() const { return name_ + ":" + std::to_string(number_); }
-    [[noreturn]] void fail(const std::string& what) const {
-        throw InvalidInputError(here() + ": " + what);
-    }
+    [[noreturn]] void fail(const std::string& what) const { throw InvalidInputError(here() + ": " + what); }
 
 private:
     std::istream& in_;
@@ -92,12 +89,10 @@ std::optional<double> parse_double(const std::string& s) {
 }
 
 // Numbers of a point line: exactly `n` finite numbers.
-std::vector<double> numbers(const LineReader& r, const std::string& line, std::size_t n,
-                            const char* what) {
+std::vector<double> numbers(const LineReader& r, const std::string& line, std::size_t n, const char* what) {
     const std::vector<std::string> t = tokens(line);
     if (t.size() != n)
-        r.fail(std::string("expected ") + std::to_string(n) + " numbers (" + what + "), got '" +
-               line + "'");
+        r.fail(std::string("expected ") + std::to_string(n) + " numbers (" + what + "), got '" + line + "'");
     std::vector<double> v;
     for (const std::string& s : t) {
         const auto d = parse_double(s);
@@ -197,9 +192,8 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
             (key == "hub" ? b.hub_line : b.shroud_line) = r.number();
             for (long i = 0; i < n; ++i) {
                 if (!r.next(line))
-                    throw InvalidInputError(name + ": truncated: the " + key + " curve has " +
-                                            std::to_string(i) + " of " + std::to_string(n) +
-                                            " points");
+                    throw InvalidInputError(name + ": truncated: the " + key + " curve has " + std::to_string(i) +
+                                            " of " + std::to_string(n) + " points");
                 const auto v = numbers(r, line, 2, "z r");
                 curve.emplace_back(v[0], v[1]);
             }
@@ -219,10 +213,8 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
             s.points.reserve(static_cast<std::size_t>(std::min(n, 4096L)));
             for (long i = 0; i < n; ++i) {
                 if (!r.next(line))
-                    throw InvalidInputError(name + ": truncated: section " +
-                                            std::to_string(b.sections.size() + 1) + " has " +
-                                            std::to_string(i) + " of " + std::to_string(n) +
-                                            " points");
+                    throw InvalidInputError(name + ": truncated: section " + std::to_string(b.sections.size() + 1) +
+                                            " has " + std::to_string(i) + " of " + std::to_string(n) + " points");
                 if (i == 0) s.line = r.number();
                 const auto v = numbers(r, line, 3, "x y z");
                 s.points.emplace_back(v[0], v[1], v[2]);
@@ -234,8 +226,7 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
         }
     }
     if (!units) throw InvalidInputError(name + ": units missing (add 'units m', cm, mm, in or ft)");
-    if (!have_kind)
-        throw InvalidInputError(name + ": the machine is missing ('annular N' or 'cascade PITCH')");
+    if (!have_kind) throw InvalidInputError(name + ": the machine is missing ('annular N' or 'cascade PITCH')");
     if (b.kind == MachineKind::annular) {
         if (b.hub.empty()) throw InvalidInputError(name + ": the hub curve is missing");
         if (b.shroud.empty()) throw InvalidInputError(name + ": the shroud curve is missing");
@@ -301,8 +292,7 @@ Vec3 to_z_axis(const Vec3& p, char axis) {
     return p;
 }
 
-std::string resolve(const fs::path& inf, const std::string& named, const std::string& key,
-                    int line) {
+std::string resolve(const fs::path& inf, const std::string& named, const std::string& key, int line) {
     const fs::path dir = inf.parent_path();
     fs::path p(named);
     if (p.is_relative()) p = dir / p;
@@ -351,8 +341,8 @@ Blade read_bladegen(const std::string& inf_path) {
     if (const auto it = keys.find("axis of rotation"); it != keys.end()) {
         const std::string a = lower(it->second.first);
         if (a != "x" && a != "y" && a != "z")
-            throw InvalidInputError(at(it->second.second) + ": unknown axis of rotation '" +
-                                    it->second.first + "' (expected X, Y or Z)");
+            throw InvalidInputError(at(it->second.second) + ": unknown axis of rotation '" + it->second.first +
+                                    "' (expected X, Y or Z)");
         axis = a[0];
     }
     const auto& units = need("Geometry Units");
@@ -362,8 +352,10 @@ Blade read_bladegen(const std::string& inf_path) {
     const auto& sets = need("Number of Blade Sets");
     const auto n = parse_double(sets.first);
     if (!n || *n != std::floor(*n) || *n < 1 || *n > 1e6)
-        throw InvalidInputError(at(sets.second) + ": the number of blade sets must be a whole "
-                                "number >= 1, got '" + sets.first + "'");
+        throw InvalidInputError(at(sets.second) +
+                                ": the number of blade sets must be a whole "
+                                "number >= 1, got '" +
+                                sets.first + "'");
     b.blade_count = static_cast<int>(*n);
     if (const auto it = keys.find("number of blades per set"); it != keys.end()) {
         const auto per = parse_double(it->second.first);
@@ -371,8 +363,7 @@ Blade read_bladegen(const std::string& inf_path) {
             throw InvalidInputError(at(it->second.second) +
                                     ": the number of blades per set must be a whole number >= 1");
         if (*per != 1)
-            throw InvalidInputError(at(it->second.second) +
-                                    ": blade sets with splitter blades are not supported");
+            throw InvalidInputError(at(it->second.second) + ": blade sets with splitter blades are not supported");
     }
 
     const fs::path inf(inf_path);
@@ -455,15 +446,13 @@ void write_native_blade(std::ostream& out, const Blade& b, const std::string& co
         }
     } else {
         os << "cascade " << Num{b.pitch} << "\n";
-        os << "span " << Num{b.span_hub} << ' ' << Num{b.span_shroud}
-           << "  # z of hub and shroud planes\n";
+        os << "span " << Num{b.span_hub} << ' ' << Num{b.span_shroud} << "  # z of hub and shroud planes\n";
     }
     for (const BladeSection& s : b.sections) {
         os << "section " << s.points.size();
         if (!s.label.empty()) os << ' ' << s.label;
         os << "\n";
-        for (const Vec3& p : s.points)
-            os << Num{p.x()} << ' ' << Num{p.y()} << ' ' << Num{p.z()} << "\n";
+        for (const Vec3& p : s.points) os << Num{p.x()} << ' ' << Num{p.y()} << ' ' << Num{p.z()} << "\n";
     }
     out << os.str();
     if (!out) throw IOError("write error");

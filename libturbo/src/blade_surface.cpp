@@ -38,8 +38,8 @@ std::string where(const Blade& blade, std::size_t k) {
 // derivative weights dw. `second[i][k]` maps knot values to the second derivative at knot i.
 // Beyond the end knots the spline continues as its tangent line (C2, as the natural end
 // condition has zero curvature there).
-void spline_weights(const std::vector<double>& x, const std::vector<std::vector<double>>& second,
-                    double at, std::vector<double>& w, std::vector<double>& dw) {
+void spline_weights(const std::vector<double>& x, const std::vector<std::vector<double>>& second, double at,
+                    std::vector<double>& w, std::vector<double>& dw) {
     const std::size_t K = x.size();
     w.assign(K, 0.0);
     dw.assign(K, 0.0);
@@ -125,21 +125,18 @@ SectionCoordinates section_coordinates(const Blade& blade, std::size_t k, const 
     const std::vector<Vec3>& pts = blade.sections[k].points;
     const std::size_t n = pts.size();
     if (n < 8)
-        throw InvalidInputError(where(blade, k) + " has " + std::to_string(n) +
-                                " points; at least 8 are needed");
+        throw InvalidInputError(where(blade, k) + " has " + std::to_string(n) + " points; at least 8 are needed");
     SectionCoordinates c{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
     std::vector<double>&t = c.t, &s = c.s, &theta = c.theta;
     for (std::size_t j = 0; j < n; ++j) {
         const Vec3& p = pts[j];
         if (!p.allFinite())
-            throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 1) +
-                                    " is not finite");
+            throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 1) + " is not finite");
         Vec2 mer;
         if (annular) {
             const double r = std::hypot(p.x(), p.y());
             if (!(r > 0.0))
-                throw InvalidInputError(where(blade, k) + ": point " +
-                                        std::to_string(j + 1) + " lies on the axis");
+                throw InvalidInputError(where(blade, k) + ": point " + std::to_string(j + 1) + " lies on the axis");
             mer = {p.z(), r};
             theta[j] = std::atan2(p.y(), p.x());
             if (j > 0) theta[j] = theta[j - 1] + wrap_pi(theta[j] - theta[j - 1]);
@@ -188,7 +185,8 @@ void check_section_loop(const Blade& blade, std::size_t k, const std::vector<Vec
     std::vector<Vec2> next = q;
     for (Vec2& v : next) v.y() += period;
     if (polygons_overlap(q, next))
-        throw InvalidInputError(where(blade, k) + " overlaps its neighbour one pitch "
+        throw InvalidInputError(where(blade, k) +
+                                " overlaps its neighbour one pitch "
                                 "away: the blade count or pitch is wrong");
 }
 
@@ -215,30 +213,26 @@ SectionLoop loop_order(const std::vector<Vec2>& q) {
     std::rotate(order.begin(), order.begin() + a, order.end());
     const std::size_t te = (b + n - a) % n;
     std::vector<double> len(n + 1, 0.0);
-    for (std::size_t j = 0; j < n; ++j)
-        len[j + 1] = len[j] + (q[order[(j + 1) % n]] - q[order[j]]).norm();
+    for (std::size_t j = 0; j < n; ++j) len[j + 1] = len[j] + (q[order[(j + 1) % n]] - q[order[j]]).norm();
     lp.u.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
-        lp.u[j] = j <= te ? len[j] / len[te]
-                          : 1.0 + (len[j] - len[te]) / (len[n] - len[te]);
+        lp.u[j] = j <= te ? len[j] / len[te] : 1.0 + (len[j] - len[te]) / (len[n] - len[te]);
     }
     lp.u[te] = 1.0;
     return lp;
 }
 
 // Section \p k (k > 0) must lie above the one before it, at its mean span and everywhere.
-void check_above(const Blade& blade, std::size_t k, const std::vector<double>& spans,
-                 const std::vector<double>& smin, const std::vector<double>& smax) {
+void check_above(const Blade& blade, std::size_t k, const std::vector<double>& spans, const std::vector<double>& smin,
+                 const std::vector<double>& smax) {
     const double sigma = spans[k];
     if (!(sigma > spans[k - 1]))
         throw InvalidInputError(where(blade, k) + " lies at " + percent(sigma) +
-                                " span, not above the section before it at " +
-                                percent(spans[k - 1]) +
+                                " span, not above the section before it at " + percent(spans[k - 1]) +
                                 ": sections must run from hub to shroud");
     if (smin[k] <= smax[k - 1])
-        throw InvalidInputError(where(blade, k) + " crosses the section before it: it " +
-                                "reaches down to " + percent(smin[k]) +
-                                " span, the other up to " + percent(smax[k - 1]));
+        throw InvalidInputError(where(blade, k) + " crosses the section before it: it " + "reaches down to " +
+                                percent(smin[k]) + " span, the other up to " + percent(smax[k - 1]));
 }
 
 // At least two sections, reaching within \p reach of span of the hub and of the shroud.
@@ -277,8 +271,7 @@ Vec2 LayerSection::trailing_edge() const {
     return points[i];
 }
 
-BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& options)
-    : blade_(blade), map_(blade) {
+BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& options) : blade_(blade), map_(blade) {
     const std::size_t K = blade.sections.size();
     if (K == 0) throw InvalidInputError(blade.source + ": no blade sections");
     const bool annular = blade.kind == MachineKind::annular;

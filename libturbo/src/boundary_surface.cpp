@@ -48,7 +48,8 @@ BoundarySurface boundary_surface(const VolumeMesh& vm) {
     for (int pi = 0; pi < patch_count; ++pi) {
         const Patch p = static_cast<Patch>(pi);
         const PatchFaces& f = vm.patches[static_cast<std::size_t>(pi)];
-        for (std::size_t t = 0; t + 2 < f.triangles.size(); t += 3) add(p, f.triangles[t], f.triangles[t + 1], f.triangles[t + 2]);
+        for (std::size_t t = 0; t + 2 < f.triangles.size(); t += 3)
+            add(p, f.triangles[t], f.triangles[t + 1], f.triangles[t + 2]);
         for (std::size_t q = 0; q + 3 < f.quads.size(); q += 4) {
             const NodeId* n = f.quads.data() + q;
             // Measured on periodic_lower's partners for periodic_upper (the map is rigid, so the
@@ -59,7 +60,8 @@ BoundarySurface boundary_surface(const VolumeMesh& vm) {
                 if (p == Patch::periodic_upper) {
                     const auto it = lower_of.find(n[k]);
                     if (it == lower_of.end())
-                        throw InvalidInputError("periodic_upper node " + std::to_string(n[k]) + " has no periodic partner");
+                        throw InvalidInputError("periodic_upper node " + std::to_string(n[k]) +
+                                                " has no periodic partner");
                     m[k] = it->second;
                 }
             }
@@ -95,7 +97,8 @@ std::string SurfaceCheck::describe() const {
         os << sep << "enclosed volume " << enclosed_volume << " (normals not outward)";
         sep = ", ";
     }
-    if (!(max_periodic_error <= 1e-12)) os << sep << "periodic nodes off by " << max_periodic_error << " of the passage's size";
+    if (!(max_periodic_error <= 1e-12))
+        os << sep << "periodic nodes off by " << max_periodic_error << " of the passage's size";
     return os.str();
 }
 
@@ -108,16 +111,16 @@ SurfaceCheck check_surface(const BoundarySurface& s) {
     for (std::size_t t = 0; t < s.triangles.size(); ++t) {
         for (NodeId v : s.triangles[t])
             if (v < 0 || v >= n)
-                throw InvalidInputError("surface triangle " + std::to_string(t) + " names node " + std::to_string(v) + " of " +
-                                        std::to_string(n));
+                throw InvalidInputError("surface triangle " + std::to_string(t) + " names node " + std::to_string(v) +
+                                        " of " + std::to_string(n));
         if (static_cast<int>(s.patch[t]) < 0 || static_cast<int>(s.patch[t]) >= patch_count)
             throw InvalidInputError("surface triangle " + std::to_string(t) + " has no patch (" +
                                     std::to_string(static_cast<int>(s.patch[t])) + ")");
     }
     for (const auto& [a, b] : s.periodic)
         if (a < 0 || a >= n || b < 0 || b >= n)
-            throw InvalidInputError("a periodic pair (" + std::to_string(a) + ", " + std::to_string(b) + ") names a node outside the surface's " +
-                                    std::to_string(n));
+            throw InvalidInputError("a periodic pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                                    ") names a node outside the surface's " + std::to_string(n));
     SurfaceCheck r;
     r.triangles = s.triangles.size();
     // Directed edges, sorted by their undirected key: each undirected edge must be run once each way.
@@ -137,7 +140,8 @@ SurfaceCheck check_surface(const BoundarySurface& s) {
     }
     const double size = s.nodes.empty() ? 1.0 : std::max((hi - lo).norm(), std::numeric_limits<double>::min());
     for (const auto& t : s.triangles) {
-        const Vec3 a = s.nodes[static_cast<std::size_t>(t[0])] - centre, b = s.nodes[static_cast<std::size_t>(t[1])] - centre,
+        const Vec3 a = s.nodes[static_cast<std::size_t>(t[0])] - centre,
+                   b = s.nodes[static_cast<std::size_t>(t[1])] - centre,
                    c = s.nodes[static_cast<std::size_t>(t[2])] - centre;
         if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || (b - a).cross(c - a).norm() == 0.0) ++r.degenerate;
         r.enclosed_volume += a.dot(b.cross(c)) / 6.0;
@@ -151,19 +155,25 @@ SurfaceCheck check_surface(const BoundarySurface& s) {
     });
     for (std::size_t i = 0; i < half.size();) {
         std::size_t j = i, fwd = 0;
-        while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) fwd += half[j++].forward ? 1 : 0;
+        while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi)
+            fwd += half[j++].forward ? 1 : 0;
         const std::size_t uses = j - i;
         ++r.edges;
-        if (uses == 1) ++r.open_edges;
-        else if (uses > 2) ++r.nonmanifold_edges;
-        else if (fwd != 1) ++r.misoriented_edges;
+        if (uses == 1)
+            ++r.open_edges;
+        else if (uses > 2)
+            ++r.nonmanifold_edges;
+        else if (fwd != 1)
+            ++r.misoriented_edges;
         i = j;
     }
     // Periodic faces: each lower triangle's image (its nodes' partners) is an upper triangle.
     std::unordered_map<NodeId, NodeId> upper_of;
     for (const auto& [a, b] : s.periodic) {
         upper_of.emplace(a, b);
-        const double d = (s.periodic_image(s.nodes[static_cast<std::size_t>(a)]) - s.nodes[static_cast<std::size_t>(b)]).norm() / size;
+        const double d =
+            (s.periodic_image(s.nodes[static_cast<std::size_t>(a)]) - s.nodes[static_cast<std::size_t>(b)]).norm() /
+            size;
         if (!(d <= r.max_periodic_error)) r.max_periodic_error = d;
     }
     std::vector<std::array<NodeId, 3>> images, uppers;

@@ -52,8 +52,10 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
     for (const CellBlock& b : m.cells) longest = std::max(longest, b.nodes.size());
     const auto cap = static_cast<std::size_t>(std::numeric_limits<cgsize_t>::max());
     if (m.nodes.size() + 1 > cap || m.cell_count() + m.face_count() + 1 > cap || longest > cap)
-        throw IOError("CGNS: " + std::to_string(m.nodes.size()) + " nodes and " + std::to_string(m.cell_count() + m.face_count()) +
-                      " elements (" + std::to_string(longest) + " connectivity entries) do not fit this CGNS library's " + std::to_string(8 * sizeof(cgsize_t)) + "-bit indices");
+        throw IOError("CGNS: " + std::to_string(m.nodes.size()) + " nodes and " +
+                      std::to_string(m.cell_count() + m.face_count()) + " elements (" + std::to_string(longest) +
+                      " connectivity entries) do not fit this CGNS library's " + std::to_string(8 * sizeof(cgsize_t)) +
+                      "-bit indices");
     CgnsFile file(path);
     const int fn = file.fn();
     int B = 0, Z = 0, C = 0, S = 0, BC = 0, I = 0;
@@ -73,12 +75,14 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
         for (int d = 0; d < 3; ++d) {
             for (std::size_t i = 0; i < c.size(); ++i) c[i] = m.nodes[i][d];
             CgnsFile::check(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), names[d], c.data(), &C), "coordinates");
-            CgnsFile::check(cg_goto(fn, B, "Zone_t", Z, "GridCoordinates_t", 1, "DataArray_t", C, "end"), "coordinates");
+            CgnsFile::check(cg_goto(fn, B, "Zone_t", Z, "GridCoordinates_t", 1, "DataArray_t", C, "end"),
+                            "coordinates");
             CgnsFile::check(cg_exponents_write(CGNS_ENUMV(RealSingle), length), "coordinate units");
         }
     }
     cgsize_t next = 1;  // element numbers run on across sections
-    auto section = [&](const std::string& name, CGNS_ENUMT(ElementType_t) type, const std::vector<NodeId>& ids, int nv) {
+    auto section = [&](const std::string& name, CGNS_ENUMT(ElementType_t) type, const std::vector<NodeId>& ids,
+                       int nv) {
         if (ids.empty()) return;
         std::vector<cgsize_t> conn = detail::huge_vector<cgsize_t>(ids.size());
         for (std::size_t i = 0; i < ids.size(); ++i) conn[i] = static_cast<cgsize_t>(ids[i] + 1);
@@ -107,8 +111,10 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
                                               ? CGNS_ENUMV(BCTypeUserDefined)
                                               : CGNS_ENUMV(BCWall);
         const cgsize_t range[2] = {first, next - 1};
-        CgnsFile::check(cg_boco_write(fn, B, Z, name.c_str(), type, CGNS_ENUMV(PointRange), 2, range, &BC), "boundary condition");
-        CgnsFile::check(cg_boco_gridlocation_write(fn, B, Z, BC, CGNS_ENUMV(FaceCenter)), "boundary condition location");
+        CgnsFile::check(cg_boco_write(fn, B, Z, name.c_str(), type, CGNS_ENUMV(PointRange), 2, range, &BC),
+                        "boundary condition");
+        CgnsFile::check(cg_boco_gridlocation_write(fn, B, Z, BC, CGNS_ENUMV(FaceCenter)),
+                        "boundary condition location");
     }
     // The periodic pair, both ways: each node of one side with its twin on the other, and the
     // transform from this side to the donor side.
@@ -123,10 +129,10 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
             const auto& here = dir > 0 ? lower : upper;
             const auto& there = dir > 0 ? upper : lower;
             const char* name = dir > 0 ? "periodic_lower_to_upper" : "periodic_upper_to_lower";
-            CgnsFile::check(cg_conn_write(fn, B, Z, name, CGNS_ENUMV(Vertex), CGNS_ENUMV(Abutting1to1), CGNS_ENUMV(PointList),
-                                          static_cast<cgsize_t>(here.size()), here.data(), volume_name(),
-                                          CGNS_ENUMV(Unstructured), CGNS_ENUMV(PointListDonor), CGNS_ENUMV(Integer),
-                                          static_cast<cgsize_t>(there.size()), there.data(), &I),
+            CgnsFile::check(cg_conn_write(fn, B, Z, name, CGNS_ENUMV(Vertex), CGNS_ENUMV(Abutting1to1),
+                                          CGNS_ENUMV(PointList), static_cast<cgsize_t>(here.size()), here.data(),
+                                          volume_name(), CGNS_ENUMV(Unstructured), CGNS_ENUMV(PointListDonor),
+                                          CGNS_ENUMV(Integer), static_cast<cgsize_t>(there.size()), there.data(), &I),
                             "periodic connectivity");
             const float centre[3] = {0.0f, 0.0f, 0.0f};
             const float angle[3] = {0.0f, 0.0f, annular ? static_cast<float>(dir * m.period) : 0.0f};
@@ -136,7 +142,8 @@ void write_cgns(const std::string& path, const VolumeMesh& m) {
                 CgnsFile::check(cg_goto(fn, B, "Zone_t", Z, "ZoneGridConnectivity_t", 1, "GridConnectivity_t", I,
                                         "GridConnectivityProperty_t", 1, "Periodic_t", 1, "DataArray_t", a, "end"),
                                 "periodic transform");
-                CgnsFile::check(cg_exponents_write(CGNS_ENUMV(RealSingle), a == 2 ? radians : length), "periodic transform units");
+                CgnsFile::check(cg_exponents_write(CGNS_ENUMV(RealSingle), a == 2 ? radians : length),
+                                "periodic transform units");
             }
         }
     }

@@ -21,7 +21,8 @@ inline std::vector<char> chosen_layers(const LayerStack& st, const std::vector<i
     }
     for (int k : listed) {
         if (k < 0 || k >= L) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-        if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+        if (!st.layer(k).interior_set)
+            throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
         chosen[static_cast<std::size_t>(k)] = 1;
     }
     return chosen;

@@ -17,13 +17,20 @@ namespace turbo {
 
 const char* patch_name(Patch p) {
     switch (p) {
-        case Patch::hub: return "hub";
-        case Patch::shroud: return "shroud";
-        case Patch::blade: return "blade";
-        case Patch::inlet: return "inlet";
-        case Patch::outlet: return "outlet";
-        case Patch::periodic_lower: return "periodic_lower";
-        case Patch::periodic_upper: return "periodic_upper";
+        case Patch::hub:
+            return "hub";
+        case Patch::shroud:
+            return "shroud";
+        case Patch::blade:
+            return "blade";
+        case Patch::inlet:
+            return "inlet";
+        case Patch::outlet:
+            return "outlet";
+        case Patch::periodic_lower:
+            return "periodic_lower";
+        case Patch::periodic_upper:
+            return "periodic_upper";
     }
     return "?";
 }
@@ -100,8 +107,9 @@ OuterLoop outer_loop(const LayerStack& st) {
             const int v = loop[i % loop.size()];
             sides[s]->push_back(v);
             if (i != a && i != b && st.role(OpenMesh::VertexHandle(v)) != expect[s])
-                throw InvalidInputError("vertex " + std::to_string(v) + " (" + role_name(st.role(OpenMesh::VertexHandle(v))) +
-                                        ") lies on the " + names[s] + " side of the outer boundary");
+                throw InvalidInputError("vertex " + std::to_string(v) + " (" +
+                                        role_name(st.role(OpenMesh::VertexHandle(v))) + ") lies on the " + names[s] +
+                                        " side of the outer boundary");
         }
     }
     return out;
@@ -109,9 +117,7 @@ OuterLoop outer_loop(const LayerStack& st) {
 
 void push(std::vector<NodeId>& out, std::initializer_list<NodeId> ids) { out.insert(out.end(), ids); }
 
-double orient3(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) {
-    return (q - p).cross(r - p).dot(s - p);
-}
+double orient3(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s) { return (q - p).cross(r - p).dot(s - p); }
 
 // The conforming tetrahedral split. Every vertical quad face (an edge (u, v) of the triangle
 // or O-grid region on a slab between layers k and k + 1) gets one diagonal, shared by the cells
@@ -202,9 +208,7 @@ public:
     }
 
     // Whether the outward side face (u, v, v', u') splits along f[0] - f[2] (else f[1] - f[3]).
-    bool first(const std::array<NodeId, 4>& f) const {
-        return first(face_id(f[0], f[1]), f);
-    }
+    bool first(const std::array<NodeId, 4>& f) const { return first(face_id(f[0], f[1]), f); }
     // The same for face number `id`.
     bool first(std::size_t id, const std::array<NodeId, 4>& f) const {
         return rep(f[0]) < rep(f[1]) ? bits_[id] != 0 : bits_[id] == 0;  // the diagonal from u's bottom
@@ -230,7 +234,8 @@ private:
     }
     void number_faces() {
         for (std::size_t c = 0; c < prisms_.size() && layers_[c] == layers_[0]; ++c)
-            for (std::size_t i = 0; i < 3; ++i) edges_.emplace(edge_key(prisms_[c][i], prisms_[c][(i + 1) % 3]), edges_.size());
+            for (std::size_t i = 0; i < 3; ++i)
+                edges_.emplace(edge_key(prisms_[c][i], prisms_[c][(i + 1) % 3]), edges_.size());
         E_ = edges_.size();
         bits_.assign(E_ * slabs_, 2);  // 2: not yet decided
         cells_of_face_.assign(E_ * slabs_, {-1, -1});
@@ -276,7 +281,8 @@ private:
         }
         if (hub < 0) return false;
         std::array<NodeId, 6> q = p;
-        if (hub == q[3] || hub == q[4] || hub == q[5]) q = {q[3], q[5], q[4], q[0], q[2], q[1]};  // upside down, still positive
+        if (hub == q[3] || hub == q[4] || hub == q[5])
+            q = {q[3], q[5], q[4], q[0], q[2], q[1]};  // upside down, still positive
         while (q[0] != hub) q = {q[1], q[2], q[0], q[4], q[5], q[3]};
         const NodeId a = q[0], b = q[1], cc = q[2], a1 = q[3], b1 = q[4], c1 = q[5];
         t[0] = {a, b1, c1, a1};
@@ -388,7 +394,7 @@ private:
     const TriMesh& m;
     const int L, ni, nj;
     const OuterLoop loop;
-    const int n;    // the stack's vertices
+    const int n;     // the stack's vertices
     const NodeId N;  // nodes per layer: the vertices, then the O-grid's inner rings
     VolumeMesh vm;
     std::vector<std::array<NodeId, 3>> tri;   // per face
@@ -396,8 +402,15 @@ private:
 };
 
 Extruder::Extruder(const LayerStack& st_, const ExtrudeOptions& o_)
-    : st(st_), o(o_), m(st_.mesh()), L(st_.layer_count()), ni(st_.ni()), nj(st_.nj()), loop(outer_loop(st_)),
-      n(static_cast<int>(st_.mesh().n_vertices())), N(n + static_cast<NodeId>(ni) * (nj - 1)) {}
+    : st(st_),
+      o(o_),
+      m(st_.mesh()),
+      L(st_.layer_count()),
+      ni(st_.ni()),
+      nj(st_.nj()),
+      loop(outer_loop(st_)),
+      n(static_cast<int>(st_.mesh().n_vertices())),
+      N(n + static_cast<NodeId>(ni) * (nj - 1)) {}
 
 VolumeMesh Extruder::run() {
     vm.kind = st.meridional().kind();
@@ -409,8 +422,10 @@ VolumeMesh Extruder::run() {
     bottom_polygons();
     std::vector<Vec3> extra;  // centroids added by the tetrahedral split
     TetSplit split(N, vm.nodes.data(), representatives(), L - 1);
-    if (!o.tets) add_hexes_and_prisms();
-    else add_tets(split, extra);
+    if (!o.tets)
+        add_hexes_and_prisms();
+    else
+        add_tets(split, extra);
     add_boundary_faces(split);
     add_periodic_pairs();
     vm.nodes.insert(vm.nodes.end(), extra.begin(), extra.end());
@@ -424,7 +439,8 @@ void Extruder::place_nodes() {
         const OGridBlock& g = st.layer(k).ogrid;
         Vec3* out = vm.nodes.data() + k * N;
         const auto& q = st.coordinates(k);
-        for (int v = 0; v < n; ++v) out[v] = surf.to_3d(Vec2(q[static_cast<std::size_t>(v)][0], q[static_cast<std::size_t>(v)][1]));
+        for (int v = 0; v < n; ++v)
+            out[v] = surf.to_3d(Vec2(q[static_cast<std::size_t>(v)][0], q[static_cast<std::size_t>(v)][1]));
         for (int i = 0; i < ni; ++i) {
             const Vec2 a = g.at(i, nj - 1), b(q[static_cast<std::size_t>(i)][0], q[static_cast<std::size_t>(i)][1]);
             if ((a - b).norm() > 1e-12 * (1.0 + b.norm()))
@@ -448,12 +464,14 @@ void Extruder::bottom_polygons() {
     tri.resize(F);
     for (const auto f : m.faces()) {
         int c = 0;
-        for (const auto v : m.fv_range(f)) tri[static_cast<std::size_t>(f.idx())][static_cast<std::size_t>(c++)] = v.idx();
+        for (const auto v : m.fv_range(f))
+            tri[static_cast<std::size_t>(f.idx())][static_cast<std::size_t>(c++)] = v.idx();
     }
     quad.resize(static_cast<std::size_t>(ni) * (nj - 1));
     for (int j = 0; j + 1 < nj; ++j)
         for (int i = 0; i < ni; ++i)
-            quad[static_cast<std::size_t>(i + ni * j)] = {og(i, j), og((i + 1) % ni, j), og((i + 1) % ni, j + 1), og(i, j + 1)};
+            quad[static_cast<std::size_t>(i + ni * j)] = {og(i, j), og((i + 1) % ni, j), og((i + 1) % ni, j + 1),
+                                                          og(i, j + 1)};
     const Vec3* X = vm.nodes.data();
     orient_by_majority(tri, 3, X, N, L);
     orient_by_majority(quad, 4, X, N, L);
@@ -529,7 +547,8 @@ void Extruder::add_boundary_faces(const TetSplit& split) {
         }
     }
     std::vector<std::array<NodeId, 4>> wall;
-    for (int i = 0; i < ni; ++i) wall.push_back(side_face(quad[static_cast<std::size_t>(i)].data(), 4, og(i, 0), og((i + 1) % ni, 0), N));
+    for (int i = 0; i < ni; ++i)
+        wall.push_back(side_face(quad[static_cast<std::size_t>(i)].data(), 4, og(i, 0), og((i + 1) % ni, 0), N));
     const std::pair<Patch, std::vector<std::array<NodeId, 4>>> sides[] = {
         {Patch::blade, wall},
         {Patch::inlet, side_faces(loop.inlet)},
@@ -539,7 +558,8 @@ void Extruder::add_boundary_faces(const TetSplit& split) {
     };
     for (const auto& [patch, faces] : sides)
         for (int k = 0; k + 1 < L; ++k)
-            for (const auto& f : faces) add_quad(split, patch, {f[0] + k * N, f[1] + k * N, f[2] + k * N, f[3] + k * N}, true);
+            for (const auto& f : faces)
+                add_quad(split, patch, {f[0] + k * N, f[1] + k * N, f[2] + k * N, f[3] + k * N}, true);
 }
 
 // A quad boundary face into \p patch: as it is, or (tetrahedra) as two triangles.

@@ -33,7 +33,8 @@ Vec2 polygon_centroid(const std::vector<Vec2>& polygon) {
 std::vector<double> ring_spacing(const std::vector<Vec2>& ring) {
     const std::size_t n = ring.size();
     std::vector<double> h(n);
-    for (std::size_t i = 0; i < n; ++i) h[i] = 0.5 * ((ring[(i + 1) % n] - ring[i]).norm() + (ring[i] - ring[(i + n - 1) % n]).norm());
+    for (std::size_t i = 0; i < n; ++i)
+        h[i] = 0.5 * ((ring[(i + 1) % n] - ring[i]).norm() + (ring[i] - ring[(i + n - 1) % n]).norm());
     return h;
 }
 
@@ -72,8 +73,10 @@ double periodic_polyline_distance(const Vec2& p, const std::vector<Vec2>& line, 
     // Segment j spans x in [line[j].x, line[j + 1].x]: first the one at p's x, then outward. (The
     // margins allow for a closest point computed an ulp beyond its segment's end.)
     auto beyond = [&](double dx) { return dx > 0.0 && dx * dx * (1.0 - 1e-12) > best2; };
-    const auto at = std::upper_bound(line.begin(), line.end(), p.x(), [](double x, const Vec2& v) { return x < v.x(); });
-    const std::size_t start = std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - line.begin() - 1)));
+    const auto at =
+        std::upper_bound(line.begin(), line.end(), p.x(), [](double x, const Vec2& v) { return x < v.x(); });
+    const std::size_t start =
+        std::min(n - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, at - line.begin() - 1)));
     for (std::size_t j = start + 1; j-- > 0;) {
         if (beyond(p.x() - line[j + 1].x())) break;
         visit(j);
@@ -91,8 +94,8 @@ int orientation(const Vec2& a, const Vec2& b, const Vec2& c) {
     return (d > 0.0) - (d < 0.0);
 }
 bool on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
-    return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-           std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+    return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+           p.y() <= std::max(a.y(), b.y());
 }
 }  // namespace
 
@@ -100,8 +103,8 @@ bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2&
     const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
     const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
     if (o1 != o2 && o3 != o4) return true;
-    return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
-           (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
+    return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+           (o4 == 0 && on_segment(c, d, b));
 }
 
 namespace {
@@ -119,14 +122,12 @@ struct Seg {
 template <class Visit>
 void sweep(std::vector<Seg>& segs, Visit&& visit) {
     std::sort(segs.begin(), segs.end(), [](const Seg& s, const Seg& t) {
-        return s.lo() < t.lo() || (s.lo() == t.lo() && (s.owner < t.owner ||
-                                                         (s.owner == t.owner && s.id < t.id)));
+        return s.lo() < t.lo() || (s.lo() == t.lo() && (s.owner < t.owner || (s.owner == t.owner && s.id < t.id)));
     });
     std::vector<const Seg*> active;
     for (const Seg& s : segs) {
         const double x = s.lo();
-        active.erase(std::remove_if(active.begin(), active.end(),
-                                    [&](const Seg* t) { return t->hi() < x; }),
+        active.erase(std::remove_if(active.begin(), active.end(), [&](const Seg* t) { return t->hi() < x; }),
                      active.end());
         for (const Seg* t : active)
             if (visit(*t, s)) return;
@@ -137,15 +138,13 @@ void sweep(std::vector<Seg>& segs, Visit&& visit) {
 std::vector<Seg> edges_of(const std::vector<Vec2>& polygon, int owner, bool closed = true) {
     std::vector<Seg> segs;
     const std::size_t n = polygon.size();
-    for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i)
-        segs.push_back({polygon[i], polygon[(i + 1) % n], i, owner});
+    for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i) segs.push_back({polygon[i], polygon[(i + 1) % n], i, owner});
     return segs;
 }
 
 }  // namespace
 
-std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
-    const std::vector<Vec2>& polygon) {
+std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(const std::vector<Vec2>& polygon) {
     const std::size_t n = polygon.size();
     if (n < 4) return std::nullopt;
     if (n <= 32) {
@@ -177,8 +176,7 @@ std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
 namespace {
 // The even-odd crossing rule of point_in_polygon for one edge.
 bool crosses(const Vec2& p, const Vec2& a, const Vec2& b) {
-    return (a.y() > p.y()) != (b.y() > p.y()) &&
-           p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+    return (a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
 }
 }  // namespace
 
@@ -213,8 +211,8 @@ PolygonQuery::PolygonQuery(std::vector<Vec2> polygon) : poly_(std::move(polygon)
 
 bool PolygonQuery::inside(const Vec2& p) const {
     if (bands_.empty() || !(p.y() >= y0_) || !(p.y() <= y0_ + dy_ * static_cast<double>(bands_.size()))) return false;
-    const std::size_t k = static_cast<std::size_t>(
-        std::clamp((p.y() - y0_) / dy_, 0.0, static_cast<double>(bands_.size() - 1)));
+    const std::size_t k =
+        static_cast<std::size_t>(std::clamp((p.y() - y0_) / dy_, 0.0, static_cast<double>(bands_.size() - 1)));
     bool in = false;
     const std::size_t n = poly_.size();
     for (const std::size_t i : bands_[k])
@@ -253,8 +251,7 @@ std::pair<std::size_t, std::size_t> farthest_pair(const std::vector<Vec2>& point
     std::vector<std::size_t> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
     std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-        return points[a].x() < points[b].x() ||
-               (points[a].x() == points[b].x() && points[a].y() < points[b].y());
+        return points[a].x() < points[b].x() || (points[a].x() == points[b].x() && points[a].y() < points[b].y());
     });
     std::vector<std::size_t> hull;
     auto turn = [&](std::size_t o, std::size_t a, std::size_t b) {
@@ -264,9 +261,7 @@ std::pair<std::size_t, std::size_t> farthest_pair(const std::vector<Vec2>& point
         const std::size_t start = hull.size();
         for (std::size_t k = 0; k < n; ++k) {
             const std::size_t i = pass == 0 ? idx[k] : idx[n - 1 - k];
-            while (hull.size() >= start + 2 &&
-                   turn(hull[hull.size() - 2], hull.back(), i) <= 0.0)
-                hull.pop_back();
+            while (hull.size() >= start + 2 && turn(hull[hull.size() - 2], hull.back(), i) <= 0.0) hull.pop_back();
             hull.push_back(i);
         }
         hull.pop_back();

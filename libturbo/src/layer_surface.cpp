@@ -35,29 +35,26 @@ std::vector<double> arc_parameters(const std::vector<Vec2>& c) {
 }
 
 Vec2 polyline_at(const std::vector<Vec2>& c, const std::vector<double>& t, double x) {
-    const std::size_t i = std::min<std::size_t>(
-        std::upper_bound(t.begin() + 1, t.end() - 1, x) - t.begin() - 1, t.size() - 2);
+    const std::size_t i =
+        std::min<std::size_t>(std::upper_bound(t.begin() + 1, t.end() - 1, x) - t.begin() - 1, t.size() - 2);
     const double f = (x - t[i]) / (t[i + 1] - t[i]);
     if (f == 0.0) return c[i];
     if (f == 1.0) return c[i + 1];
     return c[i] + f * (c[i + 1] - c[i]);
 }
 
-std::vector<Vec2> checked_curve(const Blade& blade, std::vector<Vec2> c, const char* name,
-                                int line) {
-    if (c.size() < 2)
-        throw InvalidInputError(where(blade, line) + ": the " + name +
-                                " curve needs at least 2 points");
+std::vector<Vec2> checked_curve(const Blade& blade, std::vector<Vec2> c, const char* name, int line) {
+    if (c.size() < 2) throw InvalidInputError(where(blade, line) + ": the " + name + " curve needs at least 2 points");
     for (std::size_t i = 0; i < c.size(); ++i) {
         if (!std::isfinite(c[i].x()) || !std::isfinite(c[i].y()))
-            throw InvalidInputError(where(blade, line) + ": " + name + " point " +
-                                    std::to_string(i + 1) + " is not a finite number");
+            throw InvalidInputError(where(blade, line) + ": " + name + " point " + std::to_string(i + 1) +
+                                    " is not a finite number");
         if (c[i].y() <= 0.0)
-            throw InvalidInputError(where(blade, line) + ": " + name + " point " +
-                                    std::to_string(i + 1) + " has radius <= 0");
+            throw InvalidInputError(where(blade, line) + ": " + name + " point " + std::to_string(i + 1) +
+                                    " has radius <= 0");
         if (i > 0 && c[i] == c[i - 1])
-            throw InvalidInputError(where(blade, line) + ": " + name + " point " +
-                                    std::to_string(i + 1) + " repeats the point before it");
+            throw InvalidInputError(where(blade, line) + ": " + name + " point " + std::to_string(i + 1) +
+                                    " repeats the point before it");
     }
     // Both curves run from inlet to outlet: downstream is +z (or +r for a radial end).
     const Vec2 d = c.back() - c.front();
@@ -79,8 +76,7 @@ MeridionalMap::MeridionalMap(const Blade& blade) : kind_(blade.kind), period_(bl
         return;
     }
     const std::vector<Vec2> hub = checked_curve(blade, blade.hub, "hub", blade.hub_line);
-    const std::vector<Vec2> shroud =
-        checked_curve(blade, blade.shroud, "shroud", blade.shroud_line);
+    const std::vector<Vec2> shroud = checked_curve(blade, blade.shroud, "shroud", blade.shroud_line);
     const std::vector<double> th = arc_parameters(hub), ts = arc_parameters(shroud);
     std::vector<double> t;
     std::merge(th.begin(), th.end(), ts.begin(), ts.end(), std::back_inserter(t));
@@ -105,21 +101,20 @@ MeridionalMap::MeridionalMap(const Blade& blade) : kind_(blade.kind), period_(bl
         if (!pos && bad == 0) bad = i + 1;
     }
     if (negative == static_cast<int>(t_.size()) - 1)
-        throw InvalidInputError(where(blade, blade.hub_line) +
-                                ": the hub curve lies above the shroud curve");
+        throw InvalidInputError(where(blade, blade.hub_line) + ": the hub curve lies above the shroud curve");
     if (bad != 0) {
         const Vec2 p = hub_[bad - 1];
         std::ostringstream os;
-        os << where(blade, blade.hub_line) << ": the hub and shroud curves cross or touch near z = "
-           << p.x() << ", r = " << p.y();
+        os << where(blade, blade.hub_line) << ": the hub and shroud curves cross or touch near z = " << p.x()
+           << ", r = " << p.y();
         throw InvalidInputError(os.str());
     }
 }
 
 Vec2 MeridionalMap::point(double t, double s) const {
     if (kind_ == MachineKind::cascade) return {t, z_hub_ + s * (z_shroud_ - z_hub_)};
-    const std::size_t i = std::min<std::size_t>(
-        std::upper_bound(t_.begin() + 1, t_.end() - 1, t) - t_.begin() - 1, t_.size() - 2);
+    const std::size_t i =
+        std::min<std::size_t>(std::upper_bound(t_.begin() + 1, t_.end() - 1, t) - t_.begin() - 1, t_.size() - 2);
     const double f = (t - t_[i]) / (t_[i + 1] - t_[i]);
     const Vec2 h = hub_[i] + f * (hub_[i + 1] - hub_[i]);
     const Vec2 g = shroud_[i] + f * (shroud_[i + 1] - shroud_[i]);
@@ -212,22 +207,20 @@ LayerSurface::LayerSurface(const MeridionalMap& map, double span)
 }
 
 const LayerSurface::Segment& LayerSurface::segment_of_t(double t) const {
-    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
-                               [](double v, const Segment& g) { return v < g.t1; });
+    auto it =
+        std::upper_bound(segments_.begin(), segments_.end(), t, [](double v, const Segment& g) { return v < g.t1; });
     return it == segments_.end() ? segments_.back() : *it;
 }
 
 const LayerSurface::Segment& LayerSurface::segment_of_m(double m) const {
-    auto it = std::upper_bound(segments_.begin(), segments_.end(), m,
-                               [](double v, const Segment& g) { return v < g.m1; });
+    auto it =
+        std::upper_bound(segments_.begin(), segments_.end(), m, [](double v, const Segment& g) { return v < g.m1; });
     return it == segments_.end() ? segments_.back() : *it;
 }
 
 namespace {
 // Arc length l along segment (a, r0, k) where m' - m0 = dm, and back.
-double length_of(double r0, double k, double dm) {
-    return r0 * dm * expm1_over(k * dm);
-}
+double length_of(double r0, double k, double dm) { return r0 * dm * expm1_over(k * dm); }
 double m_of(double r0, double k, double l) {
     const double x = k * l / r0;
     if (x <= -1.0) throw InvalidInputError("a layer surface extrapolated past its ends reaches the axis");
@@ -276,9 +269,7 @@ Vec2 LayerSurface::from_3d(const Vec3& p, double theta_ref) const {
     return {m, theta};
 }
 
-double LayerSurface::scale(double m) const {
-    return kind_ == MachineKind::cascade ? 1.0 : meridional_point(m).y();
-}
+double LayerSurface::scale(double m) const { return kind_ == MachineKind::cascade ? 1.0 : meridional_point(m).y(); }
 
 double LayerSurface::m_of_t(double t) const {
     if (kind_ == MachineKind::cascade) return t;
@@ -300,8 +291,7 @@ double LayerSurface::m_at_axial(double z) const {
         if (dz == 0.0) continue;
         const double f = (z - g.a.x()) / dz;
         const bool first = i == 0, last = i + 1 == segments_.size();
-        if ((f >= 0.0 || first) && (f <= 1.0 || last))
-            return g.m0 + m_of(g.a.y(), g.k, f * g.length);
+        if ((f >= 0.0 || first) && (f <= 1.0 || last)) return g.m0 + m_of(g.a.y(), g.k, f * g.length);
     }
     std::ostringstream os;
     os << "the layer at span " << span_ << " does not reach the axial position z = " << z;
@@ -310,8 +300,7 @@ double LayerSurface::m_at_axial(double z) const {
 
 std::vector<double> layer_spans(int count, double cluster_first) {
     if (count < 2)
-        throw InvalidInputError("the number of layers must be at least 2 (got " +
-                                std::to_string(count) + ")");
+        throw InvalidInputError("the number of layers must be at least 2 (got " + std::to_string(count) + ")");
     std::vector<double> s(count);
     const int n = count - 1;
     if (cluster_first == 0.0) {
@@ -321,8 +310,8 @@ std::vector<double> layer_spans(int count, double cluster_first) {
     }
     if (!(cluster_first > 0.0) || cluster_first > 1.0 / n + 1e-15) {
         std::ostringstream os;
-        os << "the first layer spacing must lie in (0, " << 1.0 / n << "] for " << count
-           << " layers (got " << cluster_first << ")";
+        os << "the first layer spacing must lie in (0, " << 1.0 / n << "] for " << count << " layers (got "
+           << cluster_first << ")";
         throw InvalidInputError(os.str());
     }
     // Symmetric geometric growth from both endwalls: h, hq, hq^2, ... toward mid-span, with an

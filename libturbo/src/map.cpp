@@ -1,9 +1,9 @@
 #include "turbo/map.h"
 
+#include "parallel.h"
 #include "turbo/background.h"
 #include "turbo/error.h"
 #include "turbo/quality.h"
-#include "parallel.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
@@ -28,8 +28,8 @@ double half_angle_tangents(const TriMesh& m, OpenMesh::HalfedgeHandle h, const s
     double tans = 0.0;
     for (const auto hh : {h, m.opposite_halfedge_handle(h)}) {
         if (m.is_boundary(hh)) continue;
-        const auto other = hh == h ? m.to_vertex_handle(m.next_halfedge_handle(h))
-                                   : m.from_vertex_handle(m.prev_halfedge_handle(hh));
+        const auto other =
+            hh == h ? m.to_vertex_handle(m.next_halfedge_handle(h)) : m.from_vertex_handle(m.prev_halfedge_handle(hh));
         const Vec2 f = x[static_cast<std::size_t>(other.idx())] - p;
         tans += std::tan(0.5 * std::abs(std::atan2(cross(e, f), e.dot(f))));
     }
@@ -52,8 +52,7 @@ public:
         auto& dst = st_.coordinates(to);
         std::vector<Vec2> cur(src.size()), goal(src.size());
         for (std::size_t i = 0; i < src.size(); ++i) cur[i] = Vec2(src[i][0], src[i][1]);
-        for (std::size_t i = 0; i < src.size(); ++i)
-            goal[i] = index_[i] >= 0 ? cur[i] : Vec2(dst[i][0], dst[i][1]);
+        for (std::size_t i = 0; i < src.size(); ++i) goal[i] = index_[i] >= 0 ? cur[i] : Vec2(dst[i][0], dst[i][1]);
         const std::vector<Vec2> start = cur;
         for (int s = 1; s <= steps; ++s) {
             std::vector<Vec2> target = cur;
@@ -165,7 +164,8 @@ public:
         for (const auto v : m_.vertices()) {
             if (st.role(v) != VertexRole::interior) continue;
             for (const auto h : m_.voh_range(v)) {
-                const Vec2 e = x[static_cast<std::size_t>(m_.to_vertex_handle(h).idx())] - x[static_cast<std::size_t>(v.idx())];
+                const Vec2 e =
+                    x[static_cast<std::size_t>(m_.to_vertex_handle(h).idx())] - x[static_cast<std::size_t>(v.idx())];
                 weight_[static_cast<std::size_t>(h.idx())] = half_angle_tangents(m_, h, x) / e.norm();
             }
         }
@@ -280,9 +280,12 @@ MapMethod map_method(const std::string& name) {
 
 const char* map_method_name(MapMethod method) {
     switch (method) {
-        case MapMethod::background: return "background";
-        case MapMethod::patched: return "patched";
-        case MapMethod::harmonic: return "harmonic";
+        case MapMethod::background:
+            return "background";
+        case MapMethod::patched:
+            return "patched";
+        case MapMethod::harmonic:
+            return "harmonic";
     }
     return "?";
 }
@@ -291,10 +294,9 @@ void check_mappable(const LayerStack& st, int from) {
     const int L = st.layer_count();
     if (st.mesh().n_faces() == 0) throw InvalidInputError("the stack has no source triangulation");
     if (from < 0 || from >= L)
-        throw InvalidInputError("layer " + std::to_string(from) + " does not exist (0 to " +
-                                std::to_string(L - 1) + ")");
-    if (!st.layer(from).interior_set)
-        throw InvalidInputError(layer_name(from) + " has no interior nodes to map from");
+        throw InvalidInputError("layer " + std::to_string(from) + " does not exist (0 to " + std::to_string(L - 1) +
+                                ")");
+    if (!st.layer(from).interior_set) throw InvalidInputError(layer_name(from) + " has no interior nodes to map from");
     outer_boundary(st);  // ring, ribs, inlet, outlet in order, with positions on every layer
     const TriMesh& m = st.mesh();
     const double P = st.period();
@@ -310,7 +312,9 @@ void check_mappable(const LayerStack& st, int from) {
         const bool lower = r == VertexRole::periodic_lower, upper = r == VertexRole::periodic_upper;
         if (!lower && !upper && r != VertexRole::corner) continue;
         const int p = st.partner(v);
-        const VertexRole want = lower ? VertexRole::periodic_upper : upper ? VertexRole::periodic_lower : VertexRole::corner;
+        const VertexRole want = lower   ? VertexRole::periodic_upper
+                                : upper ? VertexRole::periodic_lower
+                                        : VertexRole::corner;
         if (p < 0 || p >= static_cast<int>(m.n_vertices()) || st.partner(OpenMesh::VertexHandle(p)) != v.idx() ||
             st.role(OpenMesh::VertexHandle(p)) != want)
             throw InvalidInputError("vertex " + std::to_string(v.idx()) + " (" + role_name(r) +
@@ -320,9 +324,13 @@ void check_mappable(const LayerStack& st, int from) {
             const Vec2 lo = a.y() < b.y() ? a : b, up = a.y() < b.y() ? b : a;
             const double err = (up - lo - Vec2(0.0, P)).cwiseAbs().maxCoeff();
             if (!(err <= 1e-9 * std::max(1.0, std::abs(P))))
-                throw InvalidInputError(layer_name(k) + ": periodic vertices " + std::to_string(v.idx()) +
-                                        " and " + std::to_string(p) + " are not one pitch apart (off by " +
-                                        [&] { std::ostringstream os; os << err; return os.str(); }() +
+                throw InvalidInputError(layer_name(k) + ": periodic vertices " + std::to_string(v.idx()) + " and " +
+                                        std::to_string(p) + " are not one pitch apart (off by " +
+                                        [&] {
+                                            std::ostringstream os;
+                                            os << err;
+                                            return os.str();
+                                        }() +
                                         "): the ribs are inconsistent");
         }
     }
@@ -357,7 +365,8 @@ void map_layers(LayerStack& st, const MapOptions& o, MapReport* report) {
     } else {
         for (int k : o.layers) {
             if (k < 0 || k >= L)
-                throw InvalidInputError("layer " + std::to_string(k) + " does not exist (0 to " + std::to_string(L - 1) + ")");
+                throw InvalidInputError("layer " + std::to_string(k) + " does not exist (0 to " +
+                                        std::to_string(L - 1) + ")");
             if (k != from) mapped[static_cast<std::size_t>(k)] = 1;
         }
     }

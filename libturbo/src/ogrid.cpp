@@ -89,14 +89,11 @@ void quad_corners(const OGridBlock& g, int i, int j, Vec2 p[4]) {
 }
 
 // Cross product of the two edges at corner c of quad p (positive: the corner is valid).
-double corner_cross(const Vec2 p[4], int c) {
-    return cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]);
-}
+double corner_cross(const Vec2 p[4], int c) { return cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]); }
 
 }  // namespace
 
-OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& o,
-                       int layer_index) {
+OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& o, int layer_index) {
     validate(o);
     const LayerSurface& layer = section.surface;
     const double h1 = o.first_cell_absolute ? o.first_cell : o.first_cell * chord;
@@ -132,9 +129,8 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
         for (int pass = 0; pass < passes; ++pass) {
             for (int i = 0; i < n; ++i)
                 tmp[static_cast<std::size_t>(i)] =
-                    (normal[static_cast<std::size_t>(i)] +
-                     0.25 * (normal[static_cast<std::size_t>((i + n - 1) % n)] +
-                             normal[static_cast<std::size_t>((i + 1) % n)]))
+                    (normal[static_cast<std::size_t>(i)] + 0.25 * (normal[static_cast<std::size_t>((i + n - 1) % n)] +
+                                                                   normal[static_cast<std::size_t>((i + 1) % n)]))
                         .normalized();
             normal.swap(tmp);
         }
@@ -187,9 +183,8 @@ OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOpt
         }
         if (bad >= 0) {
             std::ostringstream os;
-            os << "layer " << layer_index << " (span " << layer.span()
-               << "): the O-grid folds at quad i = " << bad << ", j = " << j - 1
-               << " (first cell " << h1 << " m, growth " << o.growth
+            os << "layer " << layer_index << " (span " << layer.span() << "): the O-grid folds at quad i = " << bad
+               << ", j = " << j - 1 << " (first cell " << h1 << " m, growth " << o.growth
                << "): reduce --first-cell, --growth or nj";
             throw MeshingError(os.str());
         }

@@ -48,7 +48,8 @@ public:
         if (progress_.on_step) progress_.on_step(done, total, what);
     }
     void done(std::string summary) {
-        StageTime t{stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), std::move(summary)};
+        StageTime t{stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(),
+                    std::move(summary)};
         report_.stages.push_back(t);
         if (progress_.on_done) progress_.on_done(report_.stages.back());
     }
@@ -117,8 +118,8 @@ void run_swap(LayerStack& stack, const MeshOptions& o, bool inserting, Stages& s
     const ImproveReport& ir = r.improve;
     int swaps = 0;
     for (const auto& rd : ir.rounds) swaps += rd.swaps;
-    stages.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " + std::to_string(swaps) + " swaps" +
-                relaxation_summary(ir.relaxation) + fmt(", min tau %.4f", ir.min_tau_after));
+    stages.done(std::to_string(ir.rounds.size()) + " rounds of smoothing and swapping, " + std::to_string(swaps) +
+                " swaps" + relaxation_summary(ir.relaxation) + fmt(", min tau %.4f", ir.min_tau_after));
     fill(r.paper[2], overall_quality(stack, o.threads));
     r.min_tau = ir.min_tau_after;
     r.inverted = ir.inverted_after;
@@ -170,8 +171,8 @@ MeshResult run(const Blade* definition, const BladeSurface* surface, const MeshO
         if (surface == nullptr) surface = &built.emplace(*definition);
         LayerStack stack = build_source(*surface, o.source, &report.source);
         const SourceReport& sr = report.source;
-        stages.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) + " triangles on layer " +
-                    std::to_string(sr.source_layer) + fmt(", min tau %.4f", sr.min_tau));
+        stages.done(std::to_string(sr.source_nodes) + " nodes, " + std::to_string(sr.triangles) +
+                    " triangles on layer " + std::to_string(sr.source_layer) + fmt(", min tau %.4f", sr.min_tau));
         for (const std::string& n : sr.notes) stages.note(n);
         if (o.paper_rows && o.advance.step > 0.0) {
             stages.start("tables");
@@ -217,8 +218,8 @@ std::string relaxation_summary(const std::vector<RelaxReport>& reports) {
     }
     if (ran == 0) return "";
     char buf[160];
-    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations in all (min tau %.4f -> %.4f)", kept, ran,
-                  iterations, before, after);
+    std::snprintf(buf, sizeof buf, ", %d of %d layers relaxed in %ld iterations in all (min tau %.4f -> %.4f)", kept,
+                  ran, iterations, before, after);
     return buf;
 }
 

@@ -10,17 +10,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <limits>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <sstream>
 
 namespace turbo {
 
 Colour tau_colour(double t) {
     if (!(t > 0.0)) return {0.55, 0.0, 0.35};  // inverted or degenerate
-    static const double stops[][4] = {{0.0, 0.85, 0.05, 0.05}, {0.25, 1.0, 0.55, 0.0},
-                                      {0.5, 1.0, 0.9, 0.2},    {0.75, 0.45, 0.8, 0.4},
+    static const double stops[][4] = {{0.0, 0.85, 0.05, 0.05},
+                                      {0.25, 1.0, 0.55, 0.0},
+                                      {0.5, 1.0, 0.9, 0.2},
+                                      {0.75, 0.45, 0.8, 0.4},
                                       {1.0, 0.3, 0.55, 0.95}};
     t = std::min(t, 1.0);
     for (int i = 0; i < 4; ++i)
@@ -85,8 +87,7 @@ void Canvas::panel(double x0, double y0, double w, double h, const Vec2& lo, con
     impl_->oy = y0 + h - 0.5 * (h - impl_->s * (hi.y() - lo.y())) + impl_->s * lo.y();
 }
 
-void Canvas::polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke,
-                     double lw) {
+void Canvas::polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke, double lw) {
     if (pts.empty()) return;
     cairo_t* cr = impl_->cr;
     impl_->move(pts[0]);
@@ -94,8 +95,10 @@ void Canvas::polygon(const std::vector<Vec2>& pts, const Colour* fill, const Col
     cairo_close_path(cr);
     if (fill) {
         cairo_set_source_rgb(cr, fill->r, fill->g, fill->b);
-        if (stroke) cairo_fill_preserve(cr);
-        else cairo_fill(cr);
+        if (stroke)
+            cairo_fill_preserve(cr);
+        else
+            cairo_fill(cr);
     }
     if (stroke) {
         cairo_set_source_rgb(cr, stroke->r, stroke->g, stroke->b);
@@ -133,8 +136,10 @@ std::string utf8_or_marks(const std::string& s) {
         const unsigned char b = p[i];
         std::size_t len = 0;
         unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range
-        if (b < 0x80) len = 1;
-        else if (b >= 0xC2 && b <= 0xDF) len = 2;
+        if (b < 0x80)
+            len = 1;
+        else if (b >= 0xC2 && b <= 0xDF)
+            len = 2;
         else if (b >= 0xE0 && b <= 0xEF) {
             len = 3;
             if (b == 0xE0) lo = 0xA0;
@@ -145,7 +150,8 @@ std::string utf8_or_marks(const std::string& s) {
             if (b == 0xF4) hi = 0x8F;
         }
         bool ok = len > 0 && i + len <= n;
-        for (std::size_t j = 1; ok && j < len; ++j) ok = j == 1 ? p[i + 1] >= lo && p[i + 1] <= hi : p[i + j] >= 0x80 && p[i + j] <= 0xBF;
+        for (std::size_t j = 1; ok && j < len; ++j)
+            ok = j == 1 ? p[i + 1] >= lo && p[i + 1] <= hi : p[i + j] >= 0x80 && p[i + j] <= 0xBF;
         if (ok) {
             out.append(s, i, len);
             i += len;
@@ -199,23 +205,28 @@ void Canvas::finish() {
 namespace {
 
 const Colour black{0, 0, 0}, grey{0.55, 0.55, 0.55}, light{0.85, 0.85, 0.85};
-const Colour inlet_c{0.1, 0.3, 0.9}, outlet_c{0.85, 0.1, 0.1}, lower_c{0.0, 0.6, 0.2},
-    upper_c{0.6, 0.2, 0.7}, inverted_c{1.0, 0.0, 1.0};
+const Colour inlet_c{0.1, 0.3, 0.9}, outlet_c{0.85, 0.1, 0.1}, lower_c{0.0, 0.6, 0.2}, upper_c{0.6, 0.2, 0.7},
+    inverted_c{1.0, 0.0, 1.0};
 
 Colour role_colour(VertexRole r) {
     switch (r) {
-        case VertexRole::inlet: return inlet_c;
-        case VertexRole::outlet: return outlet_c;
-        case VertexRole::periodic_lower: return lower_c;
-        case VertexRole::periodic_upper: return upper_c;
-        default: return black;
+        case VertexRole::inlet:
+            return inlet_c;
+        case VertexRole::outlet:
+            return outlet_c;
+        case VertexRole::periodic_lower:
+            return lower_c;
+        case VertexRole::periodic_upper:
+            return upper_c;
+        default:
+            return black;
     }
 }
 
 // The colour of the n-th line of a profile or curve plot.
 Colour series_colour(std::size_t n) {
     static const Colour palette[] = {{0.85, 0.1, 0.1}, {0.1, 0.35, 0.85}, {0.1, 0.6, 0.2}, {0.6, 0.2, 0.7},
-                                     {0.9, 0.5, 0.0}, {0.3, 0.3, 0.3}, {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
+                                     {0.9, 0.5, 0.0},  {0.3, 0.3, 0.3},   {0.0, 0.6, 0.6}, {0.6, 0.4, 0.2}};
     return palette[n % (sizeof palette / sizeof palette[0])];
 }
 
@@ -279,9 +290,9 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
             for (int j = 0; j + 1 < g.nj; ++j)
                 for (int i = 0; i < g.ni; ++i) {
                     const int i1 = (i + 1) % g.ni;
-                    cv.polygon({g.at(i, j) + shift, g.at(i, j + 1) + shift, g.at(i1, j + 1) + shift,
-                                g.at(i1, j) + shift},
-                               nullptr, &grey, 0.3);
+                    cv.polygon(
+                        {g.at(i, j) + shift, g.at(i, j + 1) + shift, g.at(i1, j + 1) + shift, g.at(i1, j) + shift},
+                        nullptr, &grey, 0.3);
                 }
         }
         // Triangles, filled by tau.
@@ -329,8 +340,7 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
             cv.polyline({P(a) + shift, P(b) + shift}, role_colour(r), r == VertexRole::interface ? 1.0 : 2.0);
         }
         for (const auto v : m.vertices())
-            if (st.role(v) != VertexRole::interior && st.role(v) != VertexRole::interface &&
-                std::isfinite(P(v).x()))
+            if (st.role(v) != VertexRole::interior && st.role(v) != VertexRole::interface && std::isfinite(P(v).x()))
                 cv.dot(P(v) + shift, 1.8, role_colour(st.role(v)));
     }
     char buf[128];
@@ -339,8 +349,7 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
     cv.text(x0 + 8, y0 + 18, buf, 14);
 }
 
-void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w,
-                    double h) {
+void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y0, double w, double h) {
     const TriMesh& m = st.mesh();
     const int bins = 40;
     std::vector<int> count(bins, 0);
@@ -367,15 +376,13 @@ void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y
     cv.text(left + 0.5 * (w - 60) - 10, base + 16, "tau", 12);
     cv.text(x0 + 4, y0 + 48, std::to_string(top), 11);
     char buf[128];
-    std::snprintf(buf, sizeof buf, "layer %d, span %.1f %%: %zu cells", k, 100.0 * st.layer(k).span,
-                  taus.size());
+    std::snprintf(buf, sizeof buf, "layer %d, span %.1f %%: %zu cells", k, 100.0 * st.layer(k).span, taus.size());
     cv.text(x0 + 8, y0 + 18, buf, 14);
 }
 
 }  // namespace
 
-void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std::string& path,
-                 const PlotOptions& o) {
+void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std::string& path, const PlotOptions& o) {
     if (layers.empty()) throw InvalidInputError("no layers to plot");
     for (int k : layers)
         if (k < 0 || k >= st.layer_count())
@@ -384,8 +391,7 @@ void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std
     if (o.histogram)
         for (int k : layers)
             if (!st.layer(k).interior_set)
-                throw InvalidInputError("layer " + std::to_string(k) +
-                                        "'s interior nodes are unset: no histogram");
+                throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset: no histogram");
     Canvas cv(path, o.width, o.height);
     const double legend = o.histogram || o.ribs_only ? 0.0 : 70.0;
     const double top = o.title.empty() ? 0.0 : 30.0;
@@ -452,7 +458,8 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
         for (double t : p.min_tau) m = std::min(m, t);
         entries.push_back(p.label + " (min " + fixed(m, 4) + ")");
     }
-    const double left = 110, legend = legend_width(cv, entries, o.width), w = o.width - left - legend, h = o.height - top - 60;
+    const double left = 110, legend = legend_width(cv, entries, o.width), w = o.width - left - legend,
+                 h = o.height - top - 60;
     // Pixel coordinates with y up inside the plot box.
     cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
     auto X = [&](double span) { return span * w; };
@@ -474,7 +481,8 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
     double ly = top + 20;
     for (std::size_t n = 0; n < refs.size(); ++n) {
         // Dashed: short segments.
-        for (double x = 0; x < w; x += 12) cv.polyline({Vec2(x, Y(refs[n].value)), Vec2(std::min(w, x + 6), Y(refs[n].value))}, axis, 1.0);
+        for (double x = 0; x < w; x += 12)
+            cv.polyline({Vec2(x, Y(refs[n].value)), Vec2(std::min(w, x + 6), Y(refs[n].value))}, axis, 1.0);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, axis, 1.0);
         cv.text(left + w + 42, ly, entries[n], 11);
         ly += 18;
@@ -482,7 +490,8 @@ void plot_profiles(const std::vector<Profile>& profiles, const std::vector<Refer
     for (std::size_t n = 0; n < profiles.size(); ++n) {
         const Colour c = series_colour(n);
         std::vector<Vec2> pts;
-        for (std::size_t i = 0; i < profiles[n].span.size(); ++i) pts.emplace_back(X(profiles[n].span[i]), Y(profiles[n].min_tau[i]));
+        for (std::size_t i = 0; i < profiles[n].span.size(); ++i)
+            pts.emplace_back(X(profiles[n].span[i]), Y(profiles[n].min_tau[i]));
         cv.polyline(pts, c, 2.0);
         for (const Vec2& p : pts) cv.dot(p, 2.5, c);
         cv.polyline({Vec2(w + 15, h - (ly - top) + 4), Vec2(w + 35, h - (ly - top) + 4)}, c, 2.0);
@@ -521,8 +530,10 @@ std::string tick_label(double v, bool log) {
     std::ostringstream os;
     if (log) {
         const int e = static_cast<int>(std::lround(std::log10(v)));
-        if (e >= 0 && e <= 3) os << static_cast<long>(std::lround(v));
-        else os << "1e" << e;
+        if (e >= 0 && e <= 3)
+            os << static_cast<long>(std::lround(v));
+        else
+            os << "1e" << e;
     } else {
         os << v;
     }
@@ -561,7 +572,8 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
             hi += 0.05 * (hi - lo);
         }
         // Values so large or so close together that the axis cannot be divided.
-        if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo && std::isfinite(hi - lo) && (log ? lo > 0.0 : lo + (hi - lo) / 1e6 > lo)))
+        if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo && std::isfinite(hi - lo) &&
+              (log ? lo > 0.0 : lo + (hi - lo) / 1e6 > lo)))
             throw InvalidInputError(std::string("curves: the ") + axis + " values span no drawable range");
     };
     range(xlo, xhi, axes.log_x, "x");
@@ -574,7 +586,8 @@ void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const 
     if (!o.title.empty()) cv.text(10, 24, o.title, 16);
     std::vector<std::string> entries;
     for (const auto& c : curves) entries.push_back(c.label);
-    const double left = 80, legend = legend_width(cv, entries, o.width), w = o.width - left - legend, h = o.height - top - 60;
+    const double left = 80, legend = legend_width(cv, entries, o.width), w = o.width - left - legend,
+                 h = o.height - top - 60;
     cv.panel(left, top, w, h, Vec2(0, 0), Vec2(w, h));
     auto X = [&](double x) { return unit(x, xlo, xhi, axes.log_x) * w; };
     auto Y = [&](double y) { return unit(y, ylo, yhi, axes.log_y) * h; };

@@ -18,7 +18,7 @@ namespace {
 constexpr double rad2deg = 57.295779513082320876798;
 
 struct Score {
-    double g = 0.0;    // the angle score: >= 1 within the bounds, <= -1 inverted
+    double g = 0.0;  // the angle score: >= 1 within the bounds, <= -1 inverted
     double tau = 0.0;
 };
 
@@ -162,8 +162,10 @@ public:
         set_bar(1.0);
         for (std::size_t f = 0; f < tri_.size(); ++f) {
             const Cosines c = cosines(static_cast<int>(f));
-            if (c.tau > 0.0 && c.small < cos_small_ - 1e-12 && c.large > cos_large_ + 1e-12) score_[f] = 1.0;
-            else score_[f] = score(static_cast<int>(f)).g;
+            if (c.tau > 0.0 && c.small < cos_small_ - 1e-12 && c.large > cos_large_ + 1e-12)
+                score_[f] = 1.0;
+            else
+                score_[f] = score(static_cast<int>(f)).g;
             layer_tau = std::min(layer_tau, c.tau);
         }
         int moves = 0;
@@ -198,7 +200,8 @@ public:
                 if (!movable_[i]) continue;
                 bool stale = searched[i] == 0;
                 for (int f : faces_of_[i])
-                    for (int w : tri_[static_cast<std::size_t>(f)]) stale = stale || moved_at[static_cast<std::size_t>(w)] >= searched[i];
+                    for (int w : tri_[static_cast<std::size_t>(f)])
+                        stale = stale || moved_at[static_cast<std::size_t>(w)] >= searched[i];
                 if (!stale) continue;
                 searched[i] = ++clock;
                 if (search(v, layer_tau)) {
@@ -236,7 +239,7 @@ private:
                 if (w != v) edge = std::min(edge, (x_[static_cast<std::size_t>(w)] - p).norm());
         if (!(edge > 0.0) || !std::isfinite(edge)) return 0;
         static const double r = std::sqrt(0.5);
-        static const std::array<Vec2, 8> dirs{Vec2(1, 0), Vec2(r, r),   Vec2(0, 1),  Vec2(-r, r),
+        static const std::array<Vec2, 8> dirs{Vec2(1, 0),  Vec2(r, r),   Vec2(0, 1),  Vec2(-r, r),
                                               Vec2(-1, 0), Vec2(-r, -r), Vec2(0, -1), Vec2(r, -r)};
         double h = 0.05 * edge;
         int moved = 0;
@@ -255,8 +258,10 @@ private:
                 }
             }
             p = best_at;
-            if (found) moved = 1;
-            else h *= 0.5;
+            if (found)
+                moved = 1;
+            else
+                h *= 0.5;
         }
         return moved;
     }
@@ -267,7 +272,7 @@ private:
     std::vector<Vec2>& x_;
     double lo_, hi_;
     const PolishOptions& o_;
-    std::size_t first_ = 0;      // beats(): where the last failure was
+    std::size_t first_ = 0;  // beats(): where the last failure was
     double bar_ = std::numeric_limits<double>::quiet_NaN(), cos_small_ = 0.0, cos_large_ = 0.0;  // set_bar()
     std::vector<double> score_;  // run(): every triangle's score now
 };

@@ -68,9 +68,8 @@ struct Thickness {
 
 std::string describe(const SectionDesign& d) {
     std::ostringstream os;
-    os << "stagger " << d.stagger_deg << " deg, camber " << d.camber_deg << " deg, chord "
-       << d.chord << " m, thickness " << d.thickness << ", edge radii " << d.le_radius << "/"
-       << d.te_radius;
+    os << "stagger " << d.stagger_deg << " deg, camber " << d.camber_deg << " deg, chord " << d.chord
+       << " m, thickness " << d.thickness << ", edge radii " << d.le_radius << "/" << d.te_radius;
     return os.str();
 }
 
@@ -78,8 +77,8 @@ std::string describe(const SectionDesign& d) {
 // (x axial, y tangential), centroid at the origin.
 std::vector<Vec2> make_profile(const SectionDesign& d, int per_side) {
     const double c = d.chord;
-    if (!(c > 0) || !(d.thickness > 0) || !(d.le_radius > 0) || !(d.te_radius > 0) ||
-        !(std::abs(d.camber_deg) < 170) || per_side < 8)
+    if (!(c > 0) || !(d.thickness > 0) || !(d.le_radius > 0) || !(d.te_radius > 0) || !(std::abs(d.camber_deg) < 170) ||
+        per_side < 8)
         throw InvalidInputError("invalid section design: " + describe(d));
     const double theta = std::abs(d.camber_deg) * deg;
     const Camber cam(c, theta);
@@ -87,8 +86,10 @@ std::vector<Vec2> make_profile(const SectionDesign& d, int per_side) {
     const double la = h.rle, lb = cam.length - h.rte, run = lb - la;
     const double target = d.thickness * c / 2.0;
     if (!(run > 0) || target <= std::max(h.rle, h.rte))
-        throw InvalidInputError("invalid section design (edge circles larger than the "
-                                "thickness allows): " + describe(d));
+        throw InvalidInputError(
+            "invalid section design (edge circles larger than the "
+            "thickness allows): " +
+            describe(d));
     double lo = 0.0, hi = 10.0 * target;  // the bump peaks at 4/27: amp <= 6.75 target
     for (int it = 0; it < 200; ++it) {
         h.amp = 0.5 * (lo + hi);
@@ -115,8 +116,7 @@ std::vector<Vec2> make_profile(const SectionDesign& d, int per_side) {
     }
     // Edge arcs swept counter-clockwise from `from` to `to` around centre c, radius r,
     // interior points only.
-    auto arc = [](std::vector<Vec2>& out, const Vec2& c, double r, const Vec2& from,
-                  const Vec2& to, int count) {
+    auto arc = [](std::vector<Vec2>& out, const Vec2& c, double r, const Vec2& from, const Vec2& to, int count) {
         const double a0 = std::atan2(from.y(), from.x());
         double sweep = std::atan2(to.y(), to.x()) - a0;
         while (sweep <= 0) sweep += 2 * pi;
@@ -156,9 +156,12 @@ double blend(double hub, double tip, double s) {
 
 SectionDesign design_at(const BladeDesign& d, double s) {
     const SectionDesign &a = d.at_hub, &b = d.at_tip;
-    return {blend(a.stagger_deg, b.stagger_deg, s), blend(a.camber_deg, b.camber_deg, s),
-            blend(a.chord, b.chord, s),             blend(a.thickness, b.thickness, s),
-            blend(a.le_radius, b.le_radius, s),     blend(a.te_radius, b.te_radius, s)};
+    return {blend(a.stagger_deg, b.stagger_deg, s),
+            blend(a.camber_deg, b.camber_deg, s),
+            blend(a.chord, b.chord, s),
+            blend(a.thickness, b.thickness, s),
+            blend(a.le_radius, b.le_radius, s),
+            blend(a.te_radius, b.te_radius, s)};
 }
 
 Blade generate_blade(const BladeDesign& d) {
@@ -310,9 +313,10 @@ RandomBlade random_blade(std::uint64_t seed) {
             std::snprintf(line, sizeof line, "cascade, span %.3f pitches", cascade_span / d.pitch);
         std::string text = line;
         std::snprintf(line, sizeof line,
-                      ", hub/tip: stagger %.1f/%.1f deg, camber %.1f/%.1f deg, solidity %.2f/%.2f, thickness %.1f/%.1f %%, %d layers",
-                      h.stagger_deg, t.stagger_deg, h.camber_deg, t.camber_deg, h.chord / pitch_hub, t.chord / pitch_tip,
-                      100.0 * h.thickness, 100.0 * t.thickness, r.layers);
+                      ", hub/tip: stagger %.1f/%.1f deg, camber %.1f/%.1f deg, solidity %.2f/%.2f, thickness %.1f/%.1f "
+                      "%%, %d layers",
+                      h.stagger_deg, t.stagger_deg, h.camber_deg, t.camber_deg, h.chord / pitch_hub,
+                      t.chord / pitch_tip, 100.0 * h.thickness, 100.0 * t.thickness, r.layers);
         r.summary = text + line;
         r.design = std::move(d);
         return r;

@@ -61,8 +61,8 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
             const auto& up = xy[static_cast<std::size_t>(v.idx())];
             const auto& lo = xy[static_cast<std::size_t>(p)];
             if (up[1] < lo[1]) continue;  // each pair once, from its upper vertex
-            q.periodic_error = std::max({q.periodic_error, std::abs(up[0] - lo[0]),
-                                         std::abs(up[1] - lo[1] - stack.period())});
+            q.periodic_error =
+                std::max({q.periodic_error, std::abs(up[0] - lo[0]), std::abs(up[1] - lo[1] - stack.period())});
         }
         if (q.set) {
             std::vector<double> taus;

@@ -112,9 +112,14 @@ SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), 
         // A k-d tree: each box split at the median of its longer side, down to 8 nodes.
         auto& boxes = boxes_[static_cast<std::size_t>(k)];
         auto build = [&](auto&& self, std::size_t at, int begin, int end) -> void {
-            Box b{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                  std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                  std::numeric_limits<double>::infinity(), begin, end, -1};
+            Box b{std::numeric_limits<double>::infinity(),
+                  -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity(),
+                  -std::numeric_limits<double>::infinity(),
+                  std::numeric_limits<double>::infinity(),
+                  begin,
+                  end,
+                  -1};
             for (int i = begin; i < end; ++i) {
                 const Site& s = sites[static_cast<std::size_t>(i)];
                 b.lo_x = std::min(b.lo_x, s.r.x());
@@ -133,7 +138,8 @@ SizeField::SizeField(const LayerStack& st, double grading) : grading_(grading), 
                 boxes[at] = b;
                 self(self, static_cast<std::size_t>(b.left), begin, mid);
                 self(self, static_cast<std::size_t>(b.left) + 1, mid, end);
-            } else boxes[at] = b;
+            } else
+                boxes[at] = b;
         };
         boxes.resize(1);
         build(build, 0, 0, static_cast<int>(sites.size()));
@@ -186,7 +192,8 @@ double SizeField::ratio(const LayerStack& st, OpenMesh::FaceHandle f) const {
     for (int k = 0; k < st.layer_count(); ++k) {
         const auto& xy = st.coordinates(k);
         std::array<Vec2, 3> c;
-        for (std::size_t i = 0; i < 3; ++i) c[i] = Vec2(xy[static_cast<std::size_t>(v[i])][0], xy[static_cast<std::size_t>(v[i])][1]);
+        for (std::size_t i = 0; i < 3; ++i)
+            c[i] = Vec2(xy[static_cast<std::size_t>(v[i])][0], xy[static_cast<std::size_t>(v[i])][1]);
         const double area = 0.5 * std::abs(cross(c[1] - c[0], c[2] - c[0]));
         const double side = std::sqrt(4.0 * area / std::numbers::sqrt3);
         worst = std::max(worst, side / at(k, (c[0] + c[1] + c[2]) / 3.0));
@@ -250,7 +257,7 @@ private:
         std::vector<Vec2> gone_at, kept_at;  // per layer
         std::vector<OpenMesh::EdgeHandle> doomed_edges;
         std::vector<OpenMesh::FaceHandle> doomed_faces;
-        bool defer = false;                        // compaction after the trial, not before
+        bool defer = false;                           // compaction after the trial, not before
         std::vector<OpenMesh::VertexHandle> renamed;  // partners compaction renamed
     };
 
@@ -302,7 +309,7 @@ private:
     // kept change forgets the faces it may have changed, and an undone one changes nothing.
     std::vector<double> known;
     std::vector<OpenMesh::FaceHandle> scored;  // the first batch's scoring
-    std::size_t cap = 0;  // --until-size: at most this many, whatever happens
+    std::size_t cap = 0;                       // --until-size: at most this many, whatever happens
     int batches = 0;
     bool first_batch = true;
     // Tubes where no change helped, with the versions of their corners then; a vertex's version
@@ -316,18 +323,25 @@ private:
     RefineStep step;
     int want = 0;  // vertices the batch adds
     std::vector<char> touched;
-    double global = 1.0;  // the overall min tau at the batch's start: kept changes never go below it
+    double global = 1.0;                     // the overall min tau at the batch's start: kept changes never go below it
     std::optional<detail::Workers> workers;  // the trials' layers in parallel
-    std::vector<Moved> moved;  // settle: the points its smoothing may move, as they were
-    std::vector<int> flipped;  // settle: the corners of the quads its swapping flipped
-    TriMesh topology;          // a split's undo: the connectivity before it
+    std::vector<Moved> moved;                // settle: the points its smoothing may move, as they were
+    std::vector<int> flipped;                // settle: the corners of the quads its swapping flipped
+    TriMesh topology;                        // a split's undo: the connectivity before it
 };
 
 Refiner::Refiner(LayerStack& st_, const RefineOptions& o_)
-    : st(st_), o(o_), L(st_.layer_count()), m(st_.mesh()),
-      batch_size(std::max(1, static_cast<int>(std::ceil(o_.tuning.step_fraction * o_.add)))), local_swap(o_.improve.swap),
-      local_smooth(o_.improve.smooth), size(st_, o_.tuning.grading), version(st_.mesh().n_vertices(), 0),
-      pending(st_.mesh().n_vertices(), 0), max_batches(16 * static_cast<int>(std::ceil(1.0 / o_.tuning.step_fraction))) {
+    : st(st_),
+      o(o_),
+      L(st_.layer_count()),
+      m(st_.mesh()),
+      batch_size(std::max(1, static_cast<int>(std::ceil(o_.tuning.step_fraction * o_.add)))),
+      local_swap(o_.improve.swap),
+      local_smooth(o_.improve.smooth),
+      size(st_, o_.tuning.grading),
+      version(st_.mesh().n_vertices(), 0),
+      pending(st_.mesh().n_vertices(), 0),
+      max_batches(16 * static_cast<int>(std::ceil(1.0 / o_.tuning.step_fraction))) {
     rep.converged = o.add == 0 && !o.until_size;
     rep.min_tau_before = faces_min(st);
     local_swap.measure = false;  // only the count is used
@@ -372,7 +386,8 @@ void Refiner::forget(const std::vector<char>& region, const std::vector<int>& fl
     for (int v : flipped_corners)
         if (v >= 0 && static_cast<std::size_t>(v) < marks.size()) marks[static_cast<std::size_t>(v)] = 1;
     known.resize(m.n_faces(), std::numeric_limits<double>::quiet_NaN());
-    for (const auto f : region_faces(m, marks)) known[static_cast<std::size_t>(f.idx())] = std::numeric_limits<double>::quiet_NaN();
+    for (const auto f : region_faces(m, marks))
+        known[static_cast<std::size_t>(f.idx())] = std::numeric_limits<double>::quiet_NaN();
 }
 
 // The min tau over every layer of the faces with a corner in \p region.
@@ -426,7 +441,9 @@ Refiner::Candidates Refiner::oversize(const std::vector<OpenMesh::FaceHandle>& f
 Refiner::Candidates Refiner::worst_first(const std::vector<OpenMesh::FaceHandle>& faces) const {
     Candidates tubes;
     for (std::size_t j = 0; j < faces.size(); ++j)
-        if (tube_tau[j] > 0.0) tubes.push_back({tube_tau[j], corners(faces[j])});  // a centroid split needs a positive triangle on every layer
+        if (tube_tau[j] > 0.0)
+            tubes.push_back(
+                {tube_tau[j], corners(faces[j])});  // a centroid split needs a positive triangle on every layer
     std::sort(tubes.begin(), tubes.end());
     return tubes;
 }
@@ -446,13 +463,15 @@ bool Refiner::run_batch() {
     first_batch = false;
     const auto big = oversize(faces, o.until_size ? o.size_tolerance : 0.0);
     if (o.until_size && (big.empty() || static_cast<std::size_t>(rep.inserted) >= cap)) return false;
-    want = o.until_size ? std::max(1, static_cast<int>(std::ceil(o.tuning.step_fraction * static_cast<double>(big.size()))))
-                        : std::min(batch_size, o.add - (rep.inserted - rep.removed));
+    want = o.until_size
+               ? std::max(1, static_cast<int>(std::ceil(o.tuning.step_fraction * static_cast<double>(big.size()))))
+               : std::min(batch_size, o.add - (rep.inserted - rep.removed));
     const Candidates tubes = worst_first(faces);
     rep.seconds_scoring += since(t_scoring);
     step = RefineStep();
     step.worst = tubes.empty() ? 0.0 : tubes.front().first;
-    step.oversize = static_cast<int>(std::count_if(big.begin(), big.end(), [&](const auto& b) { return -b.first > o.size_tolerance; }));
+    step.oversize = static_cast<int>(
+        std::count_if(big.begin(), big.end(), [&](const auto& b) { return -b.first > o.size_tolerance; }));
     touched.assign(m.n_vertices(), 0);
     global = tube_tau.empty() ? 1.0 : std::min(1.0, *std::min_element(tube_tau.begin(), tube_tau.end()));
     workers.emplace(o.improve.smooth.threads);
@@ -473,7 +492,8 @@ void Refiner::try_candidates(const Candidates& tubes, const Candidates& big) {
     for (const auto& t : tubes)
         if (t.first <= step.worst + o.tuning.quality_band) worst_tubes.push_back(t);
     pass(worst_tubes, false, want);
-    pass(big, true, 4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
+    pass(big, true,
+         4 * std::max(0, want - (step.inserted - step.removed)));  // size: the largest against the length scale
     rep.seconds_candidates += since(t_candidates);
 }
 
@@ -486,7 +506,8 @@ void Refiner::pass(const Candidates& list, bool for_size, int limit) {
         const OpenMesh::FaceHandle f = find_face(m, tri);
         if (!f.is_valid()) continue;
         bool free = true;
-        for (int v : tri) free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
+        for (int v : tri)
+            free &= !(static_cast<std::size_t>(v) < touched.size() && touched[static_cast<std::size_t>(v)]);
         if (!free) continue;
         // A tube every change failed in, unchanged since: not tried again.
         std::array<int, 3> sorted = tri;
@@ -508,7 +529,7 @@ void Refiner::pass(const Candidates& list, bool for_size, int limit) {
 bool Refiner::record_batch() {
     rep.candidates += step.inserted + step.removed + step.rejected;
     const int kept = step.inserted + step.removed;
-    if (kept == 0) {  // no candidate helps: stop short of `add`
+    if (kept == 0) {                                  // no candidate helps: stop short of `add`
         if (rep.steps.empty()) rep.converged = true;  // nothing changed: nothing to settle
         return false;
     }
@@ -579,8 +600,10 @@ double Refiner::settle(OpenMesh::VertexHandle c, std::vector<char>& region, doub
     double result = 1.0;
     for (int k = 0; k < L; ++k) {
         const double t = faces_min_on(st, k, tri);
-        if (t < bar + 0.05) layers.push_back({t, k});
-        else result = std::min(result, t);
+        if (t < bar + 0.05)
+            layers.push_back({t, k});
+        else
+            result = std::min(result, t);
     }
     if (fails(result)) return result;
     std::sort(layers.begin(), layers.end());
@@ -620,7 +643,8 @@ bool Refiner::attempt(OpenMesh::FaceHandle f, const std::array<int, 3>& tri, boo
         const auto c = face_corners(st, kw, f);
         const auto a = angles_deg(c[0], c[1], c[2]);
         const std::size_t i = static_cast<std::size_t>(std::max_element(a.begin(), a.end()) - a.begin());
-        const auto h = m.find_halfedge(OpenMesh::VertexHandle(tri[(i + 1) % 3]), OpenMesh::VertexHandle(tri[(i + 2) % 3]));
+        const auto h =
+            m.find_halfedge(OpenMesh::VertexHandle(tri[(i + 1) % 3]), OpenMesh::VertexHandle(tri[(i + 2) % 3]));
         if (!h.is_valid()) return false;
         e = m.edge_handle(h);
         if (m.is_boundary(e)) return false;
@@ -648,8 +672,10 @@ bool Refiner::attempt(OpenMesh::FaceHandle f, const std::array<int, 3>& tri, boo
         }
     }
     const auto v = st.add_vertex(VertexRole::interior, at);
-    if (at_edge) m.split(e, v);
-    else m.split(f, v);
+    if (at_edge)
+        m.split(e, v);
+    else
+        m.split(f, v);
     // A size split may cost its region a little (size_drop), never the batch's minimum.
     auto fails = [&](double t) {
         return !((for_size ? t >= before - o.tuning.size_drop : t > before + 1e-12) && t >= global);
@@ -799,7 +825,8 @@ bool Refiner::may_defer(const Collapse& c, const std::vector<char>& seen) const 
     if (defer)
         defer = !compaction_moves_near(static_cast<int>(m.n_faces()), face_holes, [&](int i) {
             bool any = false;
-            for (const auto w : m.fv_range(OpenMesh::FaceHandle(i))) any = any || seen[static_cast<std::size_t>(w.idx())];
+            for (const auto w : m.fv_range(OpenMesh::FaceHandle(i)))
+                any = any || seen[static_cast<std::size_t>(w.idx())];
             return any;
         });
     return defer;

@@ -125,7 +125,8 @@ Preconditioner::Preconditioner(const Plan& p, const TriMesh& m, double drop) {
     const auto& l = f.matrixL().nestedExpression();
     const auto& perm = f.permutationP().indices();
     var_.assign(nf, 0);
-    for (std::size_t r = 0; r < nf; ++r) var_[static_cast<std::size_t>(perm[static_cast<Eigen::Index>(r)])] = free_var[r];
+    for (std::size_t r = 0; r < nf; ++r)
+        var_[static_cast<std::size_t>(perm[static_cast<Eigen::Index>(r)])] = free_var[r];
     inv_d_.resize(nf);
     for (std::size_t q = 0; q < nf; ++q) inv_d_[q] = 1.0 / f.vectorD()[static_cast<Eigen::Index>(q)];
     start_.assign(nf + 1, 0);
@@ -218,7 +219,8 @@ using detail::Preconditioner;
 // (m0 / tau)^p and its gradient for one layer, over the variables of the plan.
 class LayerRelaxer {
 public:
-    LayerRelaxer(const Plan& plan, const Preconditioner* pc, std::vector<Vec2>& x, const RelaxOptions& o, detail::Assist& team)
+    LayerRelaxer(const Plan& plan, const Preconditioner* pc, std::vector<Vec2>& x, const RelaxOptions& o,
+                 detail::Assist& team)
         : plan_(plan), pc_(pc), team_(team), x0_(x), x_(x), o_(o) {}
 
     // \p shift: per vertex, a displacement to start from (a neighbouring layer's result), used
@@ -256,11 +258,14 @@ private:
             if (plan_.move[i] == Move::follows) {
                 offset_[i] = x0_[i] - x0_[static_cast<std::size_t>(plan_.var[i])];
             } else if (plan_.move[i] == Move::slides) {
-                const Vec2 a = x0_[static_cast<std::size_t>(plan_.line[i][0])], b = x0_[static_cast<std::size_t>(plan_.line[i][1])];
+                const Vec2 a = x0_[static_cast<std::size_t>(plan_.line[i][0])],
+                           b = x0_[static_cast<std::size_t>(plan_.line[i][1])];
                 const double len = (b - a).norm();
                 // The node must lie on the line through its two line neighbours.
-                if (!(len > 0.0) || std::abs(cross(b - a, x0_[i] - a)) > 1e-12 * len * len) active_[i] = 0;
-                else dir_[i] = (b - a) / len;
+                if (!(len > 0.0) || std::abs(cross(b - a, x0_[i] - a)) > 1e-12 * len * len)
+                    active_[i] = 0;
+                else
+                    dir_[i] = (b - a) / len;
             }
         }
     }
@@ -309,7 +314,8 @@ private:
         place(z, y);
         const double after = min_tau(y);
         if (after > rep.min_tau_before) {
-            for (int v : plan_.movers) shift[static_cast<std::size_t>(v)] = y[static_cast<std::size_t>(v)] - x0_[static_cast<std::size_t>(v)];
+            for (int v : plan_.movers)
+                shift[static_cast<std::size_t>(v)] = y[static_cast<std::size_t>(v)] - x0_[static_cast<std::size_t>(v)];
             x_ = std::move(y);
             rep.kept = true;
             rep.min_tau_after = after;
@@ -321,8 +327,17 @@ private:
     class Descent {
     public:
         Descent(LayerRelaxer& r, Eigen::VectorXd& z, Eigen::VectorXd& g, double& e)
-            : r_(r), z_(z), g_(g), e_(e), pc_(r.pc_ != nullptr), nv_(r.plan_.variables), recent_{e},
-              d_(nv_), hq_(pc_ ? nv_ : 0), zn_(nv_), gn_(nv_) {
+            : r_(r),
+              z_(z),
+              g_(g),
+              e_(e),
+              pc_(r.pc_ != nullptr),
+              nv_(r.plan_.variables),
+              recent_{e},
+              d_(nv_),
+              hq_(pc_ ? nv_ : 0),
+              zn_(nv_),
+              gn_(nv_) {
             if (pc_) {
                 h_ = g_;
                 r_.pc_->apply(h_, r_.work_, r_.team_);
@@ -364,7 +379,9 @@ private:
 
         double dot(const Eigen::VectorXd& u, const Eigen::VectorXd& w) {
             double sum[2];
-            halves([&](int part, Eigen::Index a, Eigen::Index len) { sum[part] = u.segment(a, len).dot(w.segment(a, len)); });
+            halves([&](int part, Eigen::Index a, Eigen::Index len) {
+                sum[part] = u.segment(a, len).dot(w.segment(a, len));
+            });
             return sum[0] + sum[1];
         }
 
@@ -428,7 +445,9 @@ private:
             double step = 1.0;
             en_ = std::numeric_limits<double>::infinity();
             for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
-                halves([&](int, Eigen::Index a, Eigen::Index len) { zn_.segment(a, len) = z_.segment(a, len) + step * d_.segment(a, len); });
+                halves([&](int, Eigen::Index a, Eigen::Index len) {
+                    zn_.segment(a, len) = z_.segment(a, len) + step * d_.segment(a, len);
+                });
                 en_ = r_.energy(zn_, &gn_);
                 if (std::isfinite(en_) && en_ <= e_ + 1e-4 * step * slope) break;
                 en_ = std::numeric_limits<double>::infinity();
@@ -494,7 +513,8 @@ private:
     double min_tau(const std::vector<Vec2>& x) const {
         double t = 1.0;
         for (const auto& f : plan_.tri)
-            t = std::min(t, tau(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])], x[static_cast<std::size_t>(f[2])]));
+            t = std::min(t, tau(x[static_cast<std::size_t>(f[0])], x[static_cast<std::size_t>(f[1])],
+                                x[static_cast<std::size_t>(f[2])]));
         return t;
     }
 
@@ -556,7 +576,10 @@ private:
         place_followers(y_);  // the fixed nodes' entries stay as run() copied them
         double e[2];
         bool ok[2];
-        team_.both([&](int part) { e[part] = triangles(part == 0 ? 0 : nt / 2, part == 0 ? nt / 2 : nt, gv_[static_cast<std::size_t>(part)], ok[part]); });
+        team_.both([&](int part) {
+            e[part] = triangles(part == 0 ? 0 : nt / 2, part == 0 ? nt / 2 : nt, gv_[static_cast<std::size_t>(part)],
+                                ok[part]);
+        });
         if (!ok[0] || !ok[1]) return std::numeric_limits<double>::infinity();
         if (grad) {
             grad->resize(plan_.variables);
@@ -581,8 +604,10 @@ private:
         ok = false;
         for (std::size_t q = from; q < to; ++q) {
             const auto& t = plan_.tri[q];
-            const auto i0 = static_cast<std::size_t>(t[0]), i1 = static_cast<std::size_t>(t[1]), i2 = static_cast<std::size_t>(t[2]);
-            const double ax = y_[i0].x(), ay = y_[i0].y(), bx = y_[i1].x(), by = y_[i1].y(), cx = y_[i2].x(), cy = y_[i2].y();
+            const auto i0 = static_cast<std::size_t>(t[0]), i1 = static_cast<std::size_t>(t[1]),
+                       i2 = static_cast<std::size_t>(t[2]);
+            const double ax = y_[i0].x(), ay = y_[i0].y(), bx = y_[i1].x(), by = y_[i1].y(), cx = y_[i2].x(),
+                         cy = y_[i2].y();
             const double e12x = bx - ax, e12y = by - ay, e13x = cx - ax, e13y = cy - ay, e23x = cx - bx, e23y = cy - by;
             const double cr = e12x * e13y - e12y * e13x;
             if (!(cr > 0.0)) return e;
@@ -642,7 +667,7 @@ private:
     double m0_ = 1.0;
     std::vector<Vec2> offset_, dir_, y_;
     std::array<std::vector<Vec2>, 2> gv_;  // the gradient by node of the two halves of the triangles
-    std::vector<double> scale_;  // per vertex: its variables' unit
+    std::vector<double> scale_;            // per vertex: its variables' unit
     std::vector<char> active_;
 };
 
@@ -655,7 +680,8 @@ std::vector<RelaxReport> relax_layers(LayerStack& st, const RelaxOptions& o) {
     const std::vector<char> chosen = detail::chosen_layers(st, o.layers);
     const Plan plan = make_plan(st, o);
     std::optional<Preconditioner> pc;
-    if (o.tuning.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end()) pc.emplace(plan, st.mesh(), o.tuning.drop);
+    if (o.tuning.precondition && std::find(chosen.begin(), chosen.end(), 1) != chosen.end())
+        pc.emplace(plan, st.mesh(), o.tuning.drop);
     std::vector<RelaxReport> reps(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) reps[static_cast<std::size_t>(k)].layer = k;
     // Two chains outward from the source layer (the source layer starts the upper one): each

@@ -22,11 +22,11 @@ enum class Move { fixed, free, follows, slides };
 struct Plan {
     std::vector<std::array<int, 3>> tri;
     std::vector<Move> move;
-    std::vector<int> var;                    // free / slides: its first variable; follows: the lower partner
-    std::vector<std::array<int, 2>> line;    // slides: its two neighbours on the line
+    std::vector<int> var;                  // free / slides: its first variable; follows: the lower partner
+    std::vector<std::array<int, 2>> line;  // slides: its two neighbours on the line
     int variables = 0;
-    std::vector<int> movers;                 // the vertices that are not fixed, ascending
-    std::vector<int> followers;              // the movers that follow a partner, ascending
+    std::vector<int> movers;     // the vertices that are not fixed, ascending
+    std::vector<int> followers;  // the movers that follow a partner, ascending
 };
 
 /// The plan of every layer of \p stack (the same topology and roles on each).
@@ -57,12 +57,12 @@ private:
     // elimination order).
     void solve_component(double* y) const;
 
-    std::vector<int> var_;                          // per row: the node's x variable (y follows)
-    std::vector<double> inv_d_;                     // 1 / D
-    std::vector<std::size_t> start_;                // per column of L: its first entry below the diagonal
-    std::vector<int> below_;                        // the entries' rows
+    std::vector<int> var_;            // per row: the node's x variable (y follows)
+    std::vector<double> inv_d_;       // 1 / D
+    std::vector<std::size_t> start_;  // per column of L: its first entry below the diagonal
+    std::vector<int> below_;          // the entries' rows
     std::vector<double> value_;
-    std::vector<std::pair<int, double>> slides_;    // sliding variables and 1 / their diagonal
+    std::vector<std::pair<int, double>> slides_;  // sliding variables and 1 / their diagonal
 };
 
 }  // namespace turbo::detail

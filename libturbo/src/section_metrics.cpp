@@ -12,7 +12,6 @@ namespace {
 
 constexpr double rad2deg = 180.0 / 3.14159265358979323846;
 
-
 // Radius of the largest circle tangent at p (centre p + d n) that touches the polyline only
 // from inside: the smallest d at which it meets a vertex or the interior of a segment, each in
 // closed form. Infinite if nothing is in reach.
@@ -128,9 +127,7 @@ SectionMetrics measure_section(const LayerSection& sec) {
             const Vec2 centre = o * L;
             const Vec2 ra = dle - centre, rb = dte - centre;
             const double dir = cross(ra, rb) > 0.0 ? 1.0 : -1.0;  // travel sense LE -> TE
-            auto tangent_angle = [&](const Vec2& r) {
-                return std::atan2(dir * r.x(), -dir * r.y());
-            };
+            auto tangent_angle = [&](const Vec2& r) { return std::atan2(dir * r.x(), -dir * r.y()); };
             m.inlet_angle = tangent_angle(ra);
             m.exit_angle = tangent_angle(rb);
         }

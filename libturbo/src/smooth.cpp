@@ -27,10 +27,10 @@ enum class Kind { interior, periodic, slide };
 struct Item {
     Kind kind = Kind::interior;
     int node = -1;
-    int partner = -1;        // periodic: the partner that moves with the node
-    std::vector<int> ring;   // interior: closed fan; periodic: node's open fan then the
-                             // partner's inner fan nodes (from `split` on, shifted by one
-                             // pitch); slide: the open fan from one line neighbour to the other
+    int partner = -1;       // periodic: the partner that moves with the node
+    std::vector<int> ring;  // interior: closed fan; periodic: node's open fan then the
+                            // partner's inner fan nodes (from `split` on, shifted by one
+                            // pitch); slide: the open fan from one line neighbour to the other
     std::size_t split = 0;
     std::vector<int> faces;  // every triangle the move changes
 };
@@ -46,7 +46,8 @@ FarEdges far_edges(std::size_t n, const std::vector<std::array<int, 3>>& tri,
         for (int i = 0; i < 3; ++i) {
             const auto v = static_cast<std::size_t>(tri[f][static_cast<std::size_t>(i)]);
             if (only && !(*only)[v]) continue;
-            far[v].push_back({tri[f][static_cast<std::size_t>((i + 1) % 3)], tri[f][static_cast<std::size_t>((i + 2) % 3)]});
+            far[v].push_back(
+                {tri[f][static_cast<std::size_t>((i + 1) % 3)], tri[f][static_cast<std::size_t>((i + 2) % 3)]});
             if (faces_of) (*faces_of)[v].push_back(static_cast<int>(f));
         }
     return far;
@@ -119,7 +120,8 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
     std::vector<char> needed = wanted;
     if (!o.nodes.empty())
         for (std::size_t v = 0; v < n; ++v)
-            if (wanted[v] && partner[v] >= 0 && static_cast<std::size_t>(partner[v]) < n) needed[static_cast<std::size_t>(partner[v])] = 1;
+            if (wanted[v] && partner[v] >= 0 && static_cast<std::size_t>(partner[v]) < n)
+                needed[static_cast<std::size_t>(partner[v])] = 1;
     std::vector<std::vector<int>> faces_of;
     const FarEdges far = far_edges(n, plan.triangles, &faces_of, o.nodes.empty() ? nullptr : &needed);
     for (std::size_t v = 0; v < n; ++v) {
@@ -137,7 +139,8 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
             case VertexRole::periodic_lower: {
                 if (!o.periodic || closed) continue;
                 const int w = partner[v];
-                if (w < 0 || static_cast<std::size_t>(w) >= n || role[static_cast<std::size_t>(w)] != VertexRole::periodic_upper ||
+                if (w < 0 || static_cast<std::size_t>(w) >= n ||
+                    role[static_cast<std::size_t>(w)] != VertexRole::periodic_upper ||
                     partner[static_cast<std::size_t>(w)] != static_cast<int>(v))
                     continue;
                 bool wclosed = false;
@@ -284,9 +287,11 @@ private:
                 last_empty_[n] = rep.empty_kernels > empty_before;
                 if (moved > 0.0) {
                     const Item& it = plan_.items[n];
-                    for (int w : plan_.watchers[static_cast<std::size_t>(it.node)]) dirty_[static_cast<std::size_t>(w)] = 1;
+                    for (int w : plan_.watchers[static_cast<std::size_t>(it.node)])
+                        dirty_[static_cast<std::size_t>(w)] = 1;
                     if (it.kind == Kind::periodic)
-                        for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)]) dirty_[static_cast<std::size_t>(w)] = 1;
+                        for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)])
+                            dirty_[static_cast<std::size_t>(w)] = 1;
                     for (int f : it.faces) tau_[static_cast<std::size_t>(f)] = triangle_tau(f);
                 }
                 largest = std::max(largest, moved);
@@ -433,9 +438,12 @@ private:
         for (std::size_t i = 0; i + 1 < it.ring.size(); ++i) {
             const Vec2 p = at(it.ring[i]), e = at(it.ring[i + 1]) - p;
             const double c0 = cross(e, x - p), c1 = cross(e, d);
-            if (c1 > 0.0) lo = std::max(lo, -c0 / c1);
-            else if (c1 < 0.0) hi = std::min(hi, -c0 / c1);
-            else if (c0 <= 0.0) return {1.0, 0.0};
+            if (c1 > 0.0)
+                lo = std::max(lo, -c0 / c1);
+            else if (c1 < 0.0)
+                hi = std::min(hi, -c0 / c1);
+            else if (c0 <= 0.0)
+                return {1.0, 0.0};
         }
         return {lo, hi};
     }
@@ -464,7 +472,8 @@ private:
         // A node whose triangles are all positive (interior or periodic: its submesh, ghost
         // included, is those triangles) and whose ring winds around it once has a simple,
         // star-shaped ring: convex or star, the same branch, without the pairwise tests.
-        const BoundaryType type = !slides && now > 0.0 && winds_once(ring_, x) ? BoundaryType::star : classify_boundary(ring_);
+        const BoundaryType type =
+            !slides && now > 0.0 && winds_once(ring_, x) ? BoundaryType::star : classify_boundary(ring_);
         if (type == BoundaryType::convex || type == BoundaryType::star) {
             if (slides) {
                 const auto [lo, hi] = line_kernel(n, x);
@@ -521,7 +530,9 @@ private:
             const Vec2 margin = Vec2::Constant(0.5 * breadth);
             lo -= margin;
             hi += margin;
-            auto inside = [&](const Vec2& y) { return (y.array() >= lo.array()).all() && (y.array() <= hi.array()).all(); };
+            auto inside = [&](const Vec2& y) {
+                return (y.array() >= lo.array()).all() && (y.array() <= hi.array()).all();
+            };
             for (int t = 0; t < o_.tuning.trials && gamma > 0.0; ++t, gamma *= 0.5)
                 if (inside(x + gamma * G) && consider(x + gamma * G)) break;
         }
@@ -545,7 +556,7 @@ private:
     std::vector<char> dirty_;       // per item: something it reads moved since its last visit
     std::vector<char> last_empty_;  // per item: its last visit found an empty kernel
     std::vector<double> tau_;       // per triangle of the plan: its tau now
-    std::size_t first_ = 0;  // beats(): where the last rejection was
+    std::size_t first_ = 0;         // beats(): where the last rejection was
 };
 
 void check_options(const SmoothOptions& o) { validate(o); }
@@ -587,7 +598,8 @@ SmoothReport run_layer(LayerStack& st, int k, const Plan& plan, const SmoothOpti
 SmoothReport smooth_layer(LayerStack& st, int k, const SmoothOptions& o) {
     check_options(o);
     if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-    if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+    if (!st.layer(k).interior_set)
+        throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
     return run_layer(st, k, stack_plan(st, o), o);
 }
 
@@ -620,7 +632,8 @@ std::vector<SmoothReport> smooth_layers(LayerStack& st, const SmoothOptions& o, 
     detail::parallel_for(L, o.threads, [&](int k) {
         if (chosen[static_cast<std::size_t>(k)]) {
             const auto j = static_cast<std::size_t>(k);
-            reps[j] = memory ? run_layer(st, k, plan, o, &memory->idle_[j], &memory->empty_[j]) : run_layer(st, k, plan, o);
+            reps[j] =
+                memory ? run_layer(st, k, plan, o, &memory->idle_[j], &memory->empty_[j]) : run_layer(st, k, plan, o);
         } else {
             reps[static_cast<std::size_t>(k)].layer = k;
         }
@@ -835,7 +848,8 @@ NodeSmoother::~NodeSmoother() = default;
 
 SmoothReport NodeSmoother::run(LayerStack& st, int k) const {
     if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-    if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+    if (!st.layer(k).interior_set)
+        throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
     const auto& global = impl_->global;
     auto& xy = st.coordinates(k);
     std::vector<Vec2> x;
@@ -869,8 +883,7 @@ void check_planar_mesh(const PlanarMesh& mesh) {
             const auto [where, fresh] = directed.emplace(e, f);
             if (!fresh)
                 throw InvalidInputError("face " + std::to_string(f) + ": edge " + std::to_string(e.first) + "-" +
-                                        std::to_string(e.second) + " is also in face " +
-                                        std::to_string(where->second) +
+                                        std::to_string(e.second) + " is also in face " + std::to_string(where->second) +
                                         " in the same direction (a non-manifold edge or inconsistent orientation)");
         }
     }

@@ -1,7 +1,7 @@
 #include "turbo/source.h"
 
-#include "source_mesh.h"
 #include "parallel.h"
+#include "source_mesh.h"
 #include "turbo/error.h"
 #include "turbo/quality.h"
 #include "turbo/section_metrics.h"
@@ -29,9 +29,7 @@ std::string fmt(double v) {
     return os.str();
 }
 
-std::string on_layer(int k, double span) {
-    return "layer " + std::to_string(k) + " (span " + fmt(span) + ")";
-}
+std::string on_layer(int k, double span) { return "layer " + std::to_string(k) + " (span " + fmt(span) + ")"; }
 
 // Cumulative arc lengths of an open polyline.
 std::vector<double> arc_lengths(const std::vector<Vec2>& line) {
@@ -45,22 +43,23 @@ Vec2 at_fraction(const std::vector<Vec2>& line, const std::vector<double>& s, do
     if (f <= 0.0) return line.front();
     if (f >= 1.0) return line.back();
     const double target = f * s.back();
-    const std::size_t i = std::min<std::size_t>(
-        std::upper_bound(s.begin(), s.end(), target) - s.begin() - 1, line.size() - 2);
+    const std::size_t i =
+        std::min<std::size_t>(std::upper_bound(s.begin(), s.end(), target) - s.begin() - 1, line.size() - 2);
     const double g = (target - s[i]) / (s[i + 1] - s[i]);
     return line[i] + g * (line[i + 1] - line[i]);
 }
 
 // Interior node fractions (0 and 1 excluded) along an open polyline that equidistribute 1/h.
-std::vector<double> graded_fractions(const std::vector<Vec2>& line,
-                                     const std::function<double(const Vec2&)>& h, int min_segments) {
+std::vector<double> graded_fractions(const std::vector<Vec2>& line, const std::function<double(const Vec2&)>& h,
+                                     int min_segments) {
     const std::vector<double> s = arc_lengths(line);
     const int samples = 2000;
     std::vector<double> cum(samples + 1, 0.0);
     double prev = 1.0 / h(line.front());
     for (int i = 1; i <= samples; ++i) {
         const double cur = 1.0 / h(at_fraction(line, s, static_cast<double>(i) / samples));
-        cum[static_cast<std::size_t>(i)] = cum[static_cast<std::size_t>(i - 1)] + 0.5 * (prev + cur) * s.back() / samples;
+        cum[static_cast<std::size_t>(i)] =
+            cum[static_cast<std::size_t>(i - 1)] + 0.5 * (prev + cur) * s.back() / samples;
         prev = cur;
     }
     const int n = std::max(min_segments, static_cast<int>(std::lround(cum.back())));
@@ -95,11 +94,10 @@ struct Rib {
 
 // The lower periodic rib: the camber line shifted half a period down, continued straight to
 // the inlet and outlet along the camber-line angles at the edges (limited to `limit`).
-Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double period,
-                 double limit, double smoothing, int k) {
+Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double period, double limit, double smoothing,
+                 int k) {
     std::vector<Vec2> camber = camber_line(sec, 100).points;
-    if (camber.size() < 8)
-        throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
+    if (camber.size() < 8) throw MeshingError(on_layer(k, sec.surface.span()) + ": no camber line found");
     // The camber line must advance downstream. The centres of inscribed circles of a thick,
     // strongly cambered section can turn back close to an edge (where the circles shrink into
     // the edge's own circle) although the section's sides still advance: such end pieces, up to
@@ -121,8 +119,7 @@ Rib periodic_rib(const LayerSection& sec, double m_in, double m_out, double peri
     const std::size_t n = camber.size();
     const Vec2 le = camber.front(), te = camber.back();
     if (!(sec.leading_edge().x() > m_in) || !(sec.trailing_edge().x() < m_out))
-        throw InvalidInputError(on_layer(k, sec.surface.span()) +
-                                ": the inlet or outlet cuts the blade");
+        throw InvalidInputError(on_layer(k, sec.surface.span()) + ": the inlet or outlet cuts the blade");
     auto direction = [&](const Vec2& d) {
         const double a = std::clamp(std::atan2(d.y(), d.x()), -limit, limit);
         return Vec2(std::cos(a), std::sin(a));
@@ -202,10 +199,9 @@ std::vector<Vec2> ring_of(const OGridBlock& g) {
 
 // Source-mesh boundary and size field on the source layer for one far-field size.
 struct Boundary {
-    std::vector<double> lower_f;  // interior node fractions along the periodic ribs
+    std::vector<double> lower_f;            // interior node fractions along the periodic ribs
     std::vector<double> inlet_f, outlet_f;  // interior node fractions from the lower corner up
 };
-
 
 // Source meshes of more interior nodes than this are numbered along a Hilbert curve (below).
 constexpr std::size_t hilbert_order_above = 5000;
@@ -280,8 +276,12 @@ std::pair<double, double> piece_ends(const LayerPlan& p) {
 struct OuterLayout {
     enum Kind { k_lower, k_upper, k_inlet, k_outlet, k_corner, k_ring, k_interior };
     OuterLayout(int n_outer_, int ni_, const Boundary& bnd)
-        : n_outer(n_outer_), ni(ni_), np0(static_cast<int>(bnd.lower_f.size())),
-          nout0(static_cast<int>(bnd.outlet_f.size())), c_out_lo(np0 + 1), c_out_up(np0 + 2 + nout0),
+        : n_outer(n_outer_),
+          ni(ni_),
+          np0(static_cast<int>(bnd.lower_f.size())),
+          nout0(static_cast<int>(bnd.outlet_f.size())),
+          c_out_lo(np0 + 1),
+          c_out_up(np0 + 2 + nout0),
           c_in_up(c_out_up + np0 + 1) {}
     Kind kind_of_segment(int seg) const {
         if (seg <= np0) return k_lower;
@@ -378,8 +378,16 @@ private:
 };
 
 SourceBuilder::SourceBuilder(const BladeSurface& blade_, const SourceOptions& o_, SourceReport& rep_)
-    : blade(blade_), o(o_), rep(rep_), spans(layer_spans(o_.layers, o_.cluster)), L(o_.layers), b(blade_.blade()),
-      period(blade_.meridional().period()), ni(o_.ogrid.ni), nj(o_.ogrid.nj), grading(o_.tuning.grading) {}
+    : blade(blade_),
+      o(o_),
+      rep(rep_),
+      spans(layer_spans(o_.layers, o_.cluster)),
+      L(o_.layers),
+      b(blade_.blade()),
+      period(blade_.meridional().period()),
+      ni(o_.ogrid.ni),
+      nj(o_.ogrid.nj),
+      grading(o_.tuning.grading) {}
 
 LayerStack SourceBuilder::run() {
     choose_source_layer();
@@ -399,8 +407,7 @@ void SourceBuilder::choose_source_layer() {
     for (int k = 1; k < L; ++k)
         if (std::abs(spans[k] - o.tuning.source_span) < std::abs(spans[src] - o.tuning.source_span)) src = k;
     if (std::abs(spans[src] - o.tuning.source_span) > 1e-12)
-        rep.notes.push_back("the source mesh is built on the nearest layer, " +
-                            on_layer(src, spans[src]));
+        rep.notes.push_back("the source mesh is built on the nearest layer, " + on_layer(src, spans[src]));
     rep.source_layer = src;
 }
 
@@ -455,23 +462,23 @@ void SourceBuilder::place_inlet_outlet() {
         const double hi = std::min(last_z(b.hub), last_z(b.shroud));
         if (!o.inlet && z_in < lo) {
             z_in = lo;
-            rep.notes.push_back("the inlet moves to z = " + fmt(lo) +
-                                " m, where both hub and shroud curves begin");
+            rep.notes.push_back("the inlet moves to z = " + fmt(lo) + " m, where both hub and shroud curves begin");
         }
         if (!o.outlet && z_out > hi) {
             z_out = hi;
-            rep.notes.push_back("the outlet moves to z = " + fmt(hi) +
-                                " m, where the hub and shroud curves end");
+            rep.notes.push_back("the outlet moves to z = " + fmt(hi) + " m, where the hub and shroud curves end");
         }
     }
     if (o.inlet) z_in = *o.inlet;
     if (o.outlet) z_out = *o.outlet;
     if (!(z_in < le_axial))
-        throw InvalidOptionError("SourceOptions::inlet", fmt(z_in) + " m must lie upstream of the blade's foremost point at " +
-                                                             fmt(le_axial) + " m");
+        throw InvalidOptionError(
+            "SourceOptions::inlet",
+            fmt(z_in) + " m must lie upstream of the blade's foremost point at " + fmt(le_axial) + " m");
     if (!(z_out > te_axial))
-        throw InvalidOptionError("SourceOptions::outlet", fmt(z_out) + " m must lie downstream of the blade's aftmost point at " +
-                                                              fmt(te_axial) + " m");
+        throw InvalidOptionError(
+            "SourceOptions::outlet",
+            fmt(z_out) + " m must lie downstream of the blade's aftmost point at " + fmt(te_axial) + " m");
     rep.inlet = z_in;
     rep.outlet = z_out;
 }
@@ -540,9 +547,10 @@ void SourceBuilder::check_squeeze() {
             return std::string(buf);
         };
         const int k = rep.ogrid_squeeze_layer;
-        rep.notes.push_back("the O-grid comes within " + g3(rep.ogrid_squeeze_gap) + " (in m', theta) of a periodic boundary at node " +
-                            std::to_string(rep.ogrid_squeeze_node) + " of its outer ring on " + on_layer(k, spans[k]) + ", " +
-                            g3(rep.ogrid_squeeze) + " of that node's room on the source layer: the triangles between arrive "
+        rep.notes.push_back("the O-grid comes within " + g3(rep.ogrid_squeeze_gap) +
+                            " (in m', theta) of a periodic boundary at node " + std::to_string(rep.ogrid_squeeze_node) +
+                            " of its outer ring on " + on_layer(k, spans[k]) + ", " + g3(rep.ogrid_squeeze) +
+                            " of that node's room on the source layer: the triangles between arrive "
                             "squeezed and the mesh may be poor; fewer O-grid rings, a smaller --growth or --first-cell "
                             "leave more room");
     }
@@ -578,7 +586,8 @@ void SourceBuilder::prepare_size() {
 double SourceBuilder::size_at(const Vec2& x) const {
     double h = h_far, floor = 0.0;
     auto visit = [&](int i) {
-        const double s = spacing[static_cast<std::size_t>(i)], d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
+        const double s = spacing[static_cast<std::size_t>(i)],
+                     d = grading * (x - ring[static_cast<std::size_t>(i)]).norm();
         h = std::min(h, s + d);
         floor = std::max(floor, s - d);
     };
@@ -606,8 +615,7 @@ void SourceBuilder::find_hole_seed() {
             break;
         }
     }
-    if (!found)
-        throw MeshingError(on_layer(src, spans[src]) + ": no point found inside the blade section");
+    if (!found) throw MeshingError(on_layer(src, spans[src]) + ": no point found inside the blade section");
 }
 
 // The source mesh for the far-field size \p hf (into bnd, outer and mesh); its node count, the
@@ -629,8 +637,9 @@ int SourceBuilder::build(double hf) {
         // Above about 20.7 deg Ruppert's refinement need not end; at that bound it does.
         if (o.tuning.min_angle <= 20.7) throw;
         mesh = detail::triangulate(dom, size, 0.125);
-        if (!relaxed) rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.tuning.min_angle) +
-                                         " deg; refined with the 20.7 deg bound, which always ends");
+        if (!relaxed)
+            rep.notes.push_back("the source mesh's refinement did not end at --min-angle " + fmt(o.tuning.min_angle) +
+                                " deg; refined with the 20.7 deg bound, which always ends");
         relaxed = true;
     }
     return static_cast<int>(mesh.points.size()) - ni;
@@ -680,8 +689,7 @@ void SourceBuilder::add_apexes(detail::PlanarDomain& dom) const {
         bool clear = true;
         for (std::size_t j = 0; j < no && clear; ++j)
             clear = point_segment_distance(apex, outer[j], outer[(j + 1) % no]) > 0.6 * len;
-        for (std::size_t j = 0; j < ring.size() && clear; ++j)
-            clear = (apex - ring[j]).norm() > len;
+        for (std::size_t j = 0; j < ring.size() && clear; ++j) clear = (apex - ring[j]).norm() > len;
         for (const Vec2& q : dom.extra)
             if (clear) clear = (apex - q).norm() > 0.7 * len;
         if (clear) dom.extra.push_back(apex);
@@ -692,11 +700,12 @@ void SourceBuilder::add_apexes(detail::PlanarDomain& dom) const {
 void SourceBuilder::search_far_size() {
     const LayerPlan& sp = source_plan();
     const double area = std::abs(signed_area([&] {
-        std::vector<Vec2> poly = sp.lower;
-        for (auto it = sp.lower.rbegin(); it != sp.lower.rend(); ++it)
-            poly.push_back(*it + Vec2(0.0, period));
-        return poly;
-    }())) - std::abs(signed_area(ring));
+                            std::vector<Vec2> poly = sp.lower;
+                            for (auto it = sp.lower.rbegin(); it != sp.lower.rend(); ++it)
+                                poly.push_back(*it + Vec2(0.0, period));
+                            return poly;
+                        }())) -
+                        std::abs(signed_area(ring));
     const double target = o.source_nodes;
     const double h_max = period;  // no triangle larger than the pitch
     double h = std::min(h_max, std::sqrt(2.0 * area / (std::sqrt(3.0) * target)));
@@ -714,8 +723,10 @@ void SourceBuilder::search_far_size() {
             best_h = h;
         }
         if (std::abs(n - target) <= std::max(2.0, 0.01 * target)) break;
-        if (n > target) h_many = std::max(h_many, h);
-        else h_few = h_few == 0.0 ? h : std::min(h_few, h);
+        if (n > target)
+            h_many = std::max(h_many, h);
+        else
+            h_few = h_few == 0.0 ? h : std::min(h_few, h);
         double next;
         if (h_many > 0.0 && h_few > 0.0) {
             if (h_few / h_many < 1.0 + 1e-6) break;
@@ -723,8 +734,7 @@ void SourceBuilder::search_far_size() {
         } else {
             double slope = -2.0;  // count ~ h^-2 for a uniform mesh
             if (it > 0 && std::abs(std::log(h) - std::log(h_prev)) > 1e-9) {
-                slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) /
-                        (std::log(h) - std::log(h_prev));
+                slope = (std::log(static_cast<double>(n)) - std::log(n_prev)) / (std::log(h) - std::log(h_prev));
                 if (!(slope < -0.1)) slope = -0.1;
             }
             next = h * std::exp((std::log(target) - std::log(static_cast<double>(n))) / slope);
@@ -738,8 +748,8 @@ void SourceBuilder::search_far_size() {
     }
     if (best_h != h_far) build(best_h);
     if (std::abs(best_n - target) > std::max(2.0, 0.05 * target))
-        rep.notes.push_back("the source mesh has " + std::to_string(best_n) +
-                            " nodes for the " + std::to_string(o.source_nodes) +
+        rep.notes.push_back("the source mesh has " + std::to_string(best_n) + " nodes for the " +
+                            std::to_string(o.source_nodes) +
                             " requested: the O-grid ring's spacing and the grading fix the rest");
 }
 
@@ -758,7 +768,8 @@ LayerStack SourceBuilder::make_stack() {
     stack.mesh().reserve(mesh.points.size(), mesh.points.size() + mesh.triangles.size(), mesh.triangles.size());
     std::vector<Vec2> per(static_cast<std::size_t>(L));
     for (int i = 0; i < ni; ++i) {
-        for (int k = 0; k < L; ++k) per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
+        for (int k = 0; k < L; ++k)
+            per[static_cast<std::size_t>(k)] = plan[static_cast<std::size_t>(k)].ogrid.at(i, nj - 1);
         vmap[static_cast<std::size_t>(layout.n_outer + i)] = stack.add_vertex(VertexRole::interface, per).idx();
     }
     add_ribs(stack, vmap, sides);
@@ -776,9 +787,8 @@ std::string SourceBuilder::settings() const {
     std::ostringstream os;
     os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
        << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
-       << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes
-       << " source-span=" << o.tuning.source_span << " inlet=" << z_in << " outlet=" << z_out
-       << " periodic-angle-limit=" << o.tuning.periodic_angle_limit
+       << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes << " source-span=" << o.tuning.source_span
+       << " inlet=" << z_in << " outlet=" << z_out << " periodic-angle-limit=" << o.tuning.periodic_angle_limit
        << " rib-smoothing=" << o.tuning.rib_smoothing << " grading=" << o.tuning.grading
        << " min-angle=" << o.tuning.min_angle;
     return os.str();
@@ -791,11 +801,20 @@ Sides SourceBuilder::classify(const OuterLayout& layout) const {
     for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i) {
         const Vec2& p = mesh.points[static_cast<std::size_t>(i)];
         switch (layout.kind_of(i, mesh.segment)) {
-            case OuterLayout::k_lower: sides.lower.push_back({fraction_on(sp.lower, sp.lower_s, p), i}); break;
-            case OuterLayout::k_upper: sides.upper.push_back({fraction_on(sp.lower, sp.lower_s, p - Vec2(0.0, period)), i}); break;
-            case OuterLayout::k_inlet: sides.inlet.push_back({(p.y() - sp.lower.front().y()) / period, i}); break;
-            case OuterLayout::k_outlet: sides.outlet.push_back({(p.y() - sp.lower.back().y()) / period, i}); break;
-            default: break;
+            case OuterLayout::k_lower:
+                sides.lower.push_back({fraction_on(sp.lower, sp.lower_s, p), i});
+                break;
+            case OuterLayout::k_upper:
+                sides.upper.push_back({fraction_on(sp.lower, sp.lower_s, p - Vec2(0.0, period)), i});
+                break;
+            case OuterLayout::k_inlet:
+                sides.inlet.push_back({(p.y() - sp.lower.front().y()) / period, i});
+                break;
+            case OuterLayout::k_outlet:
+                sides.outlet.push_back({(p.y() - sp.lower.back().y()) / period, i});
+                break;
+            default:
+                break;
         }
     }
     for (auto* v : {&sides.lower, &sides.upper, &sides.inlet, &sides.outlet}) std::sort(v->begin(), v->end());
@@ -822,9 +841,12 @@ void SourceBuilder::add_ribs(LayerStack& stack, std::vector<int>& vmap, const Si
         const LayerPlan& p = plan[static_cast<std::size_t>(k)];
         const auto [le, te] = piece_ends(p);
         double g;
-        if (f <= src_le) g = f / src_le * le;
-        else if (f <= src_te) g = le + (f - src_le) / (src_te - src_le) * (te - le);
-        else g = te + (f - src_te) / (1.0 - src_te) * (1.0 - te);
+        if (f <= src_le)
+            g = f / src_le * le;
+        else if (f <= src_te)
+            g = le + (f - src_le) / (src_te - src_le) * (te - le);
+        else
+            g = te + (f - src_te) / (1.0 - src_te) * (1.0 - te);
         return at_fraction(p.lower, p.lower_s, g);
     };
     std::vector<Vec2> per(static_cast<std::size_t>(L));
@@ -849,7 +871,8 @@ void SourceBuilder::add_inlet_outlet(LayerStack& stack, std::vector<int>& vmap, 
         for (const auto& [g, i] : *list) {
             for (int k = 0; k < L; ++k) {
                 const LayerPlan& p = plan[static_cast<std::size_t>(k)];
-                per[static_cast<std::size_t>(k)] = (at_inlet ? p.lower.front() : p.lower.back()) + Vec2(0.0, g * period);
+                per[static_cast<std::size_t>(k)] =
+                    (at_inlet ? p.lower.front() : p.lower.back()) + Vec2(0.0, g * period);
             }
             per[static_cast<std::size_t>(src)] = mesh.points[static_cast<std::size_t>(i)];
             vmap[static_cast<std::size_t>(i)] = stack.add_vertex(role, per).idx();
@@ -902,7 +925,8 @@ std::optional<HilbertKey> SourceBuilder::add_interior(LayerStack& stack, std::ve
     return key;
 }
 
-void SourceBuilder::add_faces(LayerStack& stack, const std::vector<int>& vmap, const std::optional<HilbertKey>& key) const {
+void SourceBuilder::add_faces(LayerStack& stack, const std::vector<int>& vmap,
+                              const std::optional<HilbertKey>& key) const {
     TriMesh& tm = stack.mesh();
     std::vector<std::pair<std::uint64_t, int>> faces;  // as the interior nodes, by centroid
     faces.reserve(mesh.triangles.size());
@@ -911,7 +935,8 @@ void SourceBuilder::add_faces(LayerStack& stack, const std::vector<int>& vmap, c
         for (auto& [at, f] : faces) {
             const auto& t = mesh.triangles[static_cast<std::size_t>(f)];
             at = (*key)((mesh.points[static_cast<std::size_t>(t[0])] + mesh.points[static_cast<std::size_t>(t[1])] +
-                         mesh.points[static_cast<std::size_t>(t[2])]) / 3.0);
+                         mesh.points[static_cast<std::size_t>(t[2])]) /
+                        3.0);
         }
         std::sort(faces.begin(), faces.end());
     }
@@ -941,8 +966,10 @@ void SourceBuilder::report_source_mesh() {
             rep.max_angle = std::max(rep.max_angle, ang);
         }
         if (!(q > 0.0))
-            throw MeshingError(on_layer(src, spans[src]) + ": the source mesh has an inverted "
-                               "triangle near (" + fmt(a.x()) + ", " + fmt(a.y()) + ")");
+            throw MeshingError(on_layer(src, spans[src]) +
+                               ": the source mesh has an inverted "
+                               "triangle near (" +
+                               fmt(a.x()) + ", " + fmt(a.y()) + ")");
     }
 }
 

@@ -166,7 +166,8 @@ struct Progress {
         throw RefinementStuck("the source mesh's refinement does not end (" +
                               std::string(n > max_vertices ? "over " + std::to_string(max_vertices) + " points"
                                                            : "100000 steps without a new point") +
-                              ", near (m', theta) = (" + std::to_string(last.x()) + ", " + std::to_string(last.y()) + "))");
+                              ", near (m', theta) = (" + std::to_string(last.x()) + ", " + std::to_string(last.y()) +
+                              "))");
     }
 };
 
@@ -178,8 +179,12 @@ public:
     using Faces_level = CGAL::Mesh_2::Refine_faces<CDT, GradedCriteria, Edges_level>;
 
     PassageMesher(CDT& tr, const GradedCriteria& criteria)
-        : tr_(tr), criteria_(criteria), clusters_(tr), edges_(tr, clusters_, null_level_),
-          faces_(tr, criteria_, edges_), visitor_(faces_, edges_, null_visitor_) {}
+        : tr_(tr),
+          criteria_(criteria),
+          clusters_(tr),
+          edges_(tr, clusters_, null_level_),
+          faces_(tr, criteria_, edges_),
+          visitor_(faces_, edges_, null_visitor_) {}
 
     template <class It>
     void set_seeds(It b, It e, bool mark) {
@@ -224,8 +229,7 @@ void insert_domain(CDT& cdt, const PlanarDomain& domain) {
         const std::size_t first = handles.size();
         for (const Vec2& p : *poly) {
             CDT::Vertex_handle v = cdt.insert(Point(p.x(), p.y()));
-            if (v->info().v != 0)
-                throw MeshingError("the source mesh's boundary points are not distinct");
+            if (v->info().v != 0) throw MeshingError("the source mesh's boundary points are not distinct");
             v->info().v = ++next;  // 1-based while building; 0 marks a refinement point
             v->info().ring = poly == &domain.hole;
             handles.push_back(v);
@@ -275,8 +279,8 @@ bool on_constraint(const CDT& cdt, CDT::Vertex_handle v) {
     bool on = false;
     auto e = cdt.incident_edges(v), done = e;
     if (e != nullptr) do {
-        if (cdt.is_constrained(*e)) on = true;
-    } while (++e != done);
+            if (cdt.is_constrained(*e)) on = true;
+        } while (++e != done);
     return on;
 }
 
@@ -379,8 +383,7 @@ PlanarMesh collect(CDT& cdt, const PlanarDomain& domain) {
     }
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
-        out.triangles.push_back({f->vertex(0)->info().v - 1, f->vertex(1)->info().v - 1,
-                                 f->vertex(2)->info().v - 1});
+        out.triangles.push_back({f->vertex(0)->info().v - 1, f->vertex(1)->info().v - 1, f->vertex(2)->info().v - 1});
     }
     return out;
 }
@@ -389,8 +392,8 @@ PlanarMesh collect(CDT& cdt, const PlanarDomain& domain) {
 // on a paired outer segment gets its image on the partner segment and the refinement goes on,
 // until none is missing; if one lies on the hole, \p ring_split is set and nothing returned.
 template <class Mesher>
-PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
-               double aspect_bound, bool split_outer, bool& ring_split) {
+PlanarMesh run(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size, double aspect_bound,
+               bool split_outer, bool& ring_split) {
     CDT cdt;
     insert_domain(cdt, domain);
     Progress progress;
@@ -428,8 +431,8 @@ PlanarMesh triangulate(const PlanarDomain& domain, const std::function<double(co
         ring_split = true;  // as when the ring would be split: keep every boundary segment whole
     }
     if (!ring_split) return m;
-    return run<CGAL::Delaunay_mesher_no_edge_refinement_2<CDT, GradedCriteria>>(
-        domain, size, aspect_bound, false, ring_split);
+    return run<CGAL::Delaunay_mesher_no_edge_refinement_2<CDT, GradedCriteria>>(domain, size, aspect_bound, false,
+                                                                                ring_split);
 }
 
 }  // namespace turbo::detail

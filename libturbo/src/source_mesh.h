@@ -39,8 +39,7 @@ struct PlanarMesh {
 /// Above the 20.7 degree bound Ruppert's refinement need not end: past a point count no graded
 /// mesh of the domain needs, or a long run of steps that add no point, it throws
 /// RefinementStuck.
-PlanarMesh triangulate(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size,
-                       double aspect_bound);
+PlanarMesh triangulate(const PlanarDomain& domain, const std::function<double(const Vec2&)>& size, double aspect_bound);
 
 /// \brief The refinement would not end (see triangulate).
 class RefinementStuck : public MeshingError {

@@ -8,13 +8,20 @@ namespace turbo {
 
 const char* role_name(VertexRole role) {
     switch (role) {
-        case VertexRole::interior: return "interior";
-        case VertexRole::interface: return "interface";
-        case VertexRole::periodic_lower: return "periodic_lower";
-        case VertexRole::periodic_upper: return "periodic_upper";
-        case VertexRole::inlet: return "inlet";
-        case VertexRole::outlet: return "outlet";
-        case VertexRole::corner: return "corner";
+        case VertexRole::interior:
+            return "interior";
+        case VertexRole::interface:
+            return "interface";
+        case VertexRole::periodic_lower:
+            return "periodic_lower";
+        case VertexRole::periodic_upper:
+            return "periodic_upper";
+        case VertexRole::inlet:
+            return "inlet";
+        case VertexRole::outlet:
+            return "outlet";
+        case VertexRole::corner:
+            return "corner";
     }
     return "unknown";
 }
@@ -53,8 +60,14 @@ void LayerStack::bind_properties() {
 }
 
 LayerStack::LayerStack(const LayerStack& o)
-    : source_layer(o.source_layer), blade_file(o.blade_file), settings(o.settings),
-      endwalls_(o.endwalls_), map_(o.map_), ni_(o.ni_), nj_(o.nj_), layers_(o.layers_),
+    : source_layer(o.source_layer),
+      blade_file(o.blade_file),
+      settings(o.settings),
+      endwalls_(o.endwalls_),
+      map_(o.map_),
+      ni_(o.ni_),
+      nj_(o.nj_),
+      layers_(o.layers_),
       mesh_(o.mesh_) {
     bind_properties();
 }

@@ -74,8 +74,11 @@ private:
 class QuietOpenMesh {
 public:
     QuietOpenMesh()
-        : lock_(mutex()), clog_(std::clog.rdbuf(nullptr)), out_(omout().is_enabled()),
-          log_(omlog().is_enabled()), err_(omerr().is_enabled()) {
+        : lock_(mutex()),
+          clog_(std::clog.rdbuf(nullptr)),
+          out_(omout().is_enabled()),
+          log_(omlog().is_enabled()),
+          err_(omerr().is_enabled()) {
         omout().disable();
         omlog().disable();
         omerr().disable();
@@ -181,8 +184,7 @@ std::string header_of(const LayerStack& s) {
     if (b.kind == MachineKind::annular)
         os << "machine annular " << b.blade_count << "\n";
     else
-        os << "machine cascade " << num(b.pitch) << " " << num(b.span_hub) << " "
-           << num(b.span_shroud) << "\n";
+        os << "machine cascade " << num(b.pitch) << " " << num(b.span_hub) << " " << num(b.span_shroud) << "\n";
     os << "layers " << s.layer_count() << "\n";
     os << "source_layer " << s.source_layer << "\n";
     os << "ogrid " << s.ni() << " " << s.nj() << "\n";
@@ -212,8 +214,8 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
     // returns. (So two threads must not write the same stack at once.)
     TriMesh& m = stack.mesh_for_writing();
     const std::string header = header_of(stack);
-    const std::string meta = header + "checksum " + std::string(kChecksumWidth, '0') + "\nbytes " +
-                             std::string(kBytesWidth, '0') + "\n";
+    const std::string meta =
+        header + "checksum " + std::string(kChecksumWidth, '0') + "\nbytes " + std::string(kBytesWidth, '0') + "\n";
     OpenMesh::MPropHandleT<std::string> hmeta;
     OpenMesh::MPropHandleT<std::vector<double>> hspans, hhub, hshroud;
     std::vector<OpenMesh::MPropHandleT<std::vector<double>>> hog(static_cast<std::size_t>(stack.layer_count()));
@@ -224,7 +226,8 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
         OpenMesh::MPropHandleT<std::string>& meta;
         OpenMesh::MPropHandleT<std::vector<double>>&spans, &hub, &shroud;
         ~Detach() {
-            for (auto& h : og) if (h.is_valid()) m.remove_property(h);
+            for (auto& h : og)
+                if (h.is_valid()) m.remove_property(h);
             if (shroud.is_valid()) m.remove_property(shroud);
             if (hub.is_valid()) m.remove_property(hub);
             if (spans.is_valid()) m.remove_property(spans);
@@ -248,7 +251,8 @@ void write_stack(std::ostream& out, const LayerStack& stack) {
         // What the file takes, about: per vertex its points on every layer, role, partner and
         // its connectivity; per layer the O-grid; headroom for the rest.
         std::size_t guess = 1 << 16;
-        guess += m.n_vertices() * (16 * static_cast<std::size_t>(stack.layer_count()) + 64) + m.n_faces() * 16 + m.n_edges() * 32;
+        guess += m.n_vertices() * (16 * static_cast<std::size_t>(stack.layer_count()) + 64) + m.n_faces() * 16 +
+                 m.n_edges() * 32;
         for (int k = 0; k < stack.layer_count(); ++k) guess += 16 * stack.layer(k).ogrid.nodes.size();
         bytes.reserve(guess);
         QuietOpenMesh quiet;
@@ -291,7 +295,8 @@ public:
         bool pos = false, vtopo = false, htopo = false, ftopo = false, ended = false;
         while (at_ < b_.size()) {
             need(2, "a chunk header");
-            const unsigned h = static_cast<unsigned char>(b_[at_]) | static_cast<unsigned>(static_cast<unsigned char>(b_[at_ + 1])) << 8;
+            const unsigned h = static_cast<unsigned char>(b_[at_]) |
+                               static_cast<unsigned>(static_cast<unsigned char>(b_[at_ + 1])) << 8;
             at_ += 2;
             const unsigned named = (h >> 1) & 1u, entity = (h >> 2) & 7u, type = (h >> 5) & 15u;
             const unsigned is_float = (h >> 10) & 1u, dim = (h >> 11) & 7u, bits = (h >> 14) & 3u;
@@ -315,7 +320,8 @@ public:
                 if (entity == 0) {
                     if (vtopo) fail("two vertex topology chunks");
                     vtopo = true;
-                    for (std::uint32_t v = 0; v < nv_; ++v) index(width, -1, 2 * std::int64_t{ne_}, "a vertex's halfedge");
+                    for (std::uint32_t v = 0; v < nv_; ++v)
+                        index(width, -1, 2 * std::int64_t{ne_}, "a vertex's halfedge");
                 } else if (entity == 6) {
                     if (htopo) fail("two halfedge topology chunks");
                     htopo = true;
@@ -330,10 +336,12 @@ public:
                     for (std::uint32_t f = 0; f < nf_; ++f) index(width, 0, 2 * std::int64_t{ne_}, "a face's halfedge");
                 }
             } else {
-                fail("a chunk libturbo does not write (entity " + std::to_string(entity) + ", type " + std::to_string(type) + ")");
+                fail("a chunk libturbo does not write (entity " + std::to_string(entity) + ", type " +
+                     std::to_string(type) + ")");
             }
         }
-        if ((nv_ > 0 && (!pos || !vtopo)) || (ne_ > 0 && !htopo) || (nf_ > 0 && !ftopo)) fail("positions or topology missing");
+        if ((nv_ > 0 && (!pos || !vtopo)) || (ne_ > 0 && !htopo) || (nf_ > 0 && !ftopo))
+            fail("positions or topology missing");
         if (!ended) fail("no end chunk");
     }
 
@@ -368,8 +376,16 @@ private:
         need(width, what);
         std::int64_t v = 0;
         if (width == 1) v = static_cast<std::int8_t>(b_[at_]);
-        if (width == 2) { std::int16_t x; std::memcpy(&x, b_.data() + at_, 2); v = x; }
-        if (width == 4) { std::int32_t x; std::memcpy(&x, b_.data() + at_, 4); v = x; }
+        if (width == 2) {
+            std::int16_t x;
+            std::memcpy(&x, b_.data() + at_, 2);
+            v = x;
+        }
+        if (width == 4) {
+            std::int32_t x;
+            std::memcpy(&x, b_.data() + at_, 4);
+            v = x;
+        }
         if (v < lo || v >= hi) fail(std::string(what) + " out of range (" + std::to_string(v) + ")");
         at_ += width;
     }
@@ -395,7 +411,8 @@ private:
             std::uint16_t len;
             std::memcpy(&len, b_.data() + at_, 2);
             if (std::size_t{len} + 2 != block) fail_prop("has a length that does not match its size");
-        } else if (prop == "turbo:spans" || prop == "turbo:hub" || prop == "turbo:shroud" || prop.rfind("turbo:ogrid:", 0) == 0) {
+        } else if (prop == "turbo:spans" || prop == "turbo:hub" || prop == "turbo:shroud" ||
+                   prop.rfind("turbo:ogrid:", 0) == 0) {
             // std::vector<double>: a 32-bit count, then the doubles.
             if (!is(1, "std::vector<double>") || block < 4) fail_prop("is not a list of doubles");
             if (std::size_t{u32(at_)} * 8 + 4 != block) fail_prop("has a count that does not match its size");
@@ -467,19 +484,20 @@ void check_envelope(const std::string& bytes, const std::string& name) {
         throw InvalidInputError(name + ": not an OpenMesh .om file (a libturbo stack was expected)");
     const auto [cv, nv] = header_fields(bytes);
     if (cv == std::string::npos)
-        throw InvalidInputError(name + ": not a libturbo stack (an .om file without its header), "
+        throw InvalidInputError(name +
+                                ": not a libturbo stack (an .om file without its header), "
                                 "or truncated");
     char field[32];
     std::snprintf(field, sizeof field, "%020zu", bytes.size());
     if (bytes.compare(nv, kBytesWidth, field) != 0) {
         const std::string said = bytes.substr(nv, kBytesWidth);
         const auto digits = said.find_first_not_of('0');
-        throw InvalidInputError(name + ": truncated or padded: the file has " +
-                                std::to_string(bytes.size()) + " bytes, its header says " +
-                                (digits == std::string::npos ? "0" : said.substr(digits)));
+        throw InvalidInputError(name + ": truncated or padded: the file has " + std::to_string(bytes.size()) +
+                                " bytes, its header says " + (digits == std::string::npos ? "0" : said.substr(digits)));
     }
     if (bytes.compare(cv, kChecksumWidth, hex_checksum(bytes, cv)) != 0)
-        throw InvalidInputError(name + ": the stack's checksum does not match: the file is "
+        throw InvalidInputError(name +
+                                ": the stack's checksum does not match: the file is "
                                 "corrupt");
 }
 
@@ -593,7 +611,8 @@ void read_layers(TriMesh& m, const StackHeader& h, const std::string& name, Laye
         Layer& layer = stack.layer(k);
         layer.interior_set = h.set[static_cast<std::size_t>(k)] == '1';
         OpenMesh::MPropHandleT<std::vector<double>> p;
-        if (!m.get_property_handle(p, ogrid_name(k))) throw stack_error(name, "layer " + std::to_string(k) + " has no O-grid (truncated?)");
+        if (!m.get_property_handle(p, ogrid_name(k)))
+            throw stack_error(name, "layer " + std::to_string(k) + " has no O-grid (truncated?)");
         if (m.property(p).size() != static_cast<std::size_t>(2 * h.ni * h.nj))
             throw stack_error(name, "layer " + std::to_string(k) + "'s O-grid has the wrong size");
         layer.ogrid.nodes = unflatten(m.property(p));
@@ -616,8 +635,7 @@ void check_vertex_properties(const TriMesh& m, int L, const std::string& name) {
 // Structure: the ring first, roles known, partners paired.
 void check_structure(const LayerStack& stack, int ni, const std::string& name) {
     const TriMesh& tm = stack.mesh();
-    if (tm.n_vertices() < static_cast<std::size_t>(ni))
-        throw stack_error(name, "fewer vertices than the O-grid ring");
+    if (tm.n_vertices() < static_cast<std::size_t>(ni)) throw stack_error(name, "fewer vertices than the O-grid ring");
     for (const auto v : tm.vertices()) {
         const int r = static_cast<int>(stack.role(v));
         if (r < 0 || r > 6) throw stack_error(name, "vertex " + std::to_string(v.idx()) + " has an unknown role");
@@ -734,8 +752,8 @@ void write_layer_off(std::ostream& out, const LayerStack& stack, int k, const Of
         for (int j = 0; j + 1 < g.nj; ++j)
             for (int i = 0; i < g.ni; ++i) {
                 const int i1 = (i + 1) % g.ni;
-                os << "4 " << index(i, j) << " " << index(i, j + 1) << " " << index(i1, j + 1)
-                   << " " << index(i1, j) << "\n";
+                os << "4 " << index(i, j) << " " << index(i, j + 1) << " " << index(i1, j + 1) << " " << index(i1, j)
+                   << "\n";
             }
     const std::string text = os.str();
     out.write(text.data(), static_cast<std::streamsize>(text.size()));

@@ -9,10 +9,14 @@ namespace turbo {
 
 const char* boundary_type_name(BoundaryType t) {
     switch (t) {
-        case BoundaryType::convex: return "convex";
-        case BoundaryType::star: return "star";
-        case BoundaryType::tangled: return "tangled";
-        case BoundaryType::inverted: return "inverted";
+        case BoundaryType::convex:
+            return "convex";
+        case BoundaryType::star:
+            return "star";
+        case BoundaryType::tangled:
+            return "tangled";
+        case BoundaryType::inverted:
+            return "inverted";
     }
     return "?";
 }
@@ -150,8 +154,9 @@ CellGradients perturbation_gradients(const Vec2& node, const std::vector<Vec2>& 
         const Vec2& b = ring[(j + 1) % m];
         const double t = tau(node, a, b);
         g.tau[j] = t;
-        g.gradient[j] = h > 0.0 ? Vec2((tau(node + Vec2(h, 0.0), a, b) - t) / h, (tau(node + Vec2(0.0, h), a, b) - t) / h)
-                                : Vec2(0.0, 0.0);
+        g.gradient[j] = h > 0.0
+                            ? Vec2((tau(node + Vec2(h, 0.0), a, b) - t) / h, (tau(node + Vec2(0.0, h), a, b) - t) / h)
+                            : Vec2(0.0, 0.0);
         if (t < g.tau[static_cast<std::size_t>(g.worst)]) g.worst = static_cast<int>(j);
     }
     return g;

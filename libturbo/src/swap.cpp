@@ -8,8 +8,8 @@
 #include "turbo/smooth.h"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <queue>
 #include <tuple>
 
@@ -26,7 +26,8 @@ std::vector<int> tube_layers(const LayerStack& st, const std::vector<int>& wante
     }
     for (int k : wanted) {
         if (k < 0 || k >= st.layer_count()) throw InvalidInputError("layer " + std::to_string(k) + " does not exist");
-        if (!st.layer(k).interior_set) throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
+        if (!st.layer(k).interior_set)
+            throw InvalidInputError("layer " + std::to_string(k) + "'s interior nodes are unset");
         layers.push_back(k);
     }
     std::sort(layers.begin(), layers.end());
@@ -59,8 +60,12 @@ struct Quad {
 };
 Quad quad_of(const TriMesh& m, OpenMesh::EdgeHandle e) {
     const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
-    return {m.from_vertex_handle(h0).idx(), m.to_vertex_handle(h0).idx(), m.to_vertex_handle(m.next_halfedge_handle(h0)).idx(),
-            m.to_vertex_handle(m.next_halfedge_handle(h1)).idx(), m.face_handle(h0), m.face_handle(h1)};
+    return {m.from_vertex_handle(h0).idx(),
+            m.to_vertex_handle(h0).idx(),
+            m.to_vertex_handle(m.next_halfedge_handle(h0)).idx(),
+            m.to_vertex_handle(m.next_halfedge_handle(h1)).idx(),
+            m.face_handle(h0),
+            m.face_handle(h1)};
 }
 
 // Whether swapping an edge improves its tube, as tube_quality(...).improves(margin) says for
@@ -71,7 +76,11 @@ Quad quad_of(const TriMesh& m, OpenMesh::EdgeHandle e) {
 class SwapJudge {
 public:
     SwapJudge(const LayerStack& st, const std::vector<int>& layers, double margin)
-        : st_(st), layers_(layers), margin_(margin), value_(st.mesh().n_faces(), 1.0), known_(st.mesh().n_faces(), 0),
+        : st_(st),
+          layers_(layers),
+          margin_(margin),
+          value_(st.mesh().n_faces(), 1.0),
+          known_(st.mesh().n_faces(), 0),
           blocked_(st.mesh().n_edges(), 0) {}
 
     // \p before: the tube's min tau now (set if the edge is swappable).

@@ -8,18 +8,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
-#include <cstdint>
 #include <sstream>
 
-#include <csignal>
-#include <cstdint>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <csignal>
+#include <cstdint>
 
 #include <unistd.h>
 
@@ -57,7 +57,8 @@ public:
             tetgenio::init(&f.polygonlist[0]);
             f.polygonlist[0].numberofvertices = 3;
             f.polygonlist[0].vertexlist = new int[3];
-            for (int k = 0; k < 3; ++k) f.polygonlist[0].vertexlist[k] = static_cast<int>(s.triangles[t][static_cast<std::size_t>(k)]);
+            for (int k = 0; k < 3; ++k)
+                f.polygonlist[0].vertexlist[k] = static_cast<int>(s.triangles[t][static_cast<std::size_t>(k)]);
             io_.facetmarkerlist[t] = static_cast<int>(s.patch[t]) + 1;
         }
     }
@@ -86,12 +87,18 @@ std::string one_line(const std::string& text) {
 
 const char* reason(int code) {
     switch (code) {
-        case 1: return "out of memory";
-        case 2: return "internal error";
-        case 3: return "the surface intersects itself";
-        case 4: return "a very small input feature (below TetGen's tolerance)";
-        case 5: return "two input facets are very close to each other";
-        case 10: return "input error";
+        case 1:
+            return "out of memory";
+        case 2:
+            return "internal error";
+        case 3:
+            return "the surface intersects itself";
+        case 4:
+            return "a very small input feature (below TetGen's tolerance)";
+        case 5:
+            return "two input facets are very close to each other";
+        case 10:
+            return "input error";
     }
     return "unknown failure";
 }
@@ -110,7 +117,8 @@ double orient(const double* p, const int* t) {
 class TempFile {
 public:
     TempFile() : file_(std::tmpfile()) {
-        if (file_ == nullptr) throw IOError("cannot create a temporary file for TetGen's output: " + std::string(std::strerror(errno)));
+        if (file_ == nullptr)
+            throw IOError("cannot create a temporary file for TetGen's output: " + std::string(std::strerror(errno)));
     }
     TempFile(const TempFile&) = delete;
     TempFile& operator=(const TempFile&) = delete;
@@ -195,8 +203,7 @@ struct ChildGuard {
     ~ChildGuard() {
         if (pid <= 0) return;
         ::kill(pid, SIGKILL);
-        while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
-        }
+        while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {}
     }
 };
 struct TetgenOutput {
@@ -252,7 +259,8 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
         bool ok = write_all(pipe.fd[1], &h, sizeof h);
         if (ok && h.code == 0)
             ok = write_all(pipe.fd[1], out.pointlist, sizeof(REAL) * 3 * static_cast<std::size_t>(h.points)) &&
-                 write_all(pipe.fd[1], out.tetrahedronlist, sizeof(int) * static_cast<std::size_t>(h.corners * h.tets)) &&
+                 write_all(pipe.fd[1], out.tetrahedronlist,
+                           sizeof(int) * static_cast<std::size_t>(h.corners * h.tets)) &&
                  write_all(pipe.fd[1], out.trifacelist, sizeof(int) * 3 * static_cast<std::size_t>(h.trifaces));
         ::_exit(ok ? 0 : 3);
     }
@@ -264,33 +272,36 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
     if (got && r.h.code == 0) {
         malformed = !(r.h.points >= 0 && r.h.points <= INT32_MAX && r.h.tets >= 0 && r.h.tets <= INT32_MAX &&
                       r.h.trifaces >= 0 && r.h.trifaces <= INT32_MAX && (r.h.corners == 4 || r.h.tets == 0));
-        got = !malformed && r.h.points >= 0 && r.h.tets >= 0 && r.h.trifaces >= 0 && (r.h.corners == 4 || r.h.tets == 0);
+        got =
+            !malformed && r.h.points >= 0 && r.h.tets >= 0 && r.h.trifaces >= 0 && (r.h.corners == 4 || r.h.tets == 0);
         if (got) try {
-            r.points.resize(3 * static_cast<std::size_t>(r.h.points));
-            r.tets.resize(4 * static_cast<std::size_t>(r.h.tets));
-            r.trifaces.resize(3 * static_cast<std::size_t>(r.h.trifaces));
-            got = read_all(pipe.fd[0], r.points.data(), sizeof(double) * r.points.size()) &&
-                  read_all(pipe.fd[0], r.tets.data(), sizeof(int) * r.tets.size()) &&
-                  read_all(pipe.fd[0], r.trifaces.data(), sizeof(int) * r.trifaces.size());
-        } catch (const std::bad_alloc&) {
-            throw MeshingError("TetGen's mesh (" + std::to_string(r.h.points) + " nodes, " + std::to_string(r.h.tets) +
-                               " tetrahedra) does not fit in memory twice");
-        }
+                r.points.resize(3 * static_cast<std::size_t>(r.h.points));
+                r.tets.resize(4 * static_cast<std::size_t>(r.h.tets));
+                r.trifaces.resize(3 * static_cast<std::size_t>(r.h.trifaces));
+                got = read_all(pipe.fd[0], r.points.data(), sizeof(double) * r.points.size()) &&
+                      read_all(pipe.fd[0], r.tets.data(), sizeof(int) * r.tets.size()) &&
+                      read_all(pipe.fd[0], r.trifaces.data(), sizeof(int) * r.trifaces.size());
+            } catch (const std::bad_alloc&) {
+                throw MeshingError("TetGen's mesh (" + std::to_string(r.h.points) + " nodes, " +
+                                   std::to_string(r.h.tets) + " tetrahedra) does not fit in memory twice");
+            }
     }
     pipe.close_end(0);
     int status = 0;
     rusage ru{};
-    while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
-    }
+    while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {}
     guard.pid = -1;
     // TetGen's own peak: the child's, less what it shared with the caller when it started.
     r.peak_mb = static_cast<double>(std::max<std::int64_t>(0, ru.ru_maxrss - r.h.baseline_kb)) / 1024.0;
-    if (malformed) r.failure = "its process sent a malformed result";
-    else if (got && r.h.code != 0) r.failure = reason(static_cast<int>(r.h.code));
+    if (malformed)
+        r.failure = "its process sent a malformed result";
+    else if (got && r.h.code != 0)
+        r.failure = reason(static_cast<int>(r.h.code));
     else if (WIFSIGNALED(status))
         // TetGen 1.5.0 aborts in its double free after giving up: its printed text says why.
         r.failure = "it gave up and its process died (signal " + std::to_string(WTERMSIG(status)) + ")";
-    else if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0) r.failure = "its process ended without a result";
+    else if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        r.failure = "its process ended without a result";
     if (!r.failure.empty()) r.printed = one_line(printed.text());
     return r;
 }
@@ -301,7 +312,8 @@ std::string tetgen_switches(const TetOptions& o) {
     if (o.quality && !(o.radius_edge > 1.0 && std::isfinite(o.radius_edge)))
         throw InvalidInputError("the radius-edge bound must exceed 1 (TetGen), not " + std::to_string(o.radius_edge));
     if (o.quality && !(o.min_dihedral >= 0.0 && o.min_dihedral < 70.0))
-        throw InvalidInputError("the minimum dihedral angle must lie in [0, 70) degrees, not " + std::to_string(o.min_dihedral));
+        throw InvalidInputError("the minimum dihedral angle must lie in [0, 70) degrees, not " +
+                                std::to_string(o.min_dihedral));
     if (!(o.max_volume >= 0.0 && std::isfinite(o.max_volume)))
         throw InvalidInputError("the maximum volume must be finite and >= 0, not " + std::to_string(o.max_volume));
     // TetGen reads the numbers after q and a by hand: digits and '.' (and for a, an exponent),
@@ -350,8 +362,10 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
         (options.quality && (!near(b.minratio, options.radius_edge) || !near(b.mindihedral, options.min_dihedral))))
         throw Error("internal error: TetGen read the switches " + switches + " as ratio " + std::to_string(b.minratio) +
                     ", dihedral " + std::to_string(b.mindihedral) + ", volume " + std::to_string(b.maxvolume));
-    if (surface.nodes.size() > static_cast<std::size_t>(INT32_MAX / 3) || surface.triangles.size() > static_cast<std::size_t>(INT32_MAX))
-        throw InvalidInputError("the surface has " + std::to_string(surface.nodes.size()) + " nodes: more than TetGen's int indices hold");
+    if (surface.nodes.size() > static_cast<std::size_t>(INT32_MAX / 3) ||
+        surface.triangles.size() > static_cast<std::size_t>(INT32_MAX))
+        throw InvalidInputError("the surface has " + std::to_string(surface.nodes.size()) +
+                                " nodes: more than TetGen's int indices hold");
 
     const auto t0 = std::chrono::steady_clock::now();
     TetgenInput in(surface);
@@ -377,11 +391,15 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
             const auto it = index.find(k);
             where = "the surface intersects itself: " + std::to_string(n) + " triangles cross others";
             if (it != index.end())
-                where += ", the first triangle " + std::to_string(it->second) + " (" + patch_name(surface.patch[it->second]) +
-                         ", nodes " + std::to_string(k[0]) + ", " + std::to_string(k[1]) + ", " + std::to_string(k[2]) + ")";
+                where += ", the first triangle " + std::to_string(it->second) + " (" +
+                         patch_name(surface.patch[it->second]) + ", nodes " + std::to_string(k[0]) + ", " +
+                         std::to_string(k[1]) + ", " + std::to_string(k[2]) + ")";
         }
         const bool said = out.failure == reason(3);  // "the surface intersects itself" once
-        throw MeshingError("TetGen failed: " + (where.empty() ? out.failure : said ? where : where + "; " + out.failure) +
+        throw MeshingError("TetGen failed: " +
+                           (where.empty() ? out.failure
+                            : said        ? where
+                                          : where + "; " + out.failure) +
                            (out.printed.empty() ? "" : " (TetGen: " + out.printed + ")"));
     }
 
@@ -400,7 +418,8 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
     m.kind = surface.kind;
     m.period = surface.period;
     m.nodes.resize(static_cast<std::size_t>(out.h.points));
-    for (std::size_t i = 0; i < m.nodes.size(); ++i) m.nodes[i] = {out.points[3 * i], out.points[3 * i + 1], out.points[3 * i + 2]};
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+        m.nodes[i] = {out.points[3 * i], out.points[3 * i + 1], out.points[3 * i + 2]};
     CellBlock tets;
     tets.type = CellType::tet;
     const std::size_t nt = static_cast<std::size_t>(out.h.tets);
@@ -410,7 +429,9 @@ VolumeMesh tetrahedralize(const BoundarySurface& surface, const TetOptions& opti
     // so a tetrahedron against it shows in the certificate instead of being flipped).
     std::size_t negative = 0;
     for (int v : out.tets)
-        if (v < 0 || v >= out.h.points) throw MeshingError("TetGen's output names node " + std::to_string(v) + " of " + std::to_string(out.h.points));
+        if (v < 0 || v >= out.h.points)
+            throw MeshingError("TetGen's output names node " + std::to_string(v) + " of " +
+                               std::to_string(out.h.points));
     for (std::size_t t = 0; t < nt; ++t) negative += orient(out.points.data(), out.tets.data() + 4 * t) < 0.0 ? 1 : 0;
     const bool swap = 2 * negative > nt;
     for (std::size_t t = 0; t < nt; ++t) {
@@ -450,7 +471,8 @@ VolumeMesh tetrahedralize_to_nodes(const BoundarySurface& surface, TetOptions op
         return m;
     };
     auto off = [&](const VolumeMesh& m) {
-        return std::abs(static_cast<double>(m.nodes.size()) - static_cast<double>(target_nodes)) / static_cast<double>(target_nodes);
+        return std::abs(static_cast<double>(m.nodes.size()) - static_cast<double>(target_nodes)) /
+               static_cast<double>(target_nodes);
     };
     TetReport rep;
     // Without a bound first: the fewest nodes TetGen's quality refinement gives.

@@ -57,11 +57,13 @@ void validate(const SourceOptions& o) {
             "must lie in [0, 1] (got " + text(o.tuning.source_span) + ")");
     require(o.source_nodes >= 10 && o.source_nodes <= 100000000, t, "source_nodes",
             "must be between 10 and 1e8 (got " + std::to_string(o.source_nodes) + ")");
-    require(o.tuning.periodic_angle_limit > 0.0 && o.tuning.periodic_angle_limit <= 80.0, t, "tuning.periodic_angle_limit",
-            "must lie in (0, 80] degrees");
-    require(o.tuning.rib_smoothing >= 0.0 && o.tuning.rib_smoothing <= 2.0, t, "tuning.rib_smoothing", "must lie in [0, 2]");
+    require(o.tuning.periodic_angle_limit > 0.0 && o.tuning.periodic_angle_limit <= 80.0, t,
+            "tuning.periodic_angle_limit", "must lie in (0, 80] degrees");
+    require(o.tuning.rib_smoothing >= 0.0 && o.tuning.rib_smoothing <= 2.0, t, "tuning.rib_smoothing",
+            "must lie in [0, 2]");
     require(o.tuning.grading > 0.0 && o.tuning.grading <= 2.0, t, "tuning.grading", "must lie in (0, 2]");
-    require(o.tuning.min_angle > 0.0 && o.tuning.min_angle <= 30.0, t, "tuning.min_angle", "must lie in (0, 30] degrees");
+    require(o.tuning.min_angle > 0.0 && o.tuning.min_angle <= 30.0, t, "tuning.min_angle",
+            "must lie in (0, 30] degrees");
     at_least_one_thread(t, o.threads);
     validate(o.ogrid);
 }
@@ -109,7 +111,8 @@ void validate(const SwapOptions& o) {
 void validate(const ImproveOptions& o) {
     const char* t = "ImproveOptions";
     require(o.max_rounds >= 1, t, "max_rounds", "must be at least 1");
-    require(!o.relax || o.tuning.relax_first || o.tuning.rounds_before_relax >= 1, t, "tuning.rounds_before_relax", "must be at least 1");
+    require(!o.relax || o.tuning.relax_first || o.tuning.rounds_before_relax >= 1, t, "tuning.rounds_before_relax",
+            "must be at least 1");
     validate(o.smooth);
     validate(o.swap);
     if (o.angles) validate(o.polish);
@@ -119,7 +122,8 @@ void validate(const ImproveOptions& o) {
 void validate(const AdvanceOptions& o) {
     const char* t = "AdvanceOptions";
     require(o.step >= 0.0 && o.step <= 1.0, t, "step", "must lie in [0, 1]");
-    require(o.tuning.fallback_step >= 0.0 && o.tuning.fallback_step <= 1.0, t, "tuning.fallback_step", "must lie in [0, 1]");
+    require(o.tuning.fallback_step >= 0.0 && o.tuning.fallback_step <= 1.0, t, "tuning.fallback_step",
+            "must lie in [0, 1]");
     require(o.tuning.map_steps >= 1 && o.tuning.map_steps <= 1000, t, "tuning.map_steps", "must be between 1 and 1000");
     validate(o.improve);
 }
@@ -127,11 +131,13 @@ void validate(const AdvanceOptions& o) {
 void validate(const RefineOptions& o) {
     const char* t = "RefineOptions";
     require(o.add >= 0, t, "add", "must not be negative");
-    require(o.tuning.step_fraction > 0.0 && o.tuning.step_fraction <= 1.0, t, "tuning.step_fraction", "must lie in (0, 1]");
+    require(o.tuning.step_fraction > 0.0 && o.tuning.step_fraction <= 1.0, t, "tuning.step_fraction",
+            "must lie in (0, 1]");
     require(o.size_tolerance >= 1.0 && o.size_tolerance <= 100.0, t, "size_tolerance", "must lie in [1, 100]");
     require(o.tuning.size_drop >= 0.0 && o.tuning.size_drop <= 1.0, t, "tuning.size_drop", "must lie in [0, 1]");
     require(o.tuning.grading > 0.0 && o.tuning.grading <= 2.0, t, "tuning.grading", "must lie in (0, 2]");
-    require(o.tuning.quality_band >= 0.0 && o.tuning.quality_band <= 2.0, t, "tuning.quality_band", "must lie in [0, 2]");
+    require(o.tuning.quality_band >= 0.0 && o.tuning.quality_band <= 2.0, t, "tuning.quality_band",
+            "must lie in [0, 2]");
     require(o.tuning.trial_sweeps >= 1, t, "tuning.trial_sweeps", "must be at least 1");
     require(o.tuning.settle_sweeps >= 0, t, "tuning.settle_sweeps", "must not be negative");
     validate(o.improve);

@@ -12,8 +12,8 @@
 #include <CGAL/Interval_nt.h>
 
 #include <algorithm>
-#include <initializer_list>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 
@@ -38,7 +38,8 @@ bool in_safe_range(std::initializer_list<const Vec3*> ds) {
 // The triple product [a, b, c] in doubles, and its permanent (the sum of its six terms'
 // magnitudes), which bounds its rounding error.
 double triple_d(const Vec3& a, const Vec3& b, const Vec3& c) {
-    return a.x() * (b.y() * c.z() - b.z() * c.y()) - a.y() * (b.x() * c.z() - b.z() * c.x()) + a.z() * (b.x() * c.y() - b.y() * c.x());
+    return a.x() * (b.y() * c.z() - b.z() * c.y()) - a.y() * (b.x() * c.z() - b.z() * c.x()) +
+           a.z() * (b.x() * c.y() - b.y() * c.x());
 }
 double permanent(const Vec3& a, const Vec3& b, const Vec3& c) {
     return std::abs(a.x()) * (std::abs(b.y() * c.z()) + std::abs(b.z() * c.y())) +
@@ -55,7 +56,8 @@ struct Exact {
     const std::vector<Vec3>& X;
     bool positive(NodeId p, NodeId q, NodeId r, NodeId s) const {
         const Vec3& P = X[static_cast<std::size_t>(p)];
-        const Vec3 a = X[static_cast<std::size_t>(q)] - P, b = X[static_cast<std::size_t>(r)] - P, c = X[static_cast<std::size_t>(s)] - P;
+        const Vec3 a = X[static_cast<std::size_t>(q)] - P, b = X[static_cast<std::size_t>(r)] - P,
+                   c = X[static_cast<std::size_t>(s)] - P;
         if (in_safe_range({&a, &b, &c})) {
             const double det = triple_d(a, b, c), bound = 16.0 * 0x1p-53 * permanent(a, b, c);
             if (det > bound) return true;
@@ -94,7 +96,8 @@ NT triple(const V3<NT>& a, const V3<NT>& b, const V3<NT>& c) {
 // (interval arithmetic only). Corners assumed positive.
 template <class NT>
 int edge_sign(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1, const Vec3& T2) {
-    const V3<NT> b1 = sub<NT>(B1, B0), b2 = sub<NT>(B2, B0), t1 = sub<NT>(T1, T0), t2 = sub<NT>(T2, T0), h = sub<NT>(T0, B0);
+    const V3<NT> b1 = sub<NT>(B1, B0), b2 = sub<NT>(B2, B0), t1 = sub<NT>(T1, T0), t2 = sub<NT>(T2, T0),
+                 h = sub<NT>(T0, B0);
     const NT q0 = triple(b1, b2, h), q1 = triple(t1, t2, h);
     const NT S = triple(b1, t2, h) + triple(t1, b2, h);
     const auto s_pos = S > NT(0);
@@ -104,7 +107,8 @@ int edge_sign(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, co
     return CGAL::get_certain(disc) ? 1 : -1;
 }
 template <>
-int edge_sign<CGAL::Exact_rational>(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1, const Vec3& T2) {
+int edge_sign<CGAL::Exact_rational>(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, const Vec3& T1,
+                                    const Vec3& T2) {
     using Q = CGAL::Exact_rational;
     const V3<Q> b1 = sub<Q>(B1, B0), b2 = sub<Q>(B2, B0), t1 = sub<Q>(T1, T0), t2 = sub<Q>(T2, T0), h = sub<Q>(T0, B0);
     const Q q0 = triple(b1, b2, h), q1 = triple(t1, t2, h);
@@ -140,7 +144,10 @@ bool edge_ok(const Vec3& B0, const Vec3& B1, const Vec3& B2, const Vec3& T0, con
 
 double tet_volume(const std::vector<Vec3>& X, NodeId a, NodeId b, NodeId c, NodeId d) {
     const Vec3& p = X[static_cast<std::size_t>(a)];
-    return (X[static_cast<std::size_t>(b)] - p).cross(X[static_cast<std::size_t>(c)] - p).dot(X[static_cast<std::size_t>(d)] - p) / 6.0;
+    return (X[static_cast<std::size_t>(b)] - p)
+               .cross(X[static_cast<std::size_t>(c)] - p)
+               .dot(X[static_cast<std::size_t>(d)] - p) /
+           6.0;
 }
 
 // The first failing test of one cell: the corner (node index in the cell) and what failed, or
@@ -172,7 +179,8 @@ Failure check_cell(const Exact& e, const std::vector<Vec3>& X, CellType type, co
                 const int a = (i + 1) % 3, b = (i + 2) % 3;
                 auto P = [&](int j) -> const Vec3& { return X[static_cast<std::size_t>(n[j])]; };
                 ++tested;
-                if (!edge_ok(P(i), P(a), P(b), P(i + 3), P(a + 3), P(b + 3))) f = {i, "twisted side faces along the vertical edge"};
+                if (!edge_ok(P(i), P(a), P(b), P(i + 3), P(a + 3), P(b + 3)))
+                    f = {i, "twisted side faces along the vertical edge"};
             }
             break;
         }
@@ -187,7 +195,8 @@ Failure check_cell(const Exact& e, const std::vector<Vec3>& X, CellType type, co
                 const int a = (i + 1) % 4, b = (i + 3) % 4;
                 auto P = [&](int j) -> const Vec3& { return X[static_cast<std::size_t>(n[j])]; };
                 ++tested;
-                if (!edge_ok(P(i), P(a), P(b), P(i + 4), P(a + 4), P(b + 4))) f = {i, "twisted side faces along the vertical edge"};
+                if (!edge_ok(P(i), P(a), P(b), P(i + 4), P(a + 4), P(b + 4)))
+                    f = {i, "twisted side faces along the vertical edge"};
             }
             break;
     }
@@ -203,9 +212,12 @@ double cell_volume(const VolumeMesh& vm, const CellBlock& b, std::size_t c) {
         return tet_volume(X, a, bb, cc, c1) + tet_volume(X, a, bb, c1, b1) + tet_volume(X, a, b1, c1, a1);
     };
     switch (b.type) {
-        case CellType::tet: return tet_volume(X, n[0], n[1], n[2], n[3]);
-        case CellType::prism: return prism(n[0], n[1], n[2], n[3], n[4], n[5]);
-        case CellType::hex: return prism(n[0], n[1], n[2], n[4], n[5], n[6]) + prism(n[0], n[2], n[3], n[4], n[6], n[7]);
+        case CellType::tet:
+            return tet_volume(X, n[0], n[1], n[2], n[3]);
+        case CellType::prism:
+            return prism(n[0], n[1], n[2], n[3], n[4], n[5]);
+        case CellType::hex:
+            return prism(n[0], n[1], n[2], n[4], n[5], n[6]) + prism(n[0], n[2], n[3], n[4], n[6], n[7]);
     }
     return 0.0;
 }
@@ -213,8 +225,11 @@ double cell_volume(const VolumeMesh& vm, const CellBlock& b, std::size_t c) {
 std::string VolumeCheck::describe() const {
     std::ostringstream os;
     if (invalid_cells > 0) {
-        const char* type = first_type == CellType::hex ? "hexahedron" : first_type == CellType::prism ? "prism" : "tetrahedron";
-        os << invalid_cells << " of " << cells << " cells are not right-handed; the first: " << type << " " << first_cell;
+        const char* type = first_type == CellType::hex     ? "hexahedron"
+                           : first_type == CellType::prism ? "prism"
+                                                           : "tetrahedron";
+        os << invalid_cells << " of " << cells << " cells are not right-handed; the first: " << type << " "
+           << first_cell;
         if (first_layer >= 0) os << " between layers " << first_layer << " and " << first_layer + 1;
         os << ", " << first_what << " at its corner " << first_corner << " (node " << first_node << ")";
     } else if (max_periodic_error > 1e-12) {
@@ -244,7 +259,8 @@ VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
             Part& p = parts[static_cast<std::size_t>(c)];
             const std::size_t end = std::min(b.size(), (static_cast<std::size_t>(c) + 1) * chunk);
             for (std::size_t i = static_cast<std::size_t>(c) * chunk; i < end; ++i) {
-                const Failure f = check_cell(e, vm.nodes, b.type, b.nodes.data() + i * static_cast<std::size_t>(b.nodes_per_cell()), p.tested);
+                const Failure f = check_cell(
+                    e, vm.nodes, b.type, b.nodes.data() + i * static_cast<std::size_t>(b.nodes_per_cell()), p.tested);
                 if (f.corner >= 0 && p.invalid++ == 0) {
                     p.first = i;
                     p.fail = f;
@@ -260,7 +276,8 @@ VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
                 r.first_cell = p.first;
                 r.first_layer = b.layer[p.first];
                 r.first_corner = p.fail.corner;
-                r.first_node = b.nodes[p.first * static_cast<std::size_t>(b.nodes_per_cell()) + static_cast<std::size_t>(p.fail.corner)];
+                r.first_node = b.nodes[p.first * static_cast<std::size_t>(b.nodes_per_cell()) +
+                                       static_cast<std::size_t>(p.fail.corner)];
                 r.first_what = p.fail.what;
             }
             r.invalid_cells += p.invalid;
@@ -277,7 +294,9 @@ VolumeCheck check_volume(const VolumeMesh& vm, int threads) {
     }
     const double size = vm.nodes.empty() ? 1.0 : std::max((hi - lo).norm(), std::numeric_limits<double>::min());
     for (const auto& [a, b] : vm.periodic) {
-        const double d = (vm.periodic_image(vm.nodes[static_cast<std::size_t>(a)]) - vm.nodes[static_cast<std::size_t>(b)]).norm() / size;
+        const double d =
+            (vm.periodic_image(vm.nodes[static_cast<std::size_t>(a)]) - vm.nodes[static_cast<std::size_t>(b)]).norm() /
+            size;
         if (!(d <= r.max_periodic_error)) r.max_periodic_error = d;  // a NaN stays (and fails)
     }
     r.periodic_pairs = vm.periodic.size();

@@ -5,6 +5,7 @@
 
 #include "turbo/error.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -14,7 +15,6 @@
 #include <fstream>
 #include <limits>
 #include <ostream>
-#include <unistd.h>
 
 namespace turbo {
 
@@ -166,15 +166,17 @@ void write_vtu(std::ostream& out, const VolumeMesh& m) {
     const std::size_t points_bytes = 3 * sizeof(double) * m.nodes.size(), conn_bytes = sizeof(std::int64_t) * entries,
                       offsets_bytes = sizeof(std::int64_t) * cells, types_bytes = sizeof(std::uint8_t) * cells,
                       layer_bytes = sizeof(std::int32_t) * cells;
-    const std::size_t op = 0, oc = op + header + points_bytes, oo = oc + header + conn_bytes, ot = oo + header + offsets_bytes,
-                      ol = ot + header + types_bytes;
+    const std::size_t op = 0, oc = op + header + points_bytes, oo = oc + header + conn_bytes,
+                      ot = oo + header + offsets_bytes, ol = ot + header + types_bytes;
     out << "<?xml version=\"1.0\"?>\n"
         << "<!-- libturbo volume mesh \"" << volume_name() << "\": hexahedra (O-grid) and wedges (triangle region), "
         << "or tetrahedra; cell data layer: the cell lies between layers layer and layer + 1 -->\n"
         << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "  <UnstructuredGrid>\n"
         << "    <Piece NumberOfPoints=\"" << m.nodes.size() << "\" NumberOfCells=\"" << cells << "\">\n"
-        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << op << "\"/>\n      </Points>\n"
+        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
+           "format=\"appended\" offset=\""
+        << op << "\"/>\n      </Points>\n"
         << "      <Cells>\n"
         << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << oc << "\"/>\n"
         << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"" << oo << "\"/>\n"
@@ -234,7 +236,9 @@ void write_vtp_patches(std::ostream& out, const VolumeMesh& m) {
     }
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
-    auto local = [&](NodeId g) { return static_cast<std::int64_t>(std::lower_bound(used.begin(), used.end(), g) - used.begin()); };
+    auto local = [&](NodeId g) {
+        return static_cast<std::int64_t>(std::lower_bound(used.begin(), used.end(), g) - used.begin());
+    };
     std::vector<std::int64_t> conn, offsets, ids(used.begin(), used.end());
     std::vector<std::int32_t> patch;
     for (int p = 0; p < patch_count; ++p) {
@@ -248,27 +252,37 @@ void write_vtp_patches(std::ostream& out, const VolumeMesh& m) {
         }
     }
     std::string names;
-    for (int p = 0; p < patch_count; ++p) names += std::string(p ? " " : "") + std::to_string(p) + " " + patch_name(static_cast<Patch>(p));
+    for (int p = 0; p < patch_count; ++p)
+        names += std::string(p ? " " : "") + std::to_string(p) + " " + patch_name(static_cast<Patch>(p));
     Appended a;
-    const std::size_t op = a.add(flat_points(m, &used)), on = a.add(ids), oc = a.add(conn), oo = a.add(offsets), oq = a.add(patch);
+    const std::size_t op = a.add(flat_points(m, &used)), on = a.add(ids), oc = a.add(conn), oo = a.add(offsets),
+                      oq = a.add(patch);
     out << "<?xml version=\"1.0\"?>\n"
         << "<!-- libturbo boundary patches, cell data patch: " << names << " -->\n"
         << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
         << "  <PolyData>\n"
-        << "    <FieldData>\n      <DataArray type=\"String\" Name=\"patch_names\" NumberOfTuples=\"" << patch_count << "\" format=\"ascii\">\n       ";
+        << "    <FieldData>\n      <DataArray type=\"String\" Name=\"patch_names\" NumberOfTuples=\"" << patch_count
+        << "\" format=\"ascii\">\n       ";
     for (int p = 0; p < patch_count; ++p) {  // VTK's ascii strings: bytes as numbers, each string ended by 0
         for (const char* c = patch_name(static_cast<Patch>(p)); *c; ++c) out << " " << static_cast<int>(*c);
         out << " 0";
     }
     out << "\n      </DataArray>\n    </FieldData>\n"
-        << "    <Piece NumberOfPoints=\"" << used.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" << patch.size() << "\">\n"
-        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" << op << "\"/>\n      </Points>\n"
-        << "      <PointData Scalars=\"node\">\n        <DataArray type=\"Int64\" Name=\"node\" format=\"appended\" offset=\"" << on << "\"/>\n      </PointData>\n"
+        << "    <Piece NumberOfPoints=\"" << used.size()
+        << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" << patch.size() << "\">\n"
+        << "      <Points>\n        <DataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\" "
+           "format=\"appended\" offset=\""
+        << op << "\"/>\n      </Points>\n"
+        << "      <PointData Scalars=\"node\">\n        <DataArray type=\"Int64\" Name=\"node\" format=\"appended\" "
+           "offset=\""
+        << on << "\"/>\n      </PointData>\n"
         << "      <Polys>\n"
         << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"" << oc << "\"/>\n"
         << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"" << oo << "\"/>\n"
         << "      </Polys>\n"
-        << "      <CellData Scalars=\"patch\">\n        <DataArray type=\"Int32\" Name=\"patch\" format=\"appended\" offset=\"" << oq << "\"/>\n      </CellData>\n"
+        << "      <CellData Scalars=\"patch\">\n        <DataArray type=\"Int32\" Name=\"patch\" format=\"appended\" "
+           "offset=\""
+        << oq << "\"/>\n      </CellData>\n"
         << "    </Piece>\n  </PolyData>\n";
     vtk_tail(out, a);
 }
@@ -290,8 +304,10 @@ void write_msh(std::ostream& out, const VolumeMesh& m) {
     for (int p = 0; p < P; ++p)
         for (int nv : {3, 4})
             for (NodeId g : nv == 3 ? pf(m, p).triangles : pf(m, p).quads) {
-                lo[static_cast<std::size_t>(p + 1)] = lo[static_cast<std::size_t>(p + 1)].cwiseMin(m.nodes[static_cast<std::size_t>(g)]);
-                hi[static_cast<std::size_t>(p + 1)] = hi[static_cast<std::size_t>(p + 1)].cwiseMax(m.nodes[static_cast<std::size_t>(g)]);
+                lo[static_cast<std::size_t>(p + 1)] =
+                    lo[static_cast<std::size_t>(p + 1)].cwiseMin(m.nodes[static_cast<std::size_t>(g)]);
+                hi[static_cast<std::size_t>(p + 1)] =
+                    hi[static_cast<std::size_t>(p + 1)].cwiseMax(m.nodes[static_cast<std::size_t>(g)]);
             }
     for (const Vec3& x : m.nodes) {
         lo[0] = lo[0].cwiseMin(x);
@@ -415,7 +431,10 @@ void write_msh22(std::ostream& out, const VolumeMesh& m) {
         }
     };
     for (const CellBlock& b : m.cells)
-        elements(b.type == CellType::hex ? 5 : b.type == CellType::prism ? 6 : 4, fluid_tag, b.nodes, b.nodes_per_cell());
+        elements(b.type == CellType::hex     ? 5
+                 : b.type == CellType::prism ? 6
+                                             : 4,
+                 fluid_tag, b.nodes, b.nodes_per_cell());
     for (int p = 0; p < P; ++p) {
         elements(2, p + 1, pf(m, p).triangles, 3);
         elements(3, p + 1, pf(m, p).quads, 4);
@@ -487,7 +506,9 @@ std::vector<std::string> write_volume_file(const std::string& path, const Volume
     std::vector<std::string> tmp;
     for (const std::string& f : files) {
         const fs::path p(f);
-        tmp.push_back((dir / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++))).string());
+        tmp.push_back((dir / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                              std::to_string(counter++)))
+                          .string());
     }
     auto stream = [&](const std::string& f, const std::string& name, void (*write)(std::ostream&, const VolumeMesh&)) {
         std::ofstream out(f, std::ios::binary | std::ios::trunc);
@@ -506,8 +527,12 @@ std::vector<std::string> write_volume_file(const std::string& path, const Volume
                 stream(tmp[0], files[0], write_vtu);
                 stream(tmp[1], files[1], write_vtp_patches);
                 break;
-            case VolumeFormat::msh: stream(tmp[0], files[0], msh22 ? write_msh22 : write_msh); break;
-            case VolumeFormat::su2: stream(tmp[0], files[0], write_su2); break;
+            case VolumeFormat::msh:
+                stream(tmp[0], files[0], msh22 ? write_msh22 : write_msh);
+                break;
+            case VolumeFormat::su2:
+                stream(tmp[0], files[0], write_su2);
+                break;
             case VolumeFormat::cgns:
                 try {
                     write_cgns(tmp[0], m);

@@ -37,9 +37,12 @@ std::pair<const Corner*, std::size_t> corners_of(const Corner (&c)[N]) {
 }
 std::pair<const Corner*, std::size_t> corners(CellType t) {
     switch (t) {
-        case CellType::tet: return corners_of(kTetCorners);
-        case CellType::prism: return corners_of(kPrismCorners);
-        case CellType::hex: break;
+        case CellType::tet:
+            return corners_of(kTetCorners);
+        case CellType::prism:
+            return corners_of(kPrismCorners);
+        case CellType::hex:
+            break;
     }
     return corners_of(kHexCorners);
 }
@@ -49,9 +52,12 @@ std::pair<const Face*, std::size_t> faces_of(const Face (&f)[N]) {
 }
 std::pair<const Face*, std::size_t> faces(CellType t) {
     switch (t) {
-        case CellType::tet: return faces_of(kTetFaces);
-        case CellType::prism: return faces_of(kPrismFaces);
-        case CellType::hex: break;
+        case CellType::tet:
+            return faces_of(kTetFaces);
+        case CellType::prism:
+            return faces_of(kPrismFaces);
+        case CellType::hex:
+            break;
     }
     return faces_of(kHexFaces);
 }
@@ -104,7 +110,9 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
         const auto corner_list = corners(b.type);  // no structured binding: the lambda below captures (clang 14)
         const auto cs = corner_list.first;
         const auto ncs = corner_list.second;
-        const double scale = b.type == CellType::tet ? std::numbers::sqrt2 : b.type == CellType::prism ? 2.0 / std::sqrt(3.0) : 1.0;
+        const double scale = b.type == CellType::tet     ? std::numbers::sqrt2
+                             : b.type == CellType::prism ? 2.0 / std::sqrt(3.0)
+                                                         : 1.0;
         const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell()), chunk = 1 << 14;
         const int nchunks = static_cast<int>((b.size() + chunk - 1) / chunk);
         std::vector<Part> parts(static_cast<std::size_t>(nchunks));
@@ -116,7 +124,8 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                 for (std::size_t k = 0; k < ncs; ++k) {
                     const Corner& q = cs[k];
                     const Vec3& o = X[static_cast<std::size_t>(n[q.n])];
-                    const Vec3 e[3] = {X[static_cast<std::size_t>(n[q.e1])] - o, X[static_cast<std::size_t>(n[q.e2])] - o,
+                    const Vec3 e[3] = {X[static_cast<std::size_t>(n[q.e1])] - o,
+                                       X[static_cast<std::size_t>(n[q.e2])] - o,
                                        X[static_cast<std::size_t>(n[q.e3])] - o};
                     const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
                     const double j = scale * e[0].dot(e[1].cross(e[2])) / (l[0] * l[1] * l[2]);
@@ -177,7 +186,8 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
             if (touching < 3) continue;
             for (std::size_t k = 0; k < nfs; ++k) {
                 const Face& f = fs[k];
-                const Key key = f[3] < 0 ? key_of(n[f[0]], n[f[1]], n[f[2]]) : key_of(n[f[0]], n[f[1]], n[f[2]], n[f[3]]);
+                const Key key =
+                    f[3] < 0 ? key_of(n[f[0]], n[f[1]], n[f[2]]) : key_of(n[f[0]], n[f[1]], n[f[2]], n[f[3]]);
                 const auto it = face_index.find(key);
                 if (it == face_index.end()) continue;
                 auto P = [&](int j) -> const Vec3& { return X[static_cast<std::size_t>(n[j])]; };
@@ -191,7 +201,9 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                 double h = 0.0;
                 int off = 0;
                 for (std::size_t j = 0; j < npc; ++j) {
-                    if (std::find(f.begin(), f.begin() + corners_in_face, static_cast<int>(j)) != f.begin() + corners_in_face) continue;
+                    if (std::find(f.begin(), f.begin() + corners_in_face, static_cast<int>(j)) !=
+                        f.begin() + corners_in_face)
+                        continue;
                     h += std::abs((P(static_cast<int>(j)) - centre).dot(normal)) / nn;
                     ++off;
                 }
@@ -205,7 +217,8 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
         st.wall_min = std::numeric_limits<double>::infinity();
         double sum = 0.0;
         for (std::size_t f = 0; f < wall_faces.size(); ++f) {
-            if (height[f] < 0.0) throw MeshingError("blade face " + std::to_string(f) + " belongs to no cell of the mesh");
+            if (height[f] < 0.0)
+                throw MeshingError("blade face " + std::to_string(f) + " belongs to no cell of the mesh");
             st.wall_min = std::min(st.wall_min, height[f]);
             st.wall_max = std::max(st.wall_max, height[f]);
             sum += height[f];

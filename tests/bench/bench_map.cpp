@@ -47,8 +47,8 @@ void Map(benchmark::State& state, turbo::MapMethod method) {
         benchmark::DoNotOptimize(st.coordinates(base.layer_count() - 1).data());
     }
     state.counters["mapped_nodes"] = mapped;
-    state.counters["per_node"] = benchmark::Counter(mapped, benchmark::Counter::kIsIterationInvariantRate |
-                                                                benchmark::Counter::kInvert);
+    state.counters["per_node"] =
+        benchmark::Counter(mapped, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void MapBackground(benchmark::State& state) { Map(state, turbo::MapMethod::background); }
 void MapPatched(benchmark::State& state) { Map(state, turbo::MapMethod::patched); }

@@ -9,8 +9,8 @@
 #include "turbo/stack_io.h"
 
 #include <fstream>
-#include <vector>
 #include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
     if (argc != 2) return 2;
@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     std::ofstream out(dir + "/bad_ribs.om", std::ios::binary);
     turbo::write_stack(out, st);
     {
-        turbo::LayerStack c = turbo::build_source(turbo::BladeSurface(turbo::generate_blade(turbo::preset("cascade"))), o);
+        turbo::LayerStack c =
+            turbo::build_source(turbo::BladeSurface(turbo::generate_blade(turbo::preset("cascade"))), o);
         turbo::advance_layers(c);
         for (const auto v : c.mesh().vertices())
             if (c.role(v) == turbo::VertexRole::interior) {

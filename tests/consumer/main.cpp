@@ -47,7 +47,8 @@ bool stages_one_by_one() {
         turbo::measure_section(rotor.section(0.0)).stagger - turbo::measure_section(rotor.section(1.0)).stagger;
     turbo::SourceOptions o;
     o.layers = 11;
-    turbo::LayerStack stack = turbo::build_source(turbo::BladeSurface(turbo::generate_blade(turbo::preset("cascade"))), o);
+    turbo::LayerStack stack =
+        turbo::build_source(turbo::BladeSurface(turbo::generate_blade(turbo::preset("cascade"))), o);
     turbo::advance_layers(stack);
     const turbo::VolumeMesh mesh = turbo::extrude(stack);
     const turbo::VolumeCheck check = turbo::certify_volume(mesh);

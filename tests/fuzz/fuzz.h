@@ -25,8 +25,7 @@ template <class F>
 void guarded(F&& body) {
     try {
         body();
-    } catch (const turbo::Error&) {
-    }
+    } catch (const turbo::Error&) {}
 }
 
 }  // namespace fuzz

@@ -7,12 +7,12 @@
 #include "turbo/blade_io.h"
 #include "turbo/blade_surface.h"
 
+#include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace {

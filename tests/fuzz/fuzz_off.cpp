@@ -14,13 +14,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const turbo::PolyMesh mesh = turbo::read_off(in, "fuzz.off");
         for (const auto& f : mesh.faces) {
             fuzz::require(f.size() >= 3, "an accepted face has fewer than 3 vertices");
-            for (int v : f) fuzz::require(v >= 0 && static_cast<std::size_t>(v) < mesh.points.size(), "an accepted face names no vertex");
+            for (int v : f)
+                fuzz::require(v >= 0 && static_cast<std::size_t>(v) < mesh.points.size(),
+                              "an accepted face names no vertex");
         }
         std::ostringstream once;
         turbo::write_off(once, mesh);
         std::istringstream again(once.str());
         const turbo::PolyMesh back = turbo::read_off(again, "fuzz.off");
-        fuzz::require(back.points == mesh.points && back.faces == mesh.faces, "write -> read of an accepted OFF changed the mesh");
+        fuzz::require(back.points == mesh.points && back.faces == mesh.faces,
+                      "write -> read of an accepted OFF changed the mesh");
         std::ostringstream twice;
         turbo::write_off(twice, back);
         fuzz::require(once.str() == twice.str(), "write -> read -> write of an accepted OFF changed its bytes");

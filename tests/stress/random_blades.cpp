@@ -58,12 +58,12 @@ struct Result {
     std::uint64_t seed = 0;
     std::string summary;
     int layers = 0;
-    int status = -1;          // exit status, or -1
-    int signal = 0;           // the signal that ended it, or 0
+    int status = -1;  // exit status, or -1
+    int signal = 0;   // the signal that ended it, or 0
     bool timed_out = false;
     double seconds = 0.0;
-    std::string message;      // the error line (exit != 0) or the quality line (exit 0)
-    std::string defect;       // why this result breaks the contract; empty if it keeps it
+    std::string message;  // the error line (exit != 0) or the quality line (exit 0)
+    std::string defect;   // why this result breaks the contract; empty if it keeps it
     long long nodes = 0;
 };
 
@@ -84,8 +84,17 @@ std::string read_text(const fs::path& p) {
 // Spawns `turbo mesh`, stdout to /dev/null, stderr to the job's log.
 void spawn(const Options& o, Job& job) {
     const std::string turbo = (o.bin / "turbo").string();
-    std::vector<std::string> args{turbo, "mesh", job.blade.string(), "--layers", std::to_string(job.result.layers),
-                                  "--add", std::to_string(o.add), "--threads", "1", "-o", job.mesh.string()};
+    std::vector<std::string> args{turbo,
+                                  "mesh",
+                                  job.blade.string(),
+                                  "--layers",
+                                  std::to_string(job.result.layers),
+                                  "--add",
+                                  std::to_string(o.add),
+                                  "--threads",
+                                  "1",
+                                  "-o",
+                                  job.mesh.string()};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -111,9 +120,13 @@ void judge(const Options& o, Job& job) {
     } else if (r.signal != 0) {
         r.defect = std::string("crash: ") + strsignal(r.signal);
     } else if (r.status == 0) {
-        if (std::regex_search(log, m, std::regex("min tau (\\S+) \\(layer \\d+\\), (\\d+) inverted triangles, angles (\\S+) \\.\\. (\\S+) deg")))
+        if (std::regex_search(
+                log, m,
+                std::regex(
+                    "min tau (\\S+) \\(layer \\d+\\), (\\d+) inverted triangles, angles (\\S+) \\.\\. (\\S+) deg")))
             r.message = "min tau " + m[1].str() + ", angles " + m[3].str() + " .. " + m[4].str();
-        if (!file) r.defect = "exit 0 but no mesh written";
+        if (!file)
+            r.defect = "exit 0 but no mesh written";
         else if (log.find("extrude") == std::string::npos || log.find("valid") == std::string::npos)
             r.defect = "exit 0 without the driver's validity certificate";
     } else {
@@ -127,8 +140,10 @@ void judge(const Options& o, Job& job) {
                 ++errors;
             }
         r.message = error;
-        if (errors != 1) r.defect = "exit " + std::to_string(r.status) + " with " + std::to_string(errors) + " error lines";
-        else if (r.status != 2) r.defect = "exit " + std::to_string(r.status) + " on a generated blade (2 expected for a failure)";
+        if (errors != 1)
+            r.defect = "exit " + std::to_string(r.status) + " with " + std::to_string(errors) + " error lines";
+        else if (r.status != 2)
+            r.defect = "exit " + std::to_string(r.status) + " on a generated blade (2 expected for a failure)";
         if (file) r.defect += std::string(r.defect.empty() ? "" : "; ") + "a failed run left " + job.mesh.string();
     }
     if (!o.keep && r.defect.empty()) {
@@ -150,7 +165,10 @@ void print_row(const Result& r) {
     const bool ok = r.defect.empty();
     char secs[32];
     std::snprintf(secs, sizeof secs, "%.1f", r.seconds);
-    std::cout << "| " << r.seed << " | " << cell(r.summary) << " | " << (!ok ? "DEFECT" : r.status == 0 ? "mesh" : "exit 2")
+    std::cout << "| " << r.seed << " | " << cell(r.summary) << " | "
+              << (!ok             ? "DEFECT"
+                  : r.status == 0 ? "mesh"
+                                  : "exit 2")
               << " | " << secs << " | " << r.nodes << " | "
               << cell(ok ? r.message : r.defect + (r.message.empty() ? "" : ": " + r.message)) << " |" << std::endl;
 }
@@ -160,6 +178,7 @@ Options parse(int argc, char** argv) {
     Options o;
     std::string bin, work;
     po::options_description opts("random_blades options");
+    // clang-format off
     opts.add_options()
         ("help,h", "this help")
         ("bin", po::value(&bin)->required(), "folder of the turbo driver")
@@ -171,6 +190,7 @@ Options parse(int argc, char** argv) {
         ("timeout", po::value(&o.timeout)->default_value(900.0), "seconds a blade may take before it counts as a hang")
         ("min-valid", po::value(&o.min_valid)->default_value(0.97), "fraction of blades that must give a mesh")
         ("keep", po::bool_switch(&o.keep), "keep every blade, mesh and log (default: only those of defects)");
+    // clang-format on
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
     if (vm.count("help")) {
@@ -179,7 +199,8 @@ Options parse(int argc, char** argv) {
     }
     po::notify(vm);
     if (o.count < 1 || o.jobs < 1 || !(o.timeout > 0) || !(o.min_valid >= 0 && o.min_valid <= 1) || o.add < 0)
-        throw turbo::InvalidInputError("--count and --jobs must be at least 1, --timeout positive, --min-valid in [0, 1], --add >= 0");
+        throw turbo::InvalidInputError(
+            "--count and --jobs must be at least 1, --timeout positive, --min-valid in [0, 1], --add >= 0");
     o.bin = bin;
     o.work = work;
     return o;
@@ -187,7 +208,9 @@ Options parse(int argc, char** argv) {
 
 int run(const Options& o) {
     fs::create_directories(o.work);
-    std::cout << "| seed | blade row | result | seconds | nodes | quality or message |\n| --- | --- | --- | --- | --- | --- |" << std::endl;
+    std::cout
+        << "| seed | blade row | result | seconds | nodes | quality or message |\n| --- | --- | --- | --- | --- | --- |"
+        << std::endl;
     std::vector<Result> done;
     std::vector<Job> running;
     std::uint64_t next = o.first;
@@ -208,7 +231,8 @@ int run(const Options& o) {
                 r.layers = rb.layers;
                 const turbo::Blade blade = turbo::generate_blade(rb.design);
                 std::ofstream out(job.blade);
-                turbo::write_native_blade(out, blade, "random_blades seed " + std::to_string(r.seed) + ": " + rb.summary);
+                turbo::write_native_blade(out, blade,
+                                          "random_blades seed " + std::to_string(r.seed) + ": " + rb.summary);
                 if (!out) throw turbo::IOError(job.blade.string() + ": write error");
             } catch (const turbo::InvalidInputError& e) {
                 r.defect = std::string("the generator made no blade: ") + e.what();
@@ -240,8 +264,10 @@ int run(const Options& o) {
             }
             judge(o, job);
             const Result& r = job.result;
-            std::cerr << "random_blades: seed " << r.seed << ": " << (r.status == 0 ? "mesh" : "exit " + std::to_string(r.status))
-                      << " in " << static_cast<int>(r.seconds + 0.5) << " s" << (r.defect.empty() ? "" : "  DEFECT: " + r.defect) << "\n";
+            std::cerr << "random_blades: seed " << r.seed << ": "
+                      << (r.status == 0 ? "mesh" : "exit " + std::to_string(r.status)) << " in "
+                      << static_cast<int>(r.seconds + 0.5) << " s" << (r.defect.empty() ? "" : "  DEFECT: " + r.defect)
+                      << "\n";
             print_row(job.result);
             done.push_back(job.result);
             running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -269,15 +295,16 @@ int run(const Options& o) {
     const int n = static_cast<int>(done.size());
     char line[400];
     std::snprintf(line, sizeof line,
-                  "\n%d blades (seeds %llu .. %llu, turbo mesh --add %d): %d meshes (%.1f %%), %d exit 2 with a message, %d defects; "
+                  "\n%d blades (seeds %llu .. %llu, turbo mesh --add %d): %d meshes (%.1f %%), %d exit 2 with a "
+                  "message, %d defects; "
                   "%.0f s of meshing, %lld nodes meshed\n",
                   n, static_cast<unsigned long long>(o.first), static_cast<unsigned long long>(end - 1), o.add, valid,
                   100.0 * valid / n, failed, defects, seconds, nodes);
     std::cout << line;
     const bool pass = defects == 0 && valid >= o.min_valid * n;
     if (!pass)
-        std::cerr << "random_blades: FAILED: " << defects << " defects, " << valid << " of " << n << " meshes (at least "
-                  << o.min_valid * 100.0 << " % required)\n";
+        std::cerr << "random_blades: FAILED: " << defects << " defects, " << valid << " of " << n
+                  << " meshes (at least " << o.min_valid * 100.0 << " % required)\n";
     return pass ? 0 : 1;
 }
 

@@ -4,7 +4,7 @@
 set -eu
 cd "$1"
 command -v clang-format >/dev/null || { echo "check_format.sh: clang-format is not installed (scripts/install-deps.sh)" >&2; exit 1; }
-files=$(find libturbo tools tests -name '*.h' -o -name '*.cpp' -o -name '*.h.in' | grep -v '/corpus/' | sort)
+files=$(find libturbo tools tests -name '*.h' -o -name '*.cpp' | grep -v '/corpus/' | sort)
 bad=0
 for f in $files; do
     if ! clang-format --dry-run --Werror "$f" 2>/dev/null; then

@@ -14,14 +14,17 @@ namespace turbo::cli {
 namespace po = boost::program_options;
 
 void add_common_options(po::options_description& main, po::options_description& rest, Common& c, bool help_all) {
-    main.add_options()("help,h", po::bool_switch(&c.help), help_all ? "print the main options and exit" : "print this help and exit");
+    main.add_options()("help,h", po::bool_switch(&c.help),
+                       help_all ? "print the main options and exit" : "print this help and exit");
     if (help_all) main.add_options()("help-all", po::bool_switch(&c.help_all), "print every option and exit");
     rest.add_options()("version", po::bool_switch(&c.version), "print the version and exit");
+    // clang-format off
     main.add_options()
         ("quiet,q", po::bool_switch(&c.quiet), "print nothing but errors")
         ("verbose,v", po::bool_switch(&c.verbose), "log progress to stderr")
         ("threads", po::value<int>(&c.threads)->default_value(default_threads(), "the cores available, at most 8"),
          "worker threads (>= 1; the output is the same for any count)");
+    // clang-format on
 }
 
 po::options_description common_options(Common& c) {
@@ -36,7 +39,8 @@ bool parse(const char* tool, const char* usage, int argc, char** argv, const po:
     po::store(po::command_line_parser(argc, argv).options(options).positional(pos).run(), vm);
     po::notify(vm);
     if (common.help || common.help_all) {
-        std::cout << "usage: " << tool << " " << usage << "\n\n" << (brief && !common.help_all ? *brief : options) << "\n";
+        std::cout << "usage: " << tool << " " << usage << "\n\n"
+                  << (brief && !common.help_all ? *brief : options) << "\n";
         return false;
     }
     if (common.version) {
@@ -147,9 +151,11 @@ int run(const char* tool, const std::function<int()>& body) {
     }
 }
 
-void add_source_options(po::options_description& main, po::options_description& rest, SourceOptions& o, SourceFlags& f) {
+void add_source_options(po::options_description& main, po::options_description& rest, SourceOptions& o,
+                        SourceFlags& f) {
     f.ogrid = std::to_string(o.ogrid.ni) + "x" + std::to_string(o.ogrid.nj);
     f.first_cell = shortest(o.ogrid.first_cell) + (o.ogrid.first_cell_absolute ? "m" : "");
+    // clang-format off
     main.add_options()
         ("layers", po::value(&o.layers)->default_value(o.layers), "number of layers, hub and shroud included")
         ("ogrid", po::value(&f.ogrid)->default_value(f.ogrid), "O-grid nodes NIxNJ: around the blade x off the wall")
@@ -158,23 +164,24 @@ void add_source_options(po::options_description& main, po::options_description& 
         ("growth", po::value(&o.ogrid.growth)->default_value(o.ogrid.growth), "O-grid cell height ratio")
         ("source-nodes", po::value(&o.source_nodes)->default_value(o.source_nodes),
          "target node count of the source mesh, O-grid ring excluded");
-    rest.add_options()
-        ("cluster", po::value(&o.cluster)->default_value(o.cluster),
-         "first layer spacing at both endwalls as a span fraction (0: uniform)")
-        ("source-span", po::value(&o.tuning.source_span)->default_value(o.tuning.source_span),
-         "span fraction of the source layer (the nearest layer is used)")
-        ("inlet", po::value(&f.inlet), "axial position of the inlet (metres, or with a unit); "
-         "default half the largest axial chord upstream of the blade")
-        ("outlet", po::value(&f.outlet), "axial position of the outlet; default likewise downstream")
-        ("periodic-angle-limit", po::value(&o.tuning.periodic_angle_limit)->default_value(o.tuning.periodic_angle_limit),
-         "largest angle (deg) from the axial direction of the periodic ribs' straight parts")
-        ("rib-smoothing", po::value(&o.tuning.rib_smoothing)->default_value(o.tuning.rib_smoothing),
-         "width of the Gaussian smoothing the periodic ribs, times the blade's meridional extent "
-         "(0: the camber line and straight parts as they are)")
-        ("grading", po::value(&o.tuning.grading)->default_value(o.tuning.grading),
-         "growth rate of the source triangles' size away from the O-grid")
-        ("min-angle", po::value(&o.tuning.min_angle)->default_value(o.tuning.min_angle),
-         "refinement bound on the source triangles' smallest angle (deg)");
+    // clang-format on
+    rest.add_options()("cluster", po::value(&o.cluster)->default_value(o.cluster),
+                       "first layer spacing at both endwalls as a span fraction (0: uniform)")(
+        "source-span", po::value(&o.tuning.source_span)->default_value(o.tuning.source_span),
+        "span fraction of the source layer (the nearest layer is used)")(
+        "inlet", po::value(&f.inlet),
+        "axial position of the inlet (metres, or with a unit); "
+        "default half the largest axial chord upstream of the blade")(
+        "outlet", po::value(&f.outlet), "axial position of the outlet; default likewise downstream")(
+        "periodic-angle-limit", po::value(&o.tuning.periodic_angle_limit)->default_value(o.tuning.periodic_angle_limit),
+        "largest angle (deg) from the axial direction of the periodic ribs' straight parts")(
+        "rib-smoothing", po::value(&o.tuning.rib_smoothing)->default_value(o.tuning.rib_smoothing),
+        "width of the Gaussian smoothing the periodic ribs, times the blade's meridional extent "
+        "(0: the camber line and straight parts as they are)")(
+        "grading", po::value(&o.tuning.grading)->default_value(o.tuning.grading),
+        "growth rate of the source triangles' size away from the O-grid")(
+        "min-angle", po::value(&o.tuning.min_angle)->default_value(o.tuning.min_angle),
+        "refinement bound on the source triangles' smallest angle (deg)");
 }
 
 po::options_description source_options(SourceOptions& o, SourceFlags& f, const char* title) {
@@ -206,6 +213,7 @@ std::string shortest(double v) {
 
 po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, const char* title) {
     po::options_description d(title);
+    // clang-format off
     d.add_options()
         ("iterations", po::value(&o.iterations)->default_value(o.iterations), "sweeps per layer at most")
         ("tolerance", po::value(&o.tolerance)->default_value(o.tolerance, shortest(o.tolerance)),
@@ -215,6 +223,7 @@ po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, cons
         ("trials", po::value(&o.tuning.trials)->default_value(o.tuning.trials), "step halvings per node and sweep")
         ("no-periodic", po::bool_switch(&f.no_periodic), "keep periodic nodes where they are")
         ("no-slide", po::bool_switch(&f.no_slide), "keep inlet and outlet nodes where they are");
+    // clang-format on
     return d;
 }
 
@@ -227,27 +236,32 @@ void finish_smoothing_options(SmoothOptions& o, const SmoothFlags& f, const Comm
 
 po::options_description improve_options(ImproveOptions& o, SmoothFlags& f, const char* rounds) {
     po::options_description d("swapping options (see turbo-swap)");
+    // clang-format off
     d.add_options()
         ("max-passes", po::value(&o.swap.max_passes)->default_value(o.swap.max_passes),
          "swap passes over every edge at most")
         ("max-rounds", po::value(&o.max_rounds)->default_value(o.max_rounds), rounds);
+    // clang-format on
     d.add(smoothing_options(o.smooth, f, "smoothing options (see turbo-smooth)"));
     return d;
 }
 
 po::options_description polish_options(ImproveOptions& o, SmoothFlags& f) {
     po::options_description d("angle polishing options (see turbo-swap)");
+    // clang-format off
     d.add_options()
         ("polish-min-angle", po::value(&o.polish.min_angle)->default_value(o.polish.min_angle, shortest(o.polish.min_angle)),
          "after smoothing and swapping, polish the angles: triangles with a smaller angle (degrees) ...")
         ("polish-max-angle", po::value(&o.polish.max_angle)->default_value(o.polish.max_angle, shortest(o.polish.max_angle)),
          "... or a larger one get their interior corners moved toward the bounds, no layer's min tau lower")
         ("no-polish", po::bool_switch(&f.no_polish), "do not polish the angles");
+    // clang-format on
     return d;
 }
 
 po::options_description relax_options(ImproveOptions& o, SmoothFlags& f) {
     po::options_description d("relaxation options (see turbo-swap; turbo-swap: with --with-smoothing)");
+    // clang-format off
     d.add_options()
         ("relax-iterations", po::value(&o.relaxation.iterations)->default_value(o.relaxation.iterations),
          "relax every layer: move all its nodes at once (L-BFGS, this many iterations per layer at most) to "
@@ -269,10 +283,12 @@ po::options_description relax_options(ImproveOptions& o, SmoothFlags& f) {
         ("relax-plain", po::bool_switch(&f.plain_relax),
          "relax without the Laplacian preconditioner (plain L-BFGS: slower to move a large region at fine resolutions)")
         ("no-relax", po::bool_switch(&f.no_relax), "do not relax");
+    // clang-format on
     return d;
 }
 
 void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceFlags& f) {
+    // clang-format off
     d.add_options()
         ("advance", po::value(&o.step)->default_value(o.step, shortest(o.step)),
          "span fraction between control layers; 0: map every layer from the source at once and smooth")
@@ -284,6 +300,7 @@ void add_advance_options(po::options_description& d, AdvanceOptions& o, AdvanceF
         ("no-warm-start", po::bool_switch(&f.no_warm),
          "with --advance 0: smooth every layer from its mapped points (default: outward from the source, each layer "
          "starting from its neighbour's smoothing displacement)");
+    // clang-format on
 }
 
 void finish_advance_options(AdvanceOptions& o, const AdvanceFlags& f) {
@@ -311,6 +328,7 @@ void finish_improve_options(ImproveOptions& o, const SmoothFlags& f, const Commo
 void add_refine_options(po::options_description& main, po::options_description& rest, RefineOptions& o, RefineFlags& f,
                         const char* add_help) {
     main.add_options()("add", po::value(&o.add)->default_value(o.add), add_help);
+    // clang-format off
     rest.add_options()
         ("step-fraction", po::value(&o.tuning.step_fraction)->default_value(o.tuning.step_fraction, shortest(o.tuning.step_fraction)),
          "fraction of --add (with --until-size: of the tubes too large) inserted per batch before smoothing and swapping")
@@ -331,6 +349,7 @@ void add_refine_options(po::options_description& main, po::options_description& 
         ("no-remove", po::bool_switch(&f.no_remove),
          "never remove a vertex (by default, where neither split helps a worst tube, its shortest edge on its worst "
          "layer is collapsed if that helps)");
+    // clang-format on
 }
 
 po::options_description refine_options(RefineOptions& o, RefineFlags& f, const char* add_help) {
@@ -407,12 +426,17 @@ void add_mesh_options(po::options_description& brief, po::options_description& r
     add_refine_options(brief, refine, o.refine, f.refine, "vertices to insert in the worst tubes (0: none)");
     f.method = map_method_name(o.advance.method);
     po::options_description stages("mapping and advancing options (see turbo-map, turbo-advance)");
+    // clang-format off
     stages.add_options()
         ("method", po::value(&f.method)->default_value(f.method), "mapping method: background, patched or harmonic")
         ("steps", po::value(&o.advance.tuning.map_steps)->default_value(o.advance.tuning.map_steps), "harmonic mapping: sub-steps per layer");
+    // clang-format on
     add_advance_options(stages, o.advance, f.advance);
-    rest.add(source).add(stages).add(refine)
-        .add(improve_options(o.improve, f.smooth, "smooth + swap rounds at most (per control layer; after node insertion)"))
+    rest.add(source)
+        .add(stages)
+        .add(refine)
+        .add(improve_options(o.improve, f.smooth,
+                             "smooth + swap rounds at most (per control layer; after node insertion)"))
         .add(polish_options(o.improve, f.smooth))
         .add(relax_options(o.improve, f.smooth));
 }

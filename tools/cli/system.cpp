@@ -44,7 +44,8 @@ int cgroup_cpus() {
                     double period = 0.0;
                     if (f >> quota >> period && quota != "max") consider(std::stod(quota), period);
                 } else {
-                    std::ifstream q("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_quota_us"), p("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_period_us");
+                    std::ifstream q("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_quota_us"),
+                        p("/sys/fs/cgroup/cpu" + path + "/cpu.cfs_period_us");
                     double quota = 0.0, period = 0.0;
                     if (q >> quota && p >> period) consider(quota, period);  // quota -1: none
                 }
@@ -86,7 +87,7 @@ void tune_allocator() {
     // Only if the heap grew and the block lies at its top (else glibc mapped it elsewhere):
     // from the block to the break is heap.
     if (grow && top1 >= top0 + pad && at < top1 && at + pad / 2 >= top0) turbo::advise_huge_pages(grow, top1 - at);
-    std::free(grow);  // back to the heap's top, which stays (the trim threshold)
+    std::free(grow);                // back to the heap's top, which stays (the trim threshold)
     mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
 #endif
 #endif

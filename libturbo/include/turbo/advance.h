@@ -42,7 +42,7 @@ struct AdvanceOptions {
         /// starting from its mapped points moved by its neighbours' smoothing displacement: faster,
         /// fewer layers to repair. false: from the mapped points, the paper's way.
         bool warm_start = true;
-        int map_steps = 1;       ///< harmonic mapping: sub-steps per layer, 1 .. 1000 (MapOptions::tuning.steps)
+        int map_steps = 1;  ///< harmonic mapping: sub-steps per layer, 1 .. 1000 (MapOptions::tuning.steps)
     };
     Tuning tuning;
 };
@@ -61,8 +61,8 @@ struct AdvanceReport {
     std::vector<int> control_layers;  ///< in the order they were added (the source first)
     std::vector<AdvanceStep> steps;
     int swaps = 0;
-    double min_tau = 0.0;   ///< over every layer at the end
-    int inverted = 0;       ///< triangles with tau <= 0 on every layer at the end
+    double min_tau = 0.0;  ///< over every layer at the end
+    int inverted = 0;      ///< triangles with tau <= 0 on every layer at the end
     /// With step 0: the stack's quality after mapping every layer from the source, before and
     /// after smoothing (the paper's "mapping only" and "MS"), also when it fell back or was
     /// repaired (before the repair); with a

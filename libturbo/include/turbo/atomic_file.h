@@ -13,7 +13,6 @@ namespace turbo {
 /// temporary file is removed, an existing \p path is left untouched, and the exception (or an
 /// IOError) propagates.
 /// \throw IOError if the folder does not exist or the file cannot be written.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace turbo

@@ -28,17 +28,17 @@ struct BladeSection {
 /// outlet, the periodic angle is 2*pi/blade_count. Linear cascades: the endwalls are the planes
 /// z = span_hub and z = span_shroud, the periodic shift is `pitch` along y.
 struct Blade {
-    std::string name;                 ///< a short name, e.g. "rotor88"
+    std::string name;  ///< a short name, e.g. "rotor88"
     MachineKind kind = MachineKind::annular;
-    int blade_count = 0;              ///< annular rows: N
-    double pitch = 0.0;               ///< cascades: the pitch, metres
-    std::string units = "m";          ///< units of the file it was read from (informative)
-    std::vector<Vec2> hub;            ///< annular: #hub by 2 list of (z, r), metres
-    std::vector<Vec2> shroud;         ///< annular: #shroud by 2 list of (z, r), metres
-    double span_hub = 0.0;            ///< cascades: z of the hub plane, metres
-    double span_shroud = 0.0;         ///< cascades: z of the shroud plane, metres
+    int blade_count = 0;                 ///< annular rows: N
+    double pitch = 0.0;                  ///< cascades: the pitch, metres
+    std::string units = "m";             ///< units of the file it was read from (informative)
+    std::vector<Vec2> hub;               ///< annular: #hub by 2 list of (z, r), metres
+    std::vector<Vec2> shroud;            ///< annular: #shroud by 2 list of (z, r), metres
+    double span_hub = 0.0;               ///< cascades: z of the hub plane, metres
+    double span_shroud = 0.0;            ///< cascades: z of the shroud plane, metres
     std::vector<BladeSection> sections;  ///< hub to shroud
-    std::string source;               ///< the file it was read from, for messages
+    std::string source;                  ///< the file it was read from, for messages
     int hub_line = 0, shroud_line = 0;   ///< where the endwalls were defined, for messages
 
     /// \brief The periodic shift: 2*pi/N radians (annular) or the pitch (cascade).

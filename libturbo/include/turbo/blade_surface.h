@@ -67,12 +67,12 @@ private:
 
     Blade blade_;
     MeridionalMap map_;
-    std::vector<double> spans_;               // knots: mean span of each section
+    std::vector<double> spans_;  // knots: mean span of each section
     std::vector<std::vector<double>> input_u_;
-    std::vector<double> u_;                   // union of the sections' parameters
+    std::vector<double> u_;                           // union of the sections' parameters
     std::vector<std::vector<double>> t_, s_, theta_;  // [section][u index]
-    std::vector<std::vector<double>> second_;  // natural-spline operator: knots values -> M
-    bool flat_ = true;                        // every section lies on its layer surface
+    std::vector<std::vector<double>> second_;         // natural-spline operator: knots values -> M
+    bool flat_ = true;                                // every section lies on its layer surface
 };
 
 }  // namespace turbo

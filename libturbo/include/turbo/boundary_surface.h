@@ -16,11 +16,11 @@ namespace turbo {
 /// \brief A closed, outward-oriented triangle surface with its patches and periodic pairs.
 struct BoundarySurface {
     MachineKind kind = MachineKind::annular;
-    double period = 0.0;                          ///< as VolumeMesh::period
+    double period = 0.0;  ///< as VolumeMesh::period
     std::vector<Vec3> nodes;
-    std::vector<NodeId> volume_node;              ///< each node's id in the volume mesh it came from (ascending)
-    std::vector<std::array<NodeId, 3>> triangles; ///< right-hand normal out of the passage
-    std::vector<Patch> patch;                     ///< each triangle's patch
+    std::vector<NodeId> volume_node;                  ///< each node's id in the volume mesh it came from (ascending)
+    std::vector<std::array<NodeId, 3>> triangles;     ///< right-hand normal out of the passage
+    std::vector<Patch> patch;                         ///< each triangle's patch
     std::vector<std::pair<NodeId, NodeId>> periodic;  ///< (lower, upper) surface node pairs, ascending by lower
     /// \brief The periodic map (lower to upper) applied to \p p.
     Vec3 periodic_image(const Vec3& p) const;
@@ -36,13 +36,14 @@ BoundarySurface boundary_surface(const VolumeMesh& mesh);
 /// \brief What check_surface found.
 struct SurfaceCheck {
     std::size_t triangles = 0, edges = 0;
-    std::size_t open_edges = 0;          ///< edges in one triangle only
-    std::size_t nonmanifold_edges = 0;   ///< edges in more than two triangles
-    std::size_t misoriented_edges = 0;   ///< edges two triangles run the same way (inconsistent orientation)
-    std::size_t degenerate = 0;          ///< triangles with a repeated node or zero area
-    double enclosed_volume = 0.0;        ///< by the divergence theorem: > 0 if the normals point out
-    std::size_t periodic_unmatched = 0;  ///< periodic_lower triangles whose image is no periodic_upper triangle (and vice versa)
-    double max_periodic_error = 0.0;     ///< max |image(lower) - upper| / the bounding-box diagonal
+    std::size_t open_edges = 0;         ///< edges in one triangle only
+    std::size_t nonmanifold_edges = 0;  ///< edges in more than two triangles
+    std::size_t misoriented_edges = 0;  ///< edges two triangles run the same way (inconsistent orientation)
+    std::size_t degenerate = 0;         ///< triangles with a repeated node or zero area
+    double enclosed_volume = 0.0;       ///< by the divergence theorem: > 0 if the normals point out
+    std::size_t periodic_unmatched =
+        0;  ///< periodic_lower triangles whose image is no periodic_upper triangle (and vice versa)
+    double max_periodic_error = 0.0;  ///< max |image(lower) - upper| / the bounding-box diagonal
     /// \brief Closed, manifold, consistently and outward oriented, periodic faces matched.
     bool valid() const {
         return open_edges == 0 && nonmanifold_edges == 0 && misoriented_edges == 0 && degenerate == 0 &&

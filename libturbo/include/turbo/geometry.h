@@ -43,8 +43,7 @@ bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2&
 /// \brief The first pair of non-adjacent edges of the closed polygon that intersect, or none.
 /// Edge i joins point i to point (i + 1) mod n. Runs a sweep over the edges' x extents, so it is
 /// fast for the thousands of points of a real blade section.
-std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(
-    const std::vector<Vec2>& polygon);
+std::optional<std::pair<std::size_t, std::size_t>> find_self_intersection(const std::vector<Vec2>& polygon);
 
 /// \brief Whether \p p lies inside the closed polygon (even-odd rule; points on the boundary
 /// may go either way).

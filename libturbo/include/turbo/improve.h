@@ -20,7 +20,7 @@ namespace turbo {
 struct ImproveRound {
     int sweeps = 0, moves = 0;  ///< smoothing, summed over layers
     int swaps = 0;
-    double min_tau = 0.0;       ///< after the round, over the layers
+    double min_tau = 0.0;  ///< after the round, over the layers
 };
 
 /// \brief Options of the smoothing-swapping coupling.

@@ -41,8 +41,8 @@ public:
 private:
     MachineKind kind_;
     double period_ = 0.0;
-    std::vector<double> t_;       // merged breakpoints
-    std::vector<Vec2> hub_, shroud_;  // the two curves evaluated at t_
+    std::vector<double> t_;                // merged breakpoints
+    std::vector<Vec2> hub_, shroud_;       // the two curves evaluated at t_
     double z_hub_ = 0.0, z_shroud_ = 0.0;  // cascade
 };
 

@@ -39,7 +39,7 @@ struct MapOptions {
     int from_layer = -1;  ///< the layer to map from (-1: the stack's source layer); must be set
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
-        int steps = 1;        ///< harmonic: sub-steps per layer, 1 .. 1000 (the boundary moves by parts)
+        int steps = 1;  ///< harmonic: sub-steps per layer, 1 .. 1000 (the boundary moves by parts)
     };
     Tuning tuning;
 };

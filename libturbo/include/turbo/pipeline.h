@@ -43,7 +43,7 @@ struct MeshOptions {
     /// Measure the paper's first two rows (mapping only, MS) on a copy of the stack when layer
     /// advancing interleaves them (advance.step > 0); with step 0 they are measured on the way.
     bool paper_rows = true;
-    int threads = 1;         ///< worker threads of every stage (>= 1); the output does not depend on it
+    int threads = 1;  ///< worker threads of every stage (>= 1); the output does not depend on it
 };
 
 /// \brief One row of the paper's Tables 1-2: its figures, and ours over all layers.
@@ -51,15 +51,15 @@ struct PaperRow {
     const char* name = "";
     double paper_tau = 0.0;
     const char* paper_angles = "";
-    bool measured = false;   ///< false: the stage did not run (or the row was not asked for)
+    bool measured = false;  ///< false: the stage did not run (or the row was not asked for)
     OverallQuality ours;
 };
 
 /// \brief One stage's wall time and its one-line summary.
 struct StageTime {
-    std::string stage;       ///< "source", "tables", "advance", "swap", "refine", "extrude"
+    std::string stage;  ///< "source", "tables", "advance", "swap", "refine", "extrude"
     double seconds = 0.0;
-    std::string summary;     ///< what it did, as `turbo mesh` prints it
+    std::string summary;  ///< what it did, as `turbo mesh` prints it
 };
 
 /// \brief What mesh_blade did: per stage, the paper's rows and the end state.
@@ -67,7 +67,7 @@ struct MeshReport {
     std::vector<StageTime> stages;  ///< in the order they ran
     SourceReport source;
     AdvanceReport advance;
-    ImproveReport improve;          ///< the swapping stage
+    ImproveReport improve;               ///< the swapping stage
     std::optional<RefineReport> refine;  ///< node insertion, if it ran
     /// Mapping only, MS (smoothing), MS + ES (edge swapping), MS + ES + NI (node insertion).
     std::array<PaperRow, 4> paper;
@@ -77,9 +77,9 @@ struct MeshReport {
         std::string stage, text;
     };
     std::vector<Note> notes;
-    double min_tau = 0.0;           ///< over every layer at the end
-    int inverted = 0;               ///< triangles with tau <= 0 at the end
-    bool settled = false;           ///< the last smoothing and swapping converged (within its limits)
+    double min_tau = 0.0;  ///< over every layer at the end
+    int inverted = 0;      ///< triangles with tau <= 0 at the end
+    bool settled = false;  ///< the last smoothing and swapping converged (within its limits)
 };
 
 /// \brief The stack, the volume mesh (empty unless MeshOptions::volume) and the report.
@@ -91,10 +91,10 @@ struct MeshResult {
 
 /// \brief Progress callbacks of mesh_blade (each may be empty; none may throw).
 struct MeshProgress {
-    std::function<void(const char* stage)> on_start;             ///< a stage starts
+    std::function<void(const char* stage)> on_start;                     ///< a stage starts
     std::function<void(int done, int total, const char* what)> on_step;  ///< within a stage
-    std::function<void(const StageTime&)> on_done;              ///< a stage ended
-    std::function<void(const MeshReport::Note&)> on_note;       ///< a note was added
+    std::function<void(const StageTime&)> on_done;                       ///< a stage ended
+    std::function<void(const MeshReport::Note&)> on_note;                ///< a note was added
 };
 
 /// \brief Runs the whole method on \p blade (see the file's description).

@@ -34,8 +34,7 @@ public:
     /// \brief Selects the panel [x0, x0 + w] x [y0, y0 + h] of the page (pixels, y down) and
     /// maps the world box [lo, hi] into it keeping the aspect ratio.
     void panel(double x0, double y0, double w, double h, const Vec2& lo, const Vec2& hi);
-    void polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke,
-                 double line_width = 0.5);
+    void polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke, double line_width = 0.5);
     void polyline(const std::vector<Vec2>& pts, const Colour& stroke, double line_width = 1.0);
     void dot(const Vec2& p, double radius_px, const Colour& c);
     /// \brief Text at page pixel position (x, y).
@@ -55,12 +54,12 @@ private:
 /// \brief Options of plot_layers.
 struct PlotOptions {
     int width = 1600, height = 900;  ///< picture size in pixels, 16 .. 20000 each
-    std::string title;          ///< drawn at the top; empty: none
-    bool histogram = false;     ///< draw tau histograms instead of the layers (the paper's Fig. 10)
-    bool two_pitches = false;   ///< draw the passage twice, one period apart
-    bool ribs_only = false;     ///< only the boundary ribs and the O-grid ring
-    bool background = false;    ///< overlay the mapping's background blocks (background.h)
-    int background_reference = -1;  ///< their reference layer (-1: the source layer)
+    std::string title;               ///< drawn at the top; empty: none
+    bool histogram = false;          ///< draw tau histograms instead of the layers (the paper's Fig. 10)
+    bool two_pitches = false;        ///< draw the passage twice, one period apart
+    bool ribs_only = false;          ///< only the boundary ribs and the O-grid ring
+    bool background = false;         ///< overlay the mapping's background blocks (background.h)
+    int background_reference = -1;   ///< their reference layer (-1: the source layer)
 };
 
 /// \brief Draws the given layers side by side: O-grid quads, triangles filled by tau on the

@@ -21,7 +21,7 @@ struct PolishOptions {
     std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
-        int sweeps = 30;           ///< sweeps over the nodes of such triangles at most, >= 0
+        int sweeps = 30;  ///< sweeps over the nodes of such triangles at most, >= 0
     };
     Tuning tuning;
 };

@@ -21,25 +21,25 @@ namespace turbo {
 
 /// \brief Section parameters at one span.
 struct SectionDesign {
-    double stagger_deg = 0.0;    ///< chord line from the axial direction, toward +theta
-    double camber_deg = 0.0;     ///< total turning of the camber line
-    double chord = 0.1;          ///< metres
-    double thickness = 0.1;      ///< maximum thickness / chord
-    double le_radius = 0.02;     ///< leading-edge radius / chord
-    double te_radius = 0.01;     ///< trailing-edge radius / chord
+    double stagger_deg = 0.0;  ///< chord line from the axial direction, toward +theta
+    double camber_deg = 0.0;   ///< total turning of the camber line
+    double chord = 0.1;        ///< metres
+    double thickness = 0.1;    ///< maximum thickness / chord
+    double le_radius = 0.02;   ///< leading-edge radius / chord
+    double te_radius = 0.01;   ///< trailing-edge radius / chord
 };
 
 /// \brief A parametric blade row.
 struct BladeDesign {
     std::string name;
     MachineKind kind = MachineKind::annular;
-    int blade_count = 50;        ///< annular
-    double pitch = 0.1;          ///< cascade, metres
-    std::vector<Vec2> hub, shroud;  ///< annular endwalls (z, r), metres
+    int blade_count = 50;                      ///< annular
+    double pitch = 0.1;                        ///< cascade, metres
+    std::vector<Vec2> hub, shroud;             ///< annular endwalls (z, r), metres
     double span_hub = 0.0, span_shroud = 0.1;  ///< cascade endwall planes z, metres
     SectionDesign at_hub, at_tip;
-    int sections = 11;           ///< number of sections, uniform in span, hub and tip included
-    int points_per_side = 90;    ///< points on each side between the edge circles
+    int sections = 11;         ///< number of sections, uniform in span, hub and tip included
+    int points_per_side = 90;  ///< points on each side between the edge circles
 };
 
 /// \brief The section parameters at span fraction \p s: cubic blend with zero end slopes.

@@ -52,10 +52,10 @@ inline double tau(const std::vector<OpenMesh::Vec2d>& xy, const std::array<int, 
 struct LayerQuality {
     int layer = 0;
     double span = 0.0;
-    bool set = false;            ///< interior nodes set; if not, only the O-grid is scored
+    bool set = false;  ///< interior nodes set; if not, only the O-grid is scored
     int nodes = 0, triangles = 0;
     double min_tau = 0.0, mean_tau = 0.0, p1_tau = 0.0;  ///< p1: 1st percentile
-    int inverted = 0;            ///< triangles with tau <= 0
+    int inverted = 0;                                    ///< triangles with tau <= 0
     double min_angle = 0.0, max_angle = 0.0;
     OGridQuality ogrid;
     double periodic_error = 0.0;  ///< max |upper - lower - (0, period)| over pairs

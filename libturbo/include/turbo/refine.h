@@ -18,7 +18,7 @@ namespace turbo {
 
 /// \brief Options of refine.
 struct RefineOptions {
-    int add = 400;                ///< vertices to add net of removals, >= 0 (the paper: 400)
+    int add = 400;  ///< vertices to add net of removals, >= 0 (the paper: 400)
     /// Insert until no tube is larger than `size_tolerance` times the length scale (SizeField),
     /// ignoring `add`; each batch is `step_fraction` of the tubes still too large.
     bool until_size = false;
@@ -26,7 +26,7 @@ struct RefineOptions {
     /// Where neither split helps a worst tube, try removing a vertex of it instead (collapsing
     /// the triangle's shortest edge on its worst layer).
     bool remove = true;
-    ImproveOptions improve;       ///< the settling after the last batch (smoothing, swapping, polish)
+    ImproveOptions improve;  ///< the settling after the last batch (smoothing, swapping, polish)
     /// Called after each batch with the vertices inserted so far and `add`; must not throw.
     std::function<void(int inserted, int total)> on_step;
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
@@ -35,7 +35,7 @@ struct RefineOptions {
         /// A split for size is kept if the min tau around it falls by at most this (and the whole
         /// stack's not below the batch's start), [0, 1]: resolution may cost a region a little quality.
         double size_drop = 0.05;
-        double grading = 0.8;         ///< the length scale's growth off the O-grid, (0, 2] (the source's)
+        double grading = 0.8;  ///< the length scale's growth off the O-grid, (0, 2] (the source's)
         /// Quality candidates: the tubes within this of the worst tube's min tau, [0, 2] (the worst
         /// `add` x `step_fraction` a batch; size candidates make up the count): lifting a tube far
         /// above the worst does not lift the minimum. Without the relaxation 0.05 does better.
@@ -67,7 +67,7 @@ struct RefineReport {
     int inserted = 0;
     int removed = 0;  ///< vertices removed where no split helped (RefineOptions::remove)
     std::vector<RefineStep> steps;
-    bool converged = false;  ///< the smoothing and swapping after the last batch settled
+    bool converged = false;                   ///< the smoothing and swapping after the last batch settled
     int settle_rounds = 0, settle_swaps = 0;  ///< of that smoothing and swapping
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_after = 0;
@@ -80,8 +80,8 @@ struct RefineReport {
     /// it is seconds_relaxation of those), the angle polish at the end.
     double seconds_scoring = 0.0, seconds_candidates = 0.0, seconds_batches = 0.0;
     double seconds_relaxation = 0.0, seconds_polish = 0.0;
-    int candidates = 0;  ///< changes tried (kept or undone)
-    PolishReport polish;  ///< the angle polishing at the end (ImproveOptions::angles)
+    int candidates = 0;                   ///< changes tried (kept or undone)
+    PolishReport polish;                  ///< the angle polishing at the end (ImproveOptions::angles)
     std::vector<RelaxReport> relaxation;  ///< the settling's relaxation (ImproveOptions::relax)
 };
 

@@ -35,12 +35,12 @@ struct RelaxOptions {
     /// at most two work at once; the chain done first lends its thread to the other. The result
     /// does not depend on it.
     int threads = 1;
-    std::vector<int> layers;   ///< these layers (set ones); empty: every set layer
-    bool periodic = true;      ///< move periodic pairs (else they stay)
-    bool slide = true;         ///< slide inlet and outlet nodes (else they stay)
+    std::vector<int> layers;  ///< these layers (set ones); empty: every set layer
+    bool periodic = true;     ///< move periodic pairs (else they stay)
+    bool slide = true;        ///< slide inlet and outlet nodes (else they stay)
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
-        int power = 16;            ///< p of E, 1 .. 64: the larger, the more E is the worst triangles
+        int power = 16;  ///< p of E, 1 .. 64: the larger, the more E is the worst triangles
         /// L-BFGS correction pairs kept, >= 1: each is three vectors read twice an iteration, so fewer
         /// is less work per iteration; fewer than 5 lose quality, more gain little for the time.
         int history = 5;
@@ -66,16 +66,16 @@ struct RelaxOptions {
 /// \brief What relaxation did on one layer.
 struct RelaxReport {
     int layer = 0;
-    bool relaxed = false;      ///< false if left alone: unset, an inverted triangle, or nothing moves
-    bool kept = false;         ///< the relaxed positions were kept (the min tau rose)
-    int iterations = 0;        ///< in all, both passes if it was relaxed again
-    bool again = false;        ///< relaxed a second time (RelaxOptions::tuning.again)
+    bool relaxed = false;  ///< false if left alone: unset, an inverted triangle, or nothing moves
+    bool kept = false;     ///< the relaxed positions were kept (the min tau rose)
+    int iterations = 0;    ///< in all, both passes if it was relaxed again
+    bool again = false;    ///< relaxed a second time (RelaxOptions::tuning.again)
     /// The part of the previous layer's displacement it started from (1, 1/2, 1/4 or 1/8; 0:
     /// from its own points: the first layer of a chain, where no part lowered E, or after a
     /// layer that was relaxed but not kept; a layer left alone passes the displacement before
     /// it on)
     double inherited = 0.0;
-    int variables = 0;         ///< degrees of freedom
+    int variables = 0;  ///< degrees of freedom
     double min_tau_before = 0.0, min_tau_after = 0.0;
 };
 

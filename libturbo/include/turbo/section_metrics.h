@@ -9,15 +9,15 @@ namespace turbo {
 /// \brief Properties measured from a section's geometry. Angles in degrees from the meridional
 /// direction (positive toward +theta), lengths in metres on the layer surface.
 struct SectionMetrics {
-    double span = 0.0;         ///< span fraction of the layer
+    double span = 0.0;                ///< span fraction of the layer
     double r_min = 0.0, r_max = 0.0;  ///< radius range (annular) or z of the plane (cascade)
-    double chord = 0.0;        ///< leading edge to trailing edge, along the surface
-    double axial_chord = 0.0;  ///< extent along the axis (z; x for cascades)
-    double stagger = 0.0;      ///< angle of the chord line
-    double inlet_angle = 0.0;  ///< camber-line angle at the leading edge
-    double exit_angle = 0.0;   ///< camber-line angle at the trailing edge
-    double camber = 0.0;       ///< inlet_angle - exit_angle
-    double max_thickness = 0.0;  ///< diameter of the largest inscribed circle
+    double chord = 0.0;               ///< leading edge to trailing edge, along the surface
+    double axial_chord = 0.0;         ///< extent along the axis (z; x for cascades)
+    double stagger = 0.0;             ///< angle of the chord line
+    double inlet_angle = 0.0;         ///< camber-line angle at the leading edge
+    double exit_angle = 0.0;          ///< camber-line angle at the trailing edge
+    double camber = 0.0;              ///< inlet_angle - exit_angle
+    double max_thickness = 0.0;       ///< diameter of the largest inscribed circle
 };
 
 /// \brief The camber line: centres of the circles inscribed between the two sides, from near

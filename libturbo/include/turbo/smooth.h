@@ -35,11 +35,11 @@ struct SmoothOptions {
     /// Only these vertices may move (a periodic pair if either is listed); empty: every vertex.
     /// The report's min tau and inverted counts then cover the triangles they touch only.
     std::vector<int> nodes;
-    bool periodic = true;         ///< move periodic pairs (else they stay)
-    bool slide = true;            ///< slide inlet and outlet nodes (else they stay)
+    bool periodic = true;  ///< move periodic pairs (else they stay)
+    bool slide = true;     ///< slide inlet and outlet nodes (else they stay)
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
-        int trials = 10;              ///< step halvings per node and sweep, >= 1
+        int trials = 10;  ///< step halvings per node and sweep, >= 1
     };
     Tuning tuning;
 };
@@ -48,16 +48,16 @@ struct SmoothOptions {
 /// `tolerance` and the min tau changed by at most `tau_tolerance`, or after `iterations`.
 struct SmoothReport {
     int layer = 0;
-    bool smoothed = false;         ///< false for a layer whose interior is unset (left alone)
-    int movable = 0;               ///< nodes (or periodic pairs) that may move
+    bool smoothed = false;  ///< false for a layer whose interior is unset (left alone)
+    int movable = 0;        ///< nodes (or periodic pairs) that may move
     int sweeps = 0;
-    int moves = 0;                 ///< accepted moves
+    int moves = 0;                            ///< accepted moves
     int periodic_moves = 0, slide_moves = 0;  ///< of which periodic pairs, inlet/outlet nodes
-    int empty_kernels = 0;         ///< simple submeshes without a valid region (Fig. 5b), last sweep
-    std::vector<int> empty_kernel_nodes;  ///< their vertices (the lower one of a periodic pair)
+    int empty_kernels = 0;                    ///< simple submeshes without a valid region (Fig. 5b), last sweep
+    std::vector<int> empty_kernel_nodes;      ///< their vertices (the lower one of a periodic pair)
     double min_tau_before = 0.0, min_tau_after = 0.0;
     int inverted_before = 0, inverted_after = 0;  ///< triangles with tau <= 0
-    std::vector<double> min_tau_per_sweep;  ///< after each sweep
+    std::vector<double> min_tau_per_sweep;        ///< after each sweep
 };
 
 /// \brief Smooths layer k in place.

@@ -15,13 +15,13 @@ namespace turbo {
 
 /// \brief Options of build_source; defaults are the paper's resolution.
 struct SourceOptions {
-    int layers = 51;              ///< number of layers, hub and shroud included, 2 .. 100000
-    int source_nodes = 480;       ///< source mesh's target node count, ring excluded, 10 .. 1e8
-    OGridOptions ogrid;           ///< every layer's O-grid (120 x 10 nodes)
-    std::optional<double> inlet;  ///< axial position of the inlet, metres (z; x for cascades)
-    std::optional<double> outlet; ///< axial position of the outlet, metres
-    double cluster = 0.0;         ///< first layer spacing at both endwalls (0: uniform)
-    int threads = 1;              ///< layers prepared in parallel, >= 1 (the result is the same)
+    int layers = 51;               ///< number of layers, hub and shroud included, 2 .. 100000
+    int source_nodes = 480;        ///< source mesh's target node count, ring excluded, 10 .. 1e8
+    OGridOptions ogrid;            ///< every layer's O-grid (120 x 10 nodes)
+    std::optional<double> inlet;   ///< axial position of the inlet, metres (z; x for cascades)
+    std::optional<double> outlet;  ///< axial position of the outlet, metres
+    double cluster = 0.0;          ///< first layer spacing at both endwalls (0: uniform)
+    int threads = 1;               ///< layers prepared in parallel, >= 1 (the result is the same)
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
         /// Span fraction of the source layer (the nearest layer), [0, 1]: mid-span by default, whose
@@ -35,18 +35,18 @@ struct SourceOptions {
         /// wide, [0, 2] (rounding the kinks where the camber line meets the straight parts; less where
         /// the O-grid would reach a rib); 0: the camber line itself.
         double rib_smoothing = 0.4;
-        double grading = 0.8;         ///< growth rate of the triangle size away from the O-grid, (0, 2]
-        double min_angle = 25.0;      ///< source triangles' refinement angle bound, degrees, (0, 30]
+        double grading = 0.8;     ///< growth rate of the triangle size away from the O-grid, (0, 2]
+        double min_angle = 25.0;  ///< source triangles' refinement angle bound, degrees, (0, 30]
     };
     Tuning tuning;
 };
 
 /// \brief What build_source decided and measured, for the tool to report.
 struct SourceReport {
-    std::vector<std::string> notes;  ///< defaults moved, targets missed: one line each
+    std::vector<std::string> notes;    ///< defaults moved, targets missed: one line each
     double inlet = 0.0, outlet = 0.0;  ///< axial positions used, metres
     int source_layer = 0;
-    int source_nodes = 0;   ///< nodes of the source mesh, O-grid ring excluded
+    int source_nodes = 0;  ///< nodes of the source mesh, O-grid ring excluded
     int triangles = 0;
     double min_angle = 0.0, max_angle = 0.0;  ///< over the source mesh, degrees
     double min_tau = 0.0;
@@ -68,8 +68,7 @@ struct SourceReport {
 /// \throw InvalidInputError for options out of range or an inlet/outlet that cuts the blade;
 /// MeshingError naming the layer if the O-grid folds or does not fit in the passage, or the
 /// source mesh has an inverted triangle.
-LayerStack build_source(const BladeSurface& blade, const SourceOptions& options,
-                        SourceReport* report = nullptr);
+LayerStack build_source(const BladeSurface& blade, const SourceOptions& options, SourceReport* report = nullptr);
 
 /// \brief Checks every field of \p options (and of the options it holds) against its range.
 /// \throw InvalidOptionError naming the first field out of range.

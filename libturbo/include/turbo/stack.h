@@ -52,8 +52,8 @@ struct OGridBlock {
 
 /// \brief One spanwise layer.
 struct Layer {
-    double span = 0.0;           ///< span fraction of its LayerSurface
-    bool interior_set = false;   ///< whether its interior vertices have coordinates
+    double span = 0.0;          ///< span fraction of its LayerSurface
+    bool interior_set = false;  ///< whether its interior vertices have coordinates
     OGridBlock ogrid;
 };
 
@@ -89,9 +89,7 @@ public:
     /// \brief Adds a vertex with its role and coordinates on every layer (NaN = unset).
     OpenMesh::VertexHandle add_vertex(VertexRole role, const std::vector<Vec2>& per_layer);
 
-    VertexRole role(OpenMesh::VertexHandle v) const {
-        return static_cast<VertexRole>(mesh_.property(role_, v));
-    }
+    VertexRole role(OpenMesh::VertexHandle v) const { return static_cast<VertexRole>(mesh_.property(role_, v)); }
     void set_role(OpenMesh::VertexHandle v, VertexRole r) { mesh_.property(role_, v) = static_cast<int>(r); }
     int partner(OpenMesh::VertexHandle v) const { return mesh_.property(partner_, v); }
     void set_partner(OpenMesh::VertexHandle v, int p) { mesh_.property(partner_, v) = p; }
@@ -111,9 +109,9 @@ public:
         return mesh_.property(coords_[static_cast<std::size_t>(k)]).data_vector();
     }
 
-    int source_layer = 0;      ///< the layer the source mesh was generated on
-    std::string blade_file;    ///< where the blade came from
-    std::string settings;      ///< the options that built the stack, for the record
+    int source_layer = 0;    ///< the layer the source mesh was generated on
+    std::string blade_file;  ///< where the blade came from
+    std::string settings;    ///< the options that built the stack, for the record
 
     /// \brief Rebuilds the halfedge structure from the faces (in index order, each in its own
     /// corner order), as reading the stack from a file does: after topology changes (flips) the
@@ -132,9 +130,7 @@ public:
     /// \brief Property handles, for the IO module.
     OpenMesh::VPropHandleT<int> role_handle() const { return role_; }
     OpenMesh::VPropHandleT<int> partner_handle() const { return partner_; }
-    OpenMesh::VPropHandleT<OpenMesh::Vec2d> coords_handle(int k) const {
-        return coords_[static_cast<std::size_t>(k)];
-    }
+    OpenMesh::VPropHandleT<OpenMesh::Vec2d> coords_handle(int k) const { return coords_[static_cast<std::size_t>(k)]; }
 
 private:
     void register_properties();

@@ -27,16 +27,16 @@ struct SwapOptions {
     bool rebuild = true;
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
-        double margin = 1e-12;    ///< >= 0: a swap must raise its tube's min tau by more (no cycling)
+        double margin = 1e-12;  ///< >= 0: a swap must raise its tube's min tau by more (no cycling)
     };
     Tuning tuning;
 };
 
 /// \brief The quad-tube of one edge: its min tau now and after a flip, over the tube's layers.
 struct TubeQuality {
-    bool swappable = false;   ///< interior edge whose flip OpenMesh allows
-    double before = 0.0;      ///< min tau of the edge's two triangles over the layers
-    double after = 0.0;       ///< the same for the two triangles of the flipped edge
+    bool swappable = false;         ///< interior edge whose flip OpenMesh allows
+    double before = 0.0;            ///< min tau of the edge's two triangles over the layers
+    double after = 0.0;             ///< the same for the two triangles of the flipped edge
     bool creates_inverted = false;  ///< the flip inverts a triangle on a layer where none was
     /// Whether swap_edges would flip it.
     bool improves(double margin) const { return swappable && !creates_inverted && after > before + margin; }
@@ -51,7 +51,7 @@ struct SwapReport {
     int swaps = 0;
     double min_tau_before = 0.0, min_tau_after = 0.0;  ///< over the tube's layers
     int inverted_before = 0, inverted_after = 0;       ///< triangles with tau <= 0, same layers
-    std::vector<int> corners;  ///< the vertices of every flipped quad (ascending, once each)
+    std::vector<int> corners;                          ///< the vertices of every flipped quad (ascending, once each)
 };
 
 /// \brief Swaps edges until no swap improves its tube. Each pass queues every interior edge,

@@ -30,11 +30,12 @@ std::string tetgen_switches(const TetOptions& o);
 
 /// \brief What a TetGen run did.
 struct TetReport {
-    std::string switches;        ///< the switch string TetGen ran with
+    std::string switches;                            ///< the switch string TetGen ran with
     std::size_t input_nodes = 0, steiner_nodes = 0;  ///< the surface's nodes, the interior nodes TetGen added
     std::size_t boundary_faces = 0;  ///< boundary faces in TetGen's output (= the surface's triangles, -Y)
-    double peak_mb = 0.0;            ///< TetGen's process's peak resident memory less what it shared with the caller at its start, MB
-    double seconds = 0.0;            ///< wall time of the run (the surface handed to TetGen, TetGen, its mesh taken back)
+    double peak_mb =
+        0.0;  ///< TetGen's process's peak resident memory less what it shared with the caller at its start, MB
+    double seconds = 0.0;  ///< wall time of the run (the surface handed to TetGen, TetGen, its mesh taken back)
 };
 
 /// \brief Tetrahedralizes the passage bounded by \p surface with TetGen, the surface preserved

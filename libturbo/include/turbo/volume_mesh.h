@@ -29,9 +29,9 @@ using NodeId = std::int64_t;
 
 /// \brief The boundary patches, in the order every writer numbers them.
 enum class Patch : int {
-    hub = 0,             ///< layer 0
-    shroud = 1,          ///< the last layer
-    blade = 2,           ///< the O-grid's wall ring
+    hub = 0,     ///< layer 0
+    shroud = 1,  ///< the last layer
+    blade = 2,   ///< the O-grid's wall ring
     inlet = 3,
     outlet = 4,
     periodic_lower = 5,  ///< the lower periodic surface (smaller theta, or y)
@@ -73,11 +73,11 @@ struct PatchFaces {
 /// the last layer's (cell centroids, see ExtrudeOptions::tets).
 struct VolumeMesh {
     MachineKind kind = MachineKind::annular;
-    double period = 0.0;       ///< 2*pi/N (rotation about z) or the pitch (shift in y)
+    double period = 0.0;  ///< 2*pi/N (rotation about z) or the pitch (shift in y)
     int layers = 0;
     NodeId nodes_per_layer = 0;
     std::vector<Vec3> nodes;
-    std::vector<CellBlock> cells;                      ///< hexahedra, prisms (or tetrahedra)
+    std::vector<CellBlock> cells;  ///< hexahedra, prisms (or tetrahedra)
     std::array<PatchFaces, patch_count> patches;
     /// \brief (lower, upper) node pairs: upper = lower rotated by `period` about z (shifted by
     /// `period` in y), ascending by lower.
@@ -102,8 +102,8 @@ struct VolumeCheck {
     std::size_t first_cell = 0;
     int first_layer = -1, first_corner = -1;  ///< corner: the node's index within the cell
     NodeId first_node = -1;                   ///< that corner's node id
-    std::string first_what;           ///< "corner" or "twisted side faces along the vertical edge"
-    double max_periodic_error = 0.0;  ///< max |image(lower) - upper| / the nodes' bounding-box diagonal
+    std::string first_what;                   ///< "corner" or "twisted side faces along the vertical edge"
+    double max_periodic_error = 0.0;          ///< max |image(lower) - upper| / the nodes' bounding-box diagonal
     std::size_t periodic_pairs = 0;
     double min_volume = 0.0, max_volume = 0.0;  ///< signed cell volumes (floating point)
     bool valid() const { return invalid_cells == 0 && max_periodic_error <= 1e-12; }  // NaN: invalid
