@@ -275,16 +275,33 @@ turbo::LayerStack mesh_blade(const std::string& blade, int threads, const std::v
         throw turbo::cli::UsageError(std::string("--mesh-option: ") + e.what());
     }
     common.threads = threads;
-    turbo::cli::finish_mesh_options(options, flags, common);
+    try {
+        turbo::cli::finish_mesh_options(options, flags, common);
+    } catch (const turbo::InvalidOptionError& e) {
+        throw turbo::cli::UsageError("--mesh-option " + turbo::cli::flag_of(e.field()) + " " + e.problem());
+    }
     options.volume = false;  // extruded below, timed apart
     options.paper_rows = false;
     const turbo::Blade definition = turbo::read_blade(blade);
     say("meshing " + blade + " as turbo mesh does");
     PeakMemory mem;
     const auto t0 = Clock::now();
-    turbo::MeshResult r = turbo::mesh_blade(definition, options);
+    // The method's notes as turbo mesh -q prints them (the source stage's are progress).
+    turbo::MeshProgress progress;
+    progress.on_note = [](const turbo::MeshReport::Note& n) {
+        if (n.stage != "source") std::fprintf(stderr, "turbo-tet: note: %s\n", n.text.c_str());
+    };
+    turbo::MeshResult r = turbo::mesh_blade(definition, options, progress);
     m.seconds = seconds_since(t0);
     m.peak_mb = mem.megabytes();
+    if (r.report.inverted > 0)
+        std::fprintf(stderr, "turbo-tet: note: %d inverted triangles remain; min tau %g\n", r.report.inverted,
+                     r.report.min_tau);
+    if (!r.report.settled)
+        std::fprintf(
+            stderr,
+            "turbo-tet: note: smoothing and swapping did not settle within --max-rounds %d and --max-passes %d\n",
+            options.improve.max_rounds, options.improve.swap.max_passes);
     return std::move(r.stack);
 }
 

@@ -113,8 +113,8 @@ long parse_count(const LineReader& r, const std::string& s, const char* what) {
 
 // Drops the repeated closing point of a loop (within round-off of the loop's size).
 // Drops the closing points: every trailing point that repeats the first (within 1e-9 of the
-// section's size). All of them, so that reading what was written drops nothing more (a fuzzer
-// found a section whose last two points both counted as closing).
+// section's size). All of them, so that reading what was written drops nothing more (a section
+// whose last two points both repeat the first would otherwise lose one more on each round trip).
 void drop_closing_point(std::vector<Vec3>& pts) {
     double size = 0.0;
     for (const Vec3& p : pts) size = std::max(size, (p - pts.front()).norm());

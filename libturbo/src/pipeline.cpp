@@ -73,6 +73,7 @@ MeshOptions stage_options(const MeshOptions& in) {
     o.source.threads = o.threads;
     o.improve.smooth.threads = o.threads;
     o.extrude.threads = o.threads;
+    o.improve.on_round = nullptr;  // progress goes through MeshProgress
     o.advance.improve = o.improve;
     o.refine.improve = o.improve;
     o.refine.improve.on_round = nullptr;

@@ -111,12 +111,11 @@ void validate(const SwapOptions& o) {
 void validate(const ImproveOptions& o) {
     const char* t = "ImproveOptions";
     require(o.max_rounds >= 1, t, "max_rounds", "must be at least 1");
-    require(!o.relax || o.tuning.relax_first || o.tuning.rounds_before_relax >= 1, t, "tuning.rounds_before_relax",
-            "must be at least 1");
+    require(o.tuning.rounds_before_relax >= 1, t, "tuning.rounds_before_relax", "must be at least 1");
     validate(o.smooth);
     validate(o.swap);
-    if (o.angles) validate(o.polish);
-    if (o.relax) validate(o.relaxation);
+    validate(o.polish);
+    validate(o.relaxation);
 }
 
 void validate(const AdvanceOptions& o) {

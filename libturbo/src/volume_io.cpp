@@ -155,8 +155,8 @@ void msh_periodic(Text& t, const VolumeMesh& m, const char* affine) {
 
 void write_vtu(std::ostream& out, const VolumeMesh& m) {
     // The appended blocks are written as they are made, through one small buffer: their sizes
-    // (and so the offsets in the header) are known beforehand, and at 10 million nodes the
-    // arrays built whole and then copied into one string had been 3 GB more than the mesh.
+    // (and so the offsets in the header) are known beforehand, so the file never stands in
+    // memory whole (at 10 million nodes that would be gigabytes beside the mesh).
     std::size_t cells = 0, entries = 0;
     for (const CellBlock& b : m.cells) {
         cells += b.size();

@@ -74,7 +74,7 @@ cmp "$dir/c5-stack.msh" "$dir/c5-blade.msh" || fail "a blade and its stack give 
 /usr/bin/python3 -c "import json; d=json.load(open('$dir/c5.json')); assert len(d['meshes']) == 3" || fail "--json - is not JSON"
 # Bad mesh options: exit 1 with one line naming the option; an unknown one likewise.
 rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--layers --mesh-option=1 2>"$dir/err" >/dev/null || rc=$?
-[ $rc -eq 1 ] && [ "$(grep -vc 'turbo-tet: meshing' "$dir/err")" -eq 1 ] && grep -q "^turbo-tet: --layers" "$dir/err" || { cat "$dir/err"; fail "exit $rc for --layers 1"; }
+[ $rc -eq 1 ] && [ "$(grep -vc 'turbo-tet: meshing' "$dir/err")" -eq 1 ] && grep -q "^turbo-tet: --mesh-option --layers" "$dir/err" || { cat "$dir/err"; fail "exit $rc for --layers 1"; }
 rc=0; "$bin/turbo-tet" --compare "$meshes/cascade.blade" --mesh-option=--frobnicate 2>"$dir/err" >/dev/null || rc=$?
 [ $rc -eq 1 ] && [ "$(wc -l <"$dir/err")" -eq 1 ] && grep -q "mesh-option.*frobnicate" "$dir/err" || { cat "$dir/err"; fail "exit $rc for an unknown mesh option"; }
 # A folded stack: exit 2 from the certificate of its hybrid mesh, nothing written; an existing

@@ -61,10 +61,6 @@ void write_output(const std::string& path, const std::function<void(std::ostream
     write_file_atomically(path, write);
 }
 
-namespace {
-
-// The flag that sets an options field ("SourceOptions::layers": "--layers"); the field itself
-// for one no flag sets.
 std::string flag_of(const std::string& field) {
     static const std::pair<const char*, const char*> flags[] = {
         {"SourceOptions::layers", "--layers"},
@@ -117,8 +113,6 @@ std::string flag_of(const std::string& field) {
         if (field == f) return flag;
     return field;
 }
-
-}  // namespace
 
 int run(const char* tool, const std::function<int()>& body) {
     tune_allocator();

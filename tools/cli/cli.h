@@ -61,6 +61,10 @@ bool parse(const char* tool, const char* usage, int argc, char** argv, const po:
            Common& common, const po::positional_options_description& pos = {},
            const po::options_description* brief = nullptr);
 
+/// The flag that sets an options field ("SourceOptions::layers": "--layers",
+/// "RelaxOptions::tuning.drop": "--relax-drop"); the field itself for one no flag sets.
+std::string flag_of(const std::string& field);
+
 /// Runs a tool's body, mapping every exception to one line on stderr and an exit code.
 int run(const char* tool, const std::function<int()>& body);
 

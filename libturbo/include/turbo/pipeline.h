@@ -6,8 +6,8 @@
 /// The stages: the source stack (O-grids, ribs and the Delaunay source mesh, source.h), the
 /// mapping to every layer with layer advancing and smoothing (advance.h), rounds of smoothing
 /// and edge swapping on the quad-tubes with the angle polish (improve.h), node insertion in the
-/// worst triangle tubes (refine.h), and extrusion into hexahedra and prisms with the exact
-/// validity certificate (extrude.h). The global relaxation (relax.h) runs once, in the last of
+/// worst triangle tubes (refine.h), and extrusion into hexahedra and prisms (extrude.h) with the
+/// exact validity certificate (volume_mesh.h). The global relaxation (relax.h) runs once, in the last of
 /// those stages that smooths and swaps: node insertion's if vertices are inserted (its trials
 /// judge the node-by-node state, and the relaxation then moves the inserted nodes too), else the
 /// swapping stage's.
@@ -98,9 +98,9 @@ struct MeshProgress {
 };
 
 /// \brief Runs the whole method on \p blade (see the file's description).
-/// \throw InvalidInputError for options out of range; MeshingError when a stage cannot make a
-/// valid result, its message starting with the stage ("extrude stage: ...") and naming the
-/// layer and the cell.
+/// \throw InvalidOptionError for options out of range (validate(MeshOptions)); MeshingError
+/// when a stage cannot make a valid result, its message starting with the stage ("extrude
+/// stage: ...") and naming the layer and the cell.
 MeshResult mesh_blade(const BladeSurface& blade, const MeshOptions& options = {}, const MeshProgress& progress = {});
 
 /// \brief The same from a blade definition (BladeSurface with its default options).
