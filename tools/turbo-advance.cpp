@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         turbo::cli::SmoothFlags flags;
-        std::string input, output, method = "patched";
         turbo::cli::AdvanceFlags advance_flags;
         turbo::AdvanceOptions o;
+        std::string input, output, method = turbo::map_method_name(o.method);
         po::options_description opts("turbo-advance options");
         // clang-format off
         opts.add_options()

@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
     return turbo::cli::run("turbo-map", [&] {
         namespace po = boost::program_options;
         turbo::cli::Common common;
-        std::string input, output, method = "background";
         turbo::MapOptions o;
+        std::string input, output, method = turbo::map_method_name(o.method);
         po::options_description opts("turbo-map options");
         // clang-format off
         opts.add_options()

@@ -272,6 +272,7 @@ Vec2 LayerSection::trailing_edge() const {
 }
 
 BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& options) : blade_(blade), map_(blade) {
+    validate(options);
     const std::size_t K = blade.sections.size();
     if (K == 0) throw InvalidInputError(blade.source + ": no blade sections");
     const bool annular = blade.kind == MachineKind::annular;

@@ -610,6 +610,7 @@ void Extruder::add_periodic_pairs() {
 }  // namespace
 
 VolumeMesh extrude(const LayerStack& st, const ExtrudeOptions& o) {
+    validate(o);
     check_extrusion(st);
     return Extruder(st, o).run();
 }

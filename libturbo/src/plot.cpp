@@ -383,6 +383,7 @@ void draw_histogram(Canvas& cv, const LayerStack& st, int k, double x0, double y
 }  // namespace
 
 void plot_layers(const LayerStack& st, const std::vector<int>& layers, const std::string& path, const PlotOptions& o) {
+    validate(o);
     if (layers.empty()) throw InvalidInputError("no layers to plot");
     for (int k : layers)
         if (k < 0 || k >= st.layer_count())
@@ -433,6 +434,7 @@ Profile min_tau_profile(const LayerStack& st, const std::string& label) {
 
 void plot_profiles(const std::vector<Profile>& profiles, const std::vector<ReferenceLine>& refs,
                    const std::string& path, const PlotOptions& o) {
+    validate(o);
     if (profiles.empty()) throw InvalidInputError("no profiles to plot");
     double lo = 0.0, hi = 0.0;
     for (const auto& p : profiles)
@@ -544,6 +546,7 @@ std::string tick_label(double v, bool log) {
 
 void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const std::string& path,
                  const PlotOptions& o) {
+    validate(o);
     if (curves.empty()) throw InvalidInputError("no curves to plot");
     double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, ylo = xlo, yhi = -xlo;
     for (const Curve& c : curves) {

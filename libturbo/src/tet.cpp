@@ -308,14 +308,22 @@ TetgenOutput run_tetgen(tetgenbehavior& b, tetgenio* in) {
 
 }  // namespace
 
-std::string tetgen_switches(const TetOptions& o) {
+void validate(const TetOptions& o) {
     if (o.quality && !(o.radius_edge > 1.0 && std::isfinite(o.radius_edge)))
-        throw InvalidInputError("the radius-edge bound must exceed 1 (TetGen), not " + std::to_string(o.radius_edge));
+        throw InvalidOptionError("TetOptions::radius_edge",
+                                 "must exceed 1 (TetGen), not " + std::to_string(o.radius_edge));
+    if (o.quality && !(o.radius_edge < 1e6))
+        throw InvalidOptionError("TetOptions::radius_edge", "must be below 1e6, not " + std::to_string(o.radius_edge));
     if (o.quality && !(o.min_dihedral >= 0.0 && o.min_dihedral < 70.0))
-        throw InvalidInputError("the minimum dihedral angle must lie in [0, 70) degrees, not " +
-                                std::to_string(o.min_dihedral));
+        throw InvalidOptionError("TetOptions::min_dihedral",
+                                 "must lie in [0, 70) degrees, not " + std::to_string(o.min_dihedral));
     if (!(o.max_volume >= 0.0 && std::isfinite(o.max_volume)))
-        throw InvalidInputError("the maximum volume must be finite and >= 0, not " + std::to_string(o.max_volume));
+        throw InvalidOptionError("TetOptions::max_volume",
+                                 "must be finite and >= 0, not " + std::to_string(o.max_volume));
+}
+
+std::string tetgen_switches(const TetOptions& o) {
+    validate(o);
     // TetGen reads the numbers after q and a by hand: digits and '.' (and for a, an exponent),
     // so q's values are written without an exponent.
     auto plain = [](double v) {
@@ -328,8 +336,6 @@ std::string tetgen_switches(const TetOptions& o) {
         }
         return std::string(b);
     };
-    if (o.quality && !(o.radius_edge < 1e6))
-        throw InvalidInputError("the radius-edge bound must be below 1e6, not " + std::to_string(o.radius_edge));
     std::string s;
     s += "p";  // the input is a piecewise linear complex (our closed surface), to be tetrahedralized
     s += "Y";  // keep the surface as given: no Steiner node on it, so both periodic surfaces stay alike

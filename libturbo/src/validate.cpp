@@ -3,11 +3,14 @@
 // before any work; the tools call them once the command line is parsed.
 
 #include "turbo/advance.h"
+#include "turbo/blade_surface.h"
 #include "turbo/error.h"
+#include "turbo/extrude.h"
 #include "turbo/improve.h"
 #include "turbo/map.h"
 #include "turbo/ogrid.h"
 #include "turbo/pipeline.h"
+#include "turbo/plot.h"
 #include "turbo/polish.h"
 #include "turbo/refine.h"
 #include "turbo/relax.h"
@@ -142,12 +145,27 @@ void validate(const RefineOptions& o) {
     validate(o.improve);
 }
 
+void validate(const ExtrudeOptions& o) { at_least_one_thread("ExtrudeOptions", o.threads); }
+
+void validate(const PlotOptions& o) {
+    const char* t = "PlotOptions";
+    require(o.width >= 16 && o.width <= 20000, t, "width", "must be between 16 and 20000 pixels");
+    require(o.height >= 16 && o.height <= 20000, t, "height", "must be between 16 and 20000 pixels");
+    require(o.background_reference >= -1, t, "background_reference", "must be a layer or -1 (the source layer)");
+}
+
+void validate(const BladeSurfaceOptions& o) {
+    require(o.max_extrapolation >= 0.0 && o.max_extrapolation <= 1.0, "BladeSurfaceOptions", "max_extrapolation",
+            "must lie in [0, 1]");
+}
+
 void validate(const MeshOptions& o) {
     at_least_one_thread("MeshOptions", o.threads);
     validate(o.source);
     validate(o.advance);
     validate(o.improve);
     validate(o.refine);
+    validate(o.extrude);
 }
 
 }  // namespace turbo

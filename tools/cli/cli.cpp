@@ -108,6 +108,12 @@ std::string flag_of(const std::string& field) {
         {"RefineOptions::tuning.trial_sweeps", "--trial-sweeps"},
         {"RefineOptions::tuning.settle_sweeps", "--settle-sweeps"},
         {"MeshOptions::threads", "--threads"},
+        {"ExtrudeOptions::threads", "--threads"},
+        {"TetOptions::radius_edge", "--radius-edge"},
+        {"TetOptions::min_dihedral", "--min-dihedral"},
+        {"TetOptions::max_volume", "--max-volume"},
+        {"PlotOptions::width", "--width"},
+        {"PlotOptions::height", "--height"},
     };
     for (const auto& [f, flag] : flags)
         if (field == f) return flag;

@@ -75,4 +75,8 @@ private:
     bool flat_ = true;                                // every section lies on its layer surface
 };
 
+/// \brief Checks every field of \p options that has a range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const BladeSurfaceOptions& options);
+
 }  // namespace turbo

@@ -31,4 +31,8 @@ struct ExtrudeOptions {
 /// not finite, or an outer boundary that is not one loop of inlet, periodic and outlet edges.
 VolumeMesh extrude(const LayerStack& stack, const ExtrudeOptions& options = {});
 
+/// \brief Checks every field of \p options that has a range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const ExtrudeOptions& options);
+
 }  // namespace turbo

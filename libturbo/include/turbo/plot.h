@@ -108,4 +108,8 @@ struct CurveAxes {
 void plot_curves(const std::vector<Curve>& curves, const CurveAxes& axes, const std::string& path,
                  const PlotOptions& options = {});
 
+/// \brief Checks every field of \p options that has a range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const PlotOptions& options);
+
 }  // namespace turbo

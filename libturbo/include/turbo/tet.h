@@ -68,4 +68,8 @@ VolumeMesh tetrahedralize_to_nodes(const BoundarySurface& surface, TetOptions op
                                    double tolerance = 0.03, int max_runs = 6, std::vector<TetRun>* runs = nullptr,
                                    TetReport* report = nullptr);
 
+/// \brief Checks every field of \p options that has a range.
+/// \throw InvalidOptionError naming the first field out of range.
+void validate(const TetOptions& options);
+
 }  // namespace turbo
