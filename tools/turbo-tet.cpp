@@ -294,14 +294,7 @@ turbo::LayerStack mesh_blade(const std::string& blade, int threads, const std::v
     turbo::MeshResult r = turbo::mesh_blade(definition, options, progress);
     m.seconds = seconds_since(t0);
     m.peak_mb = mem.megabytes();
-    if (r.report.inverted > 0)
-        std::fprintf(stderr, "turbo-tet: note: %d inverted triangles remain; min tau %g\n", r.report.inverted,
-                     r.report.min_tau);
-    if (!r.report.settled)
-        std::fprintf(
-            stderr,
-            "turbo-tet: note: smoothing and swapping did not settle within --max-rounds %d and --max-passes %d\n",
-            options.improve.max_rounds, options.improve.swap.max_passes);
+    turbo::cli::end_notes("turbo-tet", r.report, options);
     return std::move(r.stack);
 }
 

@@ -228,12 +228,7 @@ int mesh(int argc, char** argv) {
     const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.done("write", output, write_seconds);
     const turbo::MeshReport& report = result.report;
-    if (report.inverted > 0)
-        std::cerr << "turbo mesh: note: " << report.inverted << " inverted triangles remain; min tau " << report.min_tau
-                  << "\n";
-    if (!report.settled)
-        std::cerr << "turbo mesh: note: smoothing and swapping did not settle within --max-rounds "
-                  << options.improve.max_rounds << " and --max-passes " << options.improve.swap.max_passes << "\n";
+    turbo::cli::end_notes("turbo mesh", report, options);
     if (!common.quiet) summary(result.stack, report, write_seconds, common.threads);
     if (timings) print_timings(report, write_seconds);
     return 0;

@@ -129,9 +129,7 @@ void run_swap(LayerStack& stack, const MeshOptions& o, bool inserting, Stages& s
 
 void run_refine(LayerStack& stack, const MeshOptions& o, Stages& stages, MeshReport& r) {
     stages.start("refine");
-    RefineOptions ro = o.refine;
-    ro.improve = o.improve;
-    ro.improve.on_round = nullptr;
+    RefineOptions ro = o.refine;  // its improve options are the stages' (stage_options)
     ro.on_step = [&](int done, int total) { stages.step(done, total, "vertices"); };
     const RefineReport rr = refine(stack, ro);
     int rejected = 0;

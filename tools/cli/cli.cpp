@@ -313,6 +313,14 @@ void source_notes(const char* tool, const SourceReport& r) {
     for (const std::string& n : r.notes) std::cerr << tool << ": note: " << n << "\n";
 }
 
+void end_notes(const char* tool, const MeshReport& r, const MeshOptions& o) {
+    if (r.inverted > 0)
+        std::cerr << tool << ": note: " << r.inverted << " inverted triangles remain; min tau " << r.min_tau << "\n";
+    if (!r.settled)
+        std::cerr << tool << ": note: smoothing and swapping did not settle within --max-rounds "
+                  << o.improve.max_rounds << " and --max-passes " << o.improve.swap.max_passes << "\n";
+}
+
 void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOptions& o) {
     for (const std::string& n : turbo::advance_notes(r, o)) std::cerr << tool << ": note: " << n << "\n";
 }

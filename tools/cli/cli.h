@@ -165,6 +165,10 @@ void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c);
 /// The source stage's notes on stderr (defaults moved, targets missed, little room to the ribs).
 void source_notes(const char* tool, const SourceReport& r);
 
+/// The whole method's notes on its end state: inverted triangles left, smoothing and swapping
+/// unsettled within its limits.
+void end_notes(const char* tool, const MeshReport& r, const MeshOptions& o);
+
 /// The notes on stderr when mapping every layer at once needed the repair or the fallback.
 void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOptions& o);
 
