@@ -224,7 +224,7 @@ TEST(Source, ThreadsGiveTheSameStackAndTheSameFailure) {
     }
     EXPECT_FALSE(bytes[0].empty());
     EXPECT_TRUE(bytes[0] == bytes[1]);
-    o.ogrid.nj = 40;  // far too thick for the passage
+    o.ogrid.first_cell = 0.05;  // nine uniform rows of it are far too thick for the passage
     std::string why[2];
     for (int t : {1, 2}) {
         o.threads = t;

@@ -69,7 +69,7 @@ private:
 // The one-screen summary of the result.
 void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds, int threads) {
     const auto q = turbo::stack_quality(st, threads);
-    double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0;
+    double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0, qmin = 180.0, qmax = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
     for (const auto& l : q) {
         if (l.min_tau < min_tau) {
@@ -80,6 +80,8 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
         min_angle = std::min(min_angle, l.min_angle);
         max_angle = std::max(max_angle, l.max_angle);
         jac = std::min(jac, l.ogrid.min_jacobian_ratio);
+        qmin = std::min(qmin, l.ogrid.min_angle);
+        qmax = std::max(qmax, l.ogrid.max_angle);
         bad_quads += l.ogrid.invalid_quads;
         per = std::max(per, l.periodic_error);
     }
@@ -91,8 +93,10 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     std::fprintf(stderr, "  triangles per layer %zu, O-grid quads per layer %d\n", st.mesh().n_faces(), ni * (nj - 1));
     std::fprintf(stderr, "  min tau %.4f (layer %d), %d inverted triangles, angles %.2f .. %.2f deg\n", min_tau, worst,
                  inverted, min_angle, max_angle);
-    std::fprintf(stderr, "  O-grid: min Jacobian ratio %.4f, %d invalid quads; periodic pair error %.3g\n", jac,
-                 bad_quads, per);
+    std::fprintf(stderr,
+                 "  O-grid: min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads; periodic pair error "
+                 "%.3g\n",
+                 jac, qmin, qmax, bad_quads, per);
     std::fprintf(stderr, "  min tau by span:");
     for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))
         std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span,

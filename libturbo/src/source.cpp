@@ -325,6 +325,9 @@ private:
     // Every layer's plan.
     void choose_source_layer();
     void plan_layers();
+    void plan_ogrids();
+    std::optional<std::string> build_ogrids(bool resolved);
+    std::vector<OGridHeights> plan_heights(const std::vector<Vec2>& wall, const std::vector<double>& width);
     void place_inlet_outlet();
     void plan_ribs();
     void check_squeeze();
@@ -364,6 +367,8 @@ private:
     std::vector<Vec2> ring;
     const int ni, nj;
     std::vector<double> spacing;
+    std::vector<double> chord;  // per layer, metres
+    std::string heights_note;
     const double grading;
     double h_far = 0.0;
     std::vector<int> by_m;
@@ -411,24 +416,21 @@ void SourceBuilder::choose_source_layer() {
     rep.source_layer = src;
 }
 
-// Sections and O-grids of every layer, in parallel (a failure is reported for the lowest
-// layer that fails, as in order); their quality and axial extent gathered in layer order.
+// Sections of every layer, then their O-grids (plan_ogrids); their quality and axial extent
+// gathered in layer order.
 void SourceBuilder::plan_layers() {
     std::vector<std::optional<LayerPlan>> made(static_cast<std::size_t>(L));
-    std::vector<OGridQuality> ogrid_q(static_cast<std::size_t>(L));
+    chord.assign(static_cast<std::size_t>(L), 0.0);
     std::vector<std::pair<double, double>> extent(static_cast<std::size_t>(L));  // axial: foremost, aftmost
     detail::parallel_for(L, o.threads, [&](int k) {
         const auto i = static_cast<std::size_t>(k);
         made[i].emplace(LayerPlan{blade.section(spans[k]), {}, 0.0, 0.0, {}, {}});
-        LayerPlan& p = *made[i];
-        const LayerSurface& surf = p.section.surface;
-        const Vec2 le = p.section.leading_edge(), te = p.section.trailing_edge();
-        const double chord = (te - le).norm() * surf.scale(0.5 * (le.x() + te.x()));
-        p.ogrid = build_ogrid(p.section, chord, o.ogrid, k);
-        ogrid_q[i] = ogrid_quality(p.ogrid);
+        const LayerSection& section = made[i]->section;
+        const Vec2 le = section.leading_edge(), te = section.trailing_edge();
+        chord[i] = (te - le).norm() * section.surface.scale(0.5 * (le.x() + te.x()));
         double lo = 1e300, hi = -1e300;
-        for (const Vec2& q : p.section.points) {
-            const double z = surf.meridional_point(q.x()).x();
+        for (const Vec2& q : section.points) {
+            const double z = section.surface.meridional_point(q.x()).x();
             lo = std::min(lo, z);
             hi = std::max(hi, z);
         }
@@ -436,19 +438,122 @@ void SourceBuilder::plan_layers() {
     });
     plan.reserve(static_cast<std::size_t>(L));
     for (int k = 0; k < L; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        plan.push_back(std::move(*made[i]));
-        const OGridQuality& oq = ogrid_q[i];
-        rep.ogrid_min_angle = k == 0 ? oq.min_angle : std::min(rep.ogrid_min_angle, oq.min_angle);
-        rep.ogrid_max_angle = k == 0 ? oq.max_angle : std::max(rep.ogrid_max_angle, oq.max_angle);
-        rep.ogrid_min_jacobian_ratio =
-            k == 0 ? oq.min_jacobian_ratio : std::min(rep.ogrid_min_jacobian_ratio, oq.min_jacobian_ratio);
-        const auto [lo, hi] = extent[i];
+        plan.push_back(std::move(*made[static_cast<std::size_t>(k)]));
+        const auto [lo, hi] = extent[static_cast<std::size_t>(k)];
         le_axial = std::min(le_axial, lo);
         te_axial = std::max(te_axial, hi);
         axial_chord = std::max(axial_chord, hi - lo);
     }
     made.clear();
+    plan_ogrids();
+}
+
+// The O-grids: the wall nodes spaced by the monitor (each layer its own), kept if every layer's
+// O-grid meets the quad limits; otherwise (or as tuning.wall says) resolved, one set of
+// parameters for every layer. A fold is reported for the lowest layer that folds.
+void SourceBuilder::plan_ogrids() {
+    const WallSpacing choice = o.ogrid.tuning.wall;
+    const std::optional<std::string> monitor_fold =
+        choice == WallSpacing::resolved ? std::optional<std::string>("") : build_ogrids(false);
+    const bool monitor_ok = monitor_fold && monitor_fold->empty() &&
+                            std::all_of(plan.begin(), plan.end(),
+                                        [](const LayerPlan& p) { return ogrid_meets_limits(ogrid_quality(p.ogrid)); });
+    rep.ogrid_wall = "monitor";
+    if (choice == WallSpacing::monitor || (choice == WallSpacing::automatic && monitor_ok)) {
+        if (!monitor_fold->empty()) throw MeshingError(*monitor_fold);
+    } else {
+        rep.ogrid_wall = "resolved";
+        const std::optional<std::string> fold = build_ogrids(true);
+        if (!fold->empty()) throw MeshingError(*fold);
+    }
+    for (int k = 0; k < L; ++k) {
+        const OGridQuality q = ogrid_quality(plan[static_cast<std::size_t>(k)].ogrid);
+        rep.ogrid_min_angle = k == 0 ? q.min_angle : std::min(rep.ogrid_min_angle, q.min_angle);
+        rep.ogrid_max_angle = k == 0 ? q.max_angle : std::max(rep.ogrid_max_angle, q.max_angle);
+        rep.ogrid_min_jacobian_ratio =
+            k == 0 ? q.min_jacobian_ratio : std::min(rep.ogrid_min_jacobian_ratio, q.min_jacobian_ratio);
+        const OGridBlock& g = plan[static_cast<std::size_t>(k)].ogrid;
+        rep.ogrid_wall_turn = std::max(rep.ogrid_wall_turn, wall_turn({g.nodes.begin(), g.nodes.begin() + g.ni}));
+    }
+    if (!heights_note.empty()) rep.notes.push_back(heights_note);
+    if (rep.ogrid_wall_turn > 2.0 * o.ogrid.tuning.wall_turn && o.ogrid.tuning.clustering > 0.0 &&
+        rep.ogrid_wall == "resolved")
+        rep.notes.push_back("the blade's wall turns by up to " + fmt(rep.ogrid_wall_turn) +
+                            " degrees at one O-grid wall node: more nodes round the blade (--ogrid NIxNJ) resolve "
+                            "its edges better");
+}
+
+// Every layer's wall nodes (resolved: from one set of parameters), heights and O-grid, in
+// parallel; the message of the lowest layer whose O-grid folds, or empty.
+std::optional<std::string> SourceBuilder::build_ogrids(bool resolved) {
+    std::vector<std::vector<Vec2>> walls(static_cast<std::size_t>(L));
+    std::vector<double> width(static_cast<std::size_t>(L));
+    std::vector<double> u;
+    if (resolved) {
+        std::vector<const LayerSection*> sections;
+        for (const LayerPlan& p : plan) sections.push_back(&p.section);
+        u = ogrid_wall_parameters(sections, o.ogrid);
+    }
+    detail::parallel_for(L, o.threads, [&](int k) {
+        const auto i = static_cast<std::size_t>(k);
+        const LayerSection& section = plan[i].section;
+        walls[i] = resolved ? ogrid_wall(section, u) : ogrid_wall_monitor(section, o.ogrid);
+        width[i] = passage_width(section, walls[i], period);
+    });
+    const std::vector<OGridHeights> heights = plan_heights(walls[static_cast<std::size_t>(src)], width);
+    std::vector<std::string> fold(static_cast<std::size_t>(L));
+    detail::parallel_for(L, o.threads, [&](int k) {
+        const auto i = static_cast<std::size_t>(k);
+        try {
+            plan[i].ogrid = build_ogrid(plan[i].section, walls[i], heights[i], o.ogrid, k);
+        } catch (const MeshingError& e) {
+            fold[i] = e.what();
+        }
+    });
+    for (const std::string& f : fold)
+        if (!f.empty()) return f;
+    return std::string();
+}
+
+// Every layer's heights: the first cell relative to the layer's chord (or in metres), the
+// thickness held to tuning.width_factor of the narrowest passage over the layers, the outer
+// cells to tuning.outer_size of the source layer's median wall spacing.
+std::vector<OGridHeights> SourceBuilder::plan_heights(const std::vector<Vec2>& wall, const std::vector<double>& width) {
+    const int narrow = static_cast<int>(std::min_element(width.begin(), width.end()) - width.begin());
+    rep.passage_width = width[static_cast<std::size_t>(narrow)];
+    rep.passage_width_layer = narrow;
+    const LayerSurface& surf = source_plan().section.surface;
+    std::vector<double> spacing;
+    for (std::size_t i = 0; i < wall.size(); ++i) {
+        const Vec2 &a = wall[i], &c = wall[(i + 1) % wall.size()];
+        spacing.push_back((c - a).norm() * surf.scale(0.5 * (a.x() + c.x())));
+    }
+    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+    const double median = spacing[spacing.size() / 2];
+    const double max_thickness = o.ogrid.tuning.width_factor * rep.passage_width;
+    const std::string where = on_layer(narrow, spans[narrow]);
+    std::vector<OGridHeights> heights;
+    for (int k = 0; k < L; ++k) {
+        const double h1 =
+            o.ogrid.first_cell_absolute ? o.ogrid.first_cell : o.ogrid.first_cell * chord[static_cast<std::size_t>(k)];
+        heights.push_back(plan_ogrid_heights(h1, o.ogrid, max_thickness, o.ogrid.tuning.outer_size * median, where));
+    }
+    const OGridHeights& h = heights[static_cast<std::size_t>(src)];
+    rep.ogrid_first_cell = h.h.front();
+    rep.ogrid_thickness = h.thickness();
+    rep.ogrid_outer_growth = h.outer_growth;
+    heights_note.clear();
+    if (h.capped) {
+        const bool thick = h.thickness() > max_thickness * (1.0 - 1e-9);
+        heights_note =
+            "the O-grid's rows from " + std::to_string(h.outer_from + 1) + " on grow by " + fmt(h.outer_growth) +
+            " instead of " + fmt(o.ogrid.growth) + ": " +
+            (thick ? "its thickness, " + fmt(h.thickness()) + " m, is held to " + fmt(o.ogrid.tuning.width_factor) +
+                         " of the narrowest passage (" + fmt(rep.passage_width) + " m on " + where + ")"
+                   : "its outer cells, " + fmt(h.h.back()) + " m high, are held to " + fmt(o.ogrid.tuning.outer_size) +
+                         " of the median wall spacing (" + fmt(median) + " m)");
+    }
+    return heights;
 }
 
 // Inlet and outlet: half the largest axial chord beyond the blade, within the endwalls.

@@ -50,6 +50,14 @@ void validate(const OGridOptions& o) {
     require(o.nj >= 2 && o.nj <= 1000, t, "nj", "must be between 2 and 1000 (got " + std::to_string(o.nj) + ")");
     require(o.growth >= 1.0 && o.growth <= 3.0, t, "growth", "must lie in [1, 3]");
     require(o.first_cell > 0.0 && std::isfinite(o.first_cell), t, "first_cell", "must be positive");
+    require(o.tuning.clustering >= 0.0 && o.tuning.clustering <= 4.0, t, "tuning.clustering", "must lie in [0, 4]");
+    require(o.tuning.wall_turn >= 1.0 && o.tuning.wall_turn <= 90.0, t, "tuning.wall_turn",
+            "must lie in [1, 90] degrees");
+    require(o.tuning.wall_ratio >= 1.02 && o.tuning.wall_ratio <= 3.0, t, "tuning.wall_ratio", "must lie in [1.02, 3]");
+    require(o.tuning.width_factor > 0.0 && o.tuning.width_factor <= 0.5, t, "tuning.width_factor",
+            "must lie in (0, 0.5]");
+    require(o.tuning.outer_size > 0.0 && o.tuning.outer_size <= 4.0, t, "tuning.outer_size", "must lie in (0, 4]");
+    require(o.tuning.smoothing >= 0 && o.tuning.smoothing <= 1000, t, "tuning.smoothing", "must lie in 0 .. 1000");
 }
 
 void validate(const SourceOptions& o) {

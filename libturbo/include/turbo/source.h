@@ -53,6 +53,15 @@ struct SourceReport {
     /// O-grid quads over all layers: smallest and largest corner angle (degrees) and the
     /// smallest ratio of corner Jacobians.
     double ogrid_min_angle = 0.0, ogrid_max_angle = 0.0, ogrid_min_jacobian_ratio = 0.0;
+    /// O-grid rows: the first cell and the thickness (metres), the outer rows' growth, and the
+    /// narrowest blade-to-blade gap over the layers (metres) with its layer.
+    double ogrid_first_cell = 0.0, ogrid_thickness = 0.0, ogrid_outer_growth = 1.0;
+    double passage_width = 0.0;
+    int passage_width_layer = -1;
+    /// The largest turn of the wall at one wall node, over the layers (degrees), and how the
+    /// wall nodes were spaced: "monitor" or "resolved" (see WallSpacing).
+    double ogrid_wall_turn = 0.0;
+    std::string ogrid_wall;
     /// The room the O-grid leaves: over the layers and the nodes of its outer ring, the smallest
     /// ratio of a node's distance to the nearer periodic rib to that node's distance on the
     /// source layer (1 if no layer's is smaller); its layer, its ring node (the vertex index)
