@@ -20,6 +20,7 @@ add_library(turbo
     src/section_metrics.cpp
     src/atomic_file.cpp
     src/ogrid.cpp
+    src/endwall.cpp
     src/quality.cpp
     src/source.cpp
     src/source_mesh.cpp

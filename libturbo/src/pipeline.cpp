@@ -150,6 +150,26 @@ void run_refine(LayerStack& stack, const MeshOptions& o, Stages& stages, MeshRep
     r.refine = rr;
 }
 
+// Layers clustered at an endwall follow it (endwall.h); a stage only where layers cluster.
+void run_endwall(LayerStack& stack, const MeshOptions& o, Stages& stages, MeshReport& r) {
+    EndwallOptions eo;
+    eo.threads = o.threads;
+    bool clustered = false;
+    for (int k = 0; k + 1 < stack.layer_count(); ++k)
+        clustered =
+            clustered || stack.layer(k + 1).span - stack.layer(k).span < (1.0 - 1e-9) / (stack.layer_count() - 1);
+    if (!clustered) return;
+    stages.start("endwall");
+    r.endwall = follow_endwalls(stack, eo);
+    const auto q = overall_quality(stack, o.threads);
+    r.min_tau = q.min_tau;
+    r.inverted = q.inverted;
+    stages.done(std::to_string(r.endwall.layers.size()) + " layers follow the endwalls (zones " +
+                fmt("%.3g", r.endwall.hub_zone) + " and " + fmt("%.3g", r.endwall.shroud_zone) + " of the span" +
+                (r.endwall.reduced > 0 ? ", " + std::to_string(r.endwall.reduced) + " of them less" : std::string()) +
+                ")" + fmt(", min tau %.4f", r.min_tau));
+}
+
 VolumeMesh run_extrude(const LayerStack& stack, const MeshOptions& o, Stages& stages) {
     stages.start("extrude");
     VolumeMesh mesh = extrude(stack, o.extrude);
@@ -185,6 +205,7 @@ MeshResult run(const Blade* definition, const BladeSurface* surface, const MeshO
         const bool inserting = o.refine.add > 0 || o.refine.until_size;
         run_swap(stack, o, inserting, stages, report);
         if (inserting) run_refine(stack, o, stages, report);
+        run_endwall(stack, o, stages, report);
         VolumeMesh volume;
         if (o.volume) volume = run_extrude(stack, o, stages);
         return MeshResult{std::move(stack), std::move(volume), std::move(report)};

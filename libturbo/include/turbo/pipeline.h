@@ -15,6 +15,7 @@
 #include "turbo/advance.h"
 #include "turbo/blade.h"
 #include "turbo/blade_surface.h"
+#include "turbo/endwall.h"
 #include "turbo/extrude.h"
 #include "turbo/improve.h"
 #include "turbo/quality.h"
@@ -69,6 +70,7 @@ struct MeshReport {
     AdvanceReport advance;
     ImproveReport improve;               ///< the swapping stage
     std::optional<RefineReport> refine;  ///< node insertion, if it ran
+    EndwallReport endwall;               ///< layers clustered at an endwall made to follow it
     /// Mapping only, MS (smoothing), MS + ES (edge swapping), MS + ES + NI (node insertion).
     std::array<PaperRow, 4> paper;
     /// Notes on the way (defaults moved, a repair or a fallback of the mapping, fewer vertices
