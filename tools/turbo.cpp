@@ -171,12 +171,12 @@ int mesh(int argc, char** argv) {
          "output file; its extension decides the format: .om (the stack), or the volume mesh as "
          ".vtu, .msh, .cgns or .su2 (see turbo-extrude)");
     // clang-format on
-    rest.add_options()("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument");
+    rest.add_options()("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")(
+        "msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)");
     turbo::cli::add_mesh_options(brief, rest, options, flags);
     // clang-format off
     brief.add_options()
         ("tets", po::bool_switch(&options.extrude.tets), "volume mesh: split every cell into tetrahedra")
-        ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)")
         ("timings", po::bool_switch(&timings), "print where the time went, stage by stage (also with -q), and the peak memory");
     // clang-format on
     po::options_description common_rest("other options");

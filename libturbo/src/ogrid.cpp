@@ -231,7 +231,8 @@ double corner_cross(const Vec2 p[4], int c) { return cross(p[(c + 1) % 4] - p[c]
 // the chord between its neighbours, smoothed over its neighbours' (more passes the farther from
 // the wall), and turned toward the bisector of its two edges' normals just as far as it takes to
 // leave both edges at 30 degrees or more. Away from the wall the new front is evened out (a
-// tangential Laplacian), each node moved by at most 1.5 times the row's height.
+// tangential Laplacian), each node moved by at most 1.5 times the row's height, and by less
+// where the front's spacing is more than 20 row heights (thin rows at the wall).
 void march_row(OGridBlock& g, int j, double height, const LayerSurface& layer, int smoothing) {
     const int n = g.ni;
     auto at = [&](int i) -> const Vec2& { return g.at((i + n) % n, j - 1); };
@@ -274,8 +275,9 @@ void march_row(OGridBlock& g, int j, double height, const LayerSurface& layer, i
     for (int i = 0; i < n; ++i) {
         const Vec2 &a = g.at((i + n - 1) % n, j), &b = g.at((i + 1) % n, j), &p = g.at(i, j);
         const Vec2 t = (b - a).normalized();
-        const double cap = 1.5 * height / layer.scale(p.x());
-        tmp[static_cast<std::size_t>(i)] = p + t * std::clamp(0.25 * t.dot(a + b - 2.0 * p), -cap, cap);
+        const double h = height / layer.scale(p.x()), ds = 0.5 * (b - a).norm();
+        const double fade = ds > 20.0 * h ? (20.0 * h / ds) * (20.0 * h / ds) : 1.0;
+        tmp[static_cast<std::size_t>(i)] = p + t * std::clamp(0.25 * fade * t.dot(a + b - 2.0 * p), -1.5 * h, 1.5 * h);
     }
     for (int i = 0; i < n; ++i) g.at(i, j) = tmp[static_cast<std::size_t>(i)];
 }
@@ -288,10 +290,29 @@ double OGridHeights::thickness() const {
     return t;
 }
 
-OGridHeights plan_ogrid_heights(double h1, const OGridOptions& o, double max_thickness, double max_outer,
+double yplus_first_cell(double yplus, double reynolds, double* cf) {
+    const double c = std::pow(2.0 * std::log10(reynolds) - 0.65, -2.3);
+    if (cf) *cf = c;
+    return yplus / (reynolds * std::sqrt(0.5 * c));
+}
+
+double median_wall_spacing(const LayerSection& section, const std::vector<Vec2>& wall) {
+    std::vector<double> spacing;
+    for (std::size_t i = 0; i < wall.size(); ++i) {
+        const Vec2 &a = wall[i], &c = wall[(i + 1) % wall.size()];
+        spacing.push_back((c - a).norm() * section.surface.scale(0.5 * (a.x() + c.x())));
+    }
+    std::nth_element(spacing.begin(), spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2), spacing.end());
+    return spacing[spacing.size() / 2];
+}
+
+OGridHeights plan_ogrid_heights(double h1, const OGridOptions& o, double max_thickness, double wall_spacing,
                                 const std::string& where) {
     validate(o);
-    const int rows = o.nj - 1;
+    const double max_outer = o.tuning.outer_size * wall_spacing;
+    int rows = o.nj - 1;
+    if (o.nj == 0)
+        for (rows = 9; rows < 199 && h1 * std::pow(o.growth, rows - 1) < 0.5 * max_outer;) ++rows;
     auto make = [&](int from, double g_o) {
         OGridHeights r;
         r.outer_from = from;
@@ -420,17 +441,25 @@ OGridBlock build_ogrid(const LayerSection& section, const std::vector<Vec2>& wal
 
 OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& o, int layer_index) {
     validate(o);
-    const double h1 = o.first_cell_absolute ? o.first_cell : o.first_cell * chord;
-    const OGridHeights heights = plan_ogrid_heights(h1, o, 1e300, 1e300, "layer " + std::to_string(layer_index));
+    const double h1 = o.yplus > 0.0           ? yplus_first_cell(o.yplus, o.reynolds) * chord
+                      : o.first_cell_absolute ? o.first_cell
+                                              : o.first_cell * chord;
+    auto build = [&](const std::vector<Vec2>& wall) {
+        const OGridHeights heights = plan_ogrid_heights(h1, o, 1e300, median_wall_spacing(section, wall),
+                                                        "layer " + std::to_string(layer_index));
+        OGridOptions rows = o;
+        rows.nj = static_cast<int>(heights.h.size()) + 1;
+        return build_ogrid(section, wall, heights, rows, layer_index);
+    };
     if (o.tuning.wall != WallSpacing::resolved) {
         try {
-            OGridBlock g = build_ogrid(section, ogrid_wall_monitor(section, o), heights, o, layer_index);
+            OGridBlock g = build(ogrid_wall_monitor(section, o));
             if (o.tuning.wall == WallSpacing::monitor || ogrid_meets_limits(ogrid_quality(g))) return g;
         } catch (const MeshingError&) {
             if (o.tuning.wall == WallSpacing::monitor) throw;
         }
     }
-    return build_ogrid(section, ogrid_wall(section, ogrid_wall_parameters({&section}, o)), heights, o, layer_index);
+    return build(ogrid_wall(section, ogrid_wall_parameters({&section}, o)));
 }
 
 OGridQuality ogrid_quality(const OGridBlock& g) {

@@ -365,10 +365,12 @@ private:
     double z_in = 0.0, z_out = 0.0;
     // The source mesh and its size function.
     std::vector<Vec2> ring;
-    const int ni, nj;
+    const int ni;
+    int nj;           // set by plan_ogrids (automatic with OGridOptions::nj = 0)
+    OGridOptions og;  // o.ogrid with nj set
     std::vector<double> spacing;
     std::vector<double> chord;  // per layer, metres
-    std::string heights_note;
+    std::string heights_note, yplus_note;
     const double grading;
     double h_far = 0.0;
     std::vector<int> by_m;
@@ -382,16 +384,35 @@ private:
     bool relaxed = false;  // the refinement fell back to the 20.7 deg bound
 };
 
+// The endwall clustering: as given, or with yplus and none given, the first layer spacing
+// equal to the first cell (the source layer's chord times yplus_first_cell) over the span at
+// mid-chord, with a note.
+double endwall_cluster(const BladeSurface& blade, const SourceOptions& o, SourceReport& rep) {
+    if (!(o.ogrid.yplus > 0.0) || o.cluster != 0.0 || o.layers < 2) return o.cluster;
+    const LayerSection mid = blade.section(o.tuning.source_span);
+    const Vec2 le = mid.leading_edge(), te = mid.trailing_edge();
+    const double chord = (te - le).norm() * mid.surface.scale(0.5 * (le.x() + te.x()));
+    const double cell = yplus_first_cell(o.ogrid.yplus, o.ogrid.reynolds) * chord;
+    const LayerSection hub = blade.section(0.0), shroud = blade.section(1.0);
+    const Vec2 a = hub.surface.meridional_point(hub.at(0.5).x()),
+               c = shroud.surface.meridional_point(shroud.at(0.5).x());
+    const double cluster = std::min(cell / (c - a).norm(), 1.0 / (o.layers - 1));
+    rep.notes.push_back("the layers cluster at both endwalls to the first cell: first spacing " + fmt(cluster) +
+                        " of the span (" + fmt((c - a).norm()) + " m at mid-chord); --cluster sets it");
+    return cluster;
+}
+
 SourceBuilder::SourceBuilder(const BladeSurface& blade_, const SourceOptions& o_, SourceReport& rep_)
     : blade(blade_),
       o(o_),
       rep(rep_),
-      spans(layer_spans(o_.layers, o_.cluster)),
+      spans(layer_spans(o_.layers, endwall_cluster(blade_, o_, rep_))),
       L(o_.layers),
       b(blade_.blade()),
       period(blade_.meridional().period()),
       ni(o_.ogrid.ni),
       nj(o_.ogrid.nj),
+      og(o_.ogrid),
       grading(o_.tuning.grading) {}
 
 LayerStack SourceBuilder::run() {
@@ -475,6 +496,7 @@ void SourceBuilder::plan_ogrids() {
         const OGridBlock& g = plan[static_cast<std::size_t>(k)].ogrid;
         rep.ogrid_wall_turn = std::max(rep.ogrid_wall_turn, wall_turn({g.nodes.begin(), g.nodes.begin() + g.ni}));
     }
+    if (!yplus_note.empty()) rep.notes.push_back(yplus_note);
     if (!heights_note.empty()) rep.notes.push_back(heights_note);
     if (rep.ogrid_wall_turn > 2.0 * o.ogrid.tuning.wall_turn && o.ogrid.tuning.clustering > 0.0 &&
         rep.ogrid_wall == "resolved")
@@ -505,7 +527,7 @@ std::optional<std::string> SourceBuilder::build_ogrids(bool resolved) {
     detail::parallel_for(L, o.threads, [&](int k) {
         const auto i = static_cast<std::size_t>(k);
         try {
-            plan[i].ogrid = build_ogrid(plan[i].section, walls[i], heights[i], o.ogrid, k);
+            plan[i].ogrid = build_ogrid(plan[i].section, walls[i], heights[i], og, k);
         } catch (const MeshingError& e) {
             fold[i] = e.what();
         }
@@ -522,22 +544,32 @@ std::vector<OGridHeights> SourceBuilder::plan_heights(const std::vector<Vec2>& w
     const int narrow = static_cast<int>(std::min_element(width.begin(), width.end()) - width.begin());
     rep.passage_width = width[static_cast<std::size_t>(narrow)];
     rep.passage_width_layer = narrow;
-    const LayerSurface& surf = source_plan().section.surface;
-    std::vector<double> spacing;
-    for (std::size_t i = 0; i < wall.size(); ++i) {
-        const Vec2 &a = wall[i], &c = wall[(i + 1) % wall.size()];
-        spacing.push_back((c - a).norm() * surf.scale(0.5 * (a.x() + c.x())));
-    }
-    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-    const double median = spacing[spacing.size() / 2];
+    const double median = median_wall_spacing(source_plan().section, wall);
     const double max_thickness = o.ogrid.tuning.width_factor * rep.passage_width;
     const std::string where = on_layer(narrow, spans[narrow]);
     std::vector<OGridHeights> heights;
+    double cf = 0.0;
+    const double yplus_cell = o.ogrid.yplus > 0.0 ? yplus_first_cell(o.ogrid.yplus, o.ogrid.reynolds, &cf) *
+                                                        chord[static_cast<std::size_t>(src)]
+                                                  : 0.0;
     for (int k = 0; k < L; ++k) {
-        const double h1 =
-            o.ogrid.first_cell_absolute ? o.ogrid.first_cell : o.ogrid.first_cell * chord[static_cast<std::size_t>(k)];
-        heights.push_back(plan_ogrid_heights(h1, o.ogrid, max_thickness, o.ogrid.tuning.outer_size * median, where));
+        const double h1 = o.ogrid.yplus > 0.0           ? yplus_cell
+                          : o.ogrid.first_cell_absolute ? o.ogrid.first_cell
+                                                        : o.ogrid.first_cell * chord[static_cast<std::size_t>(k)];
+        heights.push_back(plan_ogrid_heights(h1, o.ogrid, max_thickness, median, where));
     }
+    nj = og.nj = static_cast<int>(heights.front().h.size()) + 1;
+    yplus_note.clear();
+    if (o.ogrid.yplus > 0.0)
+        yplus_note = "first cell " + fmt(yplus_cell) + " m (" + fmt(yplus_cell / chord[static_cast<std::size_t>(src)]) +
+                     " of the chord " + fmt(chord[static_cast<std::size_t>(src)]) + " m on " +
+                     on_layer(src, spans[src]) + ") for y+ " + fmt(o.ogrid.yplus) + " at Re " + fmt(o.ogrid.reynolds) +
+                     " (flat-plate Cf " + fmt(cf) + ")";
+    if (o.ogrid.nj == 0)
+        yplus_note += std::string(yplus_note.empty() ? "" : "; ") + "O-grid rows: " + std::to_string(nj) +
+                      " nodes off the wall, for the heights to grow from the first cell to " +
+                      fmt(heights.front().h.back()) + " m, half of " + fmt(o.ogrid.tuning.outer_size) +
+                      " of the median wall spacing (" + fmt(median) + " m)";
     const OGridHeights& h = heights[static_cast<std::size_t>(src)];
     rep.ogrid_first_cell = h.h.front();
     rep.ogrid_thickness = h.thickness();
@@ -892,8 +924,10 @@ std::string SourceBuilder::settings() const {
     std::ostringstream os;
     os << "layers=" << L << " cluster=" << o.cluster << " ogrid=" << ni << "x" << nj
        << " first-cell=" << o.ogrid.first_cell << (o.ogrid.first_cell_absolute ? "m" : "")
-       << " growth=" << o.ogrid.growth << " source-nodes=" << o.source_nodes << " source-span=" << o.tuning.source_span
-       << " inlet=" << z_in << " outlet=" << z_out << " periodic-angle-limit=" << o.tuning.periodic_angle_limit
+       << " growth=" << o.ogrid.growth;
+    if (o.ogrid.yplus > 0.0) os << " yplus=" << o.ogrid.yplus << " reynolds=" << o.ogrid.reynolds;
+    os << " source-nodes=" << o.source_nodes << " source-span=" << o.tuning.source_span << " inlet=" << z_in
+       << " outlet=" << z_out << " periodic-angle-limit=" << o.tuning.periodic_angle_limit
        << " rib-smoothing=" << o.tuning.rib_smoothing << " grading=" << o.tuning.grading
        << " min-angle=" << o.tuning.min_angle;
     return os.str();

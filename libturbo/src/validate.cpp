@@ -47,7 +47,13 @@ void validate(const OGridOptions& o) {
     const char* t = "OGridOptions";
     require(o.ni >= 16 && o.ni % 2 == 0 && o.ni <= 100000, t, "ni",
             "must be even and between 16 and 100000 (got " + std::to_string(o.ni) + ")");
-    require(o.nj >= 2 && o.nj <= 1000, t, "nj", "must be between 2 and 1000 (got " + std::to_string(o.nj) + ")");
+    require(o.nj == 0 || (o.nj >= 2 && o.nj <= 1000), t, "nj",
+            "must be between 2 and 1000, or 0 for automatic (got " + std::to_string(o.nj) + ")");
+    if (o.yplus != 0.0 || o.reynolds != 0.0) {
+        require(o.yplus > 0.0 && o.yplus <= 1000.0, t, "yplus", "must lie in (0, 1000] (got " + text(o.yplus) + ")");
+        require(o.reynolds >= 1e3 && o.reynolds <= 1e10, t, "reynolds",
+                "must lie in [1e3, 1e10] with yplus (got " + text(o.reynolds) + ")");
+    }
     require(o.growth >= 1.0 && o.growth <= 3.0, t, "growth", "must lie in [1, 3]");
     require(o.first_cell > 0.0 && std::isfinite(o.first_cell), t, "first_cell", "must be positive");
     require(o.tuning.clustering >= 0.0 && o.tuning.clustering <= 4.0, t, "tuning.clustering", "must lie in [0, 4]");

@@ -78,6 +78,8 @@ std::string flag_of(const std::string& field) {
         {"OGridOptions::nj", "--ogrid: nj"},
         {"OGridOptions::growth", "--growth"},
         {"OGridOptions::first_cell", "--first-cell"},
+        {"OGridOptions::yplus", "--yplus"},
+        {"OGridOptions::reynolds", "--reynolds"},
         {"MapOptions::threads", "--threads"},
         {"MapOptions::tuning.steps", "--steps"},
         {"SmoothOptions::iterations", "--iterations"},
@@ -153,20 +155,31 @@ int run(const char* tool, const std::function<int()>& body) {
 
 void add_source_options(po::options_description& main, po::options_description& rest, SourceOptions& o,
                         SourceFlags& f) {
-    f.ogrid = std::to_string(o.ogrid.ni) + "x" + std::to_string(o.ogrid.nj);
-    f.first_cell = shortest(o.ogrid.first_cell) + (o.ogrid.first_cell_absolute ? "m" : "");
+    const std::string ogrid = std::to_string(o.ogrid.ni) + "x" + std::to_string(o.ogrid.nj);
+    const std::string first = shortest(o.ogrid.first_cell) + (o.ogrid.first_cell_absolute ? "m" : "");
+    f.ni = o.ogrid.ni;
+    f.nj = o.ogrid.nj;
+    f.first_cell_default = o.ogrid.first_cell;
+    f.first_cell_absolute = o.ogrid.first_cell_absolute;
     // clang-format off
     main.add_options()
         ("layers", po::value(&o.layers)->default_value(o.layers), "number of layers, hub and shroud included")
-        ("ogrid", po::value(&f.ogrid)->default_value(f.ogrid), "O-grid nodes NIxNJ: around the blade x off the wall")
-        ("first-cell", po::value(&f.first_cell)->default_value(f.first_cell),
-         "first O-grid cell height: a fraction of the chord, or a length with a unit (e.g. 0.1mm)")
+        ("ogrid", po::value(&f.ogrid),
+         ("O-grid nodes NIxNJ: around the blade x off the wall; NJ 'auto': rows enough to grow from the first cell "
+          "to the triangles' size (default " + ogrid + "; with --yplus " + std::to_string(o.ogrid.ni) + "xauto)").c_str())
+        ("first-cell", po::value(&f.first_cell),
+         ("first O-grid cell height: a fraction of the chord, or a length with a unit (e.g. 0.1mm); default " +
+          first).c_str())
+        ("yplus", po::value(&o.ogrid.yplus),
+         "first cell for this y+ at the chord Reynolds number --reynolds (flat-plate skin friction), instead of "
+         "--first-cell; also clusters the layers at the endwalls to it unless --cluster is given")
         ("growth", po::value(&o.ogrid.growth)->default_value(o.ogrid.growth), "O-grid cell height ratio")
         ("source-nodes", po::value(&o.source_nodes)->default_value(o.source_nodes),
          "target node count of the source mesh, O-grid ring excluded");
     // clang-format on
-    rest.add_options()("cluster", po::value(&o.cluster)->default_value(o.cluster),
-                       "first layer spacing at both endwalls as a span fraction (0: uniform)")(
+    rest.add_options()("reynolds", po::value(&o.ogrid.reynolds), "chord Reynolds number for --yplus")(
+        "cluster", po::value(&o.cluster)->default_value(o.cluster),
+        "first layer spacing at both endwalls as a span fraction (0: uniform)")(
         "source-span", po::value(&o.tuning.source_span)->default_value(o.tuning.source_span),
         "span fraction of the source layer (the nearest layer is used)")(
         "inlet", po::value(&f.inlet),
@@ -191,15 +204,31 @@ po::options_description source_options(SourceOptions& o, SourceFlags& f, const c
 }
 
 void finish_source_options(SourceOptions& o, const SourceFlags& f) {
-    int ni = 0, nj = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(f.ogrid.c_str(), "%d%c%d%c", &ni, &x, &nj, &extra) != 3 || x != 'x')
-        throw UsageError("--ogrid: expected NIxNJ, e.g. 120x10, got '" + f.ogrid + "'");
-    o.ogrid.ni = ni;
-    o.ogrid.nj = nj;
-    const auto fc = parse_length(f.first_cell, "--first-cell");
-    o.ogrid.first_cell = fc.first;
-    o.ogrid.first_cell_absolute = fc.second;
+    const bool yplus = o.ogrid.yplus != 0.0;
+    if (yplus && o.ogrid.reynolds == 0.0) throw UsageError("--yplus needs --reynolds (the chord Reynolds number)");
+    if (!yplus && o.ogrid.reynolds != 0.0) throw UsageError("--reynolds goes with --yplus");
+    if (yplus && !f.first_cell.empty()) throw UsageError("give --yplus or --first-cell, not both");
+    o.ogrid.ni = f.ni;
+    o.ogrid.nj = yplus ? 0 : f.nj;
+    if (!f.ogrid.empty()) {
+        int ni = 0, nj = 0;
+        char x = 0, extra = 0, rest[8] = {};
+        if (std::sscanf(f.ogrid.c_str(), "%d%c%d%c", &ni, &x, &nj, &extra) == 3 && x == 'x') {
+            o.ogrid.nj = nj;
+        } else if (std::sscanf(f.ogrid.c_str(), "%dx%7s", &ni, rest) == 2 && std::string(rest) == "auto") {
+            o.ogrid.nj = 0;
+        } else {
+            throw UsageError("--ogrid: expected NIxNJ or NIxauto, e.g. 120x10, got '" + f.ogrid + "'");
+        }
+        o.ogrid.ni = ni;
+    }
+    o.ogrid.first_cell = f.first_cell_default;
+    o.ogrid.first_cell_absolute = f.first_cell_absolute;
+    if (!f.first_cell.empty()) {
+        const auto fc = parse_length(f.first_cell, "--first-cell");
+        o.ogrid.first_cell = fc.first;
+        o.ogrid.first_cell_absolute = fc.second;
+    }
     if (!f.inlet.empty()) o.inlet = parse_length(f.inlet, "--inlet").first;
     if (!f.outlet.empty()) o.outlet = parse_length(f.outlet, "--outlet").first;
     validate(o);

@@ -106,7 +106,10 @@ Input read_input(const std::string& input);
 
 /// The source stage's options kept as text until checked (O-grid size, lengths with units).
 struct SourceFlags {
-    std::string ogrid, first_cell, inlet, outlet;
+    std::string ogrid, first_cell, inlet, outlet;  ///< as given (empty: not given)
+    int ni = 0, nj = 0;                            ///< the defaults of --ogrid
+    double first_cell_default = 0.0;               ///< and of --first-cell
+    bool first_cell_absolute = false;
 };
 po::options_description source_options(SourceOptions& o, SourceFlags& f, const char* title);
 /// The same split: layers, O-grid size, first cell, growth and source nodes into \p main.

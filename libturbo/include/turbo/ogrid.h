@@ -20,10 +20,12 @@ enum class WallSpacing {
 /// \brief O-grid parameters.
 struct OGridOptions {
     int ni = 120;                      ///< nodes around the blade, even, 16 .. 100000
-    int nj = 10;                       ///< nodes off the wall, wall and ring included, 2 .. 1000
+    int nj = 10;                       ///< nodes off the wall, wall and ring included, 2 .. 1000; 0: automatic
+    double yplus = 0.0;                ///< > 0: the first cell for this y+ (with reynolds) instead of first_cell
     double first_cell = 0.002;         ///< first cell height, > 0: fraction of the chord, or metres
     bool first_cell_absolute = false;  ///< first_cell is in metres
     double growth = 1.2;               ///< height ratio of consecutive cells, [1, 3]
+    double reynolds = 0.0;             ///< chord Reynolds number for yplus, [1e3, 1e10]
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
         WallSpacing wall = WallSpacing::automatic;  ///< how the wall nodes are spaced
@@ -46,14 +48,26 @@ struct OGridHeights {
     double thickness() const;   ///< sum of h
 };
 
-/// \brief Plans the heights: geometric from \p first_cell (metres) at the options' growth. When
-/// the O-grid would be thicker than \p max_thickness, or its outer cell higher than \p
-/// max_outer, the outer two thirds of the rows (if need be all of them) grow by less, the
-/// least change that meets both; \p max_outer is given up before \p max_thickness.
+/// \brief The first cell as a fraction of the chord for the wall distance \p yplus at the chord
+/// Reynolds number \p reynolds: a flat plate's skin friction Cf = (2 log10 Re - 0.65)^-2.3
+/// (Schlichting), the friction velocity u_tau = U sqrt(Cf / 2), y / c = y+ / (Re sqrt(Cf / 2)).
+/// \p cf receives Cf if not null.
+double yplus_first_cell(double yplus, double reynolds, double* cf = nullptr);
+
+/// \brief Plans the heights: geometric from \p first_cell (metres) at the options' growth, over
+/// nj - 1 rows, or with nj = 0 over the fewest rows (9 .. 199) whose last reaches half of
+/// tuning.outer_size times \p wall_spacing (the median wall spacing, metres). When the O-grid
+/// would be thicker than \p max_thickness, or its outer cell higher than tuning.outer_size
+/// times \p wall_spacing, the outer two thirds of the rows (if need be all of them) grow by
+/// less, the least change that meets both; the outer cell's limit is given up before the
+/// thickness'.
 /// \throw MeshingError (naming \p where) if even uniform heights of \p first_cell are thicker
 /// than \p max_thickness.
-OGridHeights plan_ogrid_heights(double first_cell, const OGridOptions& options, double max_thickness, double max_outer,
-                                const std::string& where);
+OGridHeights plan_ogrid_heights(double first_cell, const OGridOptions& options, double max_thickness,
+                                double wall_spacing, const std::string& where);
+
+/// \brief The median spacing of a closed wall, in metres on \p section's surface.
+double median_wall_spacing(const LayerSection& section, const std::vector<Vec2>& wall);
 
 /// \brief The parameters u of the wall nodes, one set for every layer so that node i lies at
 /// the same u on each: each side (leading edge at i = 0, u = 0; trailing edge at i = ni / 2,
@@ -92,8 +106,8 @@ OGridBlock build_ogrid(const LayerSection& section, const std::vector<Vec2>& wal
 
 /// \brief Builds the O-grid of one layer on its own: the wall spaced as tuning.wall says (for
 /// automatic: by the monitor if that O-grid meets the limits, else resolved on this section
-/// alone), geometric heights from the first cell (relative to \p chord in metres, unless
-/// absolute) without limits.
+/// alone), heights from the first cell (relative to \p chord in metres, unless absolute; or
+/// for yplus) as plan_ogrid_heights plans them, with no limit on the thickness.
 /// \throw InvalidOptionError for options out of range; MeshingError naming the layer and quad
 /// if a quad folds.
 OGridBlock build_ogrid(const LayerSection& section, double chord, const OGridOptions& options, int layer_index);
