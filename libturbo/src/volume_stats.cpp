@@ -76,8 +76,29 @@ struct KeyHash {
     }
 };
 
+// An angle between two vectors, kept by its cosine while the extremes are sought (a cosine is a
+// few products; the angle, atan2(|a x b|, a . b), is computed once for the extreme found).
+struct AngleAt {
+    double cos = std::numeric_limits<double>::quiet_NaN();  // NaN: none yet
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+    bool set() const { return !std::isnan(cos); }
+    double degrees() const { return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi; }
+};
+// The cosine of the angle between a and b; 1 (the angle 0, as atan2(0, 0)) if either is zero.
+double cosine(const Vec3& a, const Vec3& b) {
+    const double d = std::sqrt(a.squaredNorm() * b.squaredNorm());
+    return d > 0.0 ? a.dot(b) / d : 1.0;
+}
+// Keeps (a, b) in `smallest` if its angle is the smallest so far (the largest cosine), in
+// `largest` if the largest.
+void keep_extremes(const Vec3& a, const Vec3& b, AngleAt& smallest, AngleAt& largest) {
+    const double c = cosine(a, b);
+    if (!smallest.set() || c > smallest.cos) smallest = {c, a, b};
+    if (!largest.set() || c < largest.cos) largest = {c, a, b};
+}
+
 struct Part {
-    double dmin = std::numeric_limits<double>::infinity(), dmax = -std::numeric_limits<double>::infinity();
+    AngleAt dmin, dmax;  // the corners of the smallest and the largest dihedral angle
     double jmin = std::numeric_limits<double>::infinity();
     double volume = 0.0, edge_sum = 0.0;
     std::size_t edges = 0;
@@ -106,6 +127,7 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
 
     // Shape: dihedral angles and scaled Jacobians at every corner.
     Part all;
+    double dmin = std::numeric_limits<double>::infinity(), dmax = -std::numeric_limits<double>::infinity();
     for (const CellBlock& b : vm.cells) {
         const auto corner_list = corners(b.type);  // no structured binding: the lambda below captures (clang 14)
         const auto cs = corner_list.first;
@@ -128,32 +150,32 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                                        X[static_cast<std::size_t>(n[q.e2])] - o,
                                        X[static_cast<std::size_t>(n[q.e3])] - o};
                     const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
-                    const double j = scale * e[0].dot(e[1].cross(e[2])) / (l[0] * l[1] * l[2]);
+                    // The corner's three face normals: N[m] = e[m] x e[m + 1].
+                    const Vec3 N[3] = {e[0].cross(e[1]), e[1].cross(e[2]), e[2].cross(e[0])};
+                    const double j = scale * e[0].dot(N[1]) / (l[0] * l[1] * l[2]);
                     p.jmin = std::min(p.jmin, std::isfinite(j) ? j : 0.0);  // a zero-length edge: degenerate
                     for (int m = 0; m < 3; ++m) {
                         p.edge_sum += l[m];
                         ++p.edges;
-                        // Along edge m, the angle between the faces through it and each other edge.
-                        const Vec3 a = e[m].cross(e[(m + 1) % 3]), c2 = e[m].cross(e[(m + 2) % 3]);
-                        const double ang = std::atan2(a.cross(c2).norm(), a.dot(c2)) * 180.0 / std::numbers::pi;
-                        p.dmin = std::min(p.dmin, ang);
-                        p.dmax = std::max(p.dmax, ang);
+                        // Along edge m, the angle between the faces through it and each other edge:
+                        // between e[m] x e[m + 1] = N[m] and e[m] x e[m + 2] = -N[m + 2].
+                        keep_extremes(N[m], -N[(m + 2) % 3], p.dmin, p.dmax);
                     }
                 }
                 p.volume += cell_volume(vm, b, i);
             }
         });
         for (const Part& p : parts) {
-            all.dmin = std::min(all.dmin, p.dmin);
-            all.dmax = std::max(all.dmax, p.dmax);
+            if (p.dmin.set()) dmin = std::min(dmin, p.dmin.degrees());
+            if (p.dmax.set()) dmax = std::max(dmax, p.dmax.degrees());
             all.jmin = std::min(all.jmin, p.jmin);
             all.volume += p.volume;
             all.edge_sum += p.edge_sum;
             all.edges += p.edges;
         }
     }
-    st.min_dihedral = all.dmin;
-    st.max_dihedral = all.dmax;
+    st.min_dihedral = dmin;
+    st.max_dihedral = dmax;
     st.min_scaled_jacobian = all.jmin;
     st.volume = all.volume;
     st.mean_edge = all.edges > 0 ? all.edge_sum / static_cast<double>(all.edges) : 0.0;

@@ -19,7 +19,8 @@ struct VolumeStats {
     /// \brief Dihedral angles in degrees. At every corner of every cell (a node and its three
     /// edges in the cell) the three angles between the corner's faces along its edges: for a
     /// tetrahedron these are its six dihedral angles, for prisms and hexahedra with planar faces
-    /// theirs, for warped faces the corner's.
+    /// theirs, for warped faces the corner's. The extremes are the angles, atan2(|a x b|, a . b)
+    /// of the two face normals, of the corners with the largest and the smallest cosine.
     double min_dihedral = 0.0, max_dihedral = 0.0;
     /// \brief The smallest corner scaled Jacobian: det(e1, e2, e3) / (|e1| |e2| |e3|) at each
     /// corner, times sqrt(2) for tetrahedra and 2 / sqrt(3) for prisms so that the regular cell
