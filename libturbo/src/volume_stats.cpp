@@ -1,15 +1,21 @@
-// Size and shape figures of a volume mesh (dihedral angles, scaled Jacobians, wall spacing).
+// Size and shape figures of a volume mesh (dihedral angles, scaled Jacobians, wall spacing) and
+// TurboGrid's measures per cell kind (face angles, edge length ratios, neighbours' volume ratios).
 
 #include "turbo/volume_stats.h"
 
+#include "huge_pages.h"
 #include "parallel.h"
 #include "turbo/error.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace turbo {
 
@@ -64,9 +70,11 @@ std::pair<const Face*, std::size_t> faces(CellType t) {
 
 using Key = std::array<NodeId, 4>;  // sorted node ids, -1 first for a triangle
 Key key_of(NodeId a, NodeId b, NodeId c, NodeId d = -1) {
-    Key k{a, b, c, d};
-    std::sort(k.begin(), k.end());
-    return k;
+    auto order = [](NodeId& x, NodeId& y) {
+        if (y < x) std::swap(x, y);
+    };
+    order(a, b), order(c, d), order(a, c), order(b, d), order(b, c);  // a sorting network
+    return {a, b, c, d};
 }
 struct KeyHash {
     std::size_t operator()(const Key& k) const {
@@ -78,38 +86,208 @@ struct KeyHash {
 
 // An angle between two vectors, kept by its cosine while the extremes are sought (a cosine is a
 // few products; the angle, atan2(|a x b|, a . b), is computed once for the extreme found).
+// smallest() starts below every cosine and keeps the largest, largest() the other way round.
 struct AngleAt {
-    double cos = std::numeric_limits<double>::quiet_NaN();  // NaN: none yet
+    double cos;
     Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-    bool set() const { return !std::isnan(cos); }
+    static AngleAt smallest() { return {-std::numeric_limits<double>::infinity()}; }
+    static AngleAt largest() { return {std::numeric_limits<double>::infinity()}; }
+    bool set() const { return std::isfinite(cos); }
     double degrees() const { return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi; }
 };
-// The cosine of the angle between a and b; 1 (the angle 0, as atan2(0, 0)) if either is zero.
-double cosine(const Vec3& a, const Vec3& b) {
-    const double d = std::sqrt(a.squaredNorm() * b.squaredNorm());
-    return d > 0.0 ? a.dot(b) / d : 1.0;
+// The cosine of the angle between vectors of lengths la and lb whose dot product is d; 1 (the
+// angle 0, as atan2(0, 0)) if either is zero.
+double cosine(double d, double la, double lb) {
+    const double l = la * lb;
+    return l > 0.0 ? d / l : 1.0;
 }
-// Keeps (a, b) in `smallest` if its angle is the smallest so far (the largest cosine), in
-// `largest` if the largest.
-void keep_extremes(const Vec3& a, const Vec3& b, AngleAt& smallest, AngleAt& largest) {
-    const double c = cosine(a, b);
-    if (!smallest.set() || c > smallest.cos) smallest = {c, a, b};
-    if (!largest.set() || c < largest.cos) largest = {c, a, b};
+// Keeps the part's extremes in `smallest` and `largest` where they are more extreme.
+void keep_extremes(const AngleAt& smallest_of_part, const AngleAt& largest_of_part, AngleAt& smallest,
+                   AngleAt& largest) {
+    if (smallest_of_part.cos > smallest.cos) smallest = smallest_of_part;
+    if (largest_of_part.cos < largest.cos) largest = largest_of_part;
 }
 
+// The kinds' order in VolumeStats: hex, prism, tet.
+constexpr int kKinds = 3;
+int kind_index(CellType t) { return t == CellType::hex ? 0 : t == CellType::prism ? 1 : 2; }
+CellKindQuality& kind_of(VolumeStats& st, int k) { return k == 0 ? st.hex : k == 1 ? st.prism : st.tet; }
+
+// Cosines a little beyond TurboGrid's face angle limits: a cell's extreme face angle is computed
+// (atan2) and compared with the limits only past them.
+const double kSmallAngleCos = std::cos(turbogrid::min_face_angle_ok * std::numbers::pi / 180.0) - 1e-6;
+const double kLargeAngleCos = std::cos(turbogrid::max_face_angle_ok * std::numbers::pi / 180.0) + 1e-6;
+
+// TurboGrid's cell measures of one kind while they are gathered, the extreme face angles kept by
+// their cosine.
+struct KindPart {
+    CellKindQuality q;
+    AngleAt fmin = AngleAt::smallest(), fmax = AngleAt::largest();
+};
+
+// Adds a cell with the extreme face angles `small` and `large` and the edge lengths lmin .. lmax.
+void add_cell(KindPart& k, const AngleAt& small, const AngleAt& large, double lmin, double lmax, bool wall) {
+    CellKindQuality& q = k.q;
+    ++q.cells;
+    if (small.cos > kSmallAngleCos) {
+        const double a = small.degrees();
+        q.min_angle_not_ok += a < turbogrid::min_face_angle_ok;
+        q.min_angle_bad += a < turbogrid::min_face_angle_bad;
+    }
+    if (large.cos < kLargeAngleCos) {
+        const double a = large.degrees();
+        q.max_angle_not_ok += a > turbogrid::max_face_angle_ok;
+        q.max_angle_bad += a > turbogrid::max_face_angle_bad;
+    }
+    keep_extremes(small, large, k.fmin, k.fmax);
+    const double r = lmin > 0.0 ? lmax / lmin : std::numeric_limits<double>::infinity();
+    q.max_edge_ratio = std::max(q.max_edge_ratio, r);
+    q.edge_ratio_not_ok += r > turbogrid::edge_ratio_ok;
+    q.edge_ratio_bad += r > turbogrid::edge_ratio_bad;
+    if (wall) {
+        ++q.wall_cells;
+        q.max_wall_edge_ratio = std::max(q.max_wall_edge_ratio, r);
+        q.wall_edge_ratio_not_ok += r > turbogrid::edge_ratio_ok;
+        q.wall_edge_ratio_bad += r > turbogrid::edge_ratio_bad;
+    } else {
+        q.max_off_wall_edge_ratio = std::max(q.max_off_wall_edge_ratio, r);
+    }
+}
+
+void merge(KindPart& into, const KindPart& p) {
+    CellKindQuality& a = into.q;
+    const CellKindQuality& b = p.q;
+    a.cells += b.cells;
+    a.min_angle_not_ok += b.min_angle_not_ok;
+    a.min_angle_bad += b.min_angle_bad;
+    a.max_angle_not_ok += b.max_angle_not_ok;
+    a.max_angle_bad += b.max_angle_bad;
+    a.max_edge_ratio = std::max(a.max_edge_ratio, b.max_edge_ratio);
+    a.edge_ratio_not_ok += b.edge_ratio_not_ok;
+    a.edge_ratio_bad += b.edge_ratio_bad;
+    a.wall_cells += b.wall_cells;
+    a.wall_edge_ratio_not_ok += b.wall_edge_ratio_not_ok;
+    a.wall_edge_ratio_bad += b.wall_edge_ratio_bad;
+    a.max_wall_edge_ratio = std::max(a.max_wall_edge_ratio, b.max_wall_edge_ratio);
+    a.max_off_wall_edge_ratio = std::max(a.max_off_wall_edge_ratio, b.max_off_wall_edge_ratio);
+    keep_extremes(p.fmin, p.fmax, into.fmin, into.fmax);
+}
+
+// The volume of a cell as the integral of its Jacobian, exact: the trilinear hexahedron by
+// 2 x 2 x 2 Gauss points (its Jacobian is at most quadratic in each coordinate), the prism
+// (linear across its triangle and along its span) by its triangle's centroid and 2 Gauss points
+// along the span (linear across, quadratic along); a tetrahedron's own. Positive for a cell
+// whose Jacobian is, also where cell_volume's split into tetrahedra is not (a thin hexahedron
+// with twisted side faces).
+double jacobian_volume(const VolumeMesh& vm, const CellBlock& b, std::size_t c) {
+    const NodeId* n = b.nodes.data() + c * static_cast<std::size_t>(b.nodes_per_cell());
+    auto P = [&](int j) -> const Vec3& { return vm.nodes[static_cast<std::size_t>(n[j])]; };
+    const double g[2] = {0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0)};
+    if (b.type == CellType::tet) return (P(1) - P(0)).dot((P(2) - P(0)).cross(P(3) - P(0))) / 6.0;
+    if (b.type == CellType::prism) {
+        const Vec3 up = (P(3) - P(0) + P(4) - P(1) + P(5) - P(2)) / 3.0;  // d/dw at the centroid
+        double v = 0.0;
+        for (double w : g)
+            v += ((1 - w) * (P(1) - P(0)) + w * (P(4) - P(3)))
+                     .cross((1 - w) * (P(2) - P(0)) + w * (P(5) - P(3)))
+                     .dot(up);
+        return v / 4.0;  // the triangle's weight 1/2 times the span's 1/2
+    }
+    // Bottom p0 (0, 0), p1 (1, 0), p2 (1, 1), p3 (0, 1) in (u, v); the top p4 .. p7 at w = 1.
+    // d/du is bilinear in (v, w), d/dv in (u, w), d/dw in (u, v): four of each.
+    Vec3 du[2][2], dv[2][2], dw[2][2];
+    for (int s = 0; s < 2; ++s)
+        for (int t = 0; t < 2; ++t) {
+            const double a = g[s], w = g[t];
+            du[s][t] = (1 - w) * ((1 - a) * (P(1) - P(0)) + a * (P(2) - P(3))) +
+                       w * ((1 - a) * (P(5) - P(4)) + a * (P(6) - P(7)));  // at v = a
+            dv[s][t] = (1 - w) * ((1 - a) * (P(3) - P(0)) + a * (P(2) - P(1))) +
+                       w * ((1 - a) * (P(7) - P(4)) + a * (P(6) - P(5)));  // at u = a
+            const double u = g[s], v = g[t];
+            dw[s][t] = (1 - u) * (1 - v) * (P(4) - P(0)) + u * (1 - v) * (P(5) - P(1)) + u * v * (P(6) - P(2)) +
+                       (1 - u) * v * (P(7) - P(3));  // at (u, v)
+        }
+    double v = 0.0;
+    for (int i = 0; i < 2; ++i)          // u
+        for (int j = 0; j < 2; ++j)      // v
+            for (int k = 0; k < 2; ++k)  // w
+                v += du[j][k].dot(dv[i][k].cross(dw[i][j]));
+    return v / 8.0;
+}
+
+// One chunk of cells' figures.
 struct Part {
-    AngleAt dmin, dmax;  // the corners of the smallest and the largest dihedral angle
+    // The corners' normals of the smallest and the largest dihedral angle.
+    AngleAt dmin = AngleAt::smallest(), dmax = AngleAt::largest();
     double jmin = std::numeric_limits<double>::infinity();
     double volume = 0.0, edge_sum = 0.0;
     std::size_t edges = 0;
+    KindPart kind;
 };
 
-}  // namespace
-
-VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
-    VolumeStats st;
-    st.nodes = vm.nodes.size();
+// The cells [begin, end) of block b: at every corner the dihedral angles, the scaled Jacobian,
+// the edges and the face angles; per cell TurboGrid's measures. Their volumes (jacobian_volume)
+// go to volume[first + i], cell i of the block being the mesh's cell first + i.
+void shape_of_cells(const VolumeMesh& vm, const CellBlock& b, std::size_t begin, std::size_t end, std::size_t first,
+                    const std::vector<char>& wall_cell, std::vector<double>& volume, Part& p) {
     const auto& X = vm.nodes;
+    const auto [cs, ncs] = corners(b.type);
+    const double scale = b.type == CellType::tet     ? std::numbers::sqrt2
+                         : b.type == CellType::prism ? 2.0 / std::sqrt(3.0)
+                                                     : 1.0;
+    const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell());
+    for (std::size_t i = begin; i < end; ++i) {
+        const NodeId* n = b.nodes.data() + i * npc;
+        auto node = [&](int c) -> const Vec3& { return X[static_cast<std::size_t>(n[c])]; };
+        // The cell's extreme face angles: their cosines, corners and first edges there.
+        double cmax = -std::numeric_limits<double>::infinity(), cmin = std::numeric_limits<double>::infinity();
+        std::size_t kmax = 0, kmin = 0;
+        int mmax = 0, mmin = 0;
+        double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
+        for (std::size_t k = 0; k < ncs; ++k) {
+            const Corner& q = cs[k];
+            const Vec3& o = node(q.n);
+            const Vec3 e[3] = {node(q.e1) - o, node(q.e2) - o, node(q.e3) - o};
+            const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
+            // The corner's three face normals: N[m] = e[m] x e[m + 1].
+            const Vec3 N[3] = {e[0].cross(e[1]), e[1].cross(e[2]), e[2].cross(e[0])};
+            const double ln[3] = {N[0].norm(), N[1].norm(), N[2].norm()};
+            const double j = scale * e[0].dot(N[1]) / (l[0] * l[1] * l[2]);
+            p.jmin = std::min(p.jmin, std::isfinite(j) ? j : 0.0);  // a zero-length edge: degenerate
+            for (int m = 0; m < 3; ++m) {
+                const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
+                p.edge_sum += l[m];
+                ++p.edges;
+                lmin = std::min(lmin, l[m]);
+                lmax = std::max(lmax, l[m]);
+                // Along edge m, the angle between the faces through it and each other edge:
+                // between e[m] x e[m + 1] = N[m] and e[m] x e[m + 2] = -N[m + 2].
+                const double d = cosine(-N[m].dot(N[m2]), ln[m], ln[m2]);
+                if (d > p.dmin.cos) p.dmin = {d, N[m], -N[m2]};
+                if (d < p.dmax.cos) p.dmax = {d, N[m], -N[m2]};
+                // The face angle between edges m and m + 1: each corner of each face of the cell
+                // is one of its corners' pairs of edges.
+                const double f = cosine(e[m].dot(e[m1]), l[m], l[m1]);
+                if (f > cmax) cmax = f, kmax = k, mmax = m;
+                if (f < cmin) cmin = f, kmin = k, mmin = m;
+            }
+        }
+        // The extremes' edges again, for their angles.
+        auto face_angle = [&](double c, std::size_t k, int m) {
+            const int e[3] = {cs[k].e1, cs[k].e2, cs[k].e3};
+            const Vec3& o = node(cs[k].n);
+            return AngleAt{c, node(e[m]) - o, node(e[(m + 1) % 3]) - o};
+        };
+        p.volume += cell_volume(vm, b, i);
+        volume[first + i] = jacobian_volume(vm, b, i);
+        add_cell(p.kind, face_angle(cmax, kmax, mmax), face_angle(cmin, kmin, mmin), lmin, lmax,
+                 wall_cell[first + i] != 0);
+    }
+}
+
+// Counts the cells by type and the distinct faces.
+void count_cells_and_faces(const VolumeMesh& vm, VolumeStats& st) {
+    st.nodes = vm.nodes.size();
     std::size_t cell_tris = 0, cell_quads = 0;
     for (const CellBlock& b : vm.cells) {
         if (b.type == CellType::tet) st.tets += b.size(), cell_tris += 4 * b.size();
@@ -124,65 +302,14 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
     st.boundary_faces = bnd_tris + bnd_quads;
     st.triangle_faces = (cell_tris + bnd_tris) / 2;
     st.quad_faces = (cell_quads + bnd_quads) / 2;
+}
 
-    // Shape: dihedral angles and scaled Jacobians at every corner.
-    Part all;
-    double dmin = std::numeric_limits<double>::infinity(), dmax = -std::numeric_limits<double>::infinity();
-    for (const CellBlock& b : vm.cells) {
-        const auto corner_list = corners(b.type);  // no structured binding: the lambda below captures (clang 14)
-        const auto cs = corner_list.first;
-        const auto ncs = corner_list.second;
-        const double scale = b.type == CellType::tet     ? std::numbers::sqrt2
-                             : b.type == CellType::prism ? 2.0 / std::sqrt(3.0)
-                                                         : 1.0;
-        const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell()), chunk = 1 << 14;
-        const int nchunks = static_cast<int>((b.size() + chunk - 1) / chunk);
-        std::vector<Part> parts(static_cast<std::size_t>(nchunks));
-        detail::parallel_for(nchunks, threads, [&](int c) {
-            Part& p = parts[static_cast<std::size_t>(c)];
-            const std::size_t end = std::min(b.size(), (static_cast<std::size_t>(c) + 1) * chunk);
-            for (std::size_t i = static_cast<std::size_t>(c) * chunk; i < end; ++i) {
-                const NodeId* n = b.nodes.data() + i * npc;
-                for (std::size_t k = 0; k < ncs; ++k) {
-                    const Corner& q = cs[k];
-                    const Vec3& o = X[static_cast<std::size_t>(n[q.n])];
-                    const Vec3 e[3] = {X[static_cast<std::size_t>(n[q.e1])] - o,
-                                       X[static_cast<std::size_t>(n[q.e2])] - o,
-                                       X[static_cast<std::size_t>(n[q.e3])] - o};
-                    const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
-                    // The corner's three face normals: N[m] = e[m] x e[m + 1].
-                    const Vec3 N[3] = {e[0].cross(e[1]), e[1].cross(e[2]), e[2].cross(e[0])};
-                    const double j = scale * e[0].dot(N[1]) / (l[0] * l[1] * l[2]);
-                    p.jmin = std::min(p.jmin, std::isfinite(j) ? j : 0.0);  // a zero-length edge: degenerate
-                    for (int m = 0; m < 3; ++m) {
-                        p.edge_sum += l[m];
-                        ++p.edges;
-                        // Along edge m, the angle between the faces through it and each other edge:
-                        // between e[m] x e[m + 1] = N[m] and e[m] x e[m + 2] = -N[m + 2].
-                        keep_extremes(N[m], -N[(m + 2) % 3], p.dmin, p.dmax);
-                    }
-                }
-                p.volume += cell_volume(vm, b, i);
-            }
-        });
-        for (const Part& p : parts) {
-            if (p.dmin.set()) dmin = std::min(dmin, p.dmin.degrees());
-            if (p.dmax.set()) dmax = std::max(dmax, p.dmax.degrees());
-            all.jmin = std::min(all.jmin, p.jmin);
-            all.volume += p.volume;
-            all.edge_sum += p.edge_sum;
-            all.edges += p.edges;
-        }
-    }
-    st.min_dihedral = dmin;
-    st.max_dihedral = dmax;
-    st.min_scaled_jacobian = all.jmin;
-    st.volume = all.volume;
-    st.mean_edge = all.edges > 0 ? all.edge_sum / static_cast<double>(all.edges) : 0.0;
-
-    // The first cell height at the blade: each blade face found in its cell.
+// The first cell height at the blade: each blade face found in its cell (st.wall_*). Returns
+// which cells (by their index in the mesh, blocks in order) have a face on the blade.
+std::vector<char> wall_spacing(const VolumeMesh& vm, VolumeStats& st) {
+    const auto& X = vm.nodes;
     const PatchFaces& wall = vm.patch(Patch::blade);
-    std::vector<char> on_wall(X.size(), 0);
+    std::vector<char> on_wall(X.size(), 0), wall_cell(vm.cell_count(), 0);
     std::unordered_map<Key, std::size_t, KeyHash> face_index;
     std::vector<Key> wall_faces;
     for (std::size_t t = 0; t + 2 < wall.triangles.size(); t += 3)
@@ -196,10 +323,9 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
             if (v >= 0) on_wall[static_cast<std::size_t>(v)] = 1;
     }
     std::vector<double> height(wall_faces.size(), -1.0), area(wall_faces.size(), 0.0);
+    std::size_t first = 0;
     for (const CellBlock& b : vm.cells) {
-        const auto face_list = faces(b.type);  // no structured binding: captured below (clang 14)
-        const auto fs = face_list.first;
-        const auto nfs = face_list.second;
+        const auto [fs, nfs] = faces(b.type);
         const std::size_t npc = static_cast<std::size_t>(b.nodes_per_cell());
         for (std::size_t i = 0; i < b.size(); ++i) {
             const NodeId* n = b.nodes.data() + i * npc;
@@ -212,6 +338,7 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                     f[3] < 0 ? key_of(n[f[0]], n[f[1]], n[f[2]]) : key_of(n[f[0]], n[f[1]], n[f[2]], n[f[3]]);
                 const auto it = face_index.find(key);
                 if (it == face_index.end()) continue;
+                wall_cell[first + i] = 1;
                 auto P = [&](int j) -> const Vec3& { return X[static_cast<std::size_t>(n[j])]; };
                 const int corners_in_face = f[3] < 0 ? 3 : 4;
                 Vec3 centre = Vec3::Zero();
@@ -233,6 +360,7 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
                 area[it->second] = 0.5 * nn;
             }
         }
+        first += b.size();
     }
     st.wall_faces = wall_faces.size();
     if (!wall_faces.empty()) {
@@ -247,6 +375,213 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
             st.blade_area += area[f];
         }
         st.wall_mean = sum / static_cast<double>(wall_faces.size());
+    }
+    return wall_cell;
+}
+
+// Dihedral angles, scaled Jacobians, volumes and edges over every cell, and TurboGrid's cell
+// measures per kind (cells in chunks, in parallel, merged in order). Fills volume[c] for every
+// cell c of the mesh.
+void cell_shapes(const VolumeMesh& vm, int threads, const std::vector<char>& wall_cell, std::vector<double>& volume,
+                 VolumeStats& st, std::array<KindPart, kKinds>& kinds) {
+    Part all;
+    double dmin = std::numeric_limits<double>::infinity(), dmax = -std::numeric_limits<double>::infinity();
+    std::size_t first = 0;
+    for (const CellBlock& b : vm.cells) {
+        const std::size_t chunk = 1 << 14;
+        const int nchunks = static_cast<int>((b.size() + chunk - 1) / chunk);
+        std::vector<Part> parts(static_cast<std::size_t>(nchunks));
+        detail::parallel_for(nchunks, threads, [&](int c) {
+            const std::size_t begin = static_cast<std::size_t>(c) * chunk;
+            shape_of_cells(vm, b, begin, std::min(b.size(), begin + chunk), first, wall_cell, volume,
+                           parts[static_cast<std::size_t>(c)]);
+        });
+        KindPart& kind = kinds[static_cast<std::size_t>(kind_index(b.type))];
+        for (const Part& p : parts) {
+            if (p.dmin.set()) dmin = std::min(dmin, p.dmin.degrees());
+            if (p.dmax.set()) dmax = std::max(dmax, p.dmax.degrees());
+            all.jmin = std::min(all.jmin, p.jmin);
+            all.volume += p.volume;
+            all.edge_sum += p.edge_sum;
+            all.edges += p.edges;
+            merge(kind, p.kind);
+        }
+        first += b.size();
+    }
+    st.min_dihedral = dmin;
+    st.max_dihedral = dmax;
+    st.min_scaled_jacobian = all.jmin;
+    st.volume = all.volume;
+    st.mean_edge = all.edges > 0 ? all.edge_sum / static_cast<double>(all.edges) : 0.0;
+}
+
+// The volume ratios of one kind's neighbour pairs while they are gathered.
+struct RatioPart {
+    std::size_t pairs = 0, not_ok = 0, bad = 0;
+    double max = 0.0;
+};
+
+// A block and the index in the mesh of its first cell.
+struct BlockAt {
+    const CellBlock* block;
+    std::size_t first;
+    int kind;
+};
+
+// The smallest node of face f of cell i of block b.
+NodeId smallest_node(const CellBlock& b, std::size_t i, const Face& f) {
+    const NodeId* n = b.nodes.data() + i * static_cast<std::size_t>(b.nodes_per_cell());
+    const NodeId m = std::min({n[f[0]], n[f[1]], n[f[2]]});
+    return f[3] < 0 ? m : std::min(m, n[f[3]]);
+}
+
+// The neighbours across the cells' faces: every cell face filed under its smallest node (a
+// counting sort over the nodes), each node's few faces sorted by their nodes, equal ones paired.
+// For each pair the larger volume over the smaller, counted for the kind of each of its cells;
+// every kind's ratios go to `ratios` (for the percentile), in the order of their nodes. An Entry
+// is a cell's index in the mesh times 8 plus its face's index in the cell.
+template <class Entry>
+std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vector<double>& volume, int threads,
+                                            std::array<std::vector<double>, kKinds>& ratios) {
+    std::vector<BlockAt> blocks;
+    std::size_t cells = 0;
+    for (const CellBlock& b : vm.cells) {
+        blocks.push_back({&b, cells, kind_index(b.type)});
+        cells += b.size();
+    }
+    // Bucket v holds entries [start[v], start[v + 1]); counted at v + 2, then filled through v + 1.
+    const std::size_t nodes = vm.nodes.size();
+    std::vector<Entry> start;
+    detail::reserve_huge(start, nodes + 2);
+    start.assign(nodes + 2, 0);
+    auto for_each_face = [&](auto&& f) {
+        for (const BlockAt& ba : blocks) {
+            const auto [fs, nfs] = faces(ba.block->type);
+            for (std::size_t i = 0; i < ba.block->size(); ++i)
+                for (std::size_t k = 0; k < nfs; ++k)
+                    f(static_cast<std::size_t>(smallest_node(*ba.block, i, fs[k])),
+                      static_cast<Entry>(((ba.first + i) << 3) | k));
+        }
+    };
+    for_each_face([&](std::size_t v, Entry) { ++start[v + 2]; });
+    for (std::size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+    std::vector<Entry> entries;
+    detail::reserve_huge(entries, static_cast<std::size_t>(start.back()));
+    entries.resize(static_cast<std::size_t>(start.back()));
+    for_each_face([&](std::size_t v, Entry e) { entries[static_cast<std::size_t>(start[v + 1]++)] = e; });
+
+    // A chunk of nodes with n entries pairs at most n / 2 of them: its ratios of each kind go to
+    // [start[its first node] / 2, start[its end] / 2), and are closed up in order afterwards.
+    for (std::size_t k = 0; k < kKinds; ++k) {
+        const bool present = std::any_of(blocks.begin(), blocks.end(), [&](const BlockAt& ba) {
+            return static_cast<std::size_t>(ba.kind) == k && ba.block->size() > 0;
+        });
+        if (!present) continue;
+        detail::reserve_huge(ratios[k], entries.size() / 2);
+        ratios[k].resize(entries.size() / 2);
+    }
+    auto locate = [&](std::size_t c) -> const BlockAt& {
+        std::size_t k = 0;
+        while (k + 1 < blocks.size() && blocks[k + 1].first <= c) ++k;
+        return blocks[k];
+    };
+    const std::size_t chunk = 1 << 14;
+    const int nchunks = static_cast<int>((nodes + chunk - 1) / chunk);
+    std::vector<std::array<RatioPart, kKinds>> parts(static_cast<std::size_t>(nchunks));
+    detail::parallel_for(nchunks, threads, [&](int c) {
+        std::array<RatioPart, kKinds>& part = parts[static_cast<std::size_t>(c)];
+        const std::size_t begin = static_cast<std::size_t>(c) * chunk, end = std::min(nodes, begin + chunk);
+        const std::size_t at = static_cast<std::size_t>(start[begin]) / 2;
+        auto add = [&](int k, double r) {
+            RatioPart& p = part[static_cast<std::size_t>(k)];
+            ratios[static_cast<std::size_t>(k)][at + p.pairs] = r;
+            ++p.pairs;
+            p.max = std::max(p.max, r);
+            p.not_ok += r > turbogrid::volume_ratio_ok;
+            p.bad += r > turbogrid::volume_ratio_bad;
+        };
+        std::vector<std::pair<Key, std::size_t>> here;  // a node's faces: their nodes, their cell
+        for (std::size_t v = begin; v < end; ++v) {
+            if (start[v + 1] - start[v] < 2) continue;
+            here.clear();
+            for (Entry k = start[v]; k < start[v + 1]; ++k) {
+                const Entry e = entries[static_cast<std::size_t>(k)];
+                const std::size_t cell = static_cast<std::size_t>(e >> 3);
+                const BlockAt& ba = locate(cell);
+                const Face& f = faces(ba.block->type).first[e & 7];
+                const NodeId* n =
+                    ba.block->nodes.data() + (cell - ba.first) * static_cast<std::size_t>(ba.block->nodes_per_cell());
+                here.emplace_back(
+                    f[3] < 0 ? key_of(n[f[0]], n[f[1]], n[f[2]]) : key_of(n[f[0]], n[f[1]], n[f[2]], n[f[3]]), cell);
+            }
+            std::sort(here.begin(), here.end());
+            for (std::size_t k = 0; k + 1 < here.size(); ++k) {
+                if (here[k].first != here[k + 1].first) continue;
+                const std::size_t c1 = here[k].second, c2 = here[k + 1].second;
+                const double lo = std::min(volume[c1], volume[c2]), hi = std::max(volume[c1], volume[c2]);
+                const double r = lo > 0.0 ? hi / lo : std::numeric_limits<double>::infinity();
+                const int k1 = locate(c1).kind, k2 = locate(c2).kind;
+                add(k1, r);
+                if (k2 != k1) add(k2, r);
+                ++k;  // a face of a conforming mesh has at most two cells
+            }
+        }
+    });
+    std::array<RatioPart, kKinds> all;
+    std::array<std::size_t, kKinds> filled{};
+    for (std::size_t c = 0; c < parts.size(); ++c) {
+        const std::size_t at = static_cast<std::size_t>(start[c * chunk]) / 2;
+        for (std::size_t k = 0; k < kKinds; ++k) {
+            RatioPart& a = all[k];
+            const RatioPart& p = parts[c][k];
+            a.pairs += p.pairs;
+            a.not_ok += p.not_ok;
+            a.bad += p.bad;
+            a.max = std::max(a.max, p.max);
+            const auto from = ratios[k].begin() + static_cast<std::ptrdiff_t>(at);
+            std::copy(from, from + static_cast<std::ptrdiff_t>(p.pairs),
+                      ratios[k].begin() + static_cast<std::ptrdiff_t>(filled[k]));
+            filled[k] += p.pairs;
+        }
+    }
+    for (std::size_t k = 0; k < kKinds; ++k) ratios[k].resize(filled[k]);
+    return all;
+}
+
+}  // namespace
+
+VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
+    VolumeStats st;
+    count_cells_and_faces(vm, st);
+    const std::vector<char> wall_cell = wall_spacing(vm, st);
+    std::vector<double> volume;
+    detail::reserve_huge(volume, vm.cell_count());
+    volume.resize(vm.cell_count());
+    std::array<KindPart, kKinds> kinds;
+    cell_shapes(vm, threads, wall_cell, volume, st, kinds);
+    // Entries of 32 bits while a cell's index times 8 fits in them.
+    std::array<std::vector<double>, kKinds> values;
+    const std::array<RatioPart, kKinds> ratios = 8 * (vm.cell_count() + 1) <= std::numeric_limits<std::uint32_t>::max()
+                                                     ? volume_ratios<std::uint32_t>(vm, volume, threads, values)
+                                                     : volume_ratios<std::uint64_t>(vm, volume, threads, values);
+    for (int k = 0; k < kKinds; ++k) {
+        CellKindQuality& q = kind_of(st, k);
+        const KindPart& kp = kinds[static_cast<std::size_t>(k)];
+        q = kp.q;
+        if (kp.fmin.set()) q.min_face_angle = kp.fmin.degrees();
+        if (kp.fmax.set()) q.max_face_angle = kp.fmax.degrees();
+        const RatioPart& r = ratios[static_cast<std::size_t>(k)];
+        q.neighbour_pairs = r.pairs;
+        q.max_volume_ratio = r.max;
+        q.volume_ratio_not_ok = r.not_ok;
+        q.volume_ratio_bad = r.bad;
+        std::vector<double>& v = values[static_cast<std::size_t>(k)];
+        if (!v.empty()) {
+            // Nearest rank: the ceil(0.99 n)-th smallest.
+            const std::size_t rank = (99 * v.size() + 99) / 100 - 1;
+            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rank), v.end());
+            q.p99_volume_ratio = v[rank];
+        }
     }
     return st;
 }
