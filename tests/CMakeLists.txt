@@ -136,6 +136,10 @@ add_test(NAME cli.mesh.timings
 # A note when the O-grid leaves the triangles little room to the periodic boundaries (none at the defaults).
 add_test(NAME cli.mesh.little_room_noted
          COMMAND sh -c "set -e; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --ogrid 120x14 --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; grep -q 'turbo mesh: note: the O-grid comes within .* on layer 5 (span 1)' '${TMP}/room.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --layers 6 --add 0 -o '${TMP}/room.om' 2>'${TMP}/room.err' >/dev/null; ! grep -q 'O-grid comes within' '${TMP}/room.err'")
+# A volume mesh output: the summary gives TurboGrid's measures per cell kind (and their time); a
+# stack output does not.
+add_test(NAME cli.mesh.volume_measures
+         COMMAND sh -c "set -e; mkdir -p '${TMP}'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 0 -o '${TMP}/measures.vtu' 2>'${TMP}/measures.err' >/dev/null; grep -q 'measures of the 3-D cells (OK: face angles 15 .. 165 deg' '${TMP}/measures.err'; grep -q '^    hexahedra (O-grid), 2160: face angles [0-9.]* .. [0-9.]* deg, volume ratio max .* (240 wall cells: ' '${TMP}/measures.err'; grep -q '^    prisms (triangle region), [0-9]*: face angles' '${TMP}/measures.err'; [ $(grep -c '^      outside the OK limits (bad): face angle 0 (0) cells small, 0 (0) large; edge ratio 0 (0) cells' '${TMP}/measures.err') -eq 2 ]; grep -q 'measures [0-9.]* s, total' '${TMP}/measures.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 0 -o '${TMP}/measures.om' 2>'${TMP}/measures.err' >/dev/null; ! grep -q 'measures of the 3-D' '${TMP}/measures.err'")
 cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade)
 cli_test(mesh.bad_format 1 "unknown output format '.stl'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.stl)
 cli_test(mesh.tets_for_a_stack 1 "--tets and --msh2 go with a volume mesh" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --tets -o ${TMP}/x.om)

@@ -1,6 +1,7 @@
 // turbo: the driver. `turbo mesh BLADE -o OUT` parses the options, runs the whole method
-// (turbo::mesh_blade, turbo/pipeline.h), prints its progress and summary on stderr and writes
-// the stack or the volume mesh. The same stages through the single tools give the same bytes.
+// (turbo::mesh_blade, turbo/pipeline.h), prints its progress and summary on stderr (with a
+// volume mesh, its cells' measures: turbo/volume_stats.h) and writes the stack or the volume
+// mesh. The same stages through the single tools give the same bytes.
 
 #include "cli.h"
 
@@ -10,6 +11,7 @@
 #include "turbo/stack_io.h"
 #include "turbo/volume_io.h"
 #include "turbo/volume_mesh.h"
+#include "turbo/volume_stats.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -66,8 +68,15 @@ private:
     const char* stage_ = "";
 };
 
-// The one-screen summary of the result.
-void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds, int threads) {
+// The 3-D cells' measures of the volume mesh, for the summary, and their time.
+struct Measures {
+    turbo::VolumeStats stats;
+    double seconds = 0.0;
+};
+
+// The one-screen summary of the result (with the volume mesh's measures if it was built).
+void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds,
+             const std::optional<Measures>& measures, int threads) {
     const auto q = turbo::stack_quality(st, threads);
     double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
@@ -93,6 +102,7 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
                  inverted, min_angle, max_angle);
     std::fprintf(stderr, "  O-grid: min Jacobian ratio %.4f, %d invalid quads; periodic pair error %.3g\n", jac,
                  bad_quads, per);
+    if (measures) std::fputs(turbo::cli::volume_measures_text(measures->stats, "  ").c_str(), stderr);
     std::fprintf(stderr, "  min tau by span:");
     for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))
         std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span,
@@ -105,6 +115,7 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     };
     for (const turbo::StageTime& t : report.stages) time(t.stage.c_str(), t.seconds);
     time("write", write_seconds);
+    if (measures) time("measures", measures->seconds);
     std::fprintf(stderr, " total %.3f s\n", total);
     std::fprintf(stderr, "\n  the paper's Tables 1-2 (Kim & Cizmas 2002) and ours, over all layers:\n");
     std::fprintf(stderr, "  %-34s %9s %15s | %9s %17s %8s\n", "case", "paper tau", "paper angles", "ours tau",
@@ -118,11 +129,13 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     }
 }
 
-// turbo mesh --timings: every stage's wall time and share, node insertion's parts, peak memory.
-void print_timings(const turbo::MeshReport& report, double write_seconds) {
+// turbo mesh --timings: every stage's wall time and share, node insertion's parts, the summary's
+// measures of the volume mesh (without -q), peak memory.
+void print_timings(const turbo::MeshReport& report, double write_seconds, const std::optional<Measures>& measures) {
     std::vector<std::pair<std::string, double>> times;
     for (const turbo::StageTime& t : report.stages) times.emplace_back(t.stage, t.seconds);
     times.emplace_back("write", write_seconds);
+    if (measures) times.emplace_back("measures", measures->seconds);
     double total = 0.0;
     for (const auto& [stage, s] : times) total += s;
     rusage ru{};
@@ -229,8 +242,15 @@ int mesh(int argc, char** argv) {
     progress.done("write", output, write_seconds);
     const turbo::MeshReport& report = result.report;
     turbo::cli::end_notes("turbo mesh", report, options);
-    if (!common.quiet) summary(result.stack, report, write_seconds, common.threads);
-    if (timings) print_timings(report, write_seconds);
+    std::optional<Measures> measures;
+    if (volume && !common.quiet) {
+        const auto t1 = std::chrono::steady_clock::now();
+        measures.emplace();
+        measures->stats = turbo::volume_stats(result.volume, common.threads);
+        measures->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
+    if (!common.quiet) summary(result.stack, report, write_seconds, measures, common.threads);
+    if (timings) print_timings(report, write_seconds, measures);
     return 0;
 }
 

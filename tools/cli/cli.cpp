@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstdio>
 #include <new>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -457,6 +458,104 @@ void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c) {
     o.advance.method = map_method(f.method);
     o.threads = c.threads;
     validate(o);
+}
+
+namespace {
+
+std::string json_number(double v) {
+    if (!std::isfinite(v)) return "null";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+struct Kind {
+    const char* text;  // in the text
+    const char* json;  // its JSON key
+    const CellKindQuality& q;
+};
+std::vector<Kind> kinds(const VolumeStats& s) {
+    return {{"hexahedra (O-grid)", "hexahedra", s.hex},
+            {"prisms (triangle region)", "prisms", s.prism},
+            {"tetrahedra", "tetrahedra", s.tet}};
+}
+
+}  // namespace
+
+std::string volume_measures_text(const VolumeStats& s, const std::string& indent) {
+    namespace tg = turbogrid;
+    std::string out;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%sTurboGrid's measures of the 3-D cells (OK: face angles %g .. %g deg, edge ratio <= %g, volume "
+                  "ratio <= %g; bad: beyond %g .. %g deg, %g, %g):\n",
+                  indent.c_str(), tg::min_face_angle_ok, tg::max_face_angle_ok, tg::edge_ratio_ok, tg::volume_ratio_ok,
+                  tg::min_face_angle_bad, tg::max_face_angle_bad, tg::edge_ratio_bad, tg::volume_ratio_bad);
+    out += buf;
+    for (const Kind& k : kinds(s)) {
+        const CellKindQuality& q = k.q;
+        if (q.cells == 0) continue;
+        std::snprintf(buf, sizeof buf,
+                      "%s  %s, %zu: face angles %.2f .. %.2f deg, volume ratio max %.3g (99 %% <= %.3g), edge ratio "
+                      "max %.4g",
+                      indent.c_str(), k.text, q.cells, q.min_face_angle, q.max_face_angle, q.max_volume_ratio,
+                      q.p99_volume_ratio, q.max_edge_ratio);
+        out += buf;
+        if (q.wall_cells > 0) {
+            std::snprintf(buf, sizeof buf, " (%zu wall cells: %.4g, the others %.4g)", q.wall_cells,
+                          q.max_wall_edge_ratio, q.max_off_wall_edge_ratio);
+            out += buf;
+        }
+        std::snprintf(buf, sizeof buf,
+                      "\n%s    outside the OK limits (bad): face angle %zu (%zu) cells small, %zu (%zu) large; edge "
+                      "ratio %zu (%zu) cells",
+                      indent.c_str(), q.min_angle_not_ok, q.min_angle_bad, q.max_angle_not_ok, q.max_angle_bad,
+                      q.edge_ratio_not_ok, q.edge_ratio_bad);
+        out += buf;
+        if (q.wall_cells > 0) {
+            std::snprintf(buf, sizeof buf, ", %zu (%zu) of them at the wall", q.wall_edge_ratio_not_ok,
+                          q.wall_edge_ratio_bad);
+            out += buf;
+        }
+        std::snprintf(buf, sizeof buf, "; volume ratio %zu (%zu) of %zu face pairs\n", q.volume_ratio_not_ok,
+                      q.volume_ratio_bad, q.neighbour_pairs);
+        out += buf;
+    }
+    return out;
+}
+
+std::string volume_measures_json(const VolumeStats& s) {
+    namespace tg = turbogrid;
+    std::ostringstream os;
+    os << "{\"limits\": {\"min_face_angle_ok\": " << json_number(tg::min_face_angle_ok)
+       << ", \"min_face_angle_bad\": " << json_number(tg::min_face_angle_bad)
+       << ", \"max_face_angle_ok\": " << json_number(tg::max_face_angle_ok)
+       << ", \"max_face_angle_bad\": " << json_number(tg::max_face_angle_bad)
+       << ", \"volume_ratio_ok\": " << json_number(tg::volume_ratio_ok)
+       << ", \"volume_ratio_bad\": " << json_number(tg::volume_ratio_bad)
+       << ", \"edge_ratio_ok\": " << json_number(tg::edge_ratio_ok)
+       << ", \"edge_ratio_bad\": " << json_number(tg::edge_ratio_bad) << "}";
+    for (const Kind& k : kinds(s)) {
+        const CellKindQuality& q = k.q;
+        os << ",\n  \"" << k.json << "\": {\"cells\": " << q.cells
+           << ", \"min_face_angle\": " << json_number(q.min_face_angle)
+           << ", \"max_face_angle\": " << json_number(q.max_face_angle)
+           << ", \"min_angle_not_ok\": " << q.min_angle_not_ok << ", \"min_angle_bad\": " << q.min_angle_bad
+           << ", \"max_angle_not_ok\": " << q.max_angle_not_ok << ", \"max_angle_bad\": " << q.max_angle_bad
+           << ", \"max_edge_ratio\": " << json_number(q.max_edge_ratio)
+           << ", \"edge_ratio_not_ok\": " << q.edge_ratio_not_ok << ", \"edge_ratio_bad\": " << q.edge_ratio_bad
+           << ", \"wall_cells\": " << q.wall_cells << ", \"wall_edge_ratio_not_ok\": " << q.wall_edge_ratio_not_ok
+           << ", \"wall_edge_ratio_bad\": " << q.wall_edge_ratio_bad
+           << ", \"max_wall_edge_ratio\": " << json_number(q.max_wall_edge_ratio)
+           << ", \"max_off_wall_edge_ratio\": " << json_number(q.max_off_wall_edge_ratio)
+           << ", \"neighbour_pairs\": " << q.neighbour_pairs
+           << ", \"max_volume_ratio\": " << json_number(q.max_volume_ratio)
+           << ", \"p99_volume_ratio\": " << json_number(q.p99_volume_ratio)
+           << ", \"volume_ratio_not_ok\": " << q.volume_ratio_not_ok << ", \"volume_ratio_bad\": " << q.volume_ratio_bad
+           << "}";
+    }
+    os << "}";
+    return os.str();
 }
 
 }  // namespace turbo::cli

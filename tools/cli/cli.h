@@ -15,6 +15,7 @@
 #include "turbo/source.h"
 #include "turbo/stack_io.h"
 #include "turbo/version.h"
+#include "turbo/volume_stats.h"
 
 #include <boost/program_options.hpp>
 
@@ -171,5 +172,14 @@ void end_notes(const char* tool, const MeshReport& r, const MeshOptions& o);
 
 /// The notes on stderr when mapping every layer at once needed the repair or the fallback.
 void advance_notes(const char* tool, const AdvanceReport& r, const AdvanceOptions& o);
+
+/// TurboGrid's measures of a volume mesh's 3-D cells (VolumeStats::hex, prism, tet): a heading
+/// with TurboGrid's OK limits, then two lines per cell kind that has cells (its measures; the
+/// counts outside the OK limits, those outside the bad ones in parentheses, and the wall cells'
+/// share of the edge ratio's), every line starting with \p indent.
+std::string volume_measures_text(const VolumeStats& s, const std::string& indent);
+/// The same as one JSON object: "limits", then "hexahedra", "prisms" and "tetrahedra" with the
+/// fields of CellKindQuality by name (every kind, with 0 cells where it has none).
+std::string volume_measures_json(const VolumeStats& s);
 
 }  // namespace turbo::cli
