@@ -70,6 +70,14 @@ cli_test(quality.directory 1 "is a directory" ${QUALITY} ${TURBO_MESHES_DIR})
 cli_test(convert.needs_off 1 "give -o LAYER.off" ${CONVERT} -i x.om --layer 0 -o x.vtk)
 cli_test(plot.bad_extension 1 "unknown picture format" ${PLOT} -i ${TMP}/stack/direct.om -o ${TMP}/p.gif)
 set_tests_properties(cli.plot.bad_extension PROPERTIES DEPENDS cli.stack_tools)
+# turbo-quality --volume: the stack's volume mesh extruded in memory, its certificate and
+# TurboGrid's measures per cell kind, as text and in the JSON; --tets splits it.
+add_test(NAME cli.quality.volume
+         COMMAND sh -c "set -e; mkdir -p '${TMP}'; '$<TARGET_FILE:turbo-driver>' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --add 0 -q -o '${TMP}/quality.om'; '${QUALITY}' '${TMP}/quality.om' --volume >'${TMP}/quality.txt'; grep -q '^volume mesh (extruded in memory): 85680 nodes, 54000 hexahedra, [0-9]* prisms, 0 tetrahedra; valid; min scaled Jacobian' '${TMP}/quality.txt'; grep -q '^  hexahedra (O-grid), 54000: face angles [0-9.]* .. [0-9.]* deg, volume ratio max [0-9.]* (99 % <= [0-9.]*), edge ratio max [0-9.]* (6000 wall cells: ' '${TMP}/quality.txt'; grep -q '^  prisms (triangle region), [0-9]*: face angles' '${TMP}/quality.txt'; [ $(grep -c '^    outside the OK limits (bad): face angle 0 (0) cells small, 0 (0) large; edge ratio 0 (0) cells' '${TMP}/quality.txt') -eq 2 ]; '${QUALITY}' '${TMP}/quality.om' --volume --json | python3 -c 'import json, sys; v = json.load(sys.stdin)[\"volume\"]; q = v[\"measures\"][\"hexahedra\"]; assert v[\"valid\"] and q[\"cells\"] == 54000 and q[\"wall_cells\"] == 6000 and 0 < q[\"min_face_angle\"] < q[\"max_face_angle\"] < 180 and q[\"p99_volume_ratio\"] <= q[\"max_volume_ratio\"], v'; '${QUALITY}' '${TMP}/quality.om' --volume --tets | grep -q '^  tetrahedra, [0-9]*: face angles'")
+cli_test(quality.tets_alone 1 "--tets goes with --volume" ${QUALITY} --tets)
+cli_test(quality.volume_unset 1 "interior nodes are unset: map the stack first" ${QUALITY} ${TMP}/stack/direct.om --volume)
+cli_test(quality.volume_off 1 "--volume goes with a stack" ${QUALITY} ${TMP}/stack/hub.off --volume)
+set_tests_properties(cli.quality.volume_unset cli.quality.volume_off PROPERTIES DEPENDS cli.stack_tools)
 add_test(NAME cli.quality.truncated
          COMMAND sh -c "head -c 1000 '${TMP}/stack/direct.om' > '${TMP}/cut.om' && ${EXPECT} 1 'truncated' ${QUALITY} '${TMP}/cut.om'")
 set_tests_properties(cli.quality.truncated PROPERTIES DEPENDS cli.stack_tools)

@@ -1,17 +1,23 @@
-// turbo-quality: per-layer and overall statistics of a stack (or of a plain OFF mesh).
+// turbo-quality: per-layer and overall statistics of a stack (or of a plain OFF mesh); with
+// --volume also the stack's volume mesh, extruded in memory: its certificate and TurboGrid's
+// measures of its 3-D cells.
 
 #include "cli.h"
 
+#include "turbo/extrude.h"
 #include "turbo/off_io.h"
 
 #include <Eigen/Geometry>
 #include "turbo/quality.h"
 #include "turbo/stack_io.h"
+#include "turbo/volume_mesh.h"
+#include "turbo/volume_stats.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 namespace {
@@ -25,7 +31,44 @@ std::string json_number(double v) {
     return buf;
 }
 
-void report_stack(const LayerStack& st, bool json) {
+// The volume mesh of a stack as turbo-extrude (or turbo mesh -o MESH.vtu) makes it: its
+// certificate and its figures.
+struct VolumeReport {
+    VolumeCheck check;
+    VolumeStats stats;
+};
+VolumeReport volume_report(const LayerStack& st, bool tets, int threads) {
+    ExtrudeOptions o;
+    o.tets = tets;
+    o.threads = threads;
+    const VolumeMesh vm = extrude(st, o);
+    return {check_volume(vm, threads), volume_stats(vm, threads)};
+}
+
+std::string volume_json(const VolumeReport& v) {
+    const VolumeStats& s = v.stats;
+    std::ostringstream os;
+    os << "{\"nodes\": " << s.nodes << ", \"hexahedra\": " << s.hexes << ", \"prisms\": " << s.prisms
+       << ", \"tetrahedra\": " << s.tets << ", \"valid\": " << (v.check.valid() ? "true" : "false")
+       << ", \"invalid_cells\": " << v.check.invalid_cells
+       << ", \"min_scaled_jacobian\": " << json_number(s.min_scaled_jacobian)
+       << ", \"min_dihedral\": " << json_number(s.min_dihedral) << ", \"max_dihedral\": " << json_number(s.max_dihedral)
+       << ",\n \"measures\": " << turbo::cli::volume_measures_json(s) << "}";
+    return os.str();
+}
+
+std::string volume_text(const VolumeReport& v) {
+    const VolumeStats& s = v.stats;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "volume mesh (extruded in memory): %zu nodes, %zu hexahedra, %zu prisms, %zu tetrahedra; %s; min "
+                  "scaled Jacobian %.4f, dihedral angles %.2f .. %.2f deg\n",
+                  s.nodes, s.hexes, s.prisms, s.tets, v.check.valid() ? "valid" : v.check.describe().c_str(),
+                  s.min_scaled_jacobian, s.min_dihedral, s.max_dihedral);
+    return buf + turbo::cli::volume_measures_text(s, "");
+}
+
+void report_stack(const LayerStack& st, bool json, const std::optional<VolumeReport>& volume) {
     const std::vector<LayerQuality> q = stack_quality(st);
     LayerQuality all;
     all.min_tau = 1e300;
@@ -76,7 +119,9 @@ void report_stack(const LayerStack& st, bool json) {
            << ", \"min_angle\": " << json_number(all.ogrid.min_angle)
            << ", \"max_angle\": " << json_number(all.ogrid.max_angle)
            << ", \"invalid_quads\": " << all.ogrid.invalid_quads
-           << "}, \"periodic_error\": " << json_number(all.periodic_error) << "}}\n";
+           << "}, \"periodic_error\": " << json_number(all.periodic_error) << "}";
+        if (volume) os << ",\n\"volume\": " << volume_json(*volume);
+        os << "}\n";
     } else {
         char buf[256];
         os << "layer   span%  nodes  tris   min_tau  mean_tau    p1_tau  inv  min_ang  max_ang | "
@@ -107,6 +152,7 @@ void report_stack(const LayerStack& st, bool json) {
                       all.ogrid.min_jacobian_ratio, all.ogrid.min_angle, all.ogrid.max_angle, all.ogrid.invalid_quads,
                       all.periodic_error);
         os << buf;
+        if (volume) os << volume_text(*volume);
     }
     std::cout << os.str();
 }
@@ -157,22 +203,32 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         std::string input;
-        bool json = false;
+        bool json = false, volume = false, tets = false;
         po::options_description opts("turbo-quality options");
         // clang-format off
         opts.add_options()
             ("input,i", po::value(&input), "stack (.om) or OFF mesh; default stdin; also the first argument")
-            ("json", po::bool_switch(&json), "machine-readable output");
+            ("json", po::bool_switch(&json), "machine-readable output")
+            ("volume", po::bool_switch(&volume),
+             "a stack: also extrude its volume mesh in memory (as turbo-extrude) and give its certificate and "
+             "TurboGrid's measures of its 3-D cells (face angles, edge and volume ratios)")
+            ("tets", po::bool_switch(&tets), "with --volume: the volume mesh split into tetrahedra (turbo-extrude --tets)");
         // clang-format on
         opts.add(turbo::cli::common_options(common));
         po::positional_options_description pos;
         pos.add("input", 1);
-        if (!turbo::cli::parse("turbo-quality", "[stack.om | layer.off] [--json]", argc, argv, opts, common, pos))
+        if (!turbo::cli::parse("turbo-quality", "[stack.om [--volume [--tets]] | layer.off] [--json]", argc, argv, opts,
+                               common, pos))
             return 0;
+        if (tets && !volume) throw turbo::cli::UsageError("--tets goes with --volume");
         const turbo::cli::Input data = turbo::cli::read_input(input);
         if (data.is_stack()) {
-            report_stack(turbo::read_stack_bytes(data.bytes, data.name), json);
+            const LayerStack st = turbo::read_stack_bytes(data.bytes, data.name);
+            std::optional<VolumeReport> v;
+            if (volume) v = volume_report(st, tets, common.threads);
+            report_stack(st, json, v);
         } else if (data.is_off()) {
+            if (volume) throw turbo::cli::UsageError("--volume goes with a stack (.om), not an OFF mesh");
             std::istringstream in(data.bytes);
             report_off(turbo::read_off(in, data.name), data.name, json);
         } else {
