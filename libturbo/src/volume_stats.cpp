@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <unordered_map>
 #include <utility>
@@ -421,6 +422,12 @@ struct RatioPart {
     double max = 0.0;
 };
 
+// One kind's ratios, in order.
+struct Ratios {
+    std::unique_ptr<double[]> values;
+    std::size_t size = 0;
+};
+
 // A block and the index in the mesh of its first cell.
 struct BlockAt {
     const CellBlock* block;
@@ -442,7 +449,7 @@ NodeId smallest_node(const CellBlock& b, std::size_t i, const Face& f) {
 // is a cell's index in the mesh times 8 plus its face's index in the cell.
 template <class Entry>
 std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vector<double>& volume, int threads,
-                                            std::array<std::vector<double>, kKinds>& ratios) {
+                                            std::array<Ratios, kKinds>& ratios) {
     std::vector<BlockAt> blocks;
     std::size_t cells = 0;
     for (const CellBlock& b : vm.cells) {
@@ -472,13 +479,12 @@ std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vec
 
     // A chunk of nodes with n entries pairs at most n / 2 of them: its ratios of each kind go to
     // [start[its first node] / 2, start[its end] / 2), and are closed up in order afterwards.
+    // Left unwritten (and small pages): only what the pairs fill becomes resident.
     for (std::size_t k = 0; k < kKinds; ++k) {
         const bool present = std::any_of(blocks.begin(), blocks.end(), [&](const BlockAt& ba) {
             return static_cast<std::size_t>(ba.kind) == k && ba.block->size() > 0;
         });
-        if (!present) continue;
-        detail::reserve_huge(ratios[k], entries.size() / 2);
-        ratios[k].resize(entries.size() / 2);
+        if (present) ratios[k].values.reset(new double[entries.size() / 2]);
     }
     auto locate = [&](std::size_t c) -> const BlockAt& {
         std::size_t k = 0;
@@ -494,7 +500,7 @@ std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vec
         const std::size_t at = static_cast<std::size_t>(start[begin]) / 2;
         auto add = [&](int k, double r) {
             RatioPart& p = part[static_cast<std::size_t>(k)];
-            ratios[static_cast<std::size_t>(k)][at + p.pairs] = r;
+            ratios[static_cast<std::size_t>(k)].values[at + p.pairs] = r;
             ++p.pairs;
             p.max = std::max(p.max, r);
             p.not_ok += r > turbogrid::volume_ratio_ok;
@@ -528,7 +534,6 @@ std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vec
         }
     });
     std::array<RatioPart, kKinds> all;
-    std::array<std::size_t, kKinds> filled{};
     for (std::size_t c = 0; c < parts.size(); ++c) {
         const std::size_t at = static_cast<std::size_t>(start[c * chunk]) / 2;
         for (std::size_t k = 0; k < kKinds; ++k) {
@@ -538,13 +543,11 @@ std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vec
             a.not_ok += p.not_ok;
             a.bad += p.bad;
             a.max = std::max(a.max, p.max);
-            const auto from = ratios[k].begin() + static_cast<std::ptrdiff_t>(at);
-            std::copy(from, from + static_cast<std::ptrdiff_t>(p.pairs),
-                      ratios[k].begin() + static_cast<std::ptrdiff_t>(filled[k]));
-            filled[k] += p.pairs;
+            double* values = ratios[k].values.get();
+            std::copy(values + at, values + at + p.pairs, values + ratios[k].size);
+            ratios[k].size += p.pairs;
         }
     }
-    for (std::size_t k = 0; k < kKinds; ++k) ratios[k].resize(filled[k]);
     return all;
 }
 
@@ -560,7 +563,7 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
     std::array<KindPart, kKinds> kinds;
     cell_shapes(vm, threads, wall_cell, volume, st, kinds);
     // Entries of 32 bits while a cell's index times 8 fits in them.
-    std::array<std::vector<double>, kKinds> values;
+    std::array<Ratios, kKinds> values;
     const std::array<RatioPart, kKinds> ratios = 8 * (vm.cell_count() + 1) <= std::numeric_limits<std::uint32_t>::max()
                                                      ? volume_ratios<std::uint32_t>(vm, volume, threads, values)
                                                      : volume_ratios<std::uint64_t>(vm, volume, threads, values);
@@ -575,12 +578,13 @@ VolumeStats volume_stats(const VolumeMesh& vm, int threads) {
         q.max_volume_ratio = r.max;
         q.volume_ratio_not_ok = r.not_ok;
         q.volume_ratio_bad = r.bad;
-        std::vector<double>& v = values[static_cast<std::size_t>(k)];
-        if (!v.empty()) {
+        const Ratios& v = values[static_cast<std::size_t>(k)];
+        if (v.size > 0) {
             // Nearest rank: the ceil(0.99 n)-th smallest.
-            const std::size_t rank = (99 * v.size() + 99) / 100 - 1;
-            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rank), v.end());
-            q.p99_volume_ratio = v[rank];
+            double* const first = v.values.get();
+            const std::size_t rank = (99 * v.size + 99) / 100 - 1;
+            std::nth_element(first, first + rank, first + v.size);
+            q.p99_volume_ratio = first[rank];
         }
     }
     return st;
