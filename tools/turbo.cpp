@@ -171,7 +171,7 @@ int mesh(int argc, char** argv) {
     turbo::MeshOptions options;
     turbo::cli::MeshFlags flags;
     std::string input, output;
-    bool msh22 = false, timings = false;
+    bool msh22 = false, timings = false, no_measures = false;
     po::options_description brief("turbo mesh options (--help-all: every option)");
     po::options_description rest;
     // clang-format off
@@ -180,7 +180,13 @@ int mesh(int argc, char** argv) {
          "output file; its extension decides the format: .om (the stack), or the volume mesh as "
          ".vtu, .msh, .cgns or .su2 (see turbo-extrude)");
     // clang-format on
-    rest.add_options()("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument");
+    // clang-format off
+    rest.add_options()
+        ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
+        ("no-measures", po::bool_switch(&no_measures),
+         "volume mesh: leave TurboGrid's measures of its cells out of the summary (for timing the method alone; "
+         "on 800,000 cells they take 0.2 s and 40 MB)");
+    // clang-format on
     turbo::cli::add_mesh_options(brief, rest, options, flags);
     // clang-format off
     brief.add_options()
@@ -209,6 +215,7 @@ int mesh(int argc, char** argv) {
     }
     if ((options.extrude.tets || msh22) && !volume)
         throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
+    if (no_measures && !volume) throw turbo::cli::UsageError("--no-measures goes with a volume mesh output");
     if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh)
         throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
@@ -243,7 +250,7 @@ int mesh(int argc, char** argv) {
     const turbo::MeshReport& report = result.report;
     turbo::cli::end_notes("turbo mesh", report, options);
     std::optional<Measures> measures;
-    if (volume && !common.quiet) {
+    if (volume && !common.quiet && !no_measures) {
         const auto t1 = std::chrono::steady_clock::now();
         measures.emplace();
         measures->stats = turbo::volume_stats(result.volume, common.threads);

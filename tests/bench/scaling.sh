@@ -1,6 +1,6 @@
 #!/bin/bash
 # scaling.sh BINDIR MESHES OUTDIR [SIZES [REPEATS]]: a timed tool run (not a test): rotor88 from the blade
-# file to a written .cgns at growing sizes (`turbo mesh --add 0 --threads 2 --timings`, no node
+# file to a written .cgns at growing sizes (`turbo mesh --add 0 --threads 2 --timings --no-measures`, no node
 # insertion). Writes OUTDIR/scaling.tsv (nodes, then microseconds per node: in
 # all and by stage), OUTDIR/memory.tsv (nodes, peak MB) and OUTDIR/scaling.png (turbo-plot
 # --curves), and prints a Markdown table: nodes, wall, per node, peak memory, stage seconds.
@@ -22,7 +22,7 @@ for size in "${sizes[@]:0:$count}"; do
     for ((r = 0; r < repeats; ++r)); do
         start=$(date +%s.%N)
         "$bin/turbo" mesh "$meshes/rotor88.blade" --layers "$layers" --ogrid "$ogrid" --growth 1.1 --first-cell 0.0005 \
-            --source-nodes "$source" --add 0 --threads 2 --timings -o "$dir/scaling.cgns" 2>"$dir/run"
+            --source-nodes "$source" --add 0 --threads 2 --timings --no-measures -o "$dir/scaling.cgns" 2>"$dir/run"
         end=$(date +%s.%N)
         w=$(echo "$end - $start" | bc -l)
         if [ -z "$wall" ] || [ "$(echo "$w < $wall" | bc -l)" = 1 ]; then
