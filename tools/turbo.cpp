@@ -1,6 +1,7 @@
 // turbo: the driver. `turbo mesh BLADE -o OUT` parses the options, runs the whole method
-// (turbo::mesh_blade, turbo/pipeline.h), prints its progress and summary on stderr and writes
-// the stack or the volume mesh. The same stages through the single tools give the same bytes.
+// (turbo::mesh_blade, turbo/pipeline.h), prints its progress and summary on stderr (with a
+// volume mesh, its cells' measures: turbo/volume_stats.h) and writes the stack or the volume
+// mesh. The same stages through the single tools give the same bytes.
 
 #include "cli.h"
 
@@ -10,6 +11,7 @@
 #include "turbo/stack_io.h"
 #include "turbo/volume_io.h"
 #include "turbo/volume_mesh.h"
+#include "turbo/volume_stats.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -66,8 +68,15 @@ private:
     const char* stage_ = "";
 };
 
-// The one-screen summary of the result.
-void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds, int threads) {
+// The 3-D cells' measures of the volume mesh, for the summary, and their time.
+struct Measures {
+    turbo::VolumeStats stats;
+    double seconds = 0.0;
+};
+
+// The one-screen summary of the result (with the volume mesh's measures if it was built).
+void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds,
+             const std::optional<Measures>& measures, int threads) {
     const auto q = turbo::stack_quality(st, threads);
     double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0, qmin = 180.0, qmax = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
@@ -97,6 +106,7 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
                  "  O-grid: min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads; periodic pair error "
                  "%.3g\n",
                  jac, qmin, qmax, bad_quads, per);
+    if (measures) std::fputs(turbo::cli::volume_measures_text(measures->stats, "  ").c_str(), stderr);
     std::fprintf(stderr, "  min tau by span:");
     for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))
         std::fprintf(stderr, " %.0f%%:%.3f", 100.0 * q[static_cast<std::size_t>(k)].span,
@@ -109,6 +119,7 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     };
     for (const turbo::StageTime& t : report.stages) time(t.stage.c_str(), t.seconds);
     time("write", write_seconds);
+    if (measures) time("measures", measures->seconds);
     std::fprintf(stderr, " total %.3f s\n", total);
     std::fprintf(stderr, "\n  the paper's Tables 1-2 (Kim & Cizmas 2002) and ours, over all layers:\n");
     std::fprintf(stderr, "  %-34s %9s %15s | %9s %17s %8s\n", "case", "paper tau", "paper angles", "ours tau",
@@ -122,11 +133,13 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     }
 }
 
-// turbo mesh --timings: every stage's wall time and share, node insertion's parts, peak memory.
-void print_timings(const turbo::MeshReport& report, double write_seconds) {
+// turbo mesh --timings: every stage's wall time and share, node insertion's parts, the summary's
+// measures of the volume mesh (without -q), peak memory.
+void print_timings(const turbo::MeshReport& report, double write_seconds, const std::optional<Measures>& measures) {
     std::vector<std::pair<std::string, double>> times;
     for (const turbo::StageTime& t : report.stages) times.emplace_back(t.stage, t.seconds);
     times.emplace_back("write", write_seconds);
+    if (measures) times.emplace_back("measures", measures->seconds);
     double total = 0.0;
     for (const auto& [stage, s] : times) total += s;
     rusage ru{};
@@ -162,7 +175,7 @@ int mesh(int argc, char** argv) {
     turbo::MeshOptions options;
     turbo::cli::MeshFlags flags;
     std::string input, output;
-    bool msh22 = false, timings = false;
+    bool msh22 = false, timings = false, no_measures = false;
     po::options_description brief("turbo mesh options (--help-all: every option)");
     po::options_description rest;
     // clang-format off
@@ -171,8 +184,14 @@ int mesh(int argc, char** argv) {
          "output file; its extension decides the format: .om (the stack), or the volume mesh as "
          ".vtu, .msh, .cgns or .su2 (see turbo-extrude)");
     // clang-format on
-    rest.add_options()("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")(
-        "msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)");
+    // clang-format off
+    rest.add_options()
+        ("input,i", po::value(&input), "blade file (.blade or BladeGen .inf); also the first argument")
+        ("msh2", po::bool_switch(&msh22), "volume mesh: .msh as Gmsh 2.2 (for OpenFOAM's gmshToFoam)")
+        ("no-measures", po::bool_switch(&no_measures),
+         "volume mesh: leave TurboGrid's measures of its cells out of the summary (for timing the method alone; "
+         "on 800,000 cells they take 0.2 s and 40 MB)");
+    // clang-format on
     turbo::cli::add_mesh_options(brief, rest, options, flags);
     // clang-format off
     brief.add_options()
@@ -200,6 +219,7 @@ int mesh(int argc, char** argv) {
     }
     if ((options.extrude.tets || msh22) && !volume)
         throw turbo::cli::UsageError("--tets and --msh2 go with a volume mesh output");
+    if (no_measures && !volume) throw turbo::cli::UsageError("--no-measures goes with a volume mesh output");
     if (msh22 && turbo::volume_format(output) != turbo::VolumeFormat::msh)
         throw turbo::cli::UsageError("--msh2 goes with -o MESH.msh");
     turbo::cli::check_output_folder(output);
@@ -233,8 +253,15 @@ int mesh(int argc, char** argv) {
     progress.done("write", output, write_seconds);
     const turbo::MeshReport& report = result.report;
     turbo::cli::end_notes("turbo mesh", report, options);
-    if (!common.quiet) summary(result.stack, report, write_seconds, common.threads);
-    if (timings) print_timings(report, write_seconds);
+    std::optional<Measures> measures;
+    if (volume && !common.quiet && !no_measures) {
+        const auto t1 = std::chrono::steady_clock::now();
+        measures.emplace();
+        measures->stats = turbo::volume_stats(result.volume, common.threads);
+        measures->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
+    if (!common.quiet) summary(result.stack, report, write_seconds, measures, common.threads);
+    if (timings) print_timings(report, write_seconds, measures);
     return 0;
 }
 
