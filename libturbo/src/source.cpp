@@ -470,10 +470,16 @@ void SourceBuilder::plan_layers() {
 }
 
 // The O-grids: the wall nodes spaced by the monitor (each layer its own), kept if every layer's
-// O-grid meets the quad limits; otherwise (or as tuning.wall says) resolved, one set of
-// parameters for every layer. A fold is reported for the lowest layer that folds.
+// O-grid meets the quad limits and the layers are evenly spaced; otherwise (or as tuning.wall
+// says) resolved, one set of parameters for every layer. (Each layer's own monitor moves a wall
+// node along the wall by up to a few microns from its neighbour's: nothing beside a layer step
+// of a percent of the span, a fold beside layers clustered to microns at an endwall.) A fold is
+// reported for the lowest layer that folds.
 void SourceBuilder::plan_ogrids() {
-    const WallSpacing choice = o.ogrid.tuning.wall;
+    bool even = true;
+    for (int k = 0; k + 1 < L; ++k) even = even && spans[k + 1] - spans[k] >= (1.0 - 1e-9) / (L - 1);
+    const WallSpacing choice =
+        o.ogrid.tuning.wall == WallSpacing::automatic && !even ? WallSpacing::resolved : o.ogrid.tuning.wall;
     const std::optional<std::string> monitor_fold =
         choice == WallSpacing::resolved ? std::optional<std::string>("") : build_ogrids(false);
     const bool monitor_ok = monitor_fold && monitor_fold->empty() &&
