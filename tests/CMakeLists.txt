@@ -4,7 +4,7 @@ include(GoogleTest)
 set(TURBO_MESHES_DIR ${PROJECT_SOURCE_DIR}/meshes)
 
 # One test program per module.
-foreach(module geometry layer_surface blade_io blade_surface preset quality ogrid source stack_io map submesh smooth polish relax swap refine extrude parallel preconditioner volume_stats)
+foreach(module geometry layer_surface blade_io blade_surface preset quality ogrid endwall source stack_io map submesh smooth polish relax swap refine extrude parallel preconditioner volume_stats)
     add_executable(test_${module} test_${module}.cpp)
     target_link_libraries(test_${module} PRIVATE turbo::turbo GTest::gtest_main turbo_warnings)
     target_compile_definitions(test_${module} PRIVATE TURBO_MESHES_DIR="${TURBO_MESHES_DIR}")
@@ -70,6 +70,13 @@ cli_test(quality.directory 1 "is a directory" ${QUALITY} ${TURBO_MESHES_DIR})
 cli_test(convert.needs_off 1 "give -o LAYER.off" ${CONVERT} -i x.om --layer 0 -o x.vtk)
 cli_test(plot.bad_extension 1 "unknown picture format" ${PLOT} -i ${TMP}/stack/direct.om -o ${TMP}/p.gif)
 set_tests_properties(cli.plot.bad_extension PROPERTIES DEPENDS cli.stack_tools)
+cli_test(plot.bad_zoom 1 "--zoom: expected le or te, got 'mid'" ${PLOT} -i ${TMP}/stack/direct.om --zoom mid -o ${TMP}/p.png)
+cli_test(plot.bad_zoom_size 1 "--zoom-size must lie in" ${PLOT} -i ${TMP}/stack/direct.om --zoom te --zoom-size 0 -o ${TMP}/p.png)
+set_tests_properties(cli.plot.bad_zoom cli.plot.bad_zoom_size PROPERTIES DEPENDS cli.stack_tools)
+# A window round the trailing edge: a picture, and not the one of the whole passage.
+add_test(NAME cli.plot.zoom
+         COMMAND sh -c "set -e; '${PLOT}' -i '${TMP}/stack/direct.om' --zoom te --zoom-size 0.02 -o '${TMP}/zoom.png'; '${PLOT}' -i '${TMP}/stack/direct.om' -o '${TMP}/whole.png'; [ -s '${TMP}/zoom.png' ]; ! cmp -s '${TMP}/zoom.png' '${TMP}/whole.png'")
+set_tests_properties(cli.plot.zoom PROPERTIES DEPENDS cli.stack_tools)
 # turbo-quality --volume: the stack's volume mesh extruded in memory, its certificate and
 # TurboGrid's measures per cell kind, as text and in the JSON; --tets splits it.
 add_test(NAME cli.quality.volume
@@ -150,6 +157,16 @@ add_test(NAME cli.mesh.volume_measures
          COMMAND sh -c "set -e; mkdir -p '${TMP}'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 0 -o '${TMP}/measures.vtu' 2>'${TMP}/measures.err' >/dev/null; grep -q 'measures of the 3-D cells (OK: face angles 15 .. 165 deg' '${TMP}/measures.err'; grep -q '^    hexahedra (O-grid), 2160: face angles [0-9.]* .. [0-9.]* deg, volume ratio max .* (240 wall cells: ' '${TMP}/measures.err'; grep -q '^    prisms (triangle region), [0-9]*: face angles' '${TMP}/measures.err'; [ $(grep -c '^      outside the OK limits (bad): face angle 0 (0) cells small, 0 (0) large; edge ratio 0 (0) cells' '${TMP}/measures.err') -eq 2 ]; grep -q 'measures [0-9.]* s, total' '${TMP}/measures.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 0 -o '${TMP}/measures.om' 2>'${TMP}/measures.err' >/dev/null; ! grep -q 'measures of the 3-D' '${TMP}/measures.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --layers 3 --add 0 --no-measures -o '${TMP}/measures.vtu' 2>'${TMP}/measures.err' >/dev/null; ! grep -q 'measures of the 3-D' '${TMP}/measures.err'")
 cli_test(mesh.no_measures_for_a_stack 1 "--no-measures goes with a volume mesh" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --no-measures -o ${TMP}/x.om)
 cli_test(mesh.no_output 1 "no output given" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade)
+cli_test(mesh.yplus_needs_reynolds 1 "--yplus needs --reynolds" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --yplus 1 -o ${TMP}/x.om)
+cli_test(mesh.reynolds_alone 1 "--reynolds goes with --yplus" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --reynolds 1e6 -o ${TMP}/x.om)
+cli_test(mesh.yplus_and_first_cell 1 "give --yplus or --first-cell, not both" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --yplus 1 --reynolds 1e6 --first-cell 0.001 -o ${TMP}/x.om)
+cli_test(mesh.bad_reynolds 1 "--reynolds must lie in \\[1e3, 1e10\\]" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --yplus 1 --reynolds 10 -o ${TMP}/x.om)
+cli_test(mesh.bad_yplus 1 "--yplus must lie in \\(0, 1000\\]" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --yplus -1 --reynolds 1e6 -o ${TMP}/x.om)
+cli_test(mesh.bad_ogrid_rows 1 "expected NIxNJ or NIxauto" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --ogrid 120xmany -o ${TMP}/x.om)
+# --yplus: the first cell in metres (cascade chord 0.12 m: 2.31e-5 of it), the rows chosen,
+# the endwalls clustered to it; --ogrid NIxauto with --first-cell; the thickness held (120x40).
+add_test(NAME cli.mesh.yplus
+         COMMAND sh -c "set -e; mkdir -p '${TMP}'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --yplus 1 --reynolds 1e6 --layers 5 --add 0 -o '${TMP}/yplus.om' 2>'${TMP}/yplus.err' >/dev/null; grep -q 'note: first cell 2.77295e-06 m (2.31079e-05 of the chord 0.12 m on layer 2 (span 0.5)) for y+ 1 at Re 1e+06 (flat-plate Cf 0.0037455); O-grid rows: [0-9]* nodes off the wall' '${TMP}/yplus.err'; grep -q 'note: the layers cluster at both endwalls to the first cell' '${TMP}/yplus.err'; grep -q 'O-grid 120x[0-9]*) =' '${TMP}/yplus.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/cascade.blade' --ogrid 120xauto --first-cell 1e-5 --layers 3 --add 0 -o '${TMP}/yplus.om' 2>'${TMP}/yplus.err' >/dev/null; grep -q 'note: O-grid rows: [0-9]* nodes off the wall' '${TMP}/yplus.err'; '${DRIVER}' mesh '${TURBO_MESHES_DIR}/rotor88.blade' --ogrid 120x40 --layers 3 --add 0 -o '${TMP}/yplus.om' 2>'${TMP}/yplus.err' >/dev/null; grep -q \"note: the O-grid's rows from [0-9]* on grow by .* instead of 1.2: its thickness, .* m, is held to 0.3 of the narrowest passage\" '${TMP}/yplus.err'")
 cli_test(mesh.bad_format 1 "unknown output format '.stl'" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade -o ${TMP}/x.stl)
 cli_test(mesh.tets_for_a_stack 1 "--tets and --msh2 go with a volume mesh" ${DRIVER} mesh ${TURBO_MESHES_DIR}/rotor88.blade --tets -o ${TMP}/x.om)
 cli_test(mesh.volume_missing_folder 1 "does not exist" ${DRIVER} mesh ${TURBO_MESHES_DIR}/cascade.blade -o /nonexistent/dir/x.cgns)

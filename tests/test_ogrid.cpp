@@ -3,8 +3,14 @@
 #include "turbo/layer_surface.h"
 #include "turbo/ogrid.h"
 #include "turbo/preset.h"
+#include "turbo/source.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace turbo;
 
@@ -78,10 +84,9 @@ TEST(OGrid, RejectsBadOptions) {
     EXPECT_THROW(build_ogrid(sec, 0.12, o, 0), InvalidInputError);
 }
 
-// Thin sections (2 .. 3 % thick) whose trailing-edge circle is smaller than the wall spacing:
-// the node at the trailing edge (u = 1, not the circle's downstream tip) has neighbours at
-// unequal distances and the chord's normal points back into the blade. These random blades'
-// O-grids folded at quad i = 59 before the safe normals (stress run seeds 69, 169, 180, 198).
+// Thin sections (2 .. 3 % thick) whose trailing-edge circle is smaller than the wall spacing
+// (stress run seeds 69, 169, 180, 198): at the defaults every layer's O-grid is valid, and
+// within the quad limits once the wall is resolved (WallSpacing::automatic picks it).
 TEST(OGrid, ValidAtSharpTrailingEdgesOfRandomBlades) {
     for (std::uint64_t seed : {69u, 169u, 180u, 198u}) {
         const RandomBlade rb = random_blade(seed);
@@ -93,11 +98,115 @@ TEST(OGrid, ValidAtSharpTrailingEdgesOfRandomBlades) {
             ASSERT_NO_THROW(g = build_ogrid(sec, chord_of(sec), OGridOptions{}, static_cast<int>(k)))
                 << "seed " << seed << " layer " << k;
             // The block as returned, measured independently of the marching's own check.
-            // (Its quality at the trailing edge is poor, max angles up to 179 deg, as on
-            // neighbouring layers that never folded: a 40 deg wedge met by one normal per node.)
             const OGridQuality q = ogrid_quality(g);
             EXPECT_EQ(q.invalid_quads, 0) << "seed " << seed << " layer " << k;
-            EXPECT_GT(q.min_jacobian_ratio, 0.0) << "seed " << seed << " layer " << k;
+            EXPECT_TRUE(ogrid_meets_limits(q))
+                << "seed " << seed << " layer " << k << ": Jacobian ratio " << q.min_jacobian_ratio << ", angles "
+                << q.min_angle << " .. " << q.max_angle;
         }
     }
+}
+
+namespace {
+// The wall-resolved settings users run: 200 x 40 nodes, a first cell of 2e-5 chord, growth 1.15.
+OGridOptions wall_resolved() {
+    OGridOptions o;
+    o.ni = 200;
+    o.nj = 40;
+    o.first_cell = 2e-5;
+    o.growth = 1.15;
+    o.tuning.wall = WallSpacing::resolved;
+    return o;
+}
+}  // namespace
+
+// At y+ ~ 1 the first row is one first cell off the wall at every node (to the rounding of
+// coordinates a million times larger), and every quad of every layer stays within the limits
+// (Jacobian ratio >= 0.2, angles 20 .. 160) on the presets and the thin random blades whose
+// O-grids used to fold (seeds 69, 169, 180, 198).
+TEST(OGrid, WallResolvedRowsKeepTheFirstCellAndTheQuadLimits) {
+    std::vector<std::pair<std::string, Blade>> blades;
+    for (const std::string& name : preset_names()) blades.emplace_back(name, generate_blade(preset(name)));
+    for (std::uint64_t seed : {69u, 169u, 180u, 198u})
+        blades.emplace_back("seed " + std::to_string(seed), generate_blade(random_blade(seed).design));
+    for (const auto& [name, definition] : blades) {
+        const BladeSurface blade(definition);
+        SourceOptions so;
+        so.layers = 11;
+        so.ogrid = wall_resolved();
+        so.ogrid.tuning.wall = WallSpacing::automatic;
+        const LayerStack st = build_source(blade, so);
+        for (int k = 0; k < st.layer_count(); ++k) {
+            const OGridBlock& g = st.layer(k).ogrid;
+            const OGridQuality q = ogrid_quality(g);
+            EXPECT_TRUE(ogrid_meets_limits(q)) << name << " layer " << k << ": Jacobian ratio " << q.min_jacobian_ratio
+                                               << ", angles " << q.min_angle << " .. " << q.max_angle;
+            const LayerSection sec = blade.section(st.layer(k).span);
+            const double h1 = 2e-5 * chord_of(sec);
+            for (int i = 0; i < g.ni; ++i) {
+                const double h = (g.at(i, 1) - g.at(i, 0)).norm() * sec.surface.scale(g.at(i, 0).x());
+                ASSERT_NEAR(h / h1, 1.0, 1e-6) << name << " layer " << k << " node " << i;
+            }
+        }
+    }
+}
+
+// The resolved wall: neighbouring spacings within tuning.wall_ratio (and a little for the
+// discrete steps), the same parameters on every layer so a node's place moves with the blade.
+TEST(OGrid, ResolvedWallIsGradedAndSharedByTheLayers) {
+    const BladeSurface blade(generate_blade(random_blade(180).design));
+    const LayerSection a = blade.section(0.0), b = blade.section(1e-6);
+    OGridOptions o = wall_resolved();
+    const std::vector<double> u = ogrid_wall_parameters({&a, &b}, o);
+    ASSERT_EQ(static_cast<int>(u.size()), o.ni);
+    EXPECT_EQ(u[0], 0.0);
+    EXPECT_EQ(u[static_cast<std::size_t>(o.ni / 2)], 1.0);
+    const std::vector<Vec2> wa = ogrid_wall(a, u), wb = ogrid_wall(b, u);
+    double ratio = 1.0, shift = 0.0;
+    for (std::size_t i = 0; i < wa.size(); ++i) {
+        const std::size_t n = (i + 1) % wa.size(), p = (i + wa.size() - 1) % wa.size();
+        const double s1 = (wa[n] - wa[i]).norm(), s0 = (wa[i] - wa[p]).norm();
+        ratio = std::max(ratio, std::max(s1 / s0, s0 / s1));
+        shift = std::max(shift, (wa[i] - wb[i]).norm());
+    }
+    EXPECT_LT(ratio, o.tuning.wall_ratio + 0.06);
+    EXPECT_LT(shift, 1e-5);  // the section itself moves by about 4e-7 per 1e-6 of span
+    EXPECT_LE(wall_turn(wa), 90.0);
+}
+
+// Rows that would be thicker than the room are grown less from the first third on; uniform
+// rows that do not fit are an error; nj = 0 picks the rows that reach the outer size.
+TEST(OGrid, HeightsAreHeldToTheRoom) {
+    OGridOptions o;
+    o.nj = 31;
+    o.growth = 1.2;
+    const OGridHeights free = plan_ogrid_heights(1e-4, o, 1e300, 1e300, "test");
+    EXPECT_FALSE(free.capped);
+    EXPECT_NEAR(free.h.back() / free.h.front(), std::pow(1.2, 29), 1e-9);
+    const OGridHeights held = plan_ogrid_heights(1e-4, o, 0.01, 1e300, "test");
+    EXPECT_TRUE(held.capped);
+    EXPECT_LE(held.thickness(), 0.01);
+    EXPECT_GT(held.thickness(), 0.0099);
+    EXPECT_EQ(held.h.front(), 1e-4);
+    EXPECT_LT(held.outer_growth, 1.2);
+    for (int j = 1; j < held.outer_from; ++j) EXPECT_NEAR(held.h[j] / held.h[j - 1], 1.2, 1e-12);
+    EXPECT_THROW(plan_ogrid_heights(1e-3, o, 0.02, 1e300, "test"), MeshingError);  // 30 x 1e-3 > 0.02
+    o.nj = 0;
+    const OGridHeights rows = plan_ogrid_heights(1e-6, o, 1e300, 1e-2, "test");
+    EXPECT_GE(rows.h.back(), 0.5 * o.tuning.outer_size * 1e-2);
+    EXPECT_LT(rows.h[rows.h.size() - 2], 0.5 * o.tuning.outer_size * 1e-2);
+}
+
+// The flat-plate estimate: Cf = (2 log10 Re - 0.65)^-2.3 = 0.003745 at Re 1e6, so y+ 1 is
+// 2.311e-5 of the chord; linear in y+.
+TEST(OGrid, YPlusFirstCell) {
+    double cf = 0.0;
+    EXPECT_NEAR(yplus_first_cell(1.0, 1e6, &cf), 2.3108e-5, 1e-8);
+    EXPECT_NEAR(cf, 0.0037455, 1e-7);
+    EXPECT_DOUBLE_EQ(yplus_first_cell(30.0, 1e6), 30.0 * yplus_first_cell(1.0, 1e6));
+    OGridOptions o;
+    o.yplus = 1.0;  // without reynolds
+    EXPECT_THROW(validate(o), InvalidOptionError);
+    o.reynolds = 1e6;
+    EXPECT_NO_THROW(validate(o));
 }

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
         namespace po = boost::program_options;
         turbo::cli::Common common;
         std::vector<std::string> inputs, labels, references;
-        std::string output, layers = "0";
+        std::string output, layers = "0", zoom;
         bool profile = false;
         std::string table;
         turbo::CurveAxes axes;
@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
             ("layers,l", po::value(&layers)->default_value(layers),
              "layers to draw side by side: comma-separated indices, 'hub', 'mid', 'tip' or 'all'")
             ("two-pitches", po::bool_switch(&o.two_pitches), "draw the passage twice, one pitch apart")
+            ("zoom", po::value(&zoom), "a window round one edge: le (leading) or te (trailing)")
+            ("zoom-size", po::value(&o.zoom_size)->default_value(o.zoom_size),
+             "--zoom: the window's half-width as a part of the chord")
             ("histogram", po::bool_switch(&o.histogram), "tau histograms of the layers instead")
             ("ribs-only", po::bool_switch(&o.ribs_only), "only the ribs and the blade")
             ("background", po::bool_switch(&o.background),
@@ -118,6 +121,9 @@ int main(int argc, char** argv) {
                                argc, argv, opts, common, pos))
             return 0;
         if (output.empty()) throw turbo::cli::UsageError("-o PICTURE is required");
+        if (!zoom.empty() && zoom != "le" && zoom != "te")
+            throw turbo::cli::UsageError("--zoom: expected le or te, got '" + zoom + "'");
+        o.zoom = zoom.empty() ? 0 : zoom[0] == 'l' ? 'l' : 't';
         if (!table.empty()) {
             if (!inputs.empty() || profile) throw turbo::cli::UsageError("--curves takes no stack");
             const std::vector<turbo::Curve> curves = read_curves(table);

@@ -87,6 +87,14 @@ void Canvas::panel(double x0, double y0, double w, double h, const Vec2& lo, con
     impl_->oy = y0 + h - 0.5 * (h - impl_->s * (hi.y() - lo.y())) + impl_->s * lo.y();
 }
 
+void Canvas::clip(double x0, double y0, double w, double h) {
+    cairo_reset_clip(impl_->cr);
+    cairo_rectangle(impl_->cr, x0, y0, w, h);
+    cairo_clip(impl_->cr);
+}
+
+void Canvas::unclip() { cairo_reset_clip(impl_->cr); }
+
 void Canvas::polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke, double lw) {
     if (pts.empty()) return;
     cairo_t* cr = impl_->cr;
@@ -278,8 +286,15 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
     const double period = st.period();
     Vec2 top = hi;
     top.y() += (copies - 1) * period;
-    cv.panel(x0, y0, w, h, lo, top);
     const OGridBlock& g = layer.ogrid;
+    if (o.zoom) {  // a square window round the edge, half as wide as zoom_size of the chord
+        const Vec2 le = g.at(0, 0), te = g.at(g.ni / 2, 0), c = o.zoom == 'l' ? le : te;
+        const Vec2 half = Vec2(1.0, 1.0) * (o.zoom_size * (te - le).norm());
+        lo = c - half;
+        top = c + half;
+        cv.clip(x0, y0, w, h);
+    }
+    cv.panel(x0, y0, w, h, lo, top);
     for (int c = 0; c < copies; ++c) {
         const Vec2 shift(0.0, c * period);
         // Blade and O-grid.
@@ -343,6 +358,7 @@ void draw_layer(Canvas& cv, const LayerStack& st, int k, double x0, double y0, d
             if (st.role(v) != VertexRole::interior && st.role(v) != VertexRole::interface && std::isfinite(P(v).x()))
                 cv.dot(P(v) + shift, 1.8, role_colour(st.role(v)));
     }
+    cv.unclip();
     char buf[128];
     std::snprintf(buf, sizeof buf, "layer %d, span %.1f %%%s", k, 100.0 * layer.span,
                   layer.interior_set ? "" : " (interior unset)");

@@ -166,6 +166,8 @@ void validate(const PlotOptions& o) {
     require(o.width >= 16 && o.width <= 20000, t, "width", "must be between 16 and 20000 pixels");
     require(o.height >= 16 && o.height <= 20000, t, "height", "must be between 16 and 20000 pixels");
     require(o.background_reference >= -1, t, "background_reference", "must be a layer or -1 (the source layer)");
+    require(o.zoom == 0 || o.zoom == 'l' || o.zoom == 't', t, "zoom", "must be 'l', 't' or 0");
+    require(o.zoom_size > 0.0 && o.zoom_size <= 10.0, t, "zoom_size", "must lie in (0, 10]");
 }
 
 void validate(const BladeSurfaceOptions& o) {

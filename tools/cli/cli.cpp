@@ -117,6 +117,7 @@ std::string flag_of(const std::string& field) {
         {"TetOptions::max_volume", "--max-volume"},
         {"PlotOptions::width", "--width"},
         {"PlotOptions::height", "--height"},
+        {"PlotOptions::zoom_size", "--zoom-size"},
     };
     for (const auto& [f, flag] : flags)
         if (field == f) return flag;
@@ -179,8 +180,11 @@ void add_source_options(po::options_description& main, po::options_description& 
          "target node count of the source mesh, O-grid ring excluded");
     // clang-format on
     rest.add_options()("reynolds", po::value(&o.ogrid.reynolds), "chord Reynolds number for --yplus")(
-        "cluster", po::value(&o.cluster)->default_value(o.cluster),
-        "first layer spacing at both endwalls as a span fraction (0: uniform)")(
+        "wall-spacing", po::value(&f.wall)->default_value("auto"),
+        "O-grid wall nodes: monitor (each layer by a smoothed curvature monitor), resolved (edges resolved, "
+        "spacing graded, the same on every layer) or auto (monitor where its O-grid keeps the quad limits on "
+        "evenly spaced layers)")("cluster", po::value(&o.cluster)->default_value(o.cluster),
+                                 "first layer spacing at both endwalls as a span fraction (0: uniform)")(
         "source-span", po::value(&o.tuning.source_span)->default_value(o.tuning.source_span),
         "span fraction of the source layer (the nearest layer is used)")(
         "inlet", po::value(&f.inlet),
@@ -223,6 +227,14 @@ void finish_source_options(SourceOptions& o, const SourceFlags& f) {
         }
         o.ogrid.ni = ni;
     }
+    if (f.wall == "auto")
+        o.ogrid.tuning.wall = WallSpacing::automatic;
+    else if (f.wall == "monitor")
+        o.ogrid.tuning.wall = WallSpacing::monitor;
+    else if (f.wall == "resolved")
+        o.ogrid.tuning.wall = WallSpacing::resolved;
+    else
+        throw UsageError("--wall-spacing: expected auto, monitor or resolved, got '" + f.wall + "'");
     o.ogrid.first_cell = f.first_cell_default;
     o.ogrid.first_cell_absolute = f.first_cell_absolute;
     if (!f.first_cell.empty()) {

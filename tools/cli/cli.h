@@ -108,6 +108,7 @@ Input read_input(const std::string& input);
 /// The source stage's options kept as text until checked (O-grid size, lengths with units).
 struct SourceFlags {
     std::string ogrid, first_cell, inlet, outlet;  ///< as given (empty: not given)
+    std::string wall = "auto";                     ///< --wall-spacing
     int ni = 0, nj = 0;                            ///< the defaults of --ogrid
     double first_cell_default = 0.0;               ///< and of --first-cell
     bool first_cell_absolute = false;

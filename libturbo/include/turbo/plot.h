@@ -34,6 +34,10 @@ public:
     /// \brief Selects the panel [x0, x0 + w] x [y0, y0 + h] of the page (pixels, y down) and
     /// maps the world box [lo, hi] into it keeping the aspect ratio.
     void panel(double x0, double y0, double w, double h, const Vec2& lo, const Vec2& hi);
+    /// \brief Draws only inside the panel [x0, x0 + w] x [y0, y0 + h] from now on (pixels).
+    void clip(double x0, double y0, double w, double h);
+    /// \brief Draws anywhere on the page again.
+    void unclip();
     void polygon(const std::vector<Vec2>& pts, const Colour* fill, const Colour* stroke, double line_width = 0.5);
     void polyline(const std::vector<Vec2>& pts, const Colour& stroke, double line_width = 1.0);
     void dot(const Vec2& p, double radius_px, const Colour& c);
@@ -60,6 +64,10 @@ struct PlotOptions {
     bool ribs_only = false;          ///< only the boundary ribs and the O-grid ring
     bool background = false;         ///< overlay the mapping's background blocks (background.h)
     int background_reference = -1;   ///< their reference layer (-1: the source layer)
+    /// \brief A window round one edge instead of the whole passage: 'l' the leading edge,
+    /// 't' the trailing edge, 0 none; zoom_size is its half-width as a part of the chord.
+    char zoom = 0;
+    double zoom_size = 0.05;  ///< (0, 10]
 };
 
 /// \brief Draws the given layers side by side: O-grid quads, triangles filled by tau on the
