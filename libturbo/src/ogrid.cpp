@@ -105,19 +105,21 @@ struct Side {
             phi.push_back(a);
         }
     }
-    // Arc length at parameter v, linear between the points, clamped to the side.
-    double s_at(double v) const {
+    // Arc length at parameter v, linear between the points, clamped to the side. `k` is where
+    // the search starts (a point at or before v), left at v's segment: rising queries walk.
+    double s_at(double v, std::size_t& k) const {
         if (v <= u.front()) return 0.0;
         if (v >= u.back()) return s.back();
-        const std::size_t k = static_cast<std::size_t>(std::upper_bound(u.begin(), u.end(), v) - u.begin()) - 1;
+        while (k + 2 < u.size() && u[k + 1] <= v) ++k;
         return s[k] + (v - u[k]) / (u[k + 1] - u[k]) * (s[k + 1] - s[k]);
     }
     // The unwrapped direction of the tangent (radians) at arc length t: linear between the
     // segments' midpoints, so each vertex's turn is spread over the halves of its two segments.
-    double angle(double t) const {
+    // `k` as for s_at.
+    double angle(double t, std::size_t& k) const {
         if (t <= mid.front()) return phi.front();
         if (t >= mid.back()) return phi.back();
-        const std::size_t k = static_cast<std::size_t>(std::upper_bound(mid.begin(), mid.end(), t) - mid.begin()) - 1;
+        while (k + 2 < mid.size() && mid[k + 1] <= t) ++k;
         return phi[k] + (t - mid[k]) / (mid[k + 1] - mid[k]) * (phi[k + 1] - phi[k]);
     }
 
@@ -133,11 +135,12 @@ std::vector<double> step_per_turn(const std::vector<const LayerSection*>& sectio
     const double du = 1.0 / static_cast<double>(m);
     for (const LayerSection* section : sections) {
         const Side side(*section, u0);
+        std::size_t at_lo = 0, at_hi = 0, turn_lo = 0, turn_hi = 0;  // the queries rise with k
         for (std::size_t k = 0; k < m; ++k) {
             const double c = u0 + (static_cast<double>(k) + 0.5) * du;
-            const double lo = side.s_at(c - 2.0 * du), hi = side.s_at(c + 2.0 * du);
+            const double lo = side.s_at(c - 2.0 * du, at_lo), hi = side.s_at(c + 2.0 * du, at_hi);
             if (!(hi > lo)) continue;
-            const double kappa = std::abs(side.angle(hi) - side.angle(lo)) / (hi - lo);
+            const double kappa = std::abs(side.angle(hi, turn_hi) - side.angle(lo, turn_lo)) / (hi - lo);
             const double dsdu = (hi - lo) / (std::min(c + 2.0 * du, u0 + 1.0) - std::max(c - 2.0 * du, u0));
             if (kappa > 0.0) b[k] = std::min(b[k], 1.0 / (kappa * dsdu));
         }
