@@ -3,7 +3,6 @@
 #include "turbo/layer_surface.h"
 #include "turbo/ogrid.h"
 #include "turbo/preset.h"
-#include "turbo/source.h"
 
 #include <gtest/gtest.h>
 
@@ -129,20 +128,24 @@ TEST(OGrid, WallResolvedRowsKeepTheFirstCellAndTheQuadLimits) {
     for (const std::string& name : preset_names()) blades.emplace_back(name, generate_blade(preset(name)));
     for (std::uint64_t seed : {69u, 169u, 180u, 198u})
         blades.emplace_back("seed " + std::to_string(seed), generate_blade(random_blade(seed).design));
+    const OGridOptions o = wall_resolved();
     for (const auto& [name, definition] : blades) {
         const BladeSurface blade(definition);
-        SourceOptions so;
-        so.layers = 11;
-        so.ogrid = wall_resolved();
-        so.ogrid.tuning.wall = WallSpacing::automatic;
-        const LayerStack st = build_source(blade, so);
-        for (int k = 0; k < st.layer_count(); ++k) {
-            const OGridBlock& g = st.layer(k).ogrid;
+        std::vector<LayerSection> sections;
+        for (double span : layer_spans(81, 2e-4)) sections.push_back(blade.section(span));  // issue 34's setting
+        std::vector<const LayerSection*> all;
+        for (const LayerSection& sec : sections) all.push_back(&sec);
+        const std::vector<double> u = ogrid_wall_parameters(all, o);
+        for (std::size_t k = 0; k < sections.size(); ++k) {
+            const LayerSection& sec = sections[k];
+            const std::vector<Vec2> wall = ogrid_wall(sec, u);
+            const double h1 = 2e-5 * chord_of(sec);
+            const OGridBlock g =
+                build_ogrid(sec, wall, plan_ogrid_heights(h1, o, 1e300, median_wall_spacing(sec, wall), "test"), o,
+                            static_cast<int>(k));
             const OGridQuality q = ogrid_quality(g);
             EXPECT_TRUE(ogrid_meets_limits(q)) << name << " layer " << k << ": Jacobian ratio " << q.min_jacobian_ratio
                                                << ", angles " << q.min_angle << " .. " << q.max_angle;
-            const LayerSection sec = blade.section(st.layer(k).span);
-            const double h1 = 2e-5 * chord_of(sec);
             for (int i = 0; i < g.ni; ++i) {
                 const double h = (g.at(i, 1) - g.at(i, 0)).norm() * sec.surface.scale(g.at(i, 0).x());
                 ASSERT_NEAR(h / h1, 1.0, 1e-6) << name << " layer " << k << " node " << i;

@@ -230,12 +230,21 @@ void quad_corners(const OGridBlock& g, int i, int j, Vec2 p[4]) {
 // Cross product of the two edges at corner c of quad p (positive: the corner is valid).
 double corner_cross(const Vec2 p[4], int c) { return cross(p[(c + 1) % 4] - p[c], p[(c + 3) % 4] - p[c]); }
 
+// 1 for a row of height h at most 20 times thinner than the front's spacing ds, (20 h / ds)^2
+// beyond: how much of the normals' smoothing and of the front's evening-out a row takes.
+double thin_row_fade(double h, double ds) {
+    if (!(ds > 20.0 * h)) return 1.0;
+    const double f = 20.0 * h / ds;
+    return f * f;
+}
+
 // Marches row j of `g` from row j - 1 by `height` metres. Each node moves along the normal of
 // the chord between its neighbours, smoothed over its neighbours' (more passes the farther from
 // the wall), and turned toward the bisector of its two edges' normals just as far as it takes to
-// leave both edges at 30 degrees or more. Away from the wall the new front is evened out (a
-// tangential Laplacian), each node moved by at most 1.5 times the row's height, and by less
-// where the front's spacing is more than 20 row heights (thin rows at the wall).
+// leave both edges at 30 degrees or more; the smoothing fades where the row is more than 20
+// times thinner than the front's spacing (thin_row_fade). Away from the wall the new front is
+// evened out (a tangential Laplacian), each node moved by at most 1.5 times the row's height,
+// and faded alike.
 void march_row(OGridBlock& g, int j, double height, const LayerSurface& layer, int smoothing) {
     const int n = g.ni;
     auto at = [&](int i) -> const Vec2& { return g.at((i + n) % n, j - 1); };
@@ -244,12 +253,20 @@ void march_row(OGridBlock& g, int j, double height, const LayerSurface& layer, i
         const Vec2 d = at(i + 1) - at(i - 1);
         normal[static_cast<std::size_t>(i)] = Vec2(d.y(), -d.x()).normalized();
     }
+    // Where the front is more than 20 row heights wide, a turned normal shears the thin quads:
+    // each node takes thin_row_fade of its neighbours' share.
+    std::vector<double> share(normal.size());
+    for (int i = 0; i < n; ++i) {
+        const double h = height / layer.scale(at(i).x()), ds = 0.5 * (at(i + 1) - at(i - 1)).norm();
+        share[static_cast<std::size_t>(i)] = 0.25 * thin_row_fade(h, ds);
+    }
     const int passes = std::min(smoothing, 2 * j);
     for (int pass = 0; pass < passes; ++pass) {
         for (int i = 0; i < n; ++i)
             tmp[static_cast<std::size_t>(i)] =
-                (normal[static_cast<std::size_t>(i)] + 0.25 * (normal[static_cast<std::size_t>((i + n - 1) % n)] +
-                                                               normal[static_cast<std::size_t>((i + 1) % n)]))
+                (normal[static_cast<std::size_t>(i)] +
+                 share[static_cast<std::size_t>(i)] * (normal[static_cast<std::size_t>((i + n - 1) % n)] +
+                                                       normal[static_cast<std::size_t>((i + 1) % n)]))
                     .normalized();
         normal.swap(tmp);
     }
@@ -279,7 +296,7 @@ void march_row(OGridBlock& g, int j, double height, const LayerSurface& layer, i
         const Vec2 &a = g.at((i + n - 1) % n, j), &b = g.at((i + 1) % n, j), &p = g.at(i, j);
         const Vec2 t = (b - a).normalized();
         const double h = height / layer.scale(p.x()), ds = 0.5 * (b - a).norm();
-        const double fade = ds > 20.0 * h ? (20.0 * h / ds) * (20.0 * h / ds) : 1.0;
+        const double fade = thin_row_fade(h, ds);
         tmp[static_cast<std::size_t>(i)] = p + t * std::clamp(0.25 * fade * t.dot(a + b - 2.0 * p), -1.5 * h, 1.5 * h);
     }
     for (int i = 0; i < n; ++i) g.at(i, j) = tmp[static_cast<std::size_t>(i)];
