@@ -232,7 +232,9 @@ struct Part {
 void shape_of_cells(const VolumeMesh& vm, const CellBlock& b, std::size_t begin, std::size_t end, std::size_t first,
                     const std::vector<char>& wall_cell, std::vector<double>& volume, Part& p) {
     const auto& X = vm.nodes;
-    const auto [cs, ncs] = corners(b.type);
+    const auto corner_list = corners(b.type);  // not a structured binding: lambdas below use it
+    const Corner* const cs = corner_list.first;
+    const std::size_t ncs = corner_list.second;
     const double scale = b.type == CellType::tet     ? std::numbers::sqrt2
                          : b.type == CellType::prism ? 2.0 / std::sqrt(3.0)
                                                      : 1.0;
