@@ -545,6 +545,7 @@ std::array<RatioPart, kKinds> volume_ratios(const VolumeMesh& vm, const std::vec
             a.not_ok += p.not_ok;
             a.bad += p.bad;
             a.max = std::max(a.max, p.max);
+            if (p.pairs == 0) continue;  // a kind without pairs may have no slots at all
             double* values = ratios[k].values.get();
             std::copy(values + at, values + at + p.pairs, values + ratios[k].size);
             ratios[k].size += p.pairs;
