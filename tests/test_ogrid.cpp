@@ -122,7 +122,7 @@ OGridOptions wall_resolved() {
 // At y+ ~ 1 the first row is one first cell off the wall at every node (to the rounding of
 // coordinates a million times larger), and every quad of every layer stays within the limits
 // (Jacobian ratio >= 0.2, angles 20 .. 160) on the presets and the thin random blades whose
-// O-grids used to fold (seeds 69, 169, 180, 198).
+// trailing-edge circles are smaller than the wall spacing (seeds 69, 169, 180, 198).
 TEST(OGrid, WallResolvedRowsKeepTheFirstCellAndTheQuadLimits) {
     std::vector<std::pair<std::string, Blade>> blades;
     for (const std::string& name : preset_names()) blades.emplace_back(name, generate_blade(preset(name)));

@@ -24,12 +24,7 @@ namespace {
 
 using namespace turbo;
 
-std::string json_number(double v) {
-    if (!std::isfinite(v)) return "null";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return buf;
-}
+using turbo::cli::json_number;
 
 // The volume mesh of a stack as turbo-extrude (or turbo mesh -o MESH.vtu) makes it: its
 // certificate and its figures.

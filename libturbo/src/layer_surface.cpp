@@ -298,6 +298,12 @@ double LayerSurface::m_at_axial(double z) const {
     throw InvalidInputError(os.str());
 }
 
+bool evenly_spaced(const std::vector<double>& spans) {
+    for (std::size_t k = 0; k + 1 < spans.size(); ++k)
+        if (spans[k + 1] - spans[k] < (1.0 - 1e-9) / static_cast<double>(spans.size() - 1)) return false;
+    return true;
+}
+
 std::vector<double> layer_spans(int count, double cluster_first) {
     if (count < 2)
         throw InvalidInputError("the number of layers must be at least 2 (got " + std::to_string(count) + ")");

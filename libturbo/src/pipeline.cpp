@@ -154,11 +154,9 @@ void run_refine(LayerStack& stack, const MeshOptions& o, Stages& stages, MeshRep
 void run_endwall(LayerStack& stack, const MeshOptions& o, Stages& stages, MeshReport& r) {
     EndwallOptions eo;
     eo.threads = o.threads;
-    bool clustered = false;
-    for (int k = 0; k + 1 < stack.layer_count(); ++k)
-        clustered =
-            clustered || stack.layer(k + 1).span - stack.layer(k).span < (1.0 - 1e-9) / (stack.layer_count() - 1);
-    if (!clustered) return;
+    std::vector<double> spans;
+    for (int k = 0; k < stack.layer_count(); ++k) spans.push_back(stack.layer(k).span);
+    if (evenly_spaced(spans)) return;
     stages.start("endwall");
     r.endwall = follow_endwalls(stack, eo);
     const auto q = overall_quality(stack, o.threads);

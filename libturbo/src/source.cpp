@@ -326,7 +326,7 @@ private:
     void choose_source_layer();
     void plan_layers();
     void plan_ogrids();
-    std::optional<std::string> build_ogrids(bool resolved);
+    std::string build_ogrids(bool resolved);
     std::vector<OGridHeights> plan_heights(const std::vector<Vec2>& wall, const std::vector<double>& width);
     void place_inlet_outlet();
     void plan_ribs();
@@ -371,6 +371,7 @@ private:
     std::vector<double> spacing;
     std::vector<double> chord;  // per layer, metres
     std::string heights_note, yplus_note;
+    std::vector<OGridQuality> ogrid_q;  // per layer, of the O-grids build_ogrids made
     const double grading;
     double h_far = 0.0;
     std::vector<int> by_m;
@@ -476,25 +477,22 @@ void SourceBuilder::plan_layers() {
 // of a percent of the span, a fold beside layers clustered to microns at an endwall.) A fold is
 // reported for the lowest layer that folds.
 void SourceBuilder::plan_ogrids() {
-    bool even = true;
-    for (int k = 0; k + 1 < L; ++k) even = even && spans[k + 1] - spans[k] >= (1.0 - 1e-9) / (L - 1);
-    const WallSpacing choice =
-        o.ogrid.tuning.wall == WallSpacing::automatic && !even ? WallSpacing::resolved : o.ogrid.tuning.wall;
-    const std::optional<std::string> monitor_fold =
-        choice == WallSpacing::resolved ? std::optional<std::string>("") : build_ogrids(false);
-    const bool monitor_ok = monitor_fold && monitor_fold->empty() &&
-                            std::all_of(plan.begin(), plan.end(),
-                                        [](const LayerPlan& p) { return ogrid_meets_limits(ogrid_quality(p.ogrid)); });
+    const WallSpacing choice = o.ogrid.tuning.wall == WallSpacing::automatic && !evenly_spaced(spans)
+                                   ? WallSpacing::resolved
+                                   : o.ogrid.tuning.wall;
+    const std::string monitor_fold = choice == WallSpacing::resolved ? std::string() : build_ogrids(false);
+    const bool monitor_ok = choice != WallSpacing::resolved && monitor_fold.empty() &&
+                            std::all_of(ogrid_q.begin(), ogrid_q.end(), ogrid_meets_limits);
     rep.ogrid_wall = "monitor";
     if (choice == WallSpacing::monitor || (choice == WallSpacing::automatic && monitor_ok)) {
-        if (!monitor_fold->empty()) throw MeshingError(*monitor_fold);
+        if (!monitor_fold.empty()) throw MeshingError(monitor_fold);
     } else {
         rep.ogrid_wall = "resolved";
-        const std::optional<std::string> fold = build_ogrids(true);
-        if (!fold->empty()) throw MeshingError(*fold);
+        const std::string fold = build_ogrids(true);
+        if (!fold.empty()) throw MeshingError(fold);
     }
     for (int k = 0; k < L; ++k) {
-        const OGridQuality q = ogrid_quality(plan[static_cast<std::size_t>(k)].ogrid);
+        const OGridQuality& q = ogrid_q[static_cast<std::size_t>(k)];
         rep.ogrid_min_angle = k == 0 ? q.min_angle : std::min(rep.ogrid_min_angle, q.min_angle);
         rep.ogrid_max_angle = k == 0 ? q.max_angle : std::max(rep.ogrid_max_angle, q.max_angle);
         rep.ogrid_min_jacobian_ratio =
@@ -512,8 +510,9 @@ void SourceBuilder::plan_ogrids() {
 }
 
 // Every layer's wall nodes (resolved: from one set of parameters), heights and O-grid, in
-// parallel; the message of the lowest layer whose O-grid folds, or empty.
-std::optional<std::string> SourceBuilder::build_ogrids(bool resolved) {
+// parallel, with their quality (ogrid_q); the message of the lowest layer whose O-grid folds,
+// or empty.
+std::string SourceBuilder::build_ogrids(bool resolved) {
     std::vector<std::vector<Vec2>> walls(static_cast<std::size_t>(L));
     std::vector<double> width(static_cast<std::size_t>(L));
     std::vector<double> u;
@@ -530,10 +529,12 @@ std::optional<std::string> SourceBuilder::build_ogrids(bool resolved) {
     });
     const std::vector<OGridHeights> heights = plan_heights(walls[static_cast<std::size_t>(src)], width);
     std::vector<std::string> fold(static_cast<std::size_t>(L));
+    ogrid_q.assign(static_cast<std::size_t>(L), OGridQuality{});
     detail::parallel_for(L, o.threads, [&](int k) {
         const auto i = static_cast<std::size_t>(k);
         try {
             plan[i].ogrid = build_ogrid(plan[i].section, walls[i], heights[i], og, k);
+            ogrid_q[i] = ogrid_quality(plan[i].ogrid);
         } catch (const MeshingError& e) {
             fold[i] = e.what();
         }

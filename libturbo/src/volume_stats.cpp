@@ -38,35 +38,32 @@ constexpr Face kTetFaces[] = {{0, 1, 2, -1}, {0, 1, 3, -1}, {0, 2, 3, -1}, {1, 2
 constexpr Face kPrismFaces[] = {{0, 1, 2, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
 constexpr Face kHexFaces[] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 
-template <std::size_t N>
-std::pair<const Corner*, std::size_t> corners_of(const Corner (&c)[N]) {
-    return {c, N};
+// A table and its length.
+template <class T, std::size_t N>
+std::pair<const T*, std::size_t> table(const T (&t)[N]) {
+    return {t, N};
 }
 std::pair<const Corner*, std::size_t> corners(CellType t) {
     switch (t) {
         case CellType::tet:
-            return corners_of(kTetCorners);
+            return table(kTetCorners);
         case CellType::prism:
-            return corners_of(kPrismCorners);
+            return table(kPrismCorners);
         case CellType::hex:
             break;
     }
-    return corners_of(kHexCorners);
-}
-template <std::size_t N>
-std::pair<const Face*, std::size_t> faces_of(const Face (&f)[N]) {
-    return {f, N};
+    return table(kHexCorners);
 }
 std::pair<const Face*, std::size_t> faces(CellType t) {
     switch (t) {
         case CellType::tet:
-            return faces_of(kTetFaces);
+            return table(kTetFaces);
         case CellType::prism:
-            return faces_of(kPrismFaces);
+            return table(kPrismFaces);
         case CellType::hex:
             break;
     }
-    return faces_of(kHexFaces);
+    return table(kHexFaces);
 }
 
 using Key = std::array<NodeId, 4>;  // sorted node ids, -1 first for a triangle

@@ -501,14 +501,14 @@ void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c) {
     validate(o);
 }
 
-namespace {
-
 std::string json_number(double v) {
     if (!std::isfinite(v)) return "null";
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);
     return buf;
 }
+
+namespace {
 
 struct Kind {
     const char* text;  // in the text

@@ -185,5 +185,7 @@ std::string volume_measures_text(const VolumeStats& s, const std::string& indent
 /// The same as one JSON object: "limits", then "hexahedra", "prisms" and "tetrahedra" with the
 /// fields of CellKindQuality by name (every kind, with 0 cells where it has none).
 std::string volume_measures_json(const VolumeStats& s);
+/// A number for JSON: %.10g, or null when not finite.
+std::string json_number(double v);
 
 }  // namespace turbo::cli

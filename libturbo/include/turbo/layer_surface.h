@@ -99,4 +99,8 @@ private:
 /// \throw InvalidInputError for count < 2 or cluster_first outside (0, 1/(count-1)].
 std::vector<double> layer_spans(int count, double cluster_first = 0.0);
 
+/// \brief Whether no two neighbouring spans of \p spans (ascending, from 0 to 1) are closer
+/// than the uniform spacing 1 / (count - 1): layers not clustered at an endwall.
+bool evenly_spaced(const std::vector<double>& spans);
+
 }  // namespace turbo
