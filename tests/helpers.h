@@ -3,6 +3,7 @@
 
 #include "turbo/blade.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -83,52 +84,61 @@ struct ExportOptions {
     char axis = 'Z';
     bool repeat_first_point = true;  ///< close each profile by repeating its first point
     bool stale_paths = true;         ///< name the curve files by paths that do not exist
+    // Quirks of real exports.
+    std::string line_end = "\n";  ///< "\r\n" for a Windows export
+    bool extra_column = false;    ///< a fourth column on every curve-file line
+    bool shroud_to_hub = false;   ///< the profiles listed from the shroud down
+    int repeat_point = 0;         ///< repeat this point (1-based) of every curve exactly, if > 0
+    bool blank_lines = false;     ///< blank lines and '#' comments between the points
 };
 
 /// Writes \p blade (annular) as a BladeGen .inf with hub, shroud and profile curve files.
 inline std::filesystem::path write_bladegen(const std::filesystem::path& dir, const Blade& blade,
                                             const ExportOptions& o = {}) {
-    const double f = o.units == "MM"   ? 1000.0
-                     : o.units == "CM" ? 100.0
-                     : o.units == "IN" ? 1.0 / 0.0254
-                     : o.units == "FT" ? 1.0 / 0.3048
-                                       : 1.0;
+    const double f = 1.0 / unit_scale(o.units, "ExportOptions");
+    const std::string& nl = o.line_end;
     // Inverse of the reader's permutation taking the axis to z.
     auto out = [&](std::ostream& os, const Vec3& p) {
         Vec3 q = p * f;
         if (o.axis == 'X') q = {q.z(), q.x(), q.y()};
         if (o.axis == 'Y') q = {q.y(), q.z(), q.x()};
-        os << q.x() << "\t" << q.y() << "\t" << q.z() << "\n";
+        os << q.x() << "\t" << q.y() << "\t" << q.z() << (o.extra_column ? "\t0" : "") << nl;
+    };
+    auto points = [&](std::ostream& os, const std::vector<Vec3>& c) {
+        for (std::size_t j = 0; j < c.size(); ++j) {
+            out(os, c[j]);
+            if (j + 1 == std::min(static_cast<std::size_t>(o.repeat_point), c.size())) out(os, c[j]);
+            if (o.blank_lines && j % 7 == 3) os << nl << "# a comment" << nl << "  \t" << nl;
+        }
     };
     auto curve = [&](const std::string& name, const std::vector<Vec2>& c) {
-        std::ofstream os(dir / name);
+        std::ofstream os(dir / name, std::ios::binary);
         os << std::setprecision(17);
-        for (const Vec2& p : c) out(os, Vec3(p.y(), 0.0, p.x()));
+        std::vector<Vec3> c3;
+        for (const Vec2& p : c) c3.emplace_back(p.y(), 0.0, p.x());
+        points(os, c3);
     };
     curve("hub.curve", blade.hub);
     curve("shroud.curve", blade.shroud);
     {
-        std::ofstream os(dir / "profile.curve");
+        std::ofstream os(dir / "profile.curve", std::ios::binary);
         os << std::setprecision(17);
-        for (std::size_t k = 0; k < blade.sections.size(); ++k) {
-            os << "# Profile " << k + 1 << " at " << std::fixed << std::setprecision(4)
-               << 100.0 * k / (blade.sections.size() - 1) << "%\n"
-               << std::defaultfloat << std::setprecision(17);
-            for (const Vec3& p : blade.sections[k].points) out(os, p);
+        const std::size_t K = blade.sections.size();
+        for (std::size_t i = 0; i < K; ++i) {
+            const std::size_t k = o.shroud_to_hub ? K - 1 - i : i;
+            os << "# Profile " << k + 1 << " at " << std::fixed << std::setprecision(4) << 100.0 * k / (K - 1) << "%"
+               << nl << std::defaultfloat << std::setprecision(17);
+            points(os, blade.sections[k].points);
             if (o.repeat_first_point) out(os, blade.sections[k].points.front());
         }
     }
     const std::string pre = o.stale_paths ? "C:\\Users\\designer\\export\\" : "";
-    std::ofstream inf(dir / "BladeGen.inf");
-    inf << "!======  CFX-BladeGen Export  ========\n"
-        << "Axis of Rotation: " << o.axis << "\n"
-        << "Number of Blade Sets: " << blade.blade_count << "\n"
-        << "Number of Blades Per Set: 1\n"
-        << "Geometry Units: " << o.units << "\n"
-        << "Blade 0 LE: EllipseEnd\nBlade 0 TE: EllipseEnd\n"
-        << "Hub Data File: " << pre << "hub.curve\n"
-        << "Shroud Data File: " << pre << "shroud.curve\n"
-        << "Profile Data File: " << pre << "profile.curve\n";
+    std::ofstream inf(dir / "BladeGen.inf", std::ios::binary);
+    inf << "!======  CFX-BladeGen Export  ========" << nl << "Axis of Rotation: " << o.axis << nl
+        << "Number of Blade Sets: " << blade.blade_count << nl << "Number of Blades Per Set: 1" << nl
+        << "Geometry Units: " << o.units << nl << "Blade 0 LE: EllipseEnd" << nl << "Blade 0 TE: EllipseEnd" << nl
+        << "Hub Data File: " << pre << "hub.curve" << nl << "Shroud Data File: " << pre << "shroud.curve" << nl
+        << "Profile Data File: " << pre << "profile.curve" << nl;
     return dir / "BladeGen.inf";
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
 #include <sstream>
 
 using namespace turbo;
@@ -122,11 +124,10 @@ TEST(NativeFormat, ValidationErrors) {
         {"nan", [](TextBlade& t) { t.sections[1][3].x() = NAN; }, "not a finite number"},
         {"inf", [](TextBlade& t) { t.hub[0].y() = INFINITY; }, "not a finite number"},
         {"too few points", [](TextBlade& t) { t.sections[1] = ellipse_section(1.25, 7); }, "at least 8"},
-        {"duplicate point", [](TextBlade& t) { t.sections[0][5] = t.sections[0][4]; }, "repeats the point"},
         {"open section", [](TextBlade& t) { t.sections[2].resize(25); }, "is open"},
         {"self-intersecting", [](TextBlade& t) { std::swap(t.sections[1][10], t.sections[1][30]); },
          "intersects itself"},
-        {"out of span order", [](TextBlade& t) { std::swap(t.sections[0], t.sections[2]); },
+        {"out of span order", [](TextBlade& t) { std::swap(t.sections[0], t.sections[1]); },
          "not above the section before"},
         {"crossing sections",
          [](TextBlade& t) {
@@ -139,7 +140,7 @@ TEST(NativeFormat, ValidationErrors) {
              t.sections[2] = ellipse_section(1.3, 40);
              t.sections.push_back(ellipse_section(1.5, 40));
          },
-         "crosses the section before it"},
+         "section 3 crosses section 2"},
         {"hub above shroud", [](TextBlade& t) { std::swap(t.hub, t.shroud); }, "above the shroud"},
         {"beyond extrapolation", [](TextBlade& t) { t.sections[0] = ellipse_section(1.1, 40); }, "at most 5 %"},
         {"single section", [](TextBlade& t) { t.sections.resize(1); }, "at least two"},
@@ -156,6 +157,61 @@ TEST(NativeFormat, ValidationErrors) {
         EXPECT_EQ(msg.rfind("t.blade", 0), 0u) << c.what << ": names no file: " << msg;
         EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": more than one line";
     }
+}
+
+TEST(NativeFormat, RepeatedPointsAreDroppedWithOneNotePerCurve) {
+    const TextBlade clean = TextBlade::simple();
+    TextBlade t = clean;
+    t.sections[0].insert(t.sections[0].begin() + 5, t.sections[0][4]);                            // exact
+    t.sections[0].insert(t.sections[0].begin() + 20, t.sections[0][19] + Vec3(1e-11, 0.0, 0.0));  // near
+    t.hub.insert(t.hub.begin() + 1, t.hub[0]);
+    std::istringstream a(t.str()), b(clean.str());
+    const Blade read = read_native_blade(a, "t.blade"), reference = read_native_blade(b, "t.blade");
+    // 4 header lines, hub from line 6: the repeat is point 2 on line 7; section 1 from line 13,
+    // its point 6 on line 18.
+    ASSERT_EQ(read.notes.size(), 2u);
+    EXPECT_EQ(read.notes[0], "t.blade:7: hub point 2 repeats the point before it; dropped");
+    EXPECT_EQ(read.notes[1], "t.blade:18: section 1 points 6, 21 repeat the points before them; dropped");
+    EXPECT_TRUE(reference.notes.empty());
+    ASSERT_EQ(read.hub.size(), reference.hub.size());
+    for (std::size_t k = 0; k < read.sections.size(); ++k) {
+        ASSERT_EQ(read.sections[k].points.size(), reference.sections[k].points.size());
+        for (std::size_t j = 0; j < read.sections[k].points.size(); ++j)
+            EXPECT_EQ(read.sections[k].points[j], reference.sections[k].points[j]);
+    }
+    // Points apart by more than 1e-9 of the curve's length are kept (and refused if they fold).
+    TextBlade apart = clean;
+    apart.sections[1][7] = apart.sections[1][6] + Vec3(0.0, 0.0, 1e-6);
+    std::istringstream c(apart.str());
+    EXPECT_TRUE(read_native_blade(c, "t.blade").notes.empty());
+}
+
+TEST(NativeFormat, SectionsListedFromShroudToHubAreTurnedRound) {
+    TextBlade t = TextBlade::simple();
+    std::istringstream a(t.str());
+    const Blade reference = read_native_blade(a, "t.blade");
+    std::reverse(t.sections.begin(), t.sections.end());
+    std::istringstream b(t.str());
+    const Blade read = read_native_blade(b, "t.blade");
+    ASSERT_EQ(read.notes.size(), 1u);
+    EXPECT_EQ(read.notes[0], "t.blade: the sections run from shroud to hub; read in reverse order");
+    for (std::size_t k = 0; k < read.sections.size(); ++k)
+        EXPECT_EQ(read.sections[k].points, reference.sections[k].points);
+    // Out of order but not reversed: refused.
+    std::swap(t.sections[0], t.sections[1]);
+    EXPECT_NE(error_of(t.str()).find("not above the section before"), std::string::npos) << error_of(t.str());
+}
+
+TEST(Units, WordsAndAbbreviationsInAnyCase) {
+    EXPECT_EQ(unit_scale("Millimeters", ""), 0.001);
+    EXPECT_EQ(unit_scale("MILLIMETRES", ""), 0.001);
+    EXPECT_EQ(unit_scale("mm", ""), 0.001);
+    EXPECT_EQ(unit_scale("Meter", ""), 1.0);
+    EXPECT_EQ(unit_scale("Centimeters", ""), 0.01);
+    EXPECT_EQ(unit_scale("Inches", ""), 0.0254);
+    EXPECT_EQ(unit_scale("FEET", ""), 0.3048);
+    EXPECT_THROW(unit_scale("furlong", "x"), InvalidInputError);
+    EXPECT_THROW(unit_scale("", "x"), InvalidInputError);
 }
 
 TEST(NativeFormat, MessagesNameTheLine) {
@@ -204,6 +260,71 @@ TEST_F(BladeGen, ReadsExportWithStalePathsAndUnits) {
             for (std::size_t k = 0; k < s.section_spans().size(); ++k)
                 EXPECT_NEAR(s.section_spans()[k], r.section_spans()[k], 1e-12);
         }
+}
+
+TEST_F(BladeGen, ReadsExportsWithTheirQuirks) {
+    // Each quirk alone, then all at once: the same blade surface as the clean export's, and one
+    // note for each thing tolerated.
+    const BladeSurface r(reference);
+    struct Case {
+        const char* name;
+        std::function<void(ExportOptions&)> quirk;
+        std::vector<std::string> notes;  // parts of the expected notes, in order
+    };
+    const std::vector<Case> cases = {
+        {"crlf", [](ExportOptions& o) { o.line_end = "\r\n"; }, {}},
+        {"blank", [](ExportOptions& o) { o.blank_lines = true; }, {}},
+        {"words", [](ExportOptions& o) { o.units = "Millimeters"; }, {}},
+        {"columns",
+         [](ExportOptions& o) { o.extra_column = true; },
+         {"hub.curve:1: 4 columns; the first three read as x y z", "shroud.curve:1: 4 columns",
+          "profile.curve:2: 4 columns"}},
+        {"reversed",
+         [](ExportOptions& o) { o.shroud_to_hub = true; },
+         {"profile.curve: the sections run from shroud to hub; read in reverse order"}},
+        {"repeat",
+         [](ExportOptions& o) { o.repeat_point = 3; },
+         {"hub.curve:3: hub point 3 repeats", "shroud.curve:3: shroud point 3 repeats",
+          "profile.curve:5: section 1 (Profile 1 at 0.0000%) point 4 repeats"}},
+        {"all",
+         [](ExportOptions& o) {
+             o.line_end = "\r\n";
+             o.blank_lines = true;
+             o.units = "millimetres";
+             o.shroud_to_hub = true;
+             o.repeat_point = 12;
+             o.repeat_first_point = false;
+         },
+         {"hub point 3 repeats", "shroud point 3 repeats", "(Profile 11 at 100.0000%) point 13 repeats",
+          "the sections run from shroud to hub"}},
+    };
+    for (const Case& c : cases) {
+        ExportOptions o;
+        c.quirk(o);
+        const Blade b = read_blade(write_bladegen(temp_dir(std::string("quirk-") + c.name), reference, o).string());
+        std::size_t profile_notes = 0;
+        for (const std::string& n : b.notes) profile_notes += n.find("(Profile") != std::string::npos;
+        ASSERT_EQ(b.sections.size(), reference.sections.size()) << c.name;
+        const BladeSurface s(b);
+        for (double span : {0.0, 0.37, 1.0}) {
+            const LayerSection x = s.section(span), y = r.section(span);
+            ASSERT_EQ(x.points.size(), y.points.size()) << c.name;
+            for (std::size_t i = 0; i < x.points.size(); i += 13)
+                EXPECT_NEAR((x.points[i] - y.points[i]).norm(), 0.0, 1e-12) << c.name << " span " << span;
+        }
+        std::size_t at = 0;
+        for (const std::string& part : c.notes) {
+            while (at < b.notes.size() && b.notes[at].find(part) == std::string::npos) ++at;
+            EXPECT_LT(at, b.notes.size()) << c.name << ": no note '" << part << "' in order, first note '"
+                                          << (b.notes.empty() ? "" : b.notes.front()) << "'";
+        }
+        if (c.notes.empty()) {
+            EXPECT_TRUE(b.notes.empty()) << c.name << ": " << b.notes.front();
+        }
+        if (std::string(c.name) == "repeat" || std::string(c.name) == "all") {
+            EXPECT_EQ(profile_notes, reference.sections.size()) << c.name;  // one per section
+        }
+    }
 }
 
 TEST_F(BladeGen, SpansComeFromGeometryNotLabels) {

@@ -94,6 +94,77 @@ TEST(BladeSurface, SectionsNotOnLayerSurfaces) {
     EXPECT_FALSE(find_self_intersection(hub.points));
 }
 
+namespace {
+// Sections cut on planes inclined to the axis (r rising by `tilt` per unit of z), mean radii
+// from 1.0 to 1.5 every 0.125: with tilt 2 over a chord of about 0.1 each spans about 0.18 of radius, so
+// neighbouring span ranges overlap.
+TextBlade inclined_sections(double tilt) {
+    TextBlade t;
+    int k = 0;
+    for (double r : {1.0, 1.125, 1.25, 1.375, 1.5}) {
+        std::vector<Vec3> pts = ellipse_section(r, 60, 0.05, 0.01, 0.1 * k++);
+        for (Vec3& p : pts) {
+            const double th = std::atan2(p.y(), p.x()), rr = r + tilt * p.z();
+            p = {rr * std::cos(th), rr * std::sin(th), p.z()};
+        }
+        t.sections.push_back(pts);
+    }
+    return t;
+}
+}  // namespace
+
+TEST(BladeSurface, SectionsWithOverlappingSpanRangesAreLoftedInTheirOrder) {
+    TextBlade t = inclined_sections(2.0);
+    std::istringstream in(t.str());
+    const Blade blade = read_native_blade(in, "inclined.blade");
+    const BladeSurface surface(blade);
+    const MeridionalMap& map = surface.meridional();
+    // The span ranges overlap, as meant.
+    auto range = [&](std::size_t k) {
+        double lo = 1e9, hi = -1e9;
+        for (const Vec3& p : blade.sections[k].points) {
+            const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
+            lo = std::min(lo, s), hi = std::max(hi, s);
+        }
+        return std::make_pair(lo, hi);
+    };
+    for (std::size_t k = 1; k < blade.sections.size(); ++k) EXPECT_LT(range(k).first, range(k - 1).second);
+    // The surface passes through every input point, at its own span and parameter.
+    for (std::size_t k = 0; k < blade.sections.size(); ++k) {
+        const auto& u = surface.section_parameters(k);
+        for (std::size_t j = 0; j < blade.sections[k].points.size(); j += 5) {
+            const Vec3& p = blade.sections[k].points[j];
+            const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
+            const LayerSection sec = surface.section(s);
+            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9) << "section " << k + 1 << " point " << j + 1;
+        }
+    }
+    for (double s : {0.0, 0.3, 0.5, 1.0}) {
+        const LayerSection sec = surface.section(s);
+        EXPECT_GT(signed_area(sec.points), 0.0) << s;
+        EXPECT_FALSE(find_self_intersection(sec.points)) << s;
+    }
+}
+
+TEST(BladeSurface, RefusesSectionsThatCrossIn3D) {
+    // The third section tilted the other way, so that its leading edge dips below the second's.
+    TextBlade t = inclined_sections(2.0);
+    for (Vec3& p : t.sections[2]) {
+        const double th = std::atan2(p.y(), p.x()), r = std::hypot(p.x(), p.y()) - 4.0 * p.z();
+        p = {r * std::cos(th), r * std::sin(th), p.z()};
+    }
+    std::istringstream in(t.str());
+    try {
+        (void)read_native_blade(in, "crossing.blade");
+        ADD_FAILURE() << "accepted sections that cross";
+    } catch (const InvalidInputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("crossing.blade:"), std::string::npos) << m;
+        EXPECT_NE(m.find("section 3 crosses section 2"), std::string::npos) << m;
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+}
+
 TEST(BladeSurface, RefusesBladeOverlappingItsNeighbour) {
     TextBlade t = TextBlade::simple();
     t.machine = "annular 400";  // pitch 0.9 deg: the sections overlap their neighbours

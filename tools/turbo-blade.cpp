@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
         }
         if (!output.empty()) throw turbo::cli::UsageError("-o goes with --preset or --random");
         if (layers < 0 || layers == 1) throw turbo::cli::UsageError("--layers must be 0 or at least 2");
-        const turbo::BladeSurface surface(turbo::read_blade(info));
+        const turbo::BladeSurface surface(turbo::cli::read_blade("turbo-blade", info, common.quiet));
         const std::vector<double> spans = layers ? turbo::layer_spans(layers, cluster) : std::vector<double>{};
         std::ostringstream text;
         report(text, info, surface, spans);

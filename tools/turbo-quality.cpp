@@ -75,6 +75,7 @@ void report_stack(const LayerStack& st, bool json, const std::optional<VolumeRep
     int set = 0;
     for (const LayerQuality& l : q) {
         all.periodic_error = std::max(all.periodic_error, l.periodic_error);
+        if (l.set) all.rib_turning = std::max(all.rib_turning, l.rib_turning);
         all.ogrid.min_jacobian_ratio = std::min(all.ogrid.min_jacobian_ratio, l.ogrid.min_jacobian_ratio);
         all.ogrid.min_angle = std::min(all.ogrid.min_angle, l.ogrid.min_angle);
         all.ogrid.max_angle = std::max(all.ogrid.max_angle, l.ogrid.max_angle);
@@ -97,8 +98,8 @@ void report_stack(const LayerStack& st, bool json, const std::optional<VolumeRep
             if (l.set)
                 os << ", \"min_tau\": " << json_number(l.min_tau) << ", \"mean_tau\": " << json_number(l.mean_tau)
                    << ", \"p1_tau\": " << json_number(l.p1_tau) << ", \"inverted\": " << l.inverted
-                   << ", \"min_angle\": " << json_number(l.min_angle)
-                   << ", \"max_angle\": " << json_number(l.max_angle);
+                   << ", \"min_angle\": " << json_number(l.min_angle) << ", \"max_angle\": " << json_number(l.max_angle)
+                   << ", \"rib_turning\": " << json_number(l.rib_turning);
             os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(l.ogrid.min_jacobian_ratio)
                << ", \"min_angle\": " << json_number(l.ogrid.min_angle)
                << ", \"max_angle\": " << json_number(l.ogrid.max_angle)
@@ -108,8 +109,8 @@ void report_stack(const LayerStack& st, bool json, const std::optional<VolumeRep
         os << "\n],\n\"overall\": {\"layers\": " << q.size() << ", \"set_layers\": " << set;
         if (set)
             os << ", \"min_tau\": " << json_number(all.min_tau) << ", \"inverted\": " << all.inverted
-               << ", \"min_angle\": " << json_number(all.min_angle)
-               << ", \"max_angle\": " << json_number(all.max_angle);
+               << ", \"min_angle\": " << json_number(all.min_angle) << ", \"max_angle\": " << json_number(all.max_angle)
+               << ", \"rib_turning\": " << json_number(all.rib_turning);
         os << ", \"ogrid\": {\"min_jacobian_ratio\": " << json_number(all.ogrid.min_jacobian_ratio)
            << ", \"min_angle\": " << json_number(all.ogrid.min_angle)
            << ", \"max_angle\": " << json_number(all.ogrid.max_angle)
@@ -120,7 +121,7 @@ void report_stack(const LayerStack& st, bool json, const std::optional<VolumeRep
     } else {
         char buf[256];
         os << "layer   span%  nodes  tris   min_tau  mean_tau    p1_tau  inv  min_ang  max_ang | "
-              "quad_jac  q_min_ang  q_max_ang bad | periodic_err\n";
+              "quad_jac  q_min_ang  q_max_ang bad | periodic_err rib_turn\n";
         for (const LayerQuality& l : q) {
             if (l.set)
                 std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9.4f %9.4f %9.4f %4d %8.2f %8.2f", l.layer,
@@ -130,14 +131,20 @@ void report_stack(const LayerStack& st, bool json, const std::optional<VolumeRep
                 std::snprintf(buf, sizeof buf, "%5d %7.2f %6d %5d %9s %9s %9s %4s %8s %8s", l.layer, 100 * l.span,
                               l.nodes, l.triangles, "unset", "-", "-", "-", "-", "-");
             os << buf;
-            std::snprintf(buf, sizeof buf, " | %8.4f %10.2f %10.2f %3d | %.3g\n", l.ogrid.min_jacobian_ratio,
+            std::snprintf(buf, sizeof buf, " | %8.4f %10.2f %10.2f %3d | %12.3g", l.ogrid.min_jacobian_ratio,
                           l.ogrid.min_angle, l.ogrid.max_angle, l.ogrid.invalid_quads, l.periodic_error);
+            os << buf;
+            if (l.set)
+                std::snprintf(buf, sizeof buf, " %8.2f\n", l.rib_turning);
+            else
+                std::snprintf(buf, sizeof buf, " %8s\n", "-");
             os << buf;
         }
         if (set)
             std::snprintf(buf, sizeof buf,
-                          "overall: %zu layers (%d set): min tau %.4f, %d inverted, angles %.2f .. %.2f deg; ",
-                          q.size(), set, all.min_tau, all.inverted, all.min_angle, all.max_angle);
+                          "overall: %zu layers (%d set): min tau %.4f, %d inverted, angles %.2f .. %.2f deg, "
+                          "periodic rib turning at most %.2f deg; ",
+                          q.size(), set, all.min_tau, all.inverted, all.min_angle, all.max_angle, all.rib_turning);
         else
             std::snprintf(buf, sizeof buf, "overall: %zu layers (none set); ", q.size());
         os << buf;

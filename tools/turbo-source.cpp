@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
         turbo::cli::check_binary_stdout(output, "a stack");
 
         const auto t0 = std::chrono::steady_clock::now();
-        const turbo::BladeSurface blade(turbo::read_blade(input));
+        const turbo::BladeSurface blade(turbo::cli::read_blade("turbo-source", input, common.quiet));
         turbo::SourceReport report;
         o.threads = common.threads;
         const turbo::LayerStack stack = turbo::build_source(blade, o, &report);

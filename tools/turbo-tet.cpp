@@ -282,7 +282,7 @@ turbo::LayerStack mesh_blade(const std::string& blade, int threads, const std::v
     }
     options.volume = false;  // extruded below, timed apart
     options.paper_rows = false;
-    const turbo::Blade definition = turbo::read_blade(blade);
+    const turbo::Blade definition = turbo::cli::read_blade("turbo-tet", blade, common.quiet);
     say("meshing " + blade + " as turbo mesh does");
     PeakMemory mem;
     const auto t0 = Clock::now();

@@ -228,7 +228,7 @@ int mesh(int argc, char** argv) {
     options.paper_rows = !common.quiet;
 
     Progress progress(common.quiet);
-    const turbo::Blade blade = turbo::read_blade(input);
+    const turbo::Blade blade = turbo::cli::read_blade("turbo mesh", input, common.quiet);
     // A failure of the method (exit 2) names the stage it happened in, then the layer and the cell.
     std::optional<turbo::MeshResult> meshed;
     try {

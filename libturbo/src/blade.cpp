@@ -14,11 +14,19 @@ double Blade::period() const {
 double unit_scale(const std::string& units, const std::string& where) {
     std::string u = units;
     std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (u == "m") return 1.0;
-    if (u == "cm") return 0.01;
-    if (u == "mm") return 0.001;
-    if (u == "in") return 0.0254;
-    if (u == "ft") return 0.3048;
+    // The abbreviations and the words exports write, singular or plural, metre or meter.
+    struct Unit {
+        const char* name;
+        double metres;
+    };
+    static constexpr Unit units_known[] = {
+        {"m", 1.0},      {"meter", 1.0},        {"meters", 1.0},        {"metre", 1.0},        {"metres", 1.0},
+        {"cm", 0.01},    {"centimeter", 0.01},  {"centimeters", 0.01},  {"centimetre", 0.01},  {"centimetres", 0.01},
+        {"mm", 0.001},   {"millimeter", 0.001}, {"millimeters", 0.001}, {"millimetre", 0.001}, {"millimetres", 0.001},
+        {"in", 0.0254},  {"inch", 0.0254},      {"inches", 0.0254},     {"ft", 0.3048},        {"foot", 0.3048},
+        {"feet", 0.3048}};
+    for (const Unit& k : units_known)
+        if (u == k.name) return k.metres;
     throw InvalidInputError(where + ": unknown length unit '" + units + "' (expected m, cm, mm, in or ft)");
 }
 

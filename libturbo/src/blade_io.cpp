@@ -2,6 +2,7 @@
 
 #include "turbo/blade_surface.h"
 #include "turbo/error.h"
+#include "turbo/layer_surface.h"
 
 #include <algorithm>
 #include <cctype>
@@ -88,10 +89,12 @@ std::optional<double> parse_double(const std::string& s) {
     return v;
 }
 
-// Numbers of a point line: exactly `n` finite numbers.
-std::vector<double> numbers(const LineReader& r, const std::string& line, std::size_t n, const char* what) {
+// Numbers of a point line: exactly `n` finite numbers, or at least `n` when \p extra_columns
+// (all of them read, the first `n` returned).
+std::vector<double> numbers(const LineReader& r, const std::string& line, std::size_t n, const char* what,
+                            bool extra_columns = false) {
     const std::vector<std::string> t = tokens(line);
-    if (t.size() != n)
+    if (t.size() < n || (t.size() > n && !extra_columns))
         r.fail(std::string("expected ") + std::to_string(n) + " numbers (" + what + "), got '" + line + "'");
     std::vector<double> v;
     for (const std::string& s : t) {
@@ -100,6 +103,7 @@ std::vector<double> numbers(const LineReader& r, const std::string& line, std::s
         if (!std::isfinite(*d)) r.fail("'" + s + "' is not a finite number");
         v.push_back(*d);
     }
+    v.resize(n);
     return v;
 }
 
@@ -121,7 +125,78 @@ void drop_closing_point(std::vector<Vec3>& pts) {
     while (pts.size() >= 2 && (pts.back() - pts.front()).norm() <= 1e-9 * size) pts.pop_back();
 }
 
-void validate(const Blade& blade) { (void)BladeSurface(blade); }
+// Drops every point that repeats the point kept before it to within 1e-9 of the curve's length
+// (exports repeat points exactly or to their print precision), with one note per curve naming
+// the file line of the first and the points dropped. \p lines holds each point's line in
+// \p file; \p what names the curve.
+template <class P>
+void drop_repeated_points(std::vector<P>& pts, const std::vector<int>& lines, const std::string& file,
+                          const std::string& what, std::vector<std::string>& notes) {
+    double length = 0.0;
+    for (std::size_t i = 1; i < pts.size(); ++i) length += (pts[i] - pts[i - 1]).norm();
+    std::vector<P> kept;
+    kept.reserve(pts.size());
+    std::vector<std::size_t> dropped;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (!kept.empty() && (pts[i] - kept.back()).norm() <= 1e-9 * length)
+            dropped.push_back(i);
+        else
+            kept.push_back(pts[i]);
+    }
+    if (dropped.empty()) return;
+    pts = std::move(kept);
+    std::string note = file + ":" + std::to_string(lines[dropped.front()]) + ": " + what;
+    if (dropped.size() == 1) {
+        notes.push_back(note + " point " + std::to_string(dropped.front() + 1) +
+                        " repeats the point before it; dropped");
+        return;
+    }
+    note += " points";
+    constexpr std::size_t listed = 6;
+    for (std::size_t i = 0; i < std::min(dropped.size(), listed); ++i)
+        note += (i ? ", " : " ") + std::to_string(dropped[i] + 1);
+    if (dropped.size() > listed) note += ", ... (" + std::to_string(dropped.size()) + " in all)";
+    notes.push_back(note + " repeat the points before them; dropped");
+}
+
+std::string section_name(std::size_t k, const BladeSection& s) {
+    std::string name = "section " + std::to_string(k + 1);
+    if (!s.label.empty()) name += " (" + s.label + ")";
+    return name;
+}
+
+// Mean span fraction of a section's points.
+double mean_span(const Blade& b, const MeridionalMap& map, const BladeSection& s) {
+    double sum = 0.0;
+    for (const Vec3& p : s.points) {
+        const Vec2 mer = b.kind == MachineKind::annular ? Vec2(p.z(), std::hypot(p.x(), p.y())) : Vec2(p.x(), p.z());
+        sum += map.to_ts(mer).y();
+    }
+    return sum / static_cast<double>(s.points.size());
+}
+
+// Exports list the sections from hub to shroud or from shroud to hub; sections that run
+// strictly downwards in span are turned round, with a note.
+void order_hub_to_shroud(Blade& b) {
+    if (b.sections.size() < 2) return;
+    for (const BladeSection& s : b.sections)
+        for (const Vec3& p : s.points)
+            if (!p.allFinite()) return;  // refused with its line by the validation
+    const MeridionalMap map(b);
+    double before = mean_span(b, map, b.sections.front());
+    for (std::size_t k = 1; k < b.sections.size(); ++k) {
+        const double here = mean_span(b, map, b.sections[k]);
+        if (!(here < before)) return;
+        before = here;
+    }
+    std::reverse(b.sections.begin(), b.sections.end());
+    b.notes.push_back(b.sections.back().file + ": the sections run from shroud to hub; read in reverse order");
+}
+
+void validate(Blade& blade) {
+    order_hub_to_shroud(blade);
+    (void)BladeSurface(blade);
+}
 
 void scale_blade(Blade& b, double f) {
     for (Vec2& p : b.hub) p *= f;
@@ -190,13 +265,16 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
             if (t.size() != 2) r.fail("'" + key + "' needs the number of (z r) points");
             const long n = parse_count(r, t[1], "the point count");
             (key == "hub" ? b.hub_line : b.shroud_line) = r.number();
+            std::vector<int> lines;
             for (long i = 0; i < n; ++i) {
                 if (!r.next(line))
                     throw InvalidInputError(name + ": truncated: the " + key + " curve has " + std::to_string(i) +
                                             " of " + std::to_string(n) + " points");
                 const auto v = numbers(r, line, 2, "z r");
                 curve.emplace_back(v[0], v[1]);
+                lines.push_back(r.number());
             }
+            drop_repeated_points(curve, lines, name, key, b.notes);
         } else if (key == "span") {
             if (t.size() != 3) r.fail("'span' needs two values: z of the hub and shroud planes");
             const auto v = numbers(r, line.substr(4), 2, "z_hub z_shroud");
@@ -211,6 +289,7 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
             const auto lab = line.find(t[1], 7) + t[1].size();
             s.label = trim(line.substr(lab));
             s.points.reserve(static_cast<std::size_t>(std::min(n, 4096L)));
+            std::vector<int> lines;
             for (long i = 0; i < n; ++i) {
                 if (!r.next(line))
                     throw InvalidInputError(name + ": truncated: section " + std::to_string(b.sections.size() + 1) +
@@ -218,7 +297,9 @@ Blade read_native_blade(std::istream& in, const std::string& name) {
                 if (i == 0) s.line = r.number();
                 const auto v = numbers(r, line, 3, "x y z");
                 s.points.emplace_back(v[0], v[1], v[2]);
+                lines.push_back(r.number());
             }
+            drop_repeated_points(s.points, lines, name, section_name(b.sections.size(), s), b.notes);
             drop_closing_point(s.points);
             b.sections.push_back(std::move(s));
         } else {
@@ -249,8 +330,10 @@ struct CurveFile {
         std::string label;
         int line = 0;
         std::vector<Vec3> points;
+        std::vector<int> lines;  // of each point
     };
     std::vector<Part> parts;
+    std::vector<std::string> notes;
 };
 
 CurveFile read_curve_file(const std::string& path, bool split_profiles) {
@@ -261,6 +344,7 @@ CurveFile read_curve_file(const std::string& path, bool split_profiles) {
     bool new_part = true;
     LineReader rr(in, path);  // keeps comment lines: they may be profile headers
     std::string raw;
+    std::size_t columns = 0;  // of the first line with more than three
     while (rr.next(raw, "")) {
         const char c0 = raw[0];
         if (c0 == '#' || c0 == '!') {
@@ -273,13 +357,19 @@ CurveFile read_curve_file(const std::string& path, bool split_profiles) {
         std::string data = raw;
         const auto c = data.find_first_of("#!");
         if (c != std::string::npos) data = trim(data.erase(c));
-        const auto v = numbers(rr, data, 3, "x y z");
+        const auto v = numbers(rr, data, 3, "x y z", true);
+        if (columns == 0 && tokens(data).size() > 3) {
+            columns = tokens(data).size();
+            f.notes.push_back(rr.here() + ": " + std::to_string(columns) +
+                              " columns; the first three read as x y z, the others ignored");
+        }
         if (new_part || f.parts.empty()) {
-            f.parts.push_back({pending_label, rr.number(), {}});
+            f.parts.push_back({pending_label, rr.number(), {}, {}});
             pending_label.clear();
             new_part = false;
         }
         f.parts.back().points.emplace_back(v[0], v[1], v[2]);
+        f.parts.back().lines.push_back(rr.number());
     }
     if (f.parts.empty()) throw InvalidInputError(path + ": no points in the curve file");
     return f;
@@ -371,21 +461,27 @@ Blade read_bladegen(const std::string& inf_path) {
         const auto& v = need(key);
         const std::string path = resolve(inf, v.first, key, v.second);
         const CurveFile f = read_curve_file(path, false);
-        std::vector<Vec2>& curve = std::string(key) == "Hub Data File" ? b.hub : b.shroud;
+        const bool hub = std::string(key) == "Hub Data File";
+        std::vector<Vec2>& curve = hub ? b.hub : b.shroud;
         for (const Vec3& q : f.parts.front().points) {
             const Vec3 p = to_z_axis(q, axis) * scale;
             curve.emplace_back(p.z(), std::hypot(p.x(), p.y()));
         }
+        b.notes.insert(b.notes.end(), f.notes.begin(), f.notes.end());
+        drop_repeated_points(curve, f.parts.front().lines, path, hub ? "hub" : "shroud", b.notes);
         (std::string(key) == "Hub Data File" ? b.hub_line : b.shroud_line) = v.second;
     }
     const auto& prof = need("Profile Data File");
     const std::string ppath = resolve(inf, prof.first, "Profile Data File", prof.second);
-    for (const CurveFile::Part& part : read_curve_file(ppath, true).parts) {
+    const CurveFile profiles = read_curve_file(ppath, true);
+    b.notes.insert(b.notes.end(), profiles.notes.begin(), profiles.notes.end());
+    for (const CurveFile::Part& part : profiles.parts) {
         BladeSection s;
         s.file = ppath;
         s.line = part.line;
         s.label = part.label;
         for (const Vec3& q : part.points) s.points.push_back(to_z_axis(q, axis) * scale);
+        drop_repeated_points(s.points, part.lines, ppath, section_name(b.sections.size(), s), b.notes);
         drop_closing_point(s.points);
         b.sections.push_back(std::move(s));
     }

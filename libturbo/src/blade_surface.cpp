@@ -222,17 +222,15 @@ SectionLoop loop_order(const std::vector<Vec2>& q) {
     return lp;
 }
 
-// Section \p k (k > 0) must lie above the one before it, at its mean span and everywhere.
-void check_above(const Blade& blade, std::size_t k, const std::vector<double>& spans, const std::vector<double>& smin,
-                 const std::vector<double>& smax) {
+// Section \p k (k > 0) must lie above the one before it at its mean span. Span ranges may
+// overlap (sections cut on planes or cones); that no point lies below its counterpart on the
+// section before is checked once the sections share their parameters.
+void check_above(const Blade& blade, std::size_t k, const std::vector<double>& spans) {
     const double sigma = spans[k];
     if (!(sigma > spans[k - 1]))
         throw InvalidInputError(where(blade, k) + " lies at " + percent(sigma) +
                                 " span, not above the section before it at " + percent(spans[k - 1]) +
                                 ": sections must run from hub to shroud");
-    if (smin[k] <= smax[k - 1])
-        throw InvalidInputError(where(blade, k) + " crosses the section before it: it " + "reaches down to " +
-                                percent(smin[k]) + " span, the other up to " + percent(smax[k - 1]));
 }
 
 // At least two sections, reaching within \p reach of span of the hub and of the shroud.
@@ -282,7 +280,6 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
         throw InvalidInputError(blade.source + ": the cascade pitch must be positive");
 
     std::vector<std::vector<double>> us(K), ts(K), ss(K), th(K);  // in loop order from the LE
-    std::vector<double> smin(K), smax(K);
     input_u_.resize(K);
     double previous_theta = 0.0;
     for (std::size_t k = 0; k < K; ++k) {
@@ -290,8 +287,6 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
         const std::vector<double>&t = c.t, &s = c.s, &theta = c.theta;
         const std::size_t n = t.size();
         const double sigma = std::accumulate(s.begin(), s.end(), 0.0) / n;
-        smin[k] = *std::min_element(s.begin(), s.end());
-        smax[k] = *std::max_element(s.begin(), s.end());
         const LayerSurface layer(map_, sigma);
         std::vector<Vec2> q(n);
         for (std::size_t j = 0; j < n; ++j) q[j] = {layer.m_of_t(t[j]), theta[j]};
@@ -311,7 +306,7 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
             if (std::abs(s[j] - sigma) > 1e-12) flat_ = false;
         }
         spans_.push_back(sigma);
-        if (k > 0) check_above(blade, k, spans_, smin, smax);
+        if (k > 0) check_above(blade, k, spans_);
     }
     check_reach(blade, spans_, options.max_extrapolation);
 
@@ -331,9 +326,16 @@ BladeSurface::BladeSurface(const Blade& blade, const BladeSurfaceOptions& option
         }
     for (std::size_t k = 1; k < K; ++k)
         for (std::size_t i = 0; i < u_.size(); ++i)
-            if (!(s_[k][i] > s_[k - 1][i]))
-                throw InvalidInputError(where(blade, k) + " crosses the section before it at " +
-                                        "parameter u = " + std::to_string(u_[i]));
+            if (!(s_[k][i] > s_[k - 1][i])) {
+                std::ostringstream os;
+                os << where(blade, k) << " crosses section " << k;
+                if (!blade.sections[k - 1].label.empty()) os << " (" << blade.sections[k - 1].label << ")";
+                os << " at " << (u_[i] <= 1.0 ? "the first side, " : "the second side, ")
+                   << std::lround(100.0 * (u_[i] <= 1.0 ? u_[i] : 2.0 - u_[i]))
+                   << " % of the way from the leading edge: it reaches down to " << percent(s_[k][i])
+                   << " span there, the other up to " << percent(s_[k - 1][i]);
+                throw InvalidInputError(os.str());
+            }
     second_ = natural_spline_operator(spans_);
 }
 

@@ -40,12 +40,36 @@ std::array<int, 3> face_vertices(const TriMesh& mesh, OpenMesh::FaceHandle f) {
     return t;
 }
 
+std::vector<std::array<int, 3>> lower_rib_nodes(const LayerStack& stack) {
+    const TriMesh& mesh = stack.mesh();
+    std::vector<std::array<int, 3>> out;
+    for (const auto v : mesh.vertices()) {
+        if (stack.role(v) != VertexRole::periodic_lower || !mesh.is_boundary(v)) continue;
+        for (const auto h : mesh.voh_range(v)) {
+            if (!mesh.is_boundary(h)) continue;
+            // The domain lies to the left of its boundary edges' interior halfedges, so the
+            // boundary halfedge out of v runs against the rib's direction (outlet to inlet).
+            const int before = mesh.to_vertex_handle(h).idx();
+            const int after = mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)).idx();
+            out.push_back({before, v.idx(), after});
+            break;
+        }
+    }
+    return out;
+}
+
+double turning_deg(const Vec2& a, const Vec2& b, const Vec2& c) {
+    const Vec2 e = b - a, f = c - b;
+    return std::atan2(std::abs(cross(e, f)), e.dot(f)) * 180.0 / std::numbers::pi;
+}
+
 std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
     const TriMesh& mesh = stack.mesh();
     std::vector<LayerQuality> out(static_cast<std::size_t>(stack.layer_count()));
     std::vector<std::array<int, 3>> tri;
     tri.reserve(mesh.n_faces());
     for (const auto f : mesh.faces()) tri.push_back(face_vertices(mesh, f));
+    const std::vector<std::array<int, 3>> rib = lower_rib_nodes(stack);
     detail::parallel_for(stack.layer_count(), threads, [&](int k) {
         LayerQuality& q = out[static_cast<std::size_t>(k)];
         q.layer = k;
@@ -65,6 +89,14 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
                 std::max({q.periodic_error, std::abs(up[0] - lo[0]), std::abs(up[1] - lo[1] - stack.period())});
         }
         if (q.set) {
+            auto xy_at = [&](int v) {
+                const auto& p = xy[static_cast<std::size_t>(v)];
+                return Vec2(p[0], p[1]);
+            };
+            for (const auto& r : rib) {
+                const double turn = turning_deg(xy_at(r[0]), xy_at(r[1]), xy_at(r[2]));
+                if (turn > q.rib_turning) q.rib_turning = turn, q.rib_turning_node = r[1];
+            }
             std::vector<double> taus;
             taus.reserve(mesh.n_faces());
             detail::AngleRange angles;

@@ -17,7 +17,6 @@ sed '12s/37/99999999999/' "$B" >blade_hugecount.blade
 sed '12s/37/-5/' "$B" >blade_negcount.blade
 sed '12s/37/2/' "$B" >blade_toofew.blade
 sed '7s/.*/-0.3 3/;8s/.*/0.3 3/' "$B" >blade_hub_above.blade
-sed '13s/.*/0.5 0.5 0.5/;14s/.*/0.5 0.5 0.5/' "$B" >blade_duplicate.blade
 awk 'NR==14{print "1 2"; next} {print}' "$B" >blade_short.blade
 awk 'NR==14{print "1 2 3 4"; next} {print}' "$B" >blade_long.blade
 awk 'NR==20{a=$0; next} NR==40{print; print a; next} {print}' "$B" >blade_selfcross.blade

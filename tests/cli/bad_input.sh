@@ -38,11 +38,10 @@ for f in version:"blade_version.blade:1: unsupported libturbo-blade format versi
          negcount:"blade_negcount.blade:12: expected a positive whole number for the point count" \
          toofew:"blade_toofew.blade:15: unknown keyword" \
          hub_above:"blade_hub_above.blade:6: the hub curve lies above the shroud curve" \
-         duplicate:"blade_duplicate.blade:13: section 1 (at 0 % span): point 2 repeats the point before it" \
          short:"blade_short.blade:14: expected 3 numbers (x y z), got '1 2'" \
          long:"blade_long.blade:14: expected 3 numbers (x y z), got '1 2 3 4'" \
          selfcross:"blade_selfcross.blade:13: section 1 (at 0 % span) intersects itself" \
-         crossing:"blade_crossing.blade:51: section 2 (at 50 % span) crosses the section before it" \
+         crossing:"blade_crossing.blade:51: section 2 (at 50 % span) crosses section 1 (at 0 % span)" \
          nospan:"blade_nospan.blade:51: section 2 (at 50 % span) lies at 50 % span: the blade can be extended by at most 5 %"; do
     blade "$bad/blade_${f%%:*}.blade" "${f#*:}"
 done

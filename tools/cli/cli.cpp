@@ -351,6 +351,13 @@ void finish_advance_options(AdvanceOptions& o, const AdvanceFlags& f) {
     validate(o);
 }
 
+Blade read_blade(const char* tool, const std::string& path, bool quiet) {
+    Blade b = turbo::read_blade(path);
+    if (!quiet)
+        for (const std::string& n : b.notes) std::cerr << tool << ": note: " << n << "\n";
+    return b;
+}
+
 void source_notes(const char* tool, const SourceReport& r) {
     for (const std::string& n : r.notes) std::cerr << tool << ": note: " << n << "\n";
 }

@@ -7,6 +7,7 @@
 
 #include "turbo/advance.h"
 #include "turbo/atomic_file.h"
+#include "turbo/blade_io.h"
 #include "turbo/error.h"
 #include "turbo/improve.h"
 #include "turbo/pipeline.h"
@@ -166,6 +167,10 @@ struct MeshFlags {
 };
 void add_mesh_options(po::options_description& brief, po::options_description& rest, MeshOptions& o, MeshFlags& f);
 void finish_mesh_options(MeshOptions& o, const MeshFlags& f, const Common& c);
+
+/// Reads a blade file (read_blade) and prints what reading tolerated, one "note:" line each on
+/// stderr unless \p quiet.
+Blade read_blade(const char* tool, const std::string& path, bool quiet);
 
 /// The source stage's notes on stderr (defaults moved, targets missed, little room to the ribs).
 void source_notes(const char* tool, const SourceReport& r);

@@ -40,12 +40,14 @@ struct Blade {
     std::vector<BladeSection> sections;  ///< hub to shroud
     std::string source;                  ///< the file it was read from, for messages
     int hub_line = 0, shroud_line = 0;   ///< where the endwalls were defined, for messages
+    std::vector<std::string> notes;      ///< what reading tolerated (a repeated point dropped, ...): one line each
 
     /// \brief The periodic shift: 2*pi/N radians (annular) or the pitch (cascade).
     double period() const;
 };
 
-/// \brief Length of one unit in metres for "m", "cm", "mm", "in", "ft" (any case).
+/// \brief Length of one unit in metres for "m", "cm", "mm", "in", "ft" and their words
+/// ("Millimeters", "metre", "inches", "feet", ...), in any case.
 /// \throw InvalidInputError naming \p where for any other unit.
 double unit_scale(const std::string& units, const std::string& where);
 

@@ -3,6 +3,12 @@
 /// \brief Reading and writing blade definitions: the native `.blade` text format and ANSYS
 /// BladeGen / TurboGrid `.inf` exports with their curve files. The format is documented in the
 /// README. Every reader validates what it read (see BladeSurface) before returning it.
+///
+/// The readers take real exports as they come and say in Blade::notes what they tolerated: a
+/// point repeating the one before it (to within 1e-9 of its curve's length) is dropped; sections
+/// listed from shroud to hub are turned round; extra columns of a curve file are ignored. A
+/// closing point repeating a section's first is dropped without a note. CRLF line ends, tabs,
+/// blank lines, `#` comments and unit words in any case are read as they are.
 
 #include "turbo/blade.h"
 

@@ -59,7 +59,18 @@ struct LayerQuality {
     double min_angle = 0.0, max_angle = 0.0;
     OGridQuality ogrid;
     double periodic_error = 0.0;  ///< max |upper - lower - (0, period)| over pairs
+    double rib_turning = 0.0;     ///< largest turn (deg) of the periodic rib at one of its nodes
+    int rib_turning_node = -1;    ///< the lower-rib vertex where it turns so, or -1
 };
+
+/// \brief The lower periodic rib's nodes (VertexRole::periodic_lower) with their two rib
+/// neighbours, as vertex indices (prev, node, next) along the rib from the inlet to the outlet;
+/// the upper rib is the same one period away. The turn at a node is the angle between the rib
+/// edges that meet there.
+std::vector<std::array<int, 3>> lower_rib_nodes(const LayerStack& stack);
+
+/// \brief The turn in degrees between the edges a->b and b->c (0 for a straight line).
+double turning_deg(const Vec2& a, const Vec2& b, const Vec2& c);
 
 /// \brief Statistics of every layer, \p threads layers at a time (the same result for any count).
 std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads = 1);
