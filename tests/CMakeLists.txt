@@ -48,9 +48,10 @@ add_test(NAME cli.blade.no_partial_output
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_partial_output.sh ${BLADE} ${TMP}/partial)
 add_test(NAME cli.blade.presets_match
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/presets_match.sh ${BLADE} ${TURBO_MESHES_DIR} ${TMP}/presets)
-# The bundled real exports and the blade with overlapping section spans mesh at the defaults.
+# The bundled real exports and the blade with overlapping section spans mesh at the defaults,
+# the real rows with smooth periodic ribs.
 add_test(NAME cli.mesh.real_blades
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_blades.sh $<TARGET_FILE:turbo-driver> ${TURBO_MESHES_DIR} ${TMP}/real-blades)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/real_blades.sh $<TARGET_FILE:turbo-driver> $<TARGET_FILE:turbo-quality> ${TURBO_MESHES_DIR} ${TMP}/real-blades)
 add_test(NAME package.find_package_turbo
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${TMP}/consumer)
 

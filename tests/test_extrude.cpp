@@ -256,9 +256,10 @@ TEST(ExtrudeCheck, AnInvertedCellIsNamedWithItsLayerAndCorner) {
     OpenMesh::VertexHandle v;
     for (const auto u : st.mesh().vertices())
         if (!v.is_valid() && st.role(u) == VertexRole::interior) v = u;
-    Vec2 far = st.point(3, v);
-    for (const auto u : st.mesh().vv_range(v)) far = far + 3.0 * (st.point(3, u) - st.point(3, v));
-    st.set_point(3, v, far);
+    // Three times as far as to a neighbour, beyond it (a push by the sum over the neighbours
+    // is nothing where the vertex sits at their centroid).
+    const Vec2 p = st.point(3, v), q = st.point(3, *st.mesh().vv_range(v).begin());
+    st.set_point(3, v, p + 3.0 * (q - p));
     const VolumeMesh vm = extrude(st);
     const VolumeCheck c = check_volume(vm);
     EXPECT_GT(c.invalid_cells, 0u);

@@ -153,7 +153,10 @@ TEST(Polish, SmoothAndSwapPolishesByDefault) {
     const ImproveReport rq = smooth_and_swap(polished, io);
     EXPECT_GE(rq.min_tau_after, rp.min_tau_after);
     EXPECT_GT(rq.polish.moves, 0);
-    EXPECT_LT(rq.polish.outside_after, rq.polish.outside_before);
+    // The polish works on the extreme angles (a compass search on an angle score), which it
+    // moves toward the bounds; the count of triangles outside them may go either way.
+    EXPECT_GT(rq.polish.min_angle_after, rq.polish.min_angle_before);
+    EXPECT_LT(rq.polish.max_angle_after, rq.polish.max_angle_before);
     const OverallQuality a = overall_quality(plain), b = overall_quality(polished);
     EXPECT_GT(b.min_angle, a.min_angle);
     EXPECT_LT(b.max_angle, a.max_angle);

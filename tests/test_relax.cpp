@@ -45,8 +45,9 @@ void expect_valid(const LayerStack& st) {
 }
 
 // One settled stack relaxed twice on two threads at \p iterations, without the second pass on
-// the worst layers (so both runs stop at the same limit): with those options changed by \p
-// first, then by \p second.
+// the worst layers (so both runs stop at the same limit) and without the rib's turn limit (the
+// numerics under test, not the ribs' barrier): with those options changed by \p first, then by
+// \p second.
 struct TwoRelaxations {
     LayerStack a, b;
     std::vector<RelaxReport> ra, rb;
@@ -58,6 +59,7 @@ TwoRelaxations relax_twice(const LayerStack& settled, int iterations, First firs
     o.threads = 2;
     o.iterations = iterations;
     o.tuning.again = 0.0;
+    o.tuning.rib_turn = 0.0;
     RelaxOptions p = o;
     first(o);
     second(p);
@@ -251,6 +253,7 @@ TEST(Relax, TheWorstLayersAtTheLimitAreRelaxedAgain) {
     o.threads = 2;
     o.iterations = limit;
     o.tuning.again = 1.0;
+    o.tuning.rib_turn = 0.0;
     const std::vector<RelaxReport> r3 = relax_layers(all, o);
     int early = 0;
     for (int k = 0; k < L; ++k) {
@@ -309,6 +312,24 @@ TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
 
 // A layer with an inverted triangle is left alone (smoothing untangles; relaxation needs a
 // valid start), the others are relaxed.
+// The rib's barrier: relaxation turns no rib beyond the limit, nor a node already beyond it by
+// more than a degree; without the limit it lets them zigzag.
+TEST(Relax, PeriodicRibsStayWithinTheirTurnLimit) {
+    const LayerStack settled = rotor_settled(11);
+    TwoRelaxations t = relax_twice(
+        settled, 60, [](RelaxOptions& o) { o.tuning.rib_turn = RelaxOptions{}.tuning.rib_turn; },
+        [](RelaxOptions& o) { o.tuning.rib_turn = 0.0; });
+    const std::vector<LayerQuality> before = stack_quality(settled), limited = stack_quality(t.a),
+                                    free = stack_quality(t.b);
+    double most_free = 0.0;
+    for (std::size_t k = 0; k < before.size(); ++k) {
+        EXPECT_LE(limited[k].rib_turning, std::max(15.0, before[k].rib_turning + 1.0)) << "layer " << k;
+        most_free = std::max(most_free, free[k].rib_turning);
+    }
+    EXPECT_GT(most_free, 20.0);
+    expect_valid(t.a);
+}
+
 TEST(Relax, LeavesAnInvertedLayerAlone) {
     LayerStack st = rotor_settled(5);
     // Move an interior node far across its neighbours on layer 2.
@@ -350,6 +371,9 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.tuning.again = 1.5; });
     bad([](RelaxOptions& o) { o.tuning.again = std::numeric_limits<double>::quiet_NaN(); });
     bad([](RelaxOptions& o) { o.layers = {3}; });
+    bad([](RelaxOptions& o) { o.tuning.rib_turn = -1.0; });
+    bad([](RelaxOptions& o) { o.tuning.rib_turn = 90.0; });
+    bad([](RelaxOptions& o) { o.tuning.rib_turn = std::numeric_limits<double>::quiet_NaN(); });
 }
 
 // smooth_and_swap with the relaxation (the default): the first round as without it, then the

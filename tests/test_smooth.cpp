@@ -131,6 +131,38 @@ TEST(Smooth, NoPeriodicAndNoSlideKeepThoseNodes) {
             }
 }
 
+namespace {
+// The largest turn of the periodic rib on each layer.
+std::vector<double> rib_turns(const LayerStack& st) {
+    std::vector<double> out;
+    for (const LayerQuality& q : stack_quality(st)) out.push_back(q.rib_turning);
+    return out;
+}
+}  // namespace
+
+// Periodic pairs move (and their ribs with them), but no rib turns by more than the limit at a
+// node unless it did so before; without the limit the paper's free moves zigzag the ribs.
+TEST(Smooth, PeriodicRibsStayWithinTheirTurnLimit) {
+    LayerStack limited = mapped_rotor(11);
+    LayerStack free = limited;
+    const std::vector<double> before = rib_turns(limited);
+    SmoothOptions o;
+    o.iterations = 30;
+    int moves = 0;
+    for (const SmoothReport& r : smooth_layers(limited, o)) moves += r.periodic_moves;
+    EXPECT_GT(moves, 0);
+    o.tuning.rib_turn = 0.0;
+    smooth_layers(free, o);
+    const std::vector<double> after = rib_turns(limited), zigzag = rib_turns(free);
+    double most_free = 0.0;
+    for (std::size_t k = 0; k < after.size(); ++k) {
+        EXPECT_LE(after[k], std::max(15.0, before[k]) + 1e-9) << "layer " << k;
+        most_free = std::max(most_free, zigzag[k]);
+    }
+    EXPECT_GT(most_free, 30.0);
+    for (const LayerQuality& q : stack_quality(limited)) EXPECT_LE(q.periodic_error, 1e-12 * limited.period());
+}
+
 TEST(Smooth, RejectsMissingOrUnsetLayersAndBadOptions) {
     SourceOptions so;
     so.layers = 5;
@@ -146,6 +178,11 @@ TEST(Smooth, RejectsMissingOrUnsetLayersAndBadOptions) {
     o = {};
     o.tolerance = std::numeric_limits<double>::quiet_NaN();
     EXPECT_THROW(smooth_layers(st, o), InvalidInputError);
+    for (double turn : {-1.0, 90.0, std::numeric_limits<double>::quiet_NaN()}) {
+        o = {};
+        o.tuning.rib_turn = turn;
+        EXPECT_THROW(smooth_layers(st, o), InvalidInputError) << turn;
+    }
 }
 
 namespace {

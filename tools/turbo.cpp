@@ -78,7 +78,7 @@ struct Measures {
 void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, double write_seconds,
              const std::optional<Measures>& measures, int threads) {
     const auto q = turbo::stack_quality(st, threads);
-    double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0, qmin = 180.0, qmax = 0.0;
+    double min_tau = 1.0, min_angle = 180.0, max_angle = 0.0, jac = 1.0, per = 0.0, qmin = 180.0, qmax = 0.0, rib = 0.0;
     int inverted = 0, worst = 0, bad_quads = 0;
     for (const auto& l : q) {
         if (l.min_tau < min_tau) {
@@ -93,6 +93,7 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
         qmax = std::max(qmax, l.ogrid.max_angle);
         bad_quads += l.ogrid.invalid_quads;
         per = std::max(per, l.periodic_error);
+        rib = std::max(rib, l.rib_turning);
     }
     const int L = st.layer_count(), ni = st.ni(), nj = st.nj();
     const long tri_nodes = static_cast<long>(st.mesh().n_vertices());
@@ -102,10 +103,9 @@ void summary(const turbo::LayerStack& st, const turbo::MeshReport& report, doubl
     std::fprintf(stderr, "  triangles per layer %zu, O-grid quads per layer %d\n", st.mesh().n_faces(), ni * (nj - 1));
     std::fprintf(stderr, "  min tau %.4f (layer %d), %d inverted triangles, angles %.2f .. %.2f deg\n", min_tau, worst,
                  inverted, min_angle, max_angle);
-    std::fprintf(stderr,
-                 "  O-grid: min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads; periodic pair error "
-                 "%.3g\n",
-                 jac, qmin, qmax, bad_quads, per);
+    std::fprintf(stderr, "  O-grid: min Jacobian ratio %.4f, angles %.2f .. %.2f deg, %d invalid quads\n", jac, qmin,
+                 qmax, bad_quads);
+    std::fprintf(stderr, "  periodic ribs: turning at most %.2f deg at a node; pair error %.3g\n", rib, per);
     if (measures) std::fputs(turbo::cli::volume_measures_text(measures->stats, "  ").c_str(), stderr);
     std::fprintf(stderr, "  min tau by span:");
     for (int k = 0; k < L; k += std::max(1, (L - 1) / 10))

@@ -69,6 +69,9 @@ Plan make_plan(const LayerStack& st, const RelaxOptions& o) {
                 break;
         }
     }
+    if (o.tuning.rib_turn > 0.0)
+        for (const auto& r : lower_rib_nodes(st))
+            if (p.move[static_cast<std::size_t>(r[1])] == Move::free) p.rib.push_back(r);
     for (std::size_t v = 0; v < n; ++v) {
         if (p.move[v] == Move::free) {
             p.var[v] = p.variables;
@@ -233,6 +236,7 @@ public:
         if (!(rep.min_tau_before > 0.0) || plan_.variables == 0) return rep;
         prepare_lines(n);
         prepare_scale(n);
+        prepare_rib();
         m0_ = rep.min_tau_before;
         rep.relaxed = true;
         y_ = x0_;
@@ -581,6 +585,8 @@ private:
                                 ok[part]);
         });
         if (!ok[0] || !ok[1]) return std::numeric_limits<double>::infinity();
+        double rib = 0.0;
+        if (!rib_terms(rib)) return std::numeric_limits<double>::infinity();
         if (grad) {
             grad->resize(plan_.variables);
             team_.both([&](int part) { gradient(*grad, part == 0 ? 0 : nm / 2, part == 0 ? nm / 2 : nm); });
@@ -591,7 +597,47 @@ private:
                 (*grad)[plan_.var[lower] + 1] += scale_[lower] * gi.y();
             }
         }
-        return e[0] + e[1];
+        return e[0] + e[1] + rib;
+    }
+
+    // Per rib node: cos of the turn it may reach: the limit, or its turn now plus a degree if
+    // that is more (a node at its cap would make E infinite from the start).
+    void prepare_rib() {
+        rib_cos_.resize(plan_.rib.size());
+        for (std::size_t r = 0; r < plan_.rib.size(); ++r) {
+            const auto& t = plan_.rib[r];
+            const double now = turning_deg(x0_[static_cast<std::size_t>(t[0])], x0_[static_cast<std::size_t>(t[1])],
+                                           x0_[static_cast<std::size_t>(t[2])]);
+            rib_cos_[r] = std::cos(std::max(now + 1.0, o_.tuning.rib_turn) * std::numbers::pi / 180.0);
+        }
+    }
+
+    // The rib's barrier terms (m0 / q)^p, q = (cos turn - cos cap) / (1 - cos cap), 1 for a
+    // straight rib and 0 at the cap, added to \p e; their gradient into gv_[0]. False if a turn
+    // reached its cap.
+    bool rib_terms(double& e) {
+        const int p = o_.tuning.power;
+        for (std::size_t r = 0; r < plan_.rib.size(); ++r) {
+            const auto ia = static_cast<std::size_t>(plan_.rib[r][0]), iv = static_cast<std::size_t>(plan_.rib[r][1]),
+                       ib = static_cast<std::size_t>(plan_.rib[r][2]);
+            const Vec2 u = y_[iv] - y_[ia], w = y_[ib] - y_[iv];
+            const double lu = u.norm(), lw = w.norm();
+            if (!(lu > 0.0) || !(lw > 0.0)) return false;
+            const double c = u.dot(w) / (lu * lw), cap = rib_cos_[r], span = 1.0 - cap;
+            const double q = (c - cap) / span;
+            if (!(q > 0.0)) return false;
+            const double ratio = m0_ / q;
+            double term = 1.0;
+            for (int i = 0; i < p; ++i) term *= ratio;
+            e += term;
+            // dc/du = (w / lw - c u / lu) / lu, dc/dw = (u / lu - c w / lw) / lw; d term = -p term dq / q.
+            const Vec2 dcu = (w / lw - c * u / lu) / lu, dcw = (u / lu - c * w / lw) / lw;
+            const double f = -p * term / (q * span);
+            gv_[0][ia] -= f * dcu;
+            gv_[0][iv] += f * (dcu - dcw);
+            gv_[0][ib] += f * dcw;
+        }
+        return true;
     }
 
     // The sum of (m0 / tau)^p over triangles [from, to), their gradient by node in \p gv;
@@ -669,6 +715,7 @@ private:
     std::array<std::vector<Vec2>, 2> gv_;  // the gradient by node of the two halves of the triangles
     std::vector<double> scale_;            // per vertex: its variables' unit
     std::vector<char> active_;
+    std::vector<double> rib_cos_;  // per plan_.rib entry: cos of the turn it may reach
 };
 
 }  // namespace

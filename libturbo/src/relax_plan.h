@@ -25,8 +25,9 @@ struct Plan {
     std::vector<int> var;                  // free / slides: its first variable; follows: the lower partner
     std::vector<std::array<int, 2>> line;  // slides: its two neighbours on the line
     int variables = 0;
-    std::vector<int> movers;     // the vertices that are not fixed, ascending
-    std::vector<int> followers;  // the movers that follow a partner, ascending
+    std::vector<std::array<int, 3>> rib;  // (a, v, b): a moving lower-rib node v and its rib neighbours
+    std::vector<int> movers;              // the vertices that are not fixed, ascending
+    std::vector<int> followers;           // the movers that follow a partner, ascending
 };
 
 /// The plan of every layer of \p stack (the same topology and roles on each).

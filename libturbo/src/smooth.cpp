@@ -33,6 +33,9 @@ struct Item {
                             // pitch); slide: the open fan from one line neighbour to the other
     std::size_t split = 0;
     std::vector<int> faces;  // every triangle the move changes
+    // periodic: the node's rib neighbours a, b (its open fan's ends) and their other rib
+    // neighbours a2, b2 (-1 where a or b ends the rib): the turns at a, node and b move with it.
+    std::array<int, 4> rib{-1, -1, -1, -1};
 };
 
 // The far edge (a, b) of every triangle (v, a, b) around each vertex, counter-clockwise.
@@ -104,6 +107,15 @@ struct Plan {
 Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole>& role,
                const std::vector<int>& partner, const SmoothOptions& o) {
     Plan plan;
+    std::vector<int> ends;
+    // The rib neighbour of a (a lower-rib node) other than v: an end of a's open fan; -1 if a
+    // ends the rib (a corner) or its fan is not one open fan.
+    auto rib_beyond = [&](const FarEdges& far, int a, int v) {
+        if (role[static_cast<std::size_t>(a)] != VertexRole::periodic_lower) return -1;
+        bool closed = false;
+        if (!fan(far[static_cast<std::size_t>(a)], ends, closed) || closed) return -1;
+        return ends.front() == v ? ends.back() : ends.back() == v ? ends.front() : -1;
+    };
     plan.triangles = std::move(tri);
     const std::size_t n = role.size();
     std::vector<int> chain, other;
@@ -118,10 +130,17 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
     // The fans and faces of the wanted vertices and their partners only (all that the items
     // below read).
     std::vector<char> needed = wanted;
-    if (!o.nodes.empty())
+    if (!o.nodes.empty()) {
         for (std::size_t v = 0; v < n; ++v)
             if (wanted[v] && partner[v] >= 0 && static_cast<std::size_t>(partner[v]) < n)
                 needed[static_cast<std::size_t>(partner[v])] = 1;
+        // A periodic node's neighbours (its rib neighbours among them, whose fans give theirs).
+        for (const auto& t : plan.triangles)
+            for (int v : t)
+                if (wanted[static_cast<std::size_t>(v)] &&
+                    role[static_cast<std::size_t>(v)] == VertexRole::periodic_lower)
+                    for (int w : t) needed[static_cast<std::size_t>(w)] = 1;
+    }
     std::vector<std::vector<int>> faces_of;
     const FarEdges far = far_edges(n, plan.triangles, &faces_of, o.nodes.empty() ? nullptr : &needed);
     for (std::size_t v = 0; v < n; ++v) {
@@ -153,6 +172,8 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
                 if (contains(chain, w) || contains(other, static_cast<int>(v))) continue;
                 it.kind = Kind::periodic;
                 it.partner = w;
+                it.rib = {chain.front(), chain.back(), rib_beyond(far, chain.front(), static_cast<int>(v)),
+                          rib_beyond(far, chain.back(), static_cast<int>(v))};
                 it.ring = chain;
                 it.split = chain.size();
                 it.ring.insert(it.ring.end(), other.begin() + 1, other.end() - 1);
@@ -184,6 +205,8 @@ Plan make_plan(std::vector<std::array<int, 3>> tri, const std::vector<VertexRole
         for (int f : plan.items[i].faces)
             for (int v : plan.triangles[static_cast<std::size_t>(f)]) w.push_back(v);
         for (int v : plan.items[i].ring) w.push_back(v);
+        for (int v : plan.items[i].rib)
+            if (v >= 0) w.push_back(v);
         std::sort(w.begin(), w.end());
         w.erase(std::unique(w.begin(), w.end()), w.end());
         for (int v : w) plan.watchers[static_cast<std::size_t>(v)].push_back(static_cast<int>(i));
@@ -244,6 +267,7 @@ public:
                 dirty_[n] = !(*idle)[v];
                 last_empty_[n] = (*empty)[v];
             }
+        fair_ribs();
         rep = sweeps(rep);
         if (idle)
             for (std::size_t n = 0; n < plan_.items.size(); ++n) {
@@ -262,6 +286,54 @@ public:
     }
 
 private:
+    // Where the rib turns by more than the limit at a periodic pair's node or its rib
+    // neighbours (where the rib bends round the blade's edges, or as a neighbouring layer's
+    // displacement left it), the pair moves toward the midpoint of its rib neighbours, as far
+    // as lowers the largest of those turns with none of its triangles worse than both they
+    // are and the layer's worst; sweeps until nothing moves (at most 20). The smoothing sweeps
+    // then hold every turn within the limit or where it is.
+    void fair_ribs() {
+        if (!(o_.tuning.rib_turn > 0.0)) return;
+        double layer_min = 1.0;
+        int inverted = 0;
+        layer_quality(layer_min, inverted);
+        for (int sweep = 0; sweep < 20; ++sweep) {
+            bool moved = false;
+            for (std::size_t n = 0; n < plan_.items.size(); ++n) {
+                const Item& it = plan_.items[n];
+                if (it.kind != Kind::periodic || !usable_[n]) continue;
+                const Vec2 x = at(it.node);
+                double turn[3];
+                rib_turns(it, x, turn);
+                const double worst = std::max({turn[0], turn[1], turn[2]});
+                if (!(worst > o_.tuning.rib_turn)) continue;
+                const Vec2 mid = 0.5 * (at(it.rib[0]) + at(it.rib[1]));
+                const double bar = std::min(value(n, x), layer_min);
+                for (double w = 1.0; w > 0.05; w *= 0.5) {
+                    const Vec2 y = x + w * (mid - x);
+                    rib_turns(it, y, turn);
+                    if (!(std::max({turn[0], turn[1], turn[2]}) < worst) || !(value(n, y) > bar)) continue;
+                    place(n, y);
+                    moved = true;
+                    break;
+                }
+            }
+            if (!moved) break;
+        }
+    }
+
+    // Item n's node (and partner) to y, its watchers marked and its triangles rescored.
+    void place(std::size_t n, const Vec2& y) {
+        const Item& it = plan_.items[n];
+        x_[static_cast<std::size_t>(it.node)] = y;
+        for (int w : plan_.watchers[static_cast<std::size_t>(it.node)]) dirty_[static_cast<std::size_t>(w)] = 1;
+        if (it.kind == Kind::periodic) {
+            x_[static_cast<std::size_t>(it.partner)] = y + offset_[n];
+            for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)]) dirty_[static_cast<std::size_t>(w)] = 1;
+        }
+        for (int f : it.faces) tau_[static_cast<std::size_t>(f)] = triangle_tau(f);
+    }
+
     SmoothReport sweeps(SmoothReport rep) {
         layer_quality(rep.min_tau_before, rep.inverted_before);
         double last = rep.min_tau_before;
@@ -389,6 +461,7 @@ private:
     // most rejected trial points cost one triangle).
     bool beats(std::size_t n, const Vec2& y, double bar, double& out) {
         const Item& it = plan_.items[n];
+        if (rib_limited_ && !rib_within(it, y)) return false;
         const Vec2 yp = y + offset_[n];
         const std::size_t count = it.faces.size();
         double m = 1.0;
@@ -448,11 +521,33 @@ private:
         return {lo, hi};
     }
 
+    // The rib's turns (deg) at a periodic item's node (at y), at its rib neighbour a and at b
+    // (0 where that neighbour ends the rib).
+    void rib_turns(const Item& it, const Vec2& y, double turn[3]) const {
+        const auto [a, b, a2, b2] = it.rib;
+        turn[0] = turning_deg(at(a), y, at(b));
+        turn[1] = a2 >= 0 ? turning_deg(at(a2), at(a), y) : 0.0;
+        turn[2] = b2 >= 0 ? turning_deg(y, at(b), at(b2)) : 0.0;
+    }
+
+    // Whether the rib's turns with the visited periodic item's node at y are within their caps.
+    bool rib_within(const Item& it, const Vec2& y) const {
+        double turn[3];
+        rib_turns(it, y, turn);
+        return turn[0] <= rib_cap_[0] && turn[1] <= rib_cap_[1] && turn[2] <= rib_cap_[2];
+    }
+
     // One node (or pair): returns its move relative to the submesh breadth (0 if it stays).
     double visit(std::size_t n, SmoothReport& rep) {
         const Item& it = plan_.items[n];
         assemble(n);
         const Vec2 x = at(it.node);
+        // A periodic pair may not turn its rib beyond the limit, nor beyond its turns now.
+        rib_limited_ = it.kind == Kind::periodic && o_.tuning.rib_turn > 0.0;
+        if (rib_limited_) {
+            rib_turns(it, x, rib_cap_);
+            for (double& c : rib_cap_) c = std::max(c, o_.tuning.rib_turn);
+        }
         const double now = value(n, x);
         const double breadth = submesh_breadth(ring_);
         Vec2 best = x;
@@ -552,6 +647,8 @@ private:
     const SmoothOptions& o_;
     std::vector<Vec2> offset_, dir_;
     std::vector<char> usable_;
+    bool rib_limited_ = false;  // the item visited is a periodic pair under the rib's turn limit
+    double rib_cap_[3] = {};    // ... and the turns it may reach (rib_turns' order)
     std::vector<Vec2> ring_, kernel_, kernel_scratch_;
     std::vector<char> dirty_;       // per item: something it reads moved since its last visit
     std::vector<char> last_empty_;  // per item: its last visit found an empty kernel
@@ -798,7 +895,17 @@ NodeSmoother::NodeSmoother(const LayerStack& st, const SmoothOptions& o) : impl_
     };
     for (int v : o.nodes) {
         take(v);
-        if (v >= 0 && static_cast<std::size_t>(v) < n) take(st.partner(OpenMesh::VertexHandle(v)));
+        if (v < 0 || static_cast<std::size_t>(v) >= n) continue;
+        const int p = st.partner(OpenMesh::VertexHandle(v));
+        take(p);
+        // A periodic pair's rib neighbours too: their fans give the rib's next nodes, whose
+        // turns the pair's move changes.
+        const int lower = st.role(OpenMesh::VertexHandle(v)) == VertexRole::periodic_lower ? v : p;
+        if (lower < 0 || static_cast<std::size_t>(lower) >= n ||
+            st.role(OpenMesh::VertexHandle(lower)) != VertexRole::periodic_lower)
+            continue;
+        for (const auto h : m.voh_range(OpenMesh::VertexHandle(lower)))
+            if (m.is_boundary(m.edge_handle(h))) take(m.to_vertex_handle(h).idx());
     }
     std::sort(faces.begin(), faces.end());
     faces.erase(std::unique(faces.begin(), faces.end()), faces.end());

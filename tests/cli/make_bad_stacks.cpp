@@ -1,7 +1,7 @@
 // make_bad_stacks DIR: writes well-formed stack files that mapping must refuse:
 // DIR/no_faces.om (no source triangulation) and DIR/bad_ribs.om (a periodic pair that is not
 // one pitch apart on layer 2); and one that extrusion must refuse: DIR/folded.om (a mapped and
-// smoothed cascade stack with an interior vertex of layer 2 thrown across its neighbours).
+// smoothed cascade stack with an interior vertex of layer 2 thrown across a neighbour).
 
 #include "turbo/advance.h"
 #include "turbo/preset.h"
@@ -46,9 +46,10 @@ int main(int argc, char** argv) {
         turbo::advance_layers(c);
         for (const auto v : c.mesh().vertices())
             if (c.role(v) == turbo::VertexRole::interior) {
-                turbo::Vec2 far = c.point(2, v);
-                for (const auto u : c.mesh().vv_range(v)) far = far + 3.0 * (c.point(2, u) - c.point(2, v));
-                c.set_point(2, v, far);
+                // Three times as far as to a neighbour, beyond it (a push by the sum over the
+                // neighbours is nothing where the vertex sits at their centroid).
+                const turbo::Vec2 p = c.point(2, v), q = c.point(2, *c.mesh().vv_range(v).begin());
+                c.set_point(2, v, p + 3.0 * (q - p));
                 break;
             }
         std::ofstream f(dir + "/folded.om", std::ios::binary);

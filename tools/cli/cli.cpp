@@ -263,6 +263,8 @@ po::options_description smoothing_options(SmoothOptions& o, SmoothFlags& f, cons
         ("tau-tolerance", po::value(&o.tau_tolerance)->default_value(o.tau_tolerance, shortest(o.tau_tolerance)),
          "... and the layer's min tau changed by at most this")
         ("trials", po::value(&o.tuning.trials)->default_value(o.tuning.trials), "step halvings per node and sweep")
+        ("rib-turn", po::value(&o.tuning.rib_turn)->default_value(o.tuning.rib_turn, shortest(o.tuning.rib_turn)),
+         "a periodic node may not turn its rib by more than this (degrees), so the periodic surfaces stay smooth; 0: no limit (the paper's free moves)")
         ("no-periodic", po::bool_switch(&f.no_periodic), "keep periodic nodes where they are")
         ("no-slide", po::bool_switch(&f.no_slide), "keep inlet and outlet nodes where they are");
     // clang-format on
@@ -379,6 +381,7 @@ void finish_improve_options(ImproveOptions& o, const SmoothFlags& f, const Commo
     o.relaxation.tuning.precondition = !f.plain_relax;
     o.angles = !f.no_polish;
     finish_smoothing_options(o.smooth, f, c);
+    o.relaxation.tuning.rib_turn = o.smooth.tuning.rib_turn;
     validate(o);
 }
 

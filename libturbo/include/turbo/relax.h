@@ -59,6 +59,11 @@ struct RelaxOptions {
         /// small layers handing a half's work over costs more than it saves. The result does not
         /// depend on it.
         int help_from = 20000;
+        /// The periodic rib may turn by at most this many degrees at a node (or by what it turns
+        /// there already, if more): E gains a barrier term per rib node that grows as the turn
+        /// nears the limit, like a triangle's as tau nears 0, so the periodic surfaces stay
+        /// smooth; [0, 90), 0: no limit (the ribs may zigzag).
+        double rib_turn = 15.0;
     };
     Tuning tuning;
 };

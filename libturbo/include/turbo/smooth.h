@@ -40,6 +40,11 @@ struct SmoothOptions {
     /// \brief Expert tuning: the defaults suit every blade row we mesh.
     struct Tuning {
         int trials = 10;  ///< step halvings per node and sweep, >= 1
+        /// A periodic pair's move may not turn the rib by more than this many degrees at the
+        /// node or at its rib neighbours (nor more than it already does there), so the
+        /// periodic surfaces stay smooth; [0, 90), 0: no limit (the paper's free move, which
+        /// lets the ribs zigzag).
+        double rib_turn = 15.0;
     };
     Tuning tuning;
 };
