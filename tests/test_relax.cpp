@@ -312,8 +312,8 @@ TEST(Relax, SameResultForAnyThreadCountAndOnlyTheChosenLayers) {
 
 // A layer with an inverted triangle is left alone (smoothing untangles; relaxation needs a
 // valid start), the others are relaxed.
-// The rib's barrier: relaxation turns no rib beyond the limit, nor a node already beyond it by
-// more than a degree; without the limit it lets them zigzag.
+// The rib's barrier: relaxation turns no rib beyond the limit plus the slack (a node already
+// beyond the limit: beyond its turn plus the slack); without the limit it lets them zigzag.
 TEST(Relax, PeriodicRibsStayWithinTheirTurnLimit) {
     const LayerStack settled = rotor_settled(11);
     TwoRelaxations t = relax_twice(
@@ -323,7 +323,8 @@ TEST(Relax, PeriodicRibsStayWithinTheirTurnLimit) {
                                     free = stack_quality(t.b);
     double most_free = 0.0;
     for (std::size_t k = 0; k < before.size(); ++k) {
-        EXPECT_LE(limited[k].rib_turning, std::max(15.0, before[k].rib_turning + 1.0)) << "layer " << k;
+        EXPECT_LE(limited[k].rib_turning, std::max(15.0, before[k].rib_turning) + RelaxOptions{}.tuning.rib_slack)
+            << "layer " << k;
         most_free = std::max(most_free, free[k].rib_turning);
     }
     EXPECT_GT(most_free, 20.0);
@@ -374,6 +375,7 @@ TEST(Relax, RejectsBadOptions) {
     bad([](RelaxOptions& o) { o.tuning.rib_turn = -1.0; });
     bad([](RelaxOptions& o) { o.tuning.rib_turn = 90.0; });
     bad([](RelaxOptions& o) { o.tuning.rib_turn = std::numeric_limits<double>::quiet_NaN(); });
+    bad([](RelaxOptions& o) { o.tuning.rib_slack = -1.0; });
 }
 
 // smooth_and_swap with the relaxation (the default): the first round as without it, then the

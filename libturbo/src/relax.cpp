@@ -600,15 +600,16 @@ private:
         return e[0] + e[1] + rib;
     }
 
-    // Per rib node: cos of the turn it may reach: the limit, or its turn now plus a degree if
-    // that is more (a node at its cap would make E infinite from the start).
+    // Per rib node: cos of the turn it may reach, the cap: the limit (or its turn now, if more)
+    // plus the slack.
     void prepare_rib() {
         rib_cos_.resize(plan_.rib.size());
         for (std::size_t r = 0; r < plan_.rib.size(); ++r) {
             const auto& t = plan_.rib[r];
             const double now = turning_deg(x0_[static_cast<std::size_t>(t[0])], x0_[static_cast<std::size_t>(t[1])],
                                            x0_[static_cast<std::size_t>(t[2])]);
-            rib_cos_[r] = std::cos(std::max(now + 1.0, o_.tuning.rib_turn) * std::numbers::pi / 180.0);
+            rib_cos_[r] =
+                std::cos((std::max(now, o_.tuning.rib_turn) + o_.tuning.rib_slack) * std::numbers::pi / 180.0);
         }
     }
 

@@ -282,8 +282,19 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         ro.periodic = so.periodic;
         ro.slide = so.slide;
         rep.relaxation = relax_layers(st, ro);
+        bool moved = false;
         for (const RelaxReport& r : rep.relaxation)
-            if (r.kept) memory.forget_layer(r.layer);
+            if (r.kept) {
+                memory.forget_layer(r.layer);
+                moved = true;
+            }
+        // The relaxation may leave a rib turning past the limit (within its slack): a
+        // smoothing run of no sweeps fairs it back.
+        if (moved && so.periodic && so.tuning.rib_turn > 0.0 && ro.tuning.rib_turn > 0.0) {
+            SmoothOptions fair = so;
+            fair.iterations = 0;
+            smooth_layers(st, fair, &memory);
+        }
         lap(rep.seconds_relaxation);
     };
     if (o.relax && !o.tuning.relax_first) {

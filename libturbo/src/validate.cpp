@@ -117,6 +117,8 @@ void validate(const RelaxOptions& o) {
     require(o.tuning.history >= 1, t, "tuning.history", "must be at least 1");
     require(o.tuning.drop >= 0.0 && o.tuning.drop < 1.0, t, "tuning.drop", "must lie in [0, 1)");
     require(o.tuning.again >= 0.0 && o.tuning.again <= 1.0, t, "tuning.again", "must lie in [0, 1]");
+    require(o.tuning.rib_slack >= 0.0 && o.tuning.rib_slack < 90.0, t, "tuning.rib_slack",
+            "must lie in [0, 90) degrees");
     require(o.tuning.rib_turn >= 0.0 && o.tuning.rib_turn < 90.0, t, "tuning.rib_turn", "must lie in [0, 90) degrees");
     at_least_one_thread(t, o.threads);
 }

@@ -59,11 +59,18 @@ struct RelaxOptions {
         /// small layers handing a half's work over costs more than it saves. The result does not
         /// depend on it.
         int help_from = 20000;
-        /// The periodic rib may turn by at most this many degrees at a node (or by what it turns
-        /// there already, if more): E gains a barrier term per rib node that grows as the turn
-        /// nears the limit, like a triangle's as tau nears 0, so the periodic surfaces stay
-        /// smooth; [0, 90), 0: no limit (the ribs may zigzag).
+        /// The periodic ribs' turn limit at a node, degrees, as SmoothOptions::tuning.rib_turn:
+        /// E gains a barrier term per rib node, (m0 / q)^p with q = (cos turn - cos cap) /
+        /// (1 - cos cap), growing as the turn nears its cap (the limit, or the node's turn when
+        /// relaxation starts if more, plus `rib_slack`) like a triangle's as tau nears 0; the
+        /// smoothing after the relaxation (smooth_and_swap) fairs what lies past the limit.
+        /// [0, 90), 0: no limit (the ribs may zigzag).
         double rib_turn = 15.0;
+        /// Degrees past the limit the barrier's cap lies, >= 0: the barrier is soft well short of
+        /// its cap, so a cap at the limit would hold the turns well inside it and stiffen the
+        /// descent (rotor88 at 730,836 nodes: min tau 0.41 with a cap one degree past the turns,
+        /// 0.51 with 9, 0.52 moving the pairs freely).
+        double rib_slack = 9.0;
     };
     Tuning tuning;
 };
