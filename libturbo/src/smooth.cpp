@@ -286,14 +286,14 @@ public:
     }
 
 private:
-    // Where the rib turns by more than the limit at a periodic pair's node or its rib
-    // neighbours (where the rib bends round the blade's edges, or as a neighbouring layer's
-    // displacement left it), the pair moves toward the midpoint of its rib neighbours, as far
-    // as lowers the largest of those turns with none of its triangles worse than both they
-    // are and the layer's worst; sweeps until nothing moves (at most 20). The smoothing sweeps
-    // then hold every turn within the limit or where it is.
+    // With tuning.fair_ribs: where the rib turns by more than the limit at a periodic pair's
+    // node or its rib neighbours (as the relaxation's slack can leave it), the pair moves
+    // toward the midpoint of its rib neighbours, as far as lowers the largest of those turns
+    // with none of its triangles worse than both they are and the layer's worst; sweeps until
+    // nothing moves (at most 20). The smoothing sweeps then hold every turn within the limit or
+    // where it is.
     void fair_ribs() {
-        if (!(o_.tuning.rib_turn > 0.0)) return;
+        if (!o_.tuning.fair_ribs || !(o_.tuning.rib_turn > 0.0)) return;
         double layer_min = 1.0;
         int inverted = 0;
         layer_quality(layer_min, inverted);

@@ -293,6 +293,7 @@ ImproveReport smooth_and_swap(LayerStack& st, const ImproveOptions& o, SmoothMem
         if (moved && so.periodic && so.tuning.rib_turn > 0.0 && ro.tuning.rib_turn > 0.0) {
             SmoothOptions fair = so;
             fair.iterations = 0;
+            fair.tuning.fair_ribs = true;
             smooth_layers(st, fair, &memory);
         }
         lap(rep.seconds_relaxation);

@@ -45,6 +45,13 @@ struct SmoothOptions {
         /// periodic surfaces stay smooth; [0, 90), 0: no limit (the paper's free move, which
         /// lets the ribs zigzag).
         double rib_turn = 15.0;
+        /// Before the sweeps, move each pair whose rib turns past the limit (at the node or its
+        /// rib neighbours) toward its rib neighbours' midpoint, as far as lowers those turns
+        /// with no triangle worse than the layer's worst. smooth_and_swap does so, with no
+        /// sweeps, after each relaxation (whose barrier has a slack); done at every smoothing
+        /// run it would move a layer's pairs apart from its neighbours' where the built rib
+        /// bends past the limit, and kink the prisms between them.
+        bool fair_ribs = false;
     };
     Tuning tuning;
 };
