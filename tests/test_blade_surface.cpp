@@ -38,6 +38,21 @@ void expect_reproduces_sections(const Blade& blade, double tolerance_of_chord) {
     }
 }
 
+// Every \p step-th point of each input section of an annular blade, evaluated back from the
+// surface at its own span and parameter, to 1e-9.
+void expect_passes_through_inputs(const Blade& blade, const BladeSurface& surface, std::size_t step) {
+    const MeridionalMap& map = surface.meridional();
+    for (std::size_t k = 0; k < blade.sections.size(); ++k) {
+        const auto& u = surface.section_parameters(k);
+        for (std::size_t j = 0; j < blade.sections[k].points.size(); j += step) {
+            const Vec3& p = blade.sections[k].points[j];
+            const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
+            const LayerSection sec = surface.section(s);
+            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9) << "section " << k + 1 << " point " << j + 1;
+        }
+    }
+}
+
 }  // namespace
 
 TEST(BladeSurface, ReproducesInputSectionsOfPresets) {
@@ -78,16 +93,7 @@ TEST(BladeSurface, SectionsNotOnLayerSurfaces) {
     std::istringstream in(t.str());
     const Blade blade = read_native_blade(in, "cones.blade");
     const BladeSurface surface(blade);
-    const MeridionalMap& map = surface.meridional();
-    for (std::size_t k = 0; k < blade.sections.size(); ++k) {
-        const auto& u = surface.section_parameters(k);
-        for (std::size_t j = 0; j < blade.sections[k].points.size(); j += 7) {
-            const Vec3& p = blade.sections[k].points[j];
-            const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
-            const LayerSection sec = surface.section(s);
-            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9) << "section " << k + 1 << " point " << j + 1;
-        }
-    }
+    expect_passes_through_inputs(blade, surface, 7);
     // The hub section (extrapolated a little below the first section) is a valid loop.
     const LayerSection hub = surface.section(0.0);
     EXPECT_GT(signed_area(hub.points), 0.0);
@@ -129,16 +135,7 @@ TEST(BladeSurface, SectionsWithOverlappingSpanRangesAreLoftedInTheirOrder) {
         return std::make_pair(lo, hi);
     };
     for (std::size_t k = 1; k < blade.sections.size(); ++k) EXPECT_LT(range(k).first, range(k - 1).second);
-    // The surface passes through every input point, at its own span and parameter.
-    for (std::size_t k = 0; k < blade.sections.size(); ++k) {
-        const auto& u = surface.section_parameters(k);
-        for (std::size_t j = 0; j < blade.sections[k].points.size(); j += 5) {
-            const Vec3& p = blade.sections[k].points[j];
-            const double s = map.to_ts({p.z(), std::hypot(p.x(), p.y())}).y();
-            const LayerSection sec = surface.section(s);
-            EXPECT_LE((sec.surface.to_3d(sec.at(u[j])) - p).norm(), 1e-9) << "section " << k + 1 << " point " << j + 1;
-        }
-    }
+    expect_passes_through_inputs(blade, surface, 5);
     for (double s : {0.0, 0.3, 0.5, 1.0}) {
         const LayerSection sec = surface.section(s);
         EXPECT_GT(signed_area(sec.points), 0.0) << s;

@@ -93,10 +93,8 @@ std::vector<LayerQuality> stack_quality(const LayerStack& stack, int threads) {
                 const auto& p = xy[static_cast<std::size_t>(v)];
                 return Vec2(p[0], p[1]);
             };
-            for (const auto& r : rib) {
-                const double turn = turning_deg(xy_at(r[0]), xy_at(r[1]), xy_at(r[2]));
-                if (turn > q.rib_turning) q.rib_turning = turn, q.rib_turning_node = r[1];
-            }
+            for (const auto& r : rib)
+                q.rib_turning = std::max(q.rib_turning, turning_deg(xy_at(r[0]), xy_at(r[1]), xy_at(r[2])));
             std::vector<double> taus;
             taus.reserve(mesh.n_faces());
             detail::AngleRange angles;

@@ -322,15 +322,20 @@ private:
         }
     }
 
-    // Item n's node (and partner) to y, its watchers marked and its triangles rescored.
+    // Item n's node (and partner) to y, then as mark_moved().
     void place(std::size_t n, const Vec2& y) {
         const Item& it = plan_.items[n];
         x_[static_cast<std::size_t>(it.node)] = y;
+        if (it.kind == Kind::periodic) x_[static_cast<std::size_t>(it.partner)] = y + offset_[n];
+        mark_moved(n);
+    }
+
+    // Item n's node (and partner) moved: the items that read them marked, its triangles rescored.
+    void mark_moved(std::size_t n) {
+        const Item& it = plan_.items[n];
         for (int w : plan_.watchers[static_cast<std::size_t>(it.node)]) dirty_[static_cast<std::size_t>(w)] = 1;
-        if (it.kind == Kind::periodic) {
-            x_[static_cast<std::size_t>(it.partner)] = y + offset_[n];
+        if (it.kind == Kind::periodic)
             for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)]) dirty_[static_cast<std::size_t>(w)] = 1;
-        }
         for (int f : it.faces) tau_[static_cast<std::size_t>(f)] = triangle_tau(f);
     }
 
@@ -357,15 +362,7 @@ private:
                 const int empty_before = rep.empty_kernels;
                 const double moved = visit(n, rep);
                 last_empty_[n] = rep.empty_kernels > empty_before;
-                if (moved > 0.0) {
-                    const Item& it = plan_.items[n];
-                    for (int w : plan_.watchers[static_cast<std::size_t>(it.node)])
-                        dirty_[static_cast<std::size_t>(w)] = 1;
-                    if (it.kind == Kind::periodic)
-                        for (int w : plan_.watchers[static_cast<std::size_t>(it.partner)])
-                            dirty_[static_cast<std::size_t>(w)] = 1;
-                    for (int f : it.faces) tau_[static_cast<std::size_t>(f)] = triangle_tau(f);
-                }
+                if (moved > 0.0) mark_moved(n);
                 largest = std::max(largest, moved);
             }
             ++rep.sweeps;

@@ -60,7 +60,6 @@ struct LayerQuality {
     OGridQuality ogrid;
     double periodic_error = 0.0;  ///< max |upper - lower - (0, period)| over pairs
     double rib_turning = 0.0;     ///< largest turn (deg) of the periodic rib at one of its nodes
-    int rib_turning_node = -1;    ///< the lower-rib vertex where it turns so, or -1
 };
 
 /// \brief The lower periodic rib's nodes (VertexRole::periodic_lower) with their two rib
